@@ -1,1 +1,38 @@
-//! placeholder
+//! Rational S-patches (multi-sided Bezier surfaces, Loop & DeRose 1989) and
+//! the rational Bezier curves and patches they meet, with exact derivatives.
+//!
+//! ```
+//! use setback_spatch::{DomainPolygon, RationalSPatch, MultiIndexSet};
+//! use glam::{DVec2, DVec3, DVec4};
+//!
+//! // A flat hexagonal patch of depth 2 whose control points are the
+//! // domain's own linear image: linear precision makes it the plane z = 0.
+//! let domain = DomainPolygon::regular(6).unwrap();
+//! let set = MultiIndexSet::new(6, 2);
+//! let control: Vec<DVec4> = set
+//!     .iter()
+//!     .map(|i| {
+//!         let p: DVec2 = i.iter().enumerate().map(|(k, &e)| domain.corner(k) * e as f64 / 2.0).sum();
+//!         DVec4::new(p.x, p.y, 0.0, 1.0)
+//!     })
+//!     .collect();
+//! let patch = RationalSPatch::new(domain, 2, control).unwrap();
+//! let q = DVec2::new(0.3, -0.2);
+//! assert!((patch.point(q) - DVec3::new(0.3, -0.2, 0.0)).length() < 1e-14);
+//! assert!((patch.jet(q).normal() - DVec3::Z).length() < 1e-12);
+//! ```
+
+pub mod curve;
+pub mod domain;
+pub mod jet;
+pub mod multi_index;
+pub mod spatch;
+pub mod surface;
+
+pub use curve::{affine, homogeneous, project_derivative, RationalBezierCurve};
+pub use domain::{DomainError, DomainPolygon};
+pub use glam;
+pub use jet::{Dual2, Jet2, Scalar};
+pub use multi_index::{binomial, multinomial, MultiIndexSet};
+pub use spatch::{ControlNet, RationalSPatch, SPatchError};
+pub use surface::{Surface, SurfaceJet, SurfaceJet2};

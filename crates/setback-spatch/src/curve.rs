@@ -1,0 +1,145 @@
+//! Rational Bezier curves in homogeneous form.
+//!
+//! A control point is stored as `[w x, w y, w z, w]`; the curve is
+//! `C(t) = P(t).xyz / P(t).w` with `P(t) = sum_j B^n_j(t) P_j`.
+
+use glam::{DVec3, DVec4};
+
+/// Lifts an affine point and weight to homogeneous coordinates `[w p, w]`.
+pub fn homogeneous(point: DVec3, weight: f64) -> DVec4 {
+    (point * weight).extend(weight)
+}
+
+/// Projects a homogeneous point back: `(point, weight)`.
+pub fn affine(h: DVec4) -> (DVec3, f64) {
+    (h.truncate() / h.w, h.w)
+}
+
+/// The derivative of `h.xyz / h.w` given `h` and its derivative `dh`.
+pub fn project_derivative(h: DVec4, dh: DVec4) -> DVec3 {
+    (dh.truncate() * h.w - h.truncate() * dh.w) / (h.w * h.w)
+}
+
+/// A rational Bezier curve of any degree.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RationalBezierCurve {
+    /// Homogeneous control points `[w x, w y, w z, w]`; degree = len - 1.
+    pub points: Vec<DVec4>,
+}
+
+impl RationalBezierCurve {
+    /// From homogeneous control points (at least one).
+    pub fn new(points: Vec<DVec4>) -> Self {
+        assert!(!points.is_empty(), "a curve needs a control point");
+        RationalBezierCurve { points }
+    }
+
+    /// From affine points and weights.
+    pub fn from_points_weights(points: &[DVec3], weights: &[f64]) -> Self {
+        Self::new(
+            points
+                .iter()
+                .zip(weights)
+                .map(|(&p, &w)| homogeneous(p, w))
+                .collect(),
+        )
+    }
+
+    /// The degree `n`.
+    pub fn degree(&self) -> usize {
+        self.points.len() - 1
+    }
+
+    /// The homogeneous point and its derivative at `t` (de Casteljau).
+    pub fn eval_homogeneous(&self, t: f64) -> (DVec4, DVec4) {
+        let mut pts = self.points.clone();
+        let n = pts.len();
+        if n == 1 {
+            return (pts[0], DVec4::ZERO);
+        }
+        for level in 1..n - 1 {
+            for j in 0..n - level {
+                pts[j] = pts[j].lerp(pts[j + 1], t);
+            }
+        }
+        let d = (pts[1] - pts[0]) * (n - 1) as f64;
+        (pts[0].lerp(pts[1], t), d)
+    }
+
+    /// The point at `t`.
+    pub fn point(&self, t: f64) -> DVec3 {
+        affine(self.eval_homogeneous(t).0).0
+    }
+
+    /// The derivative `dC/dt` at `t`.
+    pub fn derivative(&self, t: f64) -> DVec3 {
+        let (h, dh) = self.eval_homogeneous(t);
+        project_derivative(h, dh)
+    }
+
+    /// The same curve one degree higher: `Q_j = j/(n+1) P_{j-1} + (1 - j/(n+1)) P_j`.
+    pub fn elevate(&self) -> Self {
+        let n = self.degree();
+        let p = &self.points;
+        let mut q = Vec::with_capacity(n + 2);
+        q.push(p[0]);
+        for j in 1..=n {
+            let a = j as f64 / (n + 1) as f64;
+            q.push(p[j - 1] * a + p[j] * (1.0 - a));
+        }
+        q.push(p[n]);
+        Self::new(q)
+    }
+
+    /// The curve with its parameter reversed, `t -> 1 - t`.
+    pub fn reversed(&self) -> Self {
+        Self::new(self.points.iter().rev().copied().collect())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn quarter_circle() -> RationalBezierCurve {
+        let s = std::f64::consts::FRAC_1_SQRT_2;
+        RationalBezierCurve::from_points_weights(
+            &[DVec3::X, DVec3::new(1.0, 1.0, 0.0), DVec3::Y],
+            &[1.0, s, 1.0],
+        )
+    }
+
+    #[test]
+    fn quarter_circle_is_exact_and_elevation_keeps_it() {
+        let c = quarter_circle();
+        let e = c.elevate().elevate();
+        assert_eq!(e.degree(), 4);
+        for j in 0..=20 {
+            let t = j as f64 / 20.0;
+            assert!((c.point(t).length() - 1.0).abs() < 1e-15);
+            assert!((e.point(t) - c.point(t)).length() < 1e-15);
+            assert!((e.derivative(t) - c.derivative(t)).length() < 1e-13);
+            // Tangent of a circle is perpendicular to the radius.
+            assert!(c.point(t).dot(c.derivative(t)).abs() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn derivative_matches_a_central_difference() {
+        let c = RationalBezierCurve::from_points_weights(
+            &[
+                DVec3::ZERO,
+                DVec3::new(1.0, 2.0, 0.5),
+                DVec3::new(2.0, -1.0, 1.0),
+                DVec3::X * 3.0,
+            ],
+            &[1.0, 0.3, 2.0, 1.0],
+        );
+        let h = 1e-6;
+        for t in [0.0, 0.2, 0.5, 0.9, 1.0] {
+            let fd = (c.point(t + h) - c.point(t - h)) / (2.0 * h);
+            assert!((fd - c.derivative(t)).length() < 1e-6);
+        }
+        assert!((c.reversed().point(0.3) - c.point(0.7)).length() < 1e-15);
+    }
+}

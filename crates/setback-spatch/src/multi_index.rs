@@ -1,0 +1,243 @@
+//! Multi-indices `i = (i_1, ..., i_m)` with `|i| = n`: the labels of an
+//! S-patch's control points.
+//!
+//! **Order.** Lexicographic, largest first: `(n,0,..,0)` has rank 0 and
+//! `(0,..,0,n)` the last rank, `C(n+m-1, m-1) - 1`. Ranking is a closed
+//! formula (the combinatorial number system), unranking a table lookup;
+//! neither searches.
+//!
+//! Sides are numbered from 0 here: side `k` joins domain corners `k` and
+//! `k+1 (mod m)`. (The exact-geometry JSON numbers them from 1.)
+
+/// All multi-indices of `m` parts summing to `n`, with rank and unrank.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MultiIndexSet {
+    sides: usize,
+    depth: usize,
+    /// Flattened indices, `sides` entries each, in rank order.
+    flat: Vec<u8>,
+    /// `compositions[r][p]` = number of compositions of `r` into `p` parts.
+    compositions: Vec<Vec<usize>>,
+}
+
+impl MultiIndexSet {
+    /// The set for `sides >= 1` parts and total `depth`.
+    ///
+    /// # Panics
+    /// If `depth > 255` (the entries are stored as bytes).
+    pub fn new(sides: usize, depth: usize) -> Self {
+        assert!(depth <= u8::MAX as usize, "depth {depth} is too large");
+        let mut compositions = vec![vec![0usize; sides + 2]; depth + 1];
+        for (r, row) in compositions.iter_mut().enumerate() {
+            for (p, c) in row.iter_mut().enumerate() {
+                *c = if p == 0 {
+                    usize::from(r == 0)
+                } else {
+                    binomial(r + p - 1, p - 1)
+                };
+            }
+        }
+        let mut flat = Vec::with_capacity(compositions[depth][sides] * sides);
+        let mut current = vec![0u8; sides];
+        push_all(&mut flat, &mut current, 0, depth);
+        MultiIndexSet {
+            sides,
+            depth,
+            flat,
+            compositions,
+        }
+    }
+
+    /// Number of parts `m`.
+    pub fn sides(&self) -> usize {
+        self.sides
+    }
+
+    /// Total `n`.
+    pub fn depth(&self) -> usize {
+        self.depth
+    }
+
+    /// Number of multi-indices, `C(n+m-1, m-1)`.
+    pub fn len(&self) -> usize {
+        self.flat.len() / self.sides.max(1)
+    }
+
+    /// Whether the set is empty (never, for `sides >= 1`).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The multi-index of rank `r`.
+    pub fn get(&self, r: usize) -> &[u8] {
+        &self.flat[r * self.sides..(r + 1) * self.sides]
+    }
+
+    /// All multi-indices in rank order.
+    pub fn iter(&self) -> impl ExactSizeIterator<Item = &[u8]> + '_ {
+        self.flat.chunks_exact(self.sides.max(1))
+    }
+
+    /// The rank of `index`, or `None` if it has the wrong length or sum.
+    ///
+    /// Indices ranked before `i` are those larger at the first differing
+    /// position `k`; with `r_k = n - (i_1 + .. + i_{k-1})` left, they number
+    /// `sum_k N(r_k - i_k - 1, m - k)`, `N(r, p)` the compositions of `r` into
+    /// `p` parts (the hockey-stick identity sums the values above `i_k`).
+    pub fn rank(&self, index: &[u8]) -> Option<usize> {
+        if index.len() != self.sides
+            || index.iter().map(|&e| e as usize).sum::<usize>() != self.depth
+        {
+            return None;
+        }
+        let mut left = self.depth;
+        let mut rank = 0;
+        for (k, &e) in index.iter().enumerate().take(self.sides.saturating_sub(1)) {
+            let e = e as usize;
+            if left > e {
+                rank += self.compositions[left - e - 1][self.sides - k];
+            }
+            left -= e;
+        }
+        Some(rank)
+    }
+
+    /// The rank of `sum_j count_j e_{k_j}` given as `(part, count)` pairs
+    /// (parts taken mod m, repeated parts add up).
+    pub fn rank_of(&self, parts: &[(usize, usize)]) -> Option<usize> {
+        let mut index = vec![0u8; self.sides];
+        for &(k, c) in parts {
+            let slot = &mut index[k % self.sides];
+            *slot = slot.checked_add(u8::try_from(c).ok()?)?;
+        }
+        self.rank(&index)
+    }
+
+    /// Ranks of the boundary row of side `k`: `(n-j) e_k + j e_{k+1}` for
+    /// `j = 0..=n`, in the order of the side's parameter.
+    pub fn boundary_row(&self, k: usize) -> Vec<usize> {
+        (0..=self.depth)
+            .map(|j| {
+                self.rank_of(&[(k, self.depth - j), (k + 1, j)])
+                    .expect("valid index")
+            })
+            .collect()
+    }
+
+    /// Ranks of `B_k` (paper eq. 21): `i0 + e_j` with `i0` on side `k` at
+    /// depth `n - 1` and any `j`: the points within distance 1 of side `k`,
+    /// which alone fix the value and first derivatives along it.
+    pub fn near_side(&self, k: usize) -> Vec<usize> {
+        let mut out: Vec<usize> = self
+            .iter()
+            .enumerate()
+            .filter(|(_, i)| self.distance_to_side(i, k) <= 1)
+            .map(|(r, _)| r)
+            .collect();
+        out.sort_unstable();
+        out
+    }
+
+    /// Distance of `index` from side `k`: `n - i_k - i_{k+1}`.
+    pub fn distance_to_side(&self, index: &[u8], k: usize) -> usize {
+        let m = self.sides;
+        self.depth
+            - index[k % m] as usize
+            - if m > 1 {
+                index[(k + 1) % m] as usize
+            } else {
+                0
+            }
+    }
+
+    /// Ranks of the indices in no `B_k`: they shape the interior only.
+    pub fn free(&self) -> Vec<usize> {
+        self.iter()
+            .enumerate()
+            .filter(|(_, i)| (0..self.sides).all(|k| self.distance_to_side(i, k) > 1))
+            .map(|(r, _)| r)
+            .collect()
+    }
+}
+
+fn push_all(flat: &mut Vec<u8>, current: &mut [u8], pos: usize, left: usize) {
+    if pos + 1 == current.len() {
+        current[pos] = left as u8;
+        flat.extend_from_slice(current);
+        return;
+    }
+    for e in (0..=left).rev() {
+        current[pos] = e as u8;
+        push_all(flat, current, pos + 1, left - e);
+    }
+    current[pos] = 0;
+}
+
+/// `n choose k` (exact for the sizes used here).
+pub fn binomial(n: usize, k: usize) -> usize {
+    if k > n {
+        return 0;
+    }
+    let k = k.min(n - k);
+    (0..k).fold(1usize, |acc, j| acc * (n - j) / (j + 1))
+}
+
+/// The multinomial `n! / (i_1! ... i_m!)` as a float.
+pub fn multinomial(index: &[u8]) -> f64 {
+    let mut left: usize = index.iter().map(|&e| e as usize).sum();
+    let mut out = 1.0;
+    for &e in index {
+        out *= binomial(left, e as usize) as f64;
+        left -= e as usize;
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rank_inverts_unrank_and_order_is_lexicographic_descending() {
+        for (m, n) in [(3, 3), (6, 3), (5, 4), (12, 3), (1, 2), (4, 0)] {
+            let set = MultiIndexSet::new(m, n);
+            assert_eq!(set.len(), binomial(n + m - 1, m - 1));
+            for (r, i) in set.iter().enumerate() {
+                assert_eq!(set.rank(i), Some(r));
+                assert_eq!(i.iter().map(|&e| e as usize).sum::<usize>(), n);
+            }
+            for r in 1..set.len() {
+                assert!(set.get(r - 1) > set.get(r), "order at {r}");
+            }
+        }
+    }
+
+    #[test]
+    fn index_sets_for_the_hexagon() {
+        let set = MultiIndexSet::new(6, 3);
+        assert_eq!(set.len(), 56);
+        assert_eq!(
+            set.boundary_row(5),
+            vec![
+                set.rank(&[0, 0, 0, 0, 0, 3]).unwrap(),
+                set.rank(&[1, 0, 0, 0, 0, 2]).unwrap(),
+                set.rank(&[2, 0, 0, 0, 0, 1]).unwrap(),
+                set.rank(&[3, 0, 0, 0, 0, 0]).unwrap(),
+            ]
+        );
+        // B_k: 3 choices of i0 at depth 2 on the side, times 6 of j, minus the 2 repeats (paper: |I1| + |I2| + |M| = 7 + 7 + 2).
+        assert_eq!(set.near_side(0).len(), 16);
+        // The paper's free points for m = 6: b101010 and b010101.
+        let free: Vec<&[u8]> = set.free().iter().map(|&r| set.get(r)).collect();
+        assert_eq!(free, vec![&[1, 0, 1, 0, 1, 0][..], &[0, 1, 0, 1, 0, 1][..]]);
+        assert_eq!(set.rank(&[3, 0, 0]), None);
+        assert_eq!(set.rank(&[1, 0, 0, 0, 0, 0]), None);
+    }
+
+    #[test]
+    fn multinomials() {
+        assert_eq!(multinomial(&[1, 1, 1]), 6.0);
+        assert_eq!(multinomial(&[3, 0, 0, 0]), 1.0);
+        assert_eq!(multinomial(&[2, 1, 0, 2]), 30.0);
+    }
+}

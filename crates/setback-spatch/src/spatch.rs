@@ -1,0 +1,328 @@
+//! Rational regular S-patches (Loop & DeRose 1989; paper eq. 1-6).
+//!
+//! ```text
+//! S(p) = sum_i w_i b_i B_i(l(p)) / sum_i w_i B_i(l(p)),
+//! B_i(u) = n!/(i_1!..i_m!) u_1^i_1 .. u_m^i_m,
+//! ```
+//!
+//! over a [`DomainPolygon`] with the embedding `l`. Evaluation works on the
+//! homogeneous points `[w b, w]`: each basis term has at most `n` non-zero
+//! exponents, so a term costs `n - 1` products of a power table plus four
+//! multiply-adds, and the division waits until the end.
+
+use crate::curve::{affine, homogeneous, RationalBezierCurve};
+use crate::domain::DomainPolygon;
+use crate::jet::{Dual2, Jet2, Scalar};
+use crate::multi_index::{multinomial, MultiIndexSet};
+use crate::surface::{Surface, SurfaceJet, SurfaceJet2};
+use glam::{DVec2, DVec3, DVec4};
+use smallvec::SmallVec;
+
+/// Why a control net does not make an S-patch.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SPatchError {
+    /// Wrong number of control points for the sides and depth.
+    #[error("a {sides}-sided S-patch of depth {depth} needs {expected} control points, got {got}")]
+    WrongCount {
+        /// Sides m.
+        sides: usize,
+        /// Depth n.
+        depth: usize,
+        /// C(n+m-1, m-1).
+        expected: usize,
+        /// Supplied.
+        got: usize,
+    },
+    /// A control point was never set.
+    #[error("control point {index:?} is missing")]
+    Missing {
+        /// The multi-index.
+        index: Vec<u8>,
+    },
+    /// A control point or weight is NaN or infinite.
+    #[error("control point {index:?} is not finite")]
+    NotFinite {
+        /// The multi-index.
+        index: Vec<u8>,
+    },
+    /// Depth 0 or too many sides.
+    #[error("unsupported S-patch size: {0}")]
+    Unsupported(String),
+}
+
+/// A rational regular S-patch of `m >= 3` sides and depth `n >= 1`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RationalSPatch {
+    domain: DomainPolygon,
+    indices: MultiIndexSet,
+    /// Homogeneous control points `[w b, w]`, in rank order.
+    control: Vec<DVec4>,
+    /// `multinomial(i) * control[i]`: the coefficients the evaluator sums.
+    scaled: Vec<DVec4>,
+    /// Non-zero exponents of every index, `(part, exponent)`, flattened.
+    exponents: Vec<(u16, u8)>,
+    /// Start of each index's run in `exponents` (len = count + 1).
+    starts: Vec<u32>,
+}
+
+/// A control net under construction: every slot set once, then checked.
+#[derive(Clone, Debug)]
+pub struct ControlNet {
+    indices: MultiIndexSet,
+    slots: Vec<Option<DVec4>>,
+}
+
+impl ControlNet {
+    /// An empty net for `sides` and `depth`.
+    pub fn new(sides: usize, depth: usize) -> Self {
+        let indices = MultiIndexSet::new(sides, depth);
+        let slots = vec![None; indices.len()];
+        ControlNet { indices, slots }
+    }
+
+    /// The index set.
+    pub fn indices(&self) -> &MultiIndexSet {
+        &self.indices
+    }
+
+    /// Sets the homogeneous point of rank `r`.
+    pub fn set(&mut self, r: usize, h: DVec4) {
+        self.slots[r] = Some(h);
+    }
+
+    /// The homogeneous point of rank `r`, if set.
+    pub fn get(&self, r: usize) -> Option<DVec4> {
+        self.slots[r]
+    }
+
+    /// Whether rank `r` is set.
+    pub fn is_set(&self, r: usize) -> bool {
+        self.slots[r].is_some()
+    }
+
+    /// The finished patch over `domain`; an error names the first unset point.
+    pub fn build(self, domain: DomainPolygon) -> Result<RationalSPatch, SPatchError> {
+        let mut control = Vec::with_capacity(self.slots.len());
+        for (r, slot) in self.slots.iter().enumerate() {
+            match slot {
+                Some(h) => control.push(*h),
+                None => {
+                    return Err(SPatchError::Missing {
+                        index: self.indices.get(r).to_vec(),
+                    })
+                }
+            }
+        }
+        RationalSPatch::new(domain, self.indices.depth(), control)
+    }
+}
+
+impl RationalSPatch {
+    /// A patch from homogeneous control points in rank order (see [`MultiIndexSet`]).
+    pub fn new(
+        domain: DomainPolygon,
+        depth: usize,
+        control: Vec<DVec4>,
+    ) -> Result<Self, SPatchError> {
+        let sides = domain.sides();
+        if depth == 0 || depth > 64 || sides > u16::MAX as usize {
+            return Err(SPatchError::Unsupported(format!(
+                "{sides} sides, depth {depth}"
+            )));
+        }
+        let indices = MultiIndexSet::new(sides, depth);
+        if control.len() != indices.len() {
+            return Err(SPatchError::WrongCount {
+                sides,
+                depth,
+                expected: indices.len(),
+                got: control.len(),
+            });
+        }
+        if let Some(r) = control.iter().position(|h| !h.is_finite()) {
+            return Err(SPatchError::NotFinite {
+                index: indices.get(r).to_vec(),
+            });
+        }
+        let mut exponents = Vec::new();
+        let mut starts = vec![0u32];
+        let mut scaled = Vec::with_capacity(control.len());
+        for (i, h) in indices.iter().zip(&control) {
+            exponents.extend(
+                i.iter()
+                    .enumerate()
+                    .filter(|(_, &e)| e > 0)
+                    .map(|(k, &e)| (k as u16, e)),
+            );
+            starts.push(exponents.len() as u32);
+            scaled.push(*h * multinomial(i));
+        }
+        Ok(RationalSPatch {
+            domain,
+            indices,
+            control,
+            scaled,
+            exponents,
+            starts,
+        })
+    }
+
+    /// A patch from affine points and weights in rank order.
+    pub fn from_points_weights(
+        domain: DomainPolygon,
+        depth: usize,
+        points: &[DVec3],
+        weights: &[f64],
+    ) -> Result<Self, SPatchError> {
+        let control = points
+            .iter()
+            .zip(weights)
+            .map(|(&p, &w)| homogeneous(p, w))
+            .collect();
+        Self::new(domain, depth, control)
+    }
+
+    /// Number of sides m.
+    pub fn sides(&self) -> usize {
+        self.domain.sides()
+    }
+
+    /// Depth n.
+    pub fn depth(&self) -> usize {
+        self.indices.depth()
+    }
+
+    /// The domain polygon.
+    pub fn domain(&self) -> &DomainPolygon {
+        &self.domain
+    }
+
+    /// The multi-index set, which orders the control points.
+    pub fn indices(&self) -> &MultiIndexSet {
+        &self.indices
+    }
+
+    /// Homogeneous control points in rank order.
+    pub fn control(&self) -> &[DVec4] {
+        &self.control
+    }
+
+    /// Affine point and weight of rank `r`.
+    pub fn point_weight(&self, r: usize) -> (DVec3, f64) {
+        affine(self.control[r])
+    }
+
+    /// The homogeneous surface point `sum_i C(n,i) [w_i b_i, w_i] l(p)^i` for any
+    /// scalar type (f64, dual numbers, complex step).
+    pub fn homogeneous<T: Scalar>(&self, x: T, y: T) -> [T; 4] {
+        let m = self.sides();
+        let n = self.depth();
+        let zero = T::constant(0.0);
+        let mut l: SmallVec<[T; 32]> = SmallVec::from_elem(zero, m);
+        self.domain.embed_into(x, y, &mut l);
+        // powers[k * n + e - 1] = l_k^e, e = 1..=n.
+        let mut powers: SmallVec<[T; 128]> = SmallVec::from_elem(zero, m * n);
+        for (k, &lk) in l.iter().enumerate() {
+            let mut p = lk;
+            powers[k * n] = p;
+            for e in 1..n {
+                p = p * lk;
+                powers[k * n + e] = p;
+            }
+        }
+        let mut acc = [zero; 4];
+        for (r, c) in self.scaled.iter().enumerate() {
+            let run = &self.exponents[self.starts[r] as usize..self.starts[r + 1] as usize];
+            let (k0, e0) = run[0];
+            let mut term = powers[k0 as usize * n + e0 as usize - 1];
+            for &(k, e) in &run[1..] {
+                term = term * powers[k as usize * n + e as usize - 1];
+            }
+            acc[0] = acc[0] + term.scale(c.x);
+            acc[1] = acc[1] + term.scale(c.y);
+            acc[2] = acc[2] + term.scale(c.z);
+            acc[3] = acc[3] + term.scale(c.w);
+        }
+        acc
+    }
+
+    /// The surface point at domain point `p`.
+    pub fn point(&self, p: DVec2) -> DVec3 {
+        let h = self.homogeneous(p.x, p.y);
+        DVec3::new(h[0], h[1], h[2]) / h[3]
+    }
+
+    /// The denominator `sum_i w_i B_i(l(p))`: a pole where it vanishes.
+    pub fn denominator(&self, p: DVec2) -> f64 {
+        self.homogeneous(p.x, p.y)[3]
+    }
+
+    /// Point and exact partials in the domain coordinates `x`, `y`.
+    pub fn jet(&self, p: DVec2) -> SurfaceJet {
+        let h = self.homogeneous(Dual2::var_x(p.x), Dual2::var_y(p.y));
+        let w = h[3];
+        let q = [h[0] / w, h[1] / w, h[2] / w];
+        SurfaceJet {
+            point: DVec3::new(q[0].v, q[1].v, q[2].v),
+            du: DVec3::new(q[0].x, q[1].x, q[2].x),
+            dv: DVec3::new(q[0].y, q[1].y, q[2].y),
+        }
+    }
+
+    /// Point with exact first and second partials.
+    pub fn jet2(&self, p: DVec2) -> SurfaceJet2 {
+        let h = self.homogeneous(Jet2::var_x(p.x), Jet2::var_y(p.y));
+        let w = h[3];
+        let q = [h[0] / w, h[1] / w, h[2] / w];
+        let v = |f: fn(&Jet2) -> f64| DVec3::new(f(&q[0]), f(&q[1]), f(&q[2]));
+        SurfaceJet2 {
+            first: SurfaceJet {
+                point: v(|j| j.v),
+                du: v(|j| j.x),
+                dv: v(|j| j.y),
+            },
+            duu: v(|j| j.xx),
+            duv: v(|j| j.xy),
+            dvv: v(|j| j.yy),
+        }
+    }
+
+    /// Boundary `k` (0-based: from corner k to k+1) as a rational Bezier
+    /// curve of degree n with the same parameter `t`.
+    pub fn boundary_curve(&self, k: usize) -> RationalBezierCurve {
+        RationalBezierCurve::new(
+            self.indices
+                .boundary_row(k % self.sides())
+                .iter()
+                .map(|&r| self.control[r])
+                .collect(),
+        )
+    }
+
+    /// Basis values times weights, `C(n,i) w_i l(p)^i`, one per control point,
+    /// so that the homogeneous point is `sum_r out[r] * [b_r, 1]`. Used to
+    /// tabulate many patches that share a sampling.
+    pub fn weighted_basis_into(&self, p: DVec2, out: &mut [f64]) {
+        let l = self.domain.embed(p);
+        for (r, o) in out.iter_mut().enumerate().take(self.control.len()) {
+            let run = &self.exponents[self.starts[r] as usize..self.starts[r + 1] as usize];
+            let term: f64 = run
+                .iter()
+                .map(|&(k, e)| l[k as usize].powi(e as i32))
+                .product();
+            *o = term * self.scaled[r].w;
+        }
+    }
+}
+
+impl Surface for RationalSPatch {
+    fn point(&self, uv: DVec2) -> DVec3 {
+        RationalSPatch::point(self, uv)
+    }
+    fn jet(&self, uv: DVec2) -> SurfaceJet {
+        RationalSPatch::jet(self, uv)
+    }
+    fn jet2(&self, uv: DVec2) -> SurfaceJet2 {
+        RationalSPatch::jet2(self, uv)
+    }
+}

@@ -1,0 +1,67 @@
+//! What every parametric surface here can tell: a point, its exact first
+//! and second partial derivatives, the normal and the curvatures.
+
+use glam::{DVec2, DVec3};
+
+/// Position and exact first partials at a parameter point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfaceJet {
+    /// The surface point.
+    pub point: DVec3,
+    /// dS/du.
+    pub du: DVec3,
+    /// dS/dv.
+    pub dv: DVec3,
+}
+
+impl SurfaceJet {
+    /// `du x dv` (not normalised): its length is the area scale, its sign the orientation.
+    pub fn cross(&self) -> DVec3 {
+        self.du.cross(self.dv)
+    }
+
+    /// The unit normal `du x dv / |du x dv|` (NaN where the surface is singular).
+    pub fn normal(&self) -> DVec3 {
+        self.cross().normalize()
+    }
+}
+
+/// Position with exact first and second partials.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfaceJet2 {
+    /// Position and first partials.
+    pub first: SurfaceJet,
+    /// d2S/du2.
+    pub duu: DVec3,
+    /// d2S/dudv.
+    pub duv: DVec3,
+    /// d2S/dv2.
+    pub dvv: DVec3,
+}
+
+impl SurfaceJet2 {
+    /// Gaussian and mean curvature `(K, H)` from the two fundamental forms
+    /// (sign of H: positive where the surface bends away from its normal).
+    pub fn curvatures(&self) -> (f64, f64) {
+        let SurfaceJet { du, dv, .. } = self.first;
+        let n = self.first.normal();
+        let (e, f, g) = (du.dot(du), du.dot(dv), dv.dot(dv));
+        let (l, m, nn) = (self.duu.dot(n), self.duv.dot(n), self.dvv.dot(n));
+        let det = e * g - f * f;
+        let k = (l * nn - m * m) / det;
+        let h = -(e * nn - 2.0 * f * m + g * l) / (2.0 * det);
+        (k, h)
+    }
+}
+
+/// A parametric surface with exact derivatives.
+pub trait Surface {
+    /// The point at parameter `uv`.
+    fn point(&self, uv: DVec2) -> DVec3 {
+        self.jet(uv).point
+    }
+    /// Point and first partials at `uv`.
+    fn jet(&self, uv: DVec2) -> SurfaceJet;
+    /// Point, first and second partials at `uv`.
+    fn jet2(&self, uv: DVec2) -> SurfaceJet2;
+}
