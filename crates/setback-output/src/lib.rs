@@ -1,5 +1,6 @@
 //! Meshes, mesh files and pictures of blended surfaces.
 
 pub mod mesh;
+pub mod shapes;
 
-pub use mesh::{Mesh, MeshGroup, PatchKind};
+pub use mesh::{EdgeUse, ManifoldReport, Mesh, MeshError, MeshGroup, PatchKind};
