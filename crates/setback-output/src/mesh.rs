@@ -113,6 +113,13 @@ pub enum MeshError {
     },
 }
 
+impl From<MeshError> for std::io::Error {
+    /// Writers report an invalid mesh as [`std::io::ErrorKind::InvalidInput`].
+    fn from(e: MeshError) -> Self {
+        std::io::Error::new(std::io::ErrorKind::InvalidInput, e)
+    }
+}
+
 /// How a mesh fails to be a closed, consistently oriented 2-manifold.
 ///
 /// All counts are zero for a watertight surface such as a blended solid.
