@@ -1,1 +1,64 @@
-//! placeholder
+//! Polyhedral solids for `setback`: reading OBJ, OFF and STL files into a
+//! [`PolygonSoup`], and turning a soup into a validated boundary model, a
+//! [`Solid`], whose faces, edges and vertex stars the rounding stages use.
+//!
+//! ```
+//! use setback_solid::{read_bytes, shapes, Format, Solid};
+//!
+//! // A box written as binary STL (12 triangles) and read back...
+//! let stl = shapes::cuboid(glam::DVec3::ZERO, glam::DVec3::new(2.0, 1.0, 1.0)).to_stl_binary();
+//! let soup = read_bytes(&stl, Format::Stl)?;
+//! assert_eq!((soup.vertices.len(), soup.polygons.len()), (8, 12));
+//!
+//! // ...is a solid of 6 faces again: coplanar triangles merge.
+//! let solid = Solid::from_soup(&soup)?;
+//! assert_eq!((solid.vertices().len(), solid.edges().len(), solid.faces().len()), (8, 12, 6));
+//! assert!(solid.edges().iter().all(|e| e.convex));
+//! assert_eq!(solid.euler_characteristic(), 2);
+//! assert!((solid.volume() - 2.0).abs() < 1e-12);
+//!
+//! // Around every corner: three edges, three right-angled faces.
+//! let star = solid.vertex_star(0);
+//! assert_eq!(star.edges.len(), 3);
+//! assert!(star.faces.iter().all(|f| (f.corner_angle - std::f64::consts::FRAC_PI_2).abs() < 1e-12));
+//!
+//! // An L-bracket has a concave edge.
+//! let bracket = Solid::from_soup(&shapes::l_bracket(3.0, 2.0, 0.5, 1.0))?;
+//! assert_eq!(bracket.edges().iter().filter(|e| !e.convex).count(), 1);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! Modules, one concept each:
+//! - [`soup`]: [`PolygonSoup`], what readers return and generators make;
+//! - [`read`]: [`read_path`], [`read_bytes`], [`Format`], [`ReadError`];
+//!   the formats in [`obj`], [`off`] and [`stl`], each with its writer;
+//! - [`build`]: [`Solid::from_soup`] with [`BuildOptions`], [`SolidError`]
+//!   and [`BuildWarning`];
+//! - [`solid`]: [`Solid`] and its [`Face`]s, [`Edge`]s, [`VertexRing`]s and
+//!   [`VertexStar`]s;
+//! - [`shapes`]: test solids;
+//! - [`bbox`]: [`BoundingBox`].
+
+pub mod bbox;
+pub mod build;
+mod cells;
+mod halfedge;
+mod hull;
+mod merge;
+pub mod obj;
+pub mod off;
+mod polygon;
+pub mod read;
+pub mod shapes;
+mod shells;
+pub mod solid;
+pub mod soup;
+pub mod stl;
+mod text;
+mod weld;
+
+pub use bbox::BoundingBox;
+pub use build::{BuildOptions, BuildWarning, SolidError};
+pub use read::{read_bytes, read_path, Format, ReadError};
+pub use solid::{Edge, Face, Solid, StarEdge, StarFace, VertexRing, VertexStar};
+pub use soup::PolygonSoup;

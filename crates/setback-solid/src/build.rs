@@ -1,0 +1,395 @@
+//! Building a [`Solid`] from a [`PolygonSoup`]: tolerances
+//! ([`BuildOptions`]), what can be wrong ([`SolidError`]), what was repaired
+//! ([`BuildWarning`]), and the steps in order:
+//!
+//! 1. indices in range, at least 3 corners per polygon, finite coordinates;
+//! 2. exactly coincident vertices welded (a warning says how many);
+//! 3. each polygon: no zero-length edge, no repeated corner, non-zero area,
+//!    planar, outline not self-intersecting;
+//! 4. half-edges: closed (no open edge), manifold (two polygons per edge, one
+//!    fan per vertex), consistently oriented;
+//! 5. each shell's signed volume positive (negative for a cavity): shells
+//!    that are inside out are flipped, with a warning;
+//! 6. adjacent coplanar polygons merged into faces with holes, and vertices
+//!    where only two faces meet dropped.
+//!
+//! Not checked: intersections between different faces (a solid passing
+//! through itself, or two shells overlapping).
+
+use crate::halfedge::HalfEdges;
+use crate::merge::{group_coplanar, merge_faces};
+use crate::polygon::{self, newell, planarity_deviation};
+use crate::shells::{inside_out, Shell};
+use crate::{weld, BoundingBox, PolygonSoup, Solid};
+use glam::DVec3;
+use std::fmt;
+use thiserror::Error;
+
+/// Tolerances for building a solid.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BuildOptions {
+    /// Distances up to this fraction of the bounding-box diagonal count as
+    /// zero: edge lengths, polygon heights (area / longest edge), distances
+    /// of corners from their polygon's plane, and from a neighbour's plane
+    /// when merging coplanar polygons. Default `1e-9`.
+    pub linear_tolerance: f64,
+    /// Normals of adjacent polygons differing by at most this angle, in
+    /// radians, may merge into one face. Default `1e-6`.
+    pub angular_tolerance: f64,
+}
+
+impl Default for BuildOptions {
+    fn default() -> BuildOptions {
+        BuildOptions {
+            linear_tolerance: 1e-9,
+            angular_tolerance: 1e-6,
+        }
+    }
+}
+
+impl BuildOptions {
+    /// Tolerances for coordinates that went through 32-bit floats (binary
+    /// STL of models not aligned with the axes): `1e-6` of the diagonal and
+    /// `1e-5` radians.
+    pub fn single_precision() -> BuildOptions {
+        BuildOptions {
+            linear_tolerance: 1e-6,
+            angular_tolerance: 1e-5,
+        }
+    }
+}
+
+/// Why a soup is not the boundary of a solid. Vertex and polygon numbers are
+/// indices into the soup (counting from 0); of exactly coincident vertices
+/// the lowest index is named.
+#[derive(Clone, Debug, Error, PartialEq)]
+pub enum SolidError {
+    /// No polygons at all.
+    #[error("the soup has no polygons")]
+    Empty,
+    /// A polygon refers to a vertex that does not exist.
+    #[error("polygon {polygon}: vertex index {index} is out of range ({vertex_count} vertices)")]
+    IndexOutOfRange {
+        /// The polygon.
+        polygon: u32,
+        /// The bad index.
+        index: u32,
+        /// How many vertices there are.
+        vertex_count: usize,
+    },
+    /// A polygon with fewer than three corners.
+    #[error("polygon {polygon} has {count} corners, at least 3 are needed")]
+    TooFewVertices {
+        /// The polygon.
+        polygon: u32,
+        /// How many corners it has.
+        count: usize,
+    },
+    /// A vertex coordinate is NaN or infinite.
+    #[error("vertex {vertex} is not finite: {position}")]
+    NonFiniteVertex {
+        /// The vertex.
+        vertex: u32,
+        /// Its position.
+        position: DVec3,
+    },
+    /// Two consecutive corners of a polygon coincide (within tolerance).
+    #[error("polygon {polygon}: the edge from vertex {a} to vertex {b} has length {length:e}, at most the tolerance")]
+    ZeroLengthEdge {
+        /// The polygon.
+        polygon: u32,
+        /// Start vertex.
+        a: u32,
+        /// End vertex.
+        b: u32,
+        /// Its length.
+        length: f64,
+    },
+    /// A polygon passes through the same point twice (the same vertex, or
+    /// two vertices at exactly the same position), not consecutively.
+    #[error("polygon {polygon} is degenerate: its corners {first} and {second} are the same point")]
+    RepeatedVertex {
+        /// The polygon.
+        polygon: u32,
+        /// The first vertex.
+        first: u32,
+        /// The later vertex at the same position (may equal `first`).
+        second: u32,
+    },
+    /// A polygon whose area is zero within tolerance (its height, area over
+    /// longest edge, is at most the tolerance).
+    #[error("polygon {polygon} has zero area ({area:e})")]
+    ZeroAreaPolygon {
+        /// The polygon.
+        polygon: u32,
+        /// Its area.
+        area: f64,
+    },
+    /// A polygon whose corners do not lie in one plane.
+    #[error("polygon {polygon} is not planar: vertex {vertex} is {deviation:e} from the polygon's plane (tolerance {tolerance:e})")]
+    NonPlanarPolygon {
+        /// The polygon.
+        polygon: u32,
+        /// The corner farthest from the plane.
+        vertex: u32,
+        /// Its distance from the plane (Newell normal through the centroid).
+        deviation: f64,
+        /// The distance allowed.
+        tolerance: f64,
+    },
+    /// A polygon whose outline crosses or touches itself.
+    #[error("polygon {polygon} intersects itself: its edge {:?} meets its edge {:?}", edges[0], edges[1])]
+    SelfIntersectingPolygon {
+        /// The polygon.
+        polygon: u32,
+        /// The two edges that meet, as vertex pairs.
+        edges: [[u32; 2]; 2],
+    },
+    /// An edge with a polygon on one side only: the surface has a hole.
+    #[error("the surface is open: the edge from vertex {a} to vertex {b} (polygon {polygon}) has no polygon on its other side")]
+    OpenSurface {
+        /// Start vertex, as the polygon runs.
+        a: u32,
+        /// End vertex.
+        b: u32,
+        /// The one polygon along it.
+        polygon: u32,
+    },
+    /// An edge shared by three or more polygons.
+    #[error("non-manifold edge between vertices {a} and {b}: {} polygons use it ({polygons:?})", polygons.len())]
+    NonManifoldEdge {
+        /// Lower vertex.
+        a: u32,
+        /// Higher vertex.
+        b: u32,
+        /// The polygons along it.
+        polygons: Vec<u32>,
+    },
+    /// Two polygons run along their shared edge in the same direction: one
+    /// of them faces the wrong way.
+    #[error("inconsistent orientation: polygons {} and {} both run from vertex {a} to vertex {b}", polygons[0], polygons[1])]
+    InconsistentOrientation {
+        /// Start vertex.
+        a: u32,
+        /// End vertex.
+        b: u32,
+        /// The two polygons.
+        polygons: [u32; 2],
+    },
+    /// The polygons around a vertex form several separate fans: solids
+    /// touching at a point (or along an edge, where the edge is fine but
+    /// its end vertices are not).
+    #[error("non-manifold vertex {vertex}: its polygons form {fans} separate fans (bodies touching at a point)")]
+    NonManifoldVertex {
+        /// The vertex.
+        vertex: u32,
+        /// Number of fans.
+        fans: usize,
+    },
+    /// Coplanar polygons merged into something that is not a face with one
+    /// outer boundary (only possible for nearly degenerate input).
+    #[error("the coplanar polygons merged with polygon {polygon} do not form a valid face: {reason}")]
+    InvalidMergedFace {
+        /// The lowest polygon of the face.
+        polygon: u32,
+        /// What is wrong.
+        reason: String,
+    },
+}
+
+/// Something the builder repaired.
+#[derive(Clone, Debug, PartialEq)]
+pub enum BuildWarning {
+    /// Vertices at exactly the same position as a lower-numbered vertex were
+    /// merged with it.
+    WeldedVertices {
+        /// How many vertices were merged away.
+        count: usize,
+    },
+    /// A shell was inside out (negative volume, or positive for a cavity)
+    /// and its polygons were reversed.
+    FlippedShell {
+        /// Lowest polygon of the shell.
+        first_polygon: u32,
+        /// Number of polygons in the shell.
+        polygons: usize,
+        /// Its signed volume before flipping.
+        volume: f64,
+    },
+}
+
+impl fmt::Display for BuildWarning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            BuildWarning::WeldedVertices { count } => write!(
+                f,
+                "{count} vertices at exactly the position of an earlier vertex were merged with it"
+            ),
+            BuildWarning::FlippedShell {
+                first_polygon,
+                polygons,
+                volume,
+            } => write!(
+                f,
+                "the shell of polygon {first_polygon} ({polygons} polygons) was inside out (signed volume {volume:e}); it was turned"
+            ),
+        }
+    }
+}
+
+impl Solid {
+    /// Builds a solid with the default [`BuildOptions`].
+    ///
+    /// ```
+    /// use setback_solid::{shapes, Solid};
+    /// let solid = Solid::from_soup(&shapes::cube(2.0)).unwrap();
+    /// assert_eq!((solid.vertices().len(), solid.edges().len(), solid.faces().len()), (8, 12, 6));
+    /// assert!((solid.volume() - 8.0).abs() < 1e-12);
+    /// ```
+    pub fn from_soup(soup: &PolygonSoup) -> Result<Solid, SolidError> {
+        Solid::from_soup_with(soup, &BuildOptions::default())
+    }
+
+    /// Validates `soup` as the boundary of a solid and builds the solid
+    /// (see the [module docs](crate::build) for the steps).
+    pub fn from_soup_with(soup: &PolygonSoup, options: &BuildOptions) -> Result<Solid, SolidError> {
+        let vertices = &soup.vertices;
+        check_indices(soup)?;
+        if let Some(v) = vertices.iter().position(|p| !p.is_finite()) {
+            return Err(SolidError::NonFiniteVertex {
+                vertex: v as u32,
+                position: vertices[v],
+            });
+        }
+        let referenced = soup.polygons.iter().flatten().map(|&v| vertices[v as usize]);
+        let bounds = BoundingBox::from_points(referenced).ok_or(SolidError::Empty)?;
+        let tol = options.linear_tolerance * bounds.diagonal();
+
+        let mut warnings = Vec::new();
+        let representative = weld::representatives(vertices);
+        let mut merged_away = vec![false; vertices.len()];
+        for &v in soup.polygons.iter().flatten() {
+            merged_away[v as usize] = representative[v as usize] != v;
+        }
+        let count = merged_away.iter().filter(|&&m| m).count();
+        if count > 0 {
+            warnings.push(BuildWarning::WeldedVertices { count });
+        }
+        let mut polygons: Vec<Vec<u32>> = soup
+            .polygons
+            .iter()
+            .map(|p| p.iter().map(|&v| representative[v as usize]).collect())
+            .collect();
+
+        let mut normals = Vec::with_capacity(polygons.len());
+        for (p, (original, welded)) in soup.polygons.iter().zip(&polygons).enumerate() {
+            normals.push(check_polygon(p as u32, original, welded, vertices, tol)?);
+        }
+
+        let mut he = HalfEdges::build(&polygons, vertices.len())?;
+        let (shell_of, shell_count) = he.shells();
+        let shells = Shell::collect(&shell_of, shell_count, &polygons, vertices);
+        let flip = inside_out(&shells, &polygons, vertices);
+        if flip.iter().any(|&f| f) {
+            for (shell, _) in shells.iter().zip(&flip).filter(|(_, &f)| f) {
+                warnings.push(BuildWarning::FlippedShell {
+                    first_polygon: shell.polygons[0],
+                    polygons: shell.polygons.len(),
+                    volume: shell.volume,
+                });
+                for &p in &shell.polygons {
+                    polygons[p as usize].reverse();
+                    normals[p as usize] = -normals[p as usize];
+                }
+            }
+            he = HalfEdges::build(&polygons, vertices.len())?;
+        }
+
+        let groups = group_coplanar(&he, &polygons, vertices, &normals, tol, options.angular_tolerance);
+        let faces = merge_faces(&he, groups, vertices, tol)?;
+        Solid::assemble(vertices, faces, warnings)
+    }
+}
+
+fn check_indices(soup: &PolygonSoup) -> Result<(), SolidError> {
+    if soup.polygons.is_empty() {
+        return Err(SolidError::Empty);
+    }
+    for (p, corners) in soup.polygons.iter().enumerate() {
+        if corners.len() < 3 {
+            return Err(SolidError::TooFewVertices {
+                polygon: p as u32,
+                count: corners.len(),
+            });
+        }
+        if let Some(&index) = corners.iter().find(|&&v| v as usize >= soup.vertices.len()) {
+            return Err(SolidError::IndexOutOfRange {
+                polygon: p as u32,
+                index,
+                vertex_count: soup.vertices.len(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Checks one polygon (`welded`: its corners after welding; `original`: as
+/// in the soup, for messages) and returns its unit normal.
+fn check_polygon(
+    polygon: u32,
+    original: &[u32],
+    welded: &[u32],
+    vertices: &[DVec3],
+    tol: f64,
+) -> Result<DVec3, SolidError> {
+    let n = welded.len();
+    let points: Vec<DVec3> = welded.iter().map(|&v| vertices[v as usize]).collect();
+    let mut longest = 0.0f64;
+    for k in 0..n {
+        let length = points[k].distance(points[(k + 1) % n]);
+        longest = longest.max(length);
+        if welded[k] == welded[(k + 1) % n] || length <= tol {
+            return Err(SolidError::ZeroLengthEdge {
+                polygon,
+                a: original[k],
+                b: original[(k + 1) % n],
+                length,
+            });
+        }
+    }
+    let mut sorted: Vec<(u32, usize)> = welded.iter().copied().zip(0..).collect();
+    sorted.sort_unstable();
+    if let Some(w) = sorted.windows(2).find(|w| w[0].0 == w[1].0) {
+        return Err(SolidError::RepeatedVertex {
+            polygon,
+            first: original[w[0].1],
+            second: original[w[1].1],
+        });
+    }
+    let twice_area = newell(&points);
+    let area = twice_area.length() / 2.0;
+    if area <= 0.5 * tol * longest {
+        return Err(SolidError::ZeroAreaPolygon { polygon, area });
+    }
+    let normal = twice_area / (2.0 * area);
+    if n > 3 {
+        let (deviation, k) = planarity_deviation(&points, normal);
+        if deviation > tol {
+            return Err(SolidError::NonPlanarPolygon {
+                polygon,
+                vertex: original[k],
+                deviation,
+                tolerance: tol,
+            });
+        }
+        let flat = polygon::project(&points, normal);
+        if let Some((i, j)) = polygon::self_intersection(&flat, tol) {
+            let edge = |i: usize| [original[i], original[(i + 1) % n]];
+            return Err(SolidError::SelfIntersectingPolygon {
+                polygon,
+                edges: [edge(i), edge(j)],
+            });
+        }
+    }
+    Ok(normal)
+}

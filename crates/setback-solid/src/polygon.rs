@@ -1,0 +1,241 @@
+//! Geometry of one planar polygon given by its corners: Newell normal,
+//! planarity, projection to the plane, self-intersection and triangulation.
+
+use glam::{DVec2, DVec3};
+
+/// Newell's vector of a closed polygon: its direction is the normal by the
+/// right-hand rule and its length twice the area (exact for planar polygons).
+pub(crate) fn newell(points: &[DVec3]) -> DVec3 {
+    let Some(&origin) = points.first() else {
+        return DVec3::ZERO;
+    };
+    // Relative to a corner, for precision far from the origin.
+    let mut n = DVec3::ZERO;
+    for (i, &p) in points.iter().enumerate() {
+        let q = points[(i + 1) % points.len()];
+        n += (p - origin).cross(q - origin);
+    }
+    n
+}
+
+/// Largest distance of a corner from the plane with unit normal `normal`
+/// through the corners' centroid, and which corner it is.
+pub(crate) fn planarity_deviation(points: &[DVec3], normal: DVec3) -> (f64, usize) {
+    let centroid = points.iter().sum::<DVec3>() / points.len().max(1) as f64;
+    points
+        .iter()
+        .enumerate()
+        .map(|(i, &p)| (normal.dot(p - centroid).abs(), i))
+        .fold((0.0, 0), |best, d| if d.0 > best.0 { d } else { best })
+}
+
+/// Unit vectors `(u, v)` with `u × v = normal` (for a unit `normal`).
+pub(crate) fn plane_basis(normal: DVec3) -> (DVec3, DVec3) {
+    let u = normal.any_orthonormal_vector();
+    (u, normal.cross(u))
+}
+
+/// The points in plane coordinates; counter-clockwise about `normal` stays
+/// counter-clockwise.
+pub(crate) fn project(points: &[DVec3], normal: DVec3) -> Vec<DVec2> {
+    let (u, v) = plane_basis(normal);
+    let origin = points.first().copied().unwrap_or(DVec3::ZERO);
+    points
+        .iter()
+        .map(|&p| DVec2::new(u.dot(p - origin), v.dot(p - origin)))
+        .collect()
+}
+
+/// The first pair of edges `(i, j)`, `i < j`, of the closed outline that
+/// cross, touch or overlap, with distances up to `tol` counting as touching.
+/// Edge `i` runs from corner `i` to corner `i + 1`. Neighbouring edges only
+/// count when they fold back onto each other.
+pub(crate) fn self_intersection(points: &[DVec2], tol: f64) -> Option<(usize, usize)> {
+    let n = points.len();
+    let seg = |i: usize| (points[i], points[(i + 1) % n]);
+    // Neighbouring edges meet at their shared corner; they overlap only when
+    // the corner is a zero-angle spike.
+    for i in 0..n {
+        let (a, b) = seg(i);
+        let c = points[(i + 2) % n];
+        let (e, f) = (b - a, c - b);
+        if e.perp_dot(f).abs() <= tol * e.length().max(f.length()) && e.dot(f) < 0.0 {
+            return Some((i, (i + 1) % n)).map(|(i, j)| (i.min(j), i.max(j)));
+        }
+    }
+    // Other pairs: sweep along x so only edges with overlapping x ranges meet.
+    let mut order: Vec<usize> = (0..n).collect();
+    let x_range = |i: usize| {
+        let (a, b) = seg(i);
+        (a.x.min(b.x) - tol, a.x.max(b.x) + tol)
+    };
+    order.sort_by(|&i, &j| x_range(i).0.total_cmp(&x_range(j).0));
+    let mut found: Option<(usize, usize)> = None;
+    for (k, &i) in order.iter().enumerate() {
+        let end = x_range(i).1;
+        for &j in &order[k + 1..] {
+            if x_range(j).0 > end {
+                break;
+            }
+            let adjacent = (i + 1) % n == j || (j + 1) % n == i;
+            if adjacent {
+                continue;
+            }
+            let (a, b) = seg(i);
+            let (c, d) = seg(j);
+            if segments_meet(a, b, c, d, tol) {
+                let pair = (i.min(j), i.max(j));
+                found = Some(found.map_or(pair, |f| f.min(pair)));
+            }
+        }
+    }
+    found
+}
+
+/// Whether segments `ab` and `cd` share a point, up to distance `tol`.
+fn segments_meet(a: DVec2, b: DVec2, c: DVec2, d: DVec2, tol: f64) -> bool {
+    let side = |p: DVec2, q: DVec2, r: DVec2| {
+        // Signed distance of r from the line pq (zero within tol).
+        let len = (q - p).length();
+        let s = (q - p).perp_dot(r - p);
+        if s.abs() <= tol * len {
+            0
+        } else {
+            s.signum() as i32
+        }
+    };
+    let (s1, s2) = (side(a, b, c), side(a, b, d));
+    let (s3, s4) = (side(c, d, a), side(c, d, b));
+    if s1 * s2 < 0 && s3 * s4 < 0 {
+        return true; // proper crossing
+    }
+    // Touching: an endpoint within tol of the other segment.
+    point_segment_distance(c, a, b) <= tol
+        || point_segment_distance(d, a, b) <= tol
+        || point_segment_distance(a, c, d) <= tol
+        || point_segment_distance(b, c, d) <= tol
+}
+
+fn point_segment_distance(p: DVec2, a: DVec2, b: DVec2) -> f64 {
+    let ab = b - a;
+    let t = if ab.length_squared() > 0.0 {
+        ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (a + ab * t).distance(p)
+}
+
+/// Splits a simple planar polygon (counter-clockwise about its Newell normal)
+/// into triangles of corner indices, by ear clipping: correct for non-convex
+/// polygons too. Degenerate input still yields `n - 2` triangles.
+pub(crate) fn triangulate(points: &[DVec3]) -> Vec<[usize; 3]> {
+    let normal = newell(points).normalize_or_zero();
+    let p = project(points, normal);
+    let mut left: Vec<usize> = (0..points.len()).collect();
+    let mut triangles = Vec::with_capacity(points.len().saturating_sub(2));
+    while left.len() > 3 {
+        let m = left.len();
+        let corner = |k: usize| (left[(k + m - 1) % m], left[k], left[(k + 1) % m]);
+        let is_ear = |k: usize| {
+            let (a, b, c) = corner(k);
+            let convex = (p[b] - p[a]).perp_dot(p[c] - p[b]) > 0.0;
+            convex
+                && left.iter().all(|&o| {
+                    o == a || o == b || o == c || !inside_triangle(p[o], p[a], p[b], p[c])
+                })
+        };
+        // Without an ear (only for degenerate input) cut any corner.
+        let k = (0..m).find(|&k| is_ear(k)).unwrap_or(0);
+        let (a, b, c) = corner(k);
+        triangles.push([a, b, c]);
+        left.remove(k);
+    }
+    if left.len() == 3 {
+        triangles.push([left[0], left[1], left[2]]);
+    }
+    triangles
+}
+
+/// Whether `p` lies in the closed counter-clockwise triangle `abc`.
+fn inside_triangle(p: DVec2, a: DVec2, b: DVec2, c: DVec2) -> bool {
+    (b - a).perp_dot(p - a) >= 0.0 && (c - b).perp_dot(p - b) >= 0.0 && (a - c).perp_dot(p - c) >= 0.0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+/// Twice the signed area of a 2D polygon (positive when counter-clockwise).
+fn signed_area2(points: &[DVec2]) -> f64 {
+    (0..points.len())
+        .map(|i| points[i].perp_dot(points[(i + 1) % points.len()]))
+        .sum()
+}
+
+    fn square() -> Vec<DVec3> {
+        vec![DVec3::ZERO, DVec3::X, DVec3::new(1.0, 1.0, 0.0), DVec3::Y]
+    }
+
+    #[test]
+    fn newell_gives_normal_and_area() {
+        assert_eq!(newell(&square()), DVec3::new(0.0, 0.0, 2.0));
+        let far: Vec<DVec3> = square().iter().map(|&p| p + DVec3::splat(1e9)).collect();
+        assert_eq!(newell(&far), DVec3::new(0.0, 0.0, 2.0));
+    }
+
+    #[test]
+    fn planarity() {
+        let mut q = square();
+        q[2].z = 0.25;
+        let n = newell(&q).normalize();
+        let (d, _) = planarity_deviation(&q, n);
+        assert!(d > 0.05, "{d}");
+        assert_eq!(planarity_deviation(&square(), DVec3::Z).0, 0.0);
+    }
+
+    #[test]
+    fn projection_keeps_orientation() {
+        let p = project(&square(), DVec3::Z);
+        assert!((signed_area2(&p) - 2.0).abs() < 1e-15);
+        let p = project(&square(), -DVec3::Z);
+        assert!((signed_area2(&p) + 2.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn self_intersections() {
+        let p = |v: &[(f64, f64)]| v.iter().map(|&(x, y)| DVec2::new(x, y)).collect::<Vec<_>>();
+        assert_eq!(self_intersection(&p(&[(0., 0.), (1., 0.), (1., 1.), (0., 1.)]), 1e-12), None);
+        // Bow tie: edges 0 and 2 cross.
+        assert_eq!(self_intersection(&p(&[(0., 0.), (1., 1.), (1., 0.), (0., 1.)]), 1e-12), Some((0, 2)));
+        // Spike folding back.
+        assert!(self_intersection(&p(&[(0., 0.), (2., 0.), (1., 0.), (1., 1.)]), 1e-12).is_some());
+        // A corner touching another edge.
+        let touch = p(&[(0., 0.), (4., 0.), (4., 2.), (2., 0.0), (0., 2.)]);
+        assert!(self_intersection(&touch, 1e-12).is_some());
+        // Collinear (180 degree) corners are fine.
+        let straight = p(&[(0., 0.), (1., 0.), (2., 0.), (2., 1.), (0., 1.)]);
+        assert_eq!(self_intersection(&straight, 1e-12), None);
+    }
+
+    #[test]
+    fn triangulates_non_convex() {
+        // An L: fan triangulation from corner 0 would be wrong from some corners.
+        let l: Vec<DVec3> = [(0., 0.), (2., 0.), (2., 1.), (1., 1.), (1., 2.), (0., 2.)]
+            .iter()
+            .map(|&(x, y)| DVec3::new(x, y, 0.0))
+            .collect();
+        for start in 0..l.len() {
+            let mut rotated = l.clone();
+            rotated.rotate_left(start);
+            let t = triangulate(&rotated);
+            assert_eq!(t.len(), 4);
+            let area: f64 = t
+                .iter()
+                .map(|&[a, b, c]| (rotated[b] - rotated[a]).cross(rotated[c] - rotated[a]).z / 2.0)
+                .sum();
+            assert!((area - 3.0).abs() < 1e-12);
+            assert!(t.iter().all(|&[a, b, c]| (rotated[b] - rotated[a]).cross(rotated[c] - rotated[a]).z > 0.0));
+        }
+    }
+}
