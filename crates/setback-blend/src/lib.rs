@@ -1,1 +1,15 @@
-//! placeholder
+//! Circular edge blends and setback vertex blends: one rational S-patch per
+//! polyhedral vertex, G1 to every edge blend and face (Zhou & Qian 2010).
+
+pub mod catalog;
+pub mod config;
+pub mod edge;
+pub mod plan;
+pub mod report;
+pub mod vertex;
+
+pub use config::{ConfigError, EdgeFrame, EdgeSpec, FaceFrame, FaceSides, FaceSpec, VertexConfig};
+pub use edge::EdgeBlend;
+pub use plan::{FacePart, Side, SidePlan};
+pub use report::{BlendReport, Neighbour, Regularity, SeamReport};
+pub use vertex::{BlendError, Rule, SetbackVertexBlend};

@@ -1,0 +1,459 @@
+//! A polyhedral vertex to be blended: its edges, faces, radii and setbacks.
+//!
+//! Edges are listed counter-clockwise seen from outside the solid; face `k`
+//! lies between edge `k` and edge `k+1` (cyclically). Face `k`'s interior at
+//! the vertex is swept by turning `t_k` counter-clockwise about the face's
+//! outward normal until it reaches `t_{k+1}`; the turn is the face's corner
+//! angle, which may be reflex (more than 180 degrees) at convex-concave
+//! vertices.
+
+use glam::DVec3;
+use std::f64::consts::{PI, TAU};
+
+/// How many S-patch sides a face gets.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FaceSides {
+    /// One side if the one-sided spring curve stays inside the face, else two.
+    #[default]
+    Auto,
+    /// One side: a spring curve from one edge blend to the next (paper section 5).
+    One,
+    /// Two straight sides along the contact lines, meeting at their
+    /// intersection (paper section 6, the 7-sided case).
+    Two,
+}
+
+/// One edge at the vertex.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EdgeSpec {
+    /// Unit direction from the vertex along the edge.
+    pub direction: DVec3,
+    /// Radius of the circular edge blend (> 0).
+    pub radius: f64,
+    /// Setback: distance from the vertex along the edge where the edge blend ends.
+    pub setback: f64,
+    /// Paper's mu: the edge blend's second row sits at `mu` of the run (default 1/3).
+    pub mu: f64,
+    /// Length of edge blend drawn beyond the setback.
+    pub run: f64,
+}
+
+/// One face at the vertex, between edge `k` and edge `k+1`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FaceSpec {
+    /// Unit outward normal.
+    pub normal: DVec3,
+    /// Side choice for this face.
+    pub sides: FaceSides,
+}
+
+/// A vertex with everything the blend needs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct VertexConfig {
+    /// The vertex.
+    pub vertex: DVec3,
+    /// Edges, counter-clockwise seen from outside.
+    pub edges: Vec<EdgeSpec>,
+    /// Faces; `faces[k]` lies between `edges[k]` and `edges[k+1]`.
+    pub faces: Vec<FaceSpec>,
+    /// Paper's lambda (eq. 34): the free control points sit at
+    /// `vertex + fullness * nbar` (a length; 0 puts them at the vertex).
+    pub fullness: f64,
+    /// Scale the cross-boundary tangents with the domain so that many-sided
+    /// patches do not fold (see [`crate::vertex`]); `false` uses mu as given.
+    pub scale_mu: bool,
+}
+
+/// What is wrong with a vertex configuration.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ConfigError {
+    /// Fewer than three edges.
+    #[error("a vertex needs at least 3 edges, got {0}")]
+    TooFewEdges(usize),
+    /// Faces and edges do not pair up.
+    #[error("{edges} edges need {edges} faces, got {faces}")]
+    FaceCount {
+        /// Edges.
+        edges: usize,
+        /// Faces.
+        faces: usize,
+    },
+    /// A NaN or infinite number.
+    #[error("{what} is not a finite number")]
+    NotFinite {
+        /// Which value.
+        what: String,
+    },
+    /// A zero direction or normal.
+    #[error("{what} has zero length")]
+    ZeroVector {
+        /// Which vector.
+        what: String,
+    },
+    /// Two edges in the same direction, or opposite edges of one face.
+    #[error("edges {a} and {b} are parallel")]
+    ParallelEdges {
+        /// First edge.
+        a: usize,
+        /// Second edge.
+        b: usize,
+    },
+    /// A face normal that is not perpendicular to its two edges.
+    #[error("face {face} is not planar: its normal is off its edge {edge} by {angle:.3e} rad")]
+    NotPlanar {
+        /// The face.
+        face: usize,
+        /// The edge.
+        edge: usize,
+        /// Angle between normal and edge, minus 90 degrees.
+        angle: f64,
+    },
+    /// Neighbouring faces in one plane: the edge between them is no edge.
+    #[error("edge {edge} is flat: faces {before} and {after} are coplanar (dihedral angle {angle_deg:.6} degrees)")]
+    CoplanarFaces {
+        /// The edge.
+        edge: usize,
+        /// Face before it.
+        before: usize,
+        /// Face after it.
+        after: usize,
+        /// The dihedral angle.
+        angle_deg: f64,
+    },
+    /// A non-positive radius.
+    #[error("edge {edge}: radius {radius} must be positive")]
+    BadRadius {
+        /// The edge.
+        edge: usize,
+        /// The radius.
+        radius: f64,
+    },
+    /// A setback too small for the spring curve to clear the contact-line intersection.
+    #[error("edge {edge}: setback {setback} is too small; it must exceed {minimum:.6} (where the contact lines of face {face} cross)")]
+    SetbackTooSmall {
+        /// The edge.
+        edge: usize,
+        /// The face whose contact lines cross there.
+        face: usize,
+        /// Given.
+        setback: f64,
+        /// The least setback that works.
+        minimum: f64,
+    },
+    /// Other parameters out of range.
+    #[error("edge {edge}: {what}")]
+    BadParameter {
+        /// The edge.
+        edge: usize,
+        /// What is wrong.
+        what: String,
+    },
+    /// A dihedral angle too sharp for a circular blend with positive weights.
+    #[error("edge {edge}: the faces meet at {angle_deg:.3} degrees, too sharp to blend (the least is {minimum_deg} degrees)")]
+    TooSharp {
+        /// The edge.
+        edge: usize,
+        /// Angle between the faces, inside the blend.
+        angle_deg: f64,
+        /// The least supported.
+        minimum_deg: f64,
+    },
+}
+
+/// The least opening angle between the faces at an edge, inside the blend.
+pub const MIN_OPENING_DEG: f64 = 10.0;
+
+/// Derived geometry of one edge: the rolling ball's cross-section.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EdgeFrame {
+    /// Unit direction along the edge.
+    pub t: DVec3,
+    /// Unit vector perpendicular to `t` into face `k` (after the edge).
+    pub q_after: DVec3,
+    /// Unit vector perpendicular to `t` into face `k-1` (before the edge).
+    pub q_before: DVec3,
+    /// Angle between the two `q`s, in (0, pi): where the ball sits.
+    pub alpha: f64,
+    /// Contact distance `r / tan(alpha/2)` from the edge to each contact line.
+    pub contact: f64,
+    /// Whether the solid's interior angle at the edge is below 180 degrees.
+    pub convex: bool,
+}
+
+/// Derived geometry of one face at the vertex.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FaceFrame {
+    /// Corner angle at the vertex in (0, 2 pi).
+    pub angle: f64,
+    /// Where the contact lines of its two edges cross.
+    pub crossing: DVec3,
+    /// Distance along edge `k` (before the face) to the foot of the crossing.
+    pub along_before: f64,
+    /// Distance along edge `k+1` (after the face) to the foot of the crossing.
+    pub along_after: f64,
+}
+
+impl VertexConfig {
+    /// A vertex from edge directions and face normals with one radius,
+    /// setback and mu for all edges (run = setback).
+    pub fn uniform(
+        vertex: DVec3,
+        directions: &[DVec3],
+        normals: &[DVec3],
+        radius: f64,
+        setback: f64,
+        mu: f64,
+    ) -> Self {
+        VertexConfig {
+            vertex,
+            edges: directions
+                .iter()
+                .map(|&d| EdgeSpec {
+                    direction: d.normalize_or_zero(),
+                    radius,
+                    setback,
+                    mu,
+                    run: setback,
+                })
+                .collect(),
+            faces: normals
+                .iter()
+                .map(|&n| FaceSpec {
+                    normal: n.normalize_or_zero(),
+                    sides: FaceSides::Auto,
+                })
+                .collect(),
+            fullness: 0.0,
+            scale_mu: true,
+        }
+    }
+
+    /// Face normals for faces that are not reflex: `t_k x t_{k+1}` normalised.
+    /// A face listed in `reflex` gets the opposite normal.
+    pub fn normals_from_directions(directions: &[DVec3], reflex: &[usize]) -> Vec<DVec3> {
+        let n = directions.len();
+        (0..n)
+            .map(|k| {
+                let c = directions[k]
+                    .cross(directions[(k + 1) % n])
+                    .normalize_or_zero();
+                if reflex.contains(&k) {
+                    -c
+                } else {
+                    c
+                }
+            })
+            .collect()
+    }
+
+    /// Number of edges.
+    pub fn edge_count(&self) -> usize {
+        self.edges.len()
+    }
+
+    /// A size for relative tolerances: the largest setback + run + radius.
+    pub fn size(&self) -> f64 {
+        self.edges
+            .iter()
+            .map(|e| e.setback + e.run + e.radius)
+            .fold(0.0, f64::max)
+            .max(self.vertex.abs().max_element() * 1e-3)
+    }
+
+    /// Checks everything and returns the derived edge and face frames.
+    pub fn validate(&self) -> Result<(Vec<EdgeFrame>, Vec<FaceFrame>), ConfigError> {
+        let (edges, faces) = self.frames()?;
+        for (k, (e, minimum)) in self.edges.iter().zip(minimum_setbacks(&faces)).enumerate() {
+            if e.setback <= minimum.0 * (1.0 + 1e-9) {
+                return Err(ConfigError::SetbackTooSmall {
+                    edge: k,
+                    face: minimum.1,
+                    setback: e.setback,
+                    minimum: minimum.0,
+                });
+            }
+        }
+        Ok((edges, faces))
+    }
+
+    /// The least setback per edge: where the contact lines of its faces cross.
+    pub fn minimum_setbacks(&self) -> Result<Vec<f64>, ConfigError> {
+        let (_, faces) = self.frames()?;
+        Ok(minimum_setbacks(&faces).into_iter().map(|m| m.0).collect())
+    }
+
+    /// Sets every setback (and run) to `factor` times the larger of its
+    /// minimum and its radius: a default with room to spare.
+    pub fn with_setback_factor(mut self, factor: f64) -> Result<Self, ConfigError> {
+        let minimum = self.minimum_setbacks()?;
+        for (e, m) in self.edges.iter_mut().zip(minimum) {
+            e.setback = factor * m.max(e.radius);
+            e.run = e.setback;
+        }
+        Ok(self)
+    }
+
+    /// The derived frames, with every check but the setbacks'.
+    pub fn frames(&self) -> Result<(Vec<EdgeFrame>, Vec<FaceFrame>), ConfigError> {
+        let me = self.edges.len();
+        if me < 3 {
+            return Err(ConfigError::TooFewEdges(me));
+        }
+        if self.faces.len() != me {
+            return Err(ConfigError::FaceCount {
+                edges: me,
+                faces: self.faces.len(),
+            });
+        }
+        finite("vertex", self.vertex.to_array())?;
+        finite("fullness", [self.fullness])?;
+        for (k, e) in self.edges.iter().enumerate() {
+            finite(&format!("edge {k} direction"), e.direction.to_array())?;
+            finite(
+                &format!("edge {k} radius/setback/mu/run"),
+                [e.radius, e.setback, e.mu, e.run],
+            )?;
+            if e.direction.length() < 1e-12 {
+                return Err(ConfigError::ZeroVector {
+                    what: format!("edge {k} direction"),
+                });
+            }
+            if e.radius <= 0.0 {
+                return Err(ConfigError::BadRadius {
+                    edge: k,
+                    radius: e.radius,
+                });
+            }
+            if !(e.mu > 0.0 && e.mu < 1.0) {
+                return Err(ConfigError::BadParameter {
+                    edge: k,
+                    what: format!("mu {} must be in (0, 1)", e.mu),
+                });
+            }
+            if e.run <= 0.0 {
+                return Err(ConfigError::BadParameter {
+                    edge: k,
+                    what: format!("run {} must be positive", e.run),
+                });
+            }
+        }
+        for (k, f) in self.faces.iter().enumerate() {
+            finite(&format!("face {k} normal"), f.normal.to_array())?;
+            if f.normal.length() < 1e-12 {
+                return Err(ConfigError::ZeroVector {
+                    what: format!("face {k} normal"),
+                });
+            }
+        }
+        let t: Vec<DVec3> = self.edges.iter().map(|e| e.direction.normalize()).collect();
+        let n: Vec<DVec3> = self.faces.iter().map(|f| f.normal.normalize()).collect();
+        for a in 0..me {
+            for b in a + 1..me {
+                // Opposite edges are fine (the three-beam corner has three
+                // pairs) unless they bound one face, whose corner is then flat.
+                let adjacent = b == a + 1 || (a == 0 && b == me - 1);
+                if t[a].cross(t[b]).length() < 1e-9 && (t[a].dot(t[b]) > 0.0 || adjacent) {
+                    return Err(ConfigError::ParallelEdges { a, b });
+                }
+            }
+        }
+        for k in 0..me {
+            for (edge, dir) in [(k, t[k]), ((k + 1) % me, t[(k + 1) % me])] {
+                let off = n[k].dot(dir).asin().abs();
+                if off > 1e-9 {
+                    return Err(ConfigError::NotPlanar {
+                        face: k,
+                        edge,
+                        angle: off,
+                    });
+                }
+            }
+        }
+        let mut edges = Vec::with_capacity(me);
+        for k in 0..me {
+            let before = (k + me - 1) % me;
+            let q_after = n[k].cross(t[k]).normalize();
+            let q_before = t[k].cross(n[before]).normalize();
+            let alpha = q_after.dot(q_before).clamp(-1.0, 1.0).acos();
+            let opening_deg = alpha.to_degrees();
+            if (PI - alpha).abs() < 1e-9 || n[k].cross(n[before]).length() < 1e-9 {
+                return Err(ConfigError::CoplanarFaces {
+                    edge: k,
+                    before,
+                    after: k,
+                    angle_deg: 180.0,
+                });
+            }
+            if opening_deg < MIN_OPENING_DEG {
+                return Err(ConfigError::TooSharp {
+                    edge: k,
+                    angle_deg: opening_deg,
+                    minimum_deg: MIN_OPENING_DEG,
+                });
+            }
+            let r = self.edges[k].radius;
+            edges.push(EdgeFrame {
+                t: t[k],
+                q_after,
+                q_before,
+                alpha,
+                contact: r / (alpha / 2.0).tan(),
+                convex: q_after.dot(n[before]) < 0.0,
+            });
+        }
+        let mut faces = Vec::with_capacity(me);
+        for k in 0..me {
+            let next = (k + 1) % me;
+            let (ta, tb) = (t[k], t[next]);
+            let mut angle = ta.cross(tb).dot(n[k]).atan2(ta.dot(tb));
+            if angle <= 0.0 {
+                angle += TAU;
+            }
+            // Contact line of edge k in face k: V + s ta + c_k qa; of edge k+1: V + u tb + c_{k+1} qb.
+            let (qa, ca) = (edges[k].q_after, edges[k].contact);
+            let (qb, cb) = (edges[next].q_before, edges[next].contact);
+            // Solve s ta - u tb = cb qb - ca qa in the face plane (2x2 by least squares).
+            let rhs = qb * cb - qa * ca;
+            let (a11, a12, a22) = (ta.dot(ta), -ta.dot(tb), tb.dot(tb));
+            let (b1, b2) = (ta.dot(rhs), -tb.dot(rhs));
+            let det = a11 * a22 - a12 * a12;
+            let s = (b1 * a22 - a12 * b2) / det;
+            let u = (a11 * b2 - a12 * b1) / det;
+            faces.push(FaceFrame {
+                angle,
+                crossing: self.vertex + ta * s + qa * ca,
+                along_before: s,
+                along_after: u,
+            });
+        }
+        Ok((edges, faces))
+    }
+}
+
+/// `(minimum, face)` per edge: the farther contact-line crossing of its two faces.
+fn minimum_setbacks(faces: &[FaceFrame]) -> Vec<(f64, usize)> {
+    let me = faces.len();
+    (0..me)
+        .map(|k| {
+            let before = (k + me - 1) % me;
+            let a = (faces[before].along_after.max(0.0), before);
+            let b = (faces[k].along_before.max(0.0), k);
+            if a.0 >= b.0 {
+                a
+            } else {
+                b
+            }
+        })
+        .collect()
+}
+
+fn finite<const N: usize>(what: &str, values: [f64; N]) -> Result<(), ConfigError> {
+    if values.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(ConfigError::NotFinite {
+            what: what.to_string(),
+        })
+    }
+}

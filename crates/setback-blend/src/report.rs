@@ -1,0 +1,248 @@
+//! Continuity and quality of a vertex blend, from exact derivatives.
+//!
+//! Per seam: the largest positional gap and the largest angle between unit
+//! normals (and whether the normals agree in orientation). Per patch:
+//! regularity over the whole domain (the denominator stays positive and the
+//! Jacobian `S_x x S_y` never vanishes or flips) and a fairness figure.
+
+use crate::plan::Side;
+use crate::vertex::SetbackVertexBlend;
+use glam::{DVec2, DVec3};
+use setback_spatch::SurfaceJet;
+
+/// What the S-patch side meets.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Neighbour {
+    /// Edge blend `k`, along its section at the setback.
+    EdgeBlend(usize),
+    /// Face `k` (a plane).
+    Face(usize),
+}
+
+/// Continuity along one seam.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SeamReport {
+    /// The S-patch side (0-based).
+    pub side: usize,
+    /// What it meets.
+    pub neighbour: Neighbour,
+    /// Largest distance between the two surfaces' points.
+    pub max_gap: f64,
+    /// Largest angle between the unit normals, radians.
+    pub max_angle: f64,
+    /// Whether the normals point the same way at every sample.
+    pub consistent: bool,
+}
+
+/// Regularity of the S-patch over its whole domain.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Regularity {
+    /// Smallest denominator (weight sum) over the samples, relative to the largest.
+    pub min_denominator: f64,
+    /// Smallest `|S_x x S_y|` over the samples, relative to the median.
+    pub min_jacobian: f64,
+    /// Neighbouring samples whose Jacobians point apart (a fold).
+    pub flips: usize,
+    /// Samples whose normal points into the solid's side (against the faces).
+    pub inward: usize,
+}
+
+impl Regularity {
+    /// No pole, no fold, no degenerate point.
+    pub fn is_regular(&self) -> bool {
+        self.min_denominator > 1e-9 && self.min_jacobian > 1e-6 && self.flips == 0
+    }
+}
+
+/// The whole report for a vertex blend.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BlendReport {
+    /// One per S-patch side.
+    pub seams: Vec<SeamReport>,
+    /// Regularity of the S-patch.
+    pub regularity: Regularity,
+    /// Range of Gaussian curvature times r^2 over the S-patch.
+    pub gaussian_range: (f64, f64),
+    /// Range of mean curvature times r.
+    pub mean_range: (f64, f64),
+    /// Largest error of the edge blends against their circles, relative to r.
+    pub circle_error: f64,
+    /// Disagreement between rules on shared control points.
+    pub shared_mismatch: f64,
+}
+
+impl BlendReport {
+    /// Largest gap over all seams.
+    pub fn max_gap(&self) -> f64 {
+        self.seams.iter().map(|s| s.max_gap).fold(0.0, f64::max)
+    }
+
+    /// Largest normal angle over all seams.
+    pub fn max_angle(&self) -> f64 {
+        self.seams.iter().map(|s| s.max_angle).fold(0.0, f64::max)
+    }
+
+    /// Whether every seam's normals agree in orientation.
+    pub fn consistent(&self) -> bool {
+        self.seams.iter().all(|s| s.consistent)
+    }
+
+    /// A fairness figure: the spread of mean curvature times r (0 for a sphere).
+    pub fn fairness(&self) -> f64 {
+        self.mean_range.1 - self.mean_range.0
+    }
+}
+
+/// Angle between two vectors, robust near 0 (atan2 of |a x b| and a . b).
+pub fn angle_between(a: DVec3, b: DVec3) -> f64 {
+    a.cross(b).length().atan2(a.dot(b))
+}
+
+impl SetbackVertexBlend {
+    /// Checks every seam at `samples + 1` parameters and the domain on a
+    /// grid of `rings` concentric polygons.
+    pub fn report(&self, samples: usize, rings: usize) -> BlendReport {
+        let seams = (0..self.plan.len())
+            .map(|s| self.seam_report(s, samples))
+            .collect();
+        let (regularity, gaussian_range, mean_range) = self.regularity(rings);
+        let circle_error = self
+            .edge_blends
+            .iter()
+            .map(|e| {
+                let mut worst: f64 = 0.0;
+                for a in 0..=samples {
+                    for c in 0..=4 {
+                        let p = e.jet(a as f64 / samples as f64, c as f64 / 4.0).point;
+                        worst = worst.max((e.axis_distance(p) - e.radius).abs() / e.radius);
+                    }
+                }
+                worst
+            })
+            .fold(0.0, f64::max);
+        BlendReport {
+            seams,
+            regularity,
+            gaussian_range,
+            mean_range,
+            circle_error,
+            shared_mismatch: self.shared_mismatch,
+        }
+    }
+
+    fn seam_report(&self, s: usize, samples: usize) -> SeamReport {
+        let domain = self.patch.domain();
+        let mut rep = SeamReport {
+            side: s,
+            neighbour: Neighbour::Face(0),
+            max_gap: 0.0,
+            max_angle: 0.0,
+            consistent: true,
+        };
+        for j in 0..=samples {
+            let t = j as f64 / samples as f64;
+            let a: SurfaceJet = self.patch.jet(domain.side_point(s, t));
+            let (gap, normal) = match self.plan.sides[s] {
+                Side::Edge(k) => {
+                    rep.neighbour = Neighbour::EdgeBlend(k);
+                    // The S-patch runs the section backwards: t <-> u = 1 - t.
+                    let e = self.edge_blends[k].jet(1.0 - t, 0.0);
+                    ((a.point - e.point).length(), e.normal())
+                }
+                Side::Face { face, .. } => {
+                    rep.neighbour = Neighbour::Face(face);
+                    let n = self.config.faces[face].normal.normalize();
+                    ((a.point - self.config.vertex).dot(n).abs(), n)
+                }
+            };
+            let na = a.normal();
+            rep.max_gap = rep.max_gap.max(gap);
+            let angle = angle_between(na, normal);
+            rep.max_angle = rep.max_angle.max(angle.min(std::f64::consts::PI - angle));
+            rep.consistent &= na.dot(normal) > 0.0;
+        }
+        rep
+    }
+
+    /// Samples the domain on concentric polygons (ring q of `rings` at scale
+    /// q / rings, `q` points per side) and checks the Jacobian between
+    /// neighbours along and across rings.
+    fn regularity(&self, rings: usize) -> (Regularity, (f64, f64), (f64, f64)) {
+        let domain = self.patch.domain();
+        let m = domain.sides();
+        let centre = domain.centre();
+        let radius = self.config.edges.iter().map(|e| e.radius).sum::<f64>()
+            / self.config.edges.len() as f64;
+        let nbar = self.config.faces.iter().map(|f| f.normal).sum::<DVec3>();
+        // Ring q has m*q points (one at the centre for q = 0).
+        let point_at = |q: usize, i: usize| -> DVec2 {
+            if q == 0 {
+                return centre;
+            }
+            let (s, j) = (i / q, i % q);
+            centre
+                + (domain.side_point(s, j as f64 / q as f64) - centre) * (q as f64 / rings as f64)
+        };
+        let mut dens = Vec::new();
+        let mut jac: Vec<Vec<DVec3>> = Vec::new();
+        let (mut kmin, mut kmax, mut hmin, mut hmax) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+        let mut inward = 0;
+        for q in 0..=rings {
+            let count = if q == 0 { 1 } else { m * q };
+            let mut ring = Vec::with_capacity(count);
+            for i in 0..count {
+                let p = point_at(q, i);
+                dens.push(self.patch.denominator(p));
+                let j2 = self.patch.jet2(p);
+                let c = j2.first.cross();
+                ring.push(c);
+                if c.dot(nbar) < 0.0 && nbar.length() > 1e-9 {
+                    inward += 1;
+                }
+                let (k, h) = j2.curvatures();
+                if k.is_finite() && h.is_finite() {
+                    kmin = kmin.min(k * radius * radius);
+                    kmax = kmax.max(k * radius * radius);
+                    hmin = hmin.min(h * radius);
+                    hmax = hmax.max(h * radius);
+                }
+            }
+            jac.push(ring);
+        }
+        let max_den = dens.iter().cloned().fold(f64::MIN, f64::max);
+        let min_den = dens.iter().cloned().fold(f64::MAX, f64::min);
+        let mut lengths: Vec<f64> = jac.iter().flatten().map(|c| c.length()).collect();
+        lengths.sort_by(|a, b| a.total_cmp(b));
+        let median = lengths[lengths.len() / 2];
+        let mut flips = 0;
+        for q in 1..=rings {
+            let count = m * q;
+            for i in 0..count {
+                let c = jac[q][i];
+                // Along the ring.
+                if c.dot(jac[q][(i + 1) % count]) <= 0.0 {
+                    flips += 1;
+                }
+                // Across: the nearest point of the ring inside.
+                let inner = if q == 1 {
+                    0
+                } else {
+                    ((i as f64) * (q - 1) as f64 / q as f64).round() as usize % (m * (q - 1))
+                };
+                if c.dot(jac[q - 1][inner]) <= 0.0 {
+                    flips += 1;
+                }
+            }
+        }
+        (
+            Regularity {
+                min_denominator: min_den / max_den,
+                min_jacobian: lengths[0] / median,
+                flips,
+                inward,
+            },
+            (kmin, kmax),
+            (hmin, hmax),
+        )
+    }
+}

@@ -1,0 +1,376 @@
+//! The setback vertex blend: ONE rational S-patch of depth 3 that meets every
+//! edge blend and every face of the vertex with exact G1 continuity
+//! (paper sections 5-7, generalised as in `shared/notes/construction.md`).
+//!
+//! Every control point is set by exactly one rule, in this order:
+//!
+//! 1. **Corners**: the ends of the edge blends' sections at the setbacks and,
+//!    for two-sided faces, the crossing of the two contact lines.
+//! 2. **Edge sides** (eq. 26-28): the boundary row is the degree-elevated
+//!    section arc; every point within distance 1 of the side is the blossom
+//!    of the cubic triangular patch whose first two rows are that row and the
+//!    edge blend's second row, on the triangle `(p_s, p_{s+1}, o_s)` with
+//!    `o_s` where the lines `p_{s-1} p_s` and `p_{s+1} p_{s+2}` cross (the
+//!    Loop-DeRose C1 condition).
+//! 3. **Face sides** (Theorem 1, eq. 29-33): the points of `B_s` not fixed
+//!    by the edge sides take eq. 32 and are projected onto the face plane
+//!    (onto the contact line for the inner boundary points of a two-sided face).
+//! 4. **Free points** (no `B_s`): the fullness rule, eq. 34 for `m = 6`.
+//! 5. **The rest**: eq. 32-33.
+//!
+//! Shape: the C1 rule extrapolates the edge blend's second row by the
+//! barycentric coordinates of far domain corners, which grow with `m`; the
+//! cross-boundary tangent is therefore scaled by `tan(pi/m) tan(2 pi/m)`
+//! (the height of `(p_s, p_{s+1}, o_s)` over the apothem, 1 for the hexagon),
+//! which keeps the paper's mu = 1/3 at m = 6 and stops the fold at many edges.
+
+use crate::config::{ConfigError, EdgeFrame, FaceFrame, FaceSides, VertexConfig};
+use crate::edge::EdgeBlend;
+use crate::plan::{FacePart, Side, SidePlan};
+use glam::{DVec2, DVec3, DVec4};
+use setback_spatch::{
+    affine, homogeneous, ControlNet, DomainPolygon, MultiIndexSet, RationalSPatch, SPatchError,
+};
+use std::f64::consts::PI;
+
+/// Which rule set a control point.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Rule {
+    /// A corner of the net.
+    Corner,
+    /// Boundary row of an edge side (degree elevation, eq. 26).
+    EdgeBoundary(usize),
+    /// Loop-DeRose C1 condition of an edge side (eq. 28).
+    EdgeC1(usize),
+    /// Face side: eq. 32 projected onto the face plane.
+    FacePlane(usize),
+    /// Two-sided face: eq. 32 projected onto a contact line.
+    ContactLine(usize),
+    /// Free point: the fullness rule (eq. 34).
+    Fullness,
+    /// Everything else: eq. 32-33.
+    Centroid,
+}
+
+/// Why a vertex cannot be blended.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum BlendError {
+    /// The configuration is invalid.
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    /// The S-patch could not be assembled (a bug if it happens).
+    #[error("S-patch construction failed: {0}")]
+    SPatch(#[from] SPatchError),
+}
+
+/// A blended vertex: the edge blends and the vertex S-patch, exactly.
+#[derive(Clone, Debug)]
+pub struct SetbackVertexBlend {
+    /// The input.
+    pub config: VertexConfig,
+    /// Derived edge geometry.
+    pub edge_frames: Vec<EdgeFrame>,
+    /// Derived face geometry.
+    pub face_frames: Vec<FaceFrame>,
+    /// The sides of the S-patch.
+    pub plan: SidePlan,
+    /// The vertex blend.
+    pub patch: RationalSPatch,
+    /// One circular blend per edge.
+    pub edge_blends: Vec<EdgeBlend>,
+    /// The mu actually used per edge (after scaling with the domain).
+    pub effective_mu: Vec<f64>,
+    /// Which rule set each control point (rank order).
+    pub rules: Vec<Rule>,
+    /// Largest disagreement where a second rule touched a point already set
+    /// (distance between the two affine points, or from the required plane).
+    pub shared_mismatch: f64,
+}
+
+impl SetbackVertexBlend {
+    /// Builds the blend; faces with [`FaceSides::Auto`] get one side unless
+    /// its spring curve would leave the face, then two.
+    pub fn new(config: &VertexConfig) -> Result<Self, BlendError> {
+        let (edge_frames, face_frames) = config.validate()?;
+        let mut two: Vec<bool> = config
+            .faces
+            .iter()
+            .map(|f| f.sides == FaceSides::Two)
+            .collect();
+        loop {
+            let plan = SidePlan::new(&two);
+            let blend = build(config, &edge_frames, &face_frames, plan)?;
+            let leaving: Vec<usize> = (0..config.faces.len())
+                .filter(|&k| config.faces[k].sides == FaceSides::Auto && !two[k])
+                .filter(|&k| !blend.spring_curve_inside(k))
+                .collect();
+            if leaving.is_empty() {
+                return Ok(blend);
+            }
+            for k in leaving {
+                two[k] = true;
+            }
+        }
+    }
+
+    /// The S-patch side that meets edge blend `k`.
+    pub fn edge_side(&self, k: usize) -> usize {
+        self.plan.edge_side(k)
+    }
+
+    /// Whether the one-sided spring curve of face `k` stays in what is left
+    /// of the face beside the edge blends (beyond both contact lines for a
+    /// convex corner, beyond either for a reflex one). `true` for two-sided faces.
+    pub fn spring_curve_inside(&self, k: usize) -> bool {
+        let Some(s) = self.plan.sides.iter().position(|&s| {
+            s == Side::Face {
+                face: k,
+                part: FacePart::Whole,
+            }
+        }) else {
+            return true;
+        };
+        let me = self.edge_frames.len();
+        let v = self.config.vertex;
+        let (a, b) = (&self.edge_frames[k], &self.edge_frames[(k + 1) % me]);
+        let tol = 1e-9 * self.config.size();
+        let reflex = self.face_frames[k].angle > PI;
+        let curve = self.patch.boundary_curve(s);
+        (1..64).all(|j| {
+            let p = curve.point(j as f64 / 64.0) - v;
+            let beyond_a = p.dot(a.q_after) - a.contact >= -tol;
+            let beyond_b = p.dot(b.q_before) - b.contact >= -tol;
+            if reflex {
+                beyond_a || beyond_b
+            } else {
+                beyond_a && beyond_b
+            }
+        })
+    }
+}
+
+/// The scale for the cross-boundary tangent on an m-sided domain:
+/// height of the C1 triangle over the apothem, `tan(pi/m) tan(2 pi/m)`.
+pub fn tangent_scale(m: usize) -> f64 {
+    let a = PI / m as f64;
+    a.tan() * (2.0 * a).tan()
+}
+
+struct NetBuilder {
+    net: ControlNet,
+    rules: Vec<Option<Rule>>,
+    mismatch: f64,
+}
+
+impl NetBuilder {
+    fn set(&mut self, r: usize, h: DVec4, rule: Rule) {
+        match self.net.get(r) {
+            Some(old) => {
+                let (p, w) = affine(old);
+                let (q, u) = affine(h);
+                self.mismatch = self.mismatch.max((p - q).length()).max((w - u).abs());
+            }
+            None => {
+                self.net.set(r, h);
+                self.rules[r] = Some(rule);
+            }
+        }
+    }
+
+    fn get(&self, r: usize) -> DVec4 {
+        self.net.get(r).expect("set before use")
+    }
+}
+
+fn build(
+    config: &VertexConfig,
+    edge_frames: &[EdgeFrame],
+    face_frames: &[FaceFrame],
+    plan: SidePlan,
+) -> Result<SetbackVertexBlend, BlendError> {
+    let m = plan.len();
+    let me = config.edges.len();
+    let v = config.vertex;
+    let domain = DomainPolygon::regular(m).map_err(|e| SPatchError::Unsupported(e.to_string()))?;
+    let set = MultiIndexSet::new(m, 3);
+    let scale = if config.scale_mu {
+        tangent_scale(m)
+    } else {
+        1.0
+    };
+    let effective_mu: Vec<f64> = config
+        .edges
+        .iter()
+        .map(|e| (e.mu * scale).clamp(1e-6, 1.0 - 1e-6))
+        .collect();
+    let edge_blends: Vec<EdgeBlend> = (0..me)
+        .map(|k| {
+            let e = &config.edges[k];
+            EdgeBlend::new(
+                k,
+                v,
+                &edge_frames[k],
+                e.radius,
+                e.setback,
+                e.run,
+                effective_mu[k],
+            )
+        })
+        .collect();
+
+    let mut b = NetBuilder {
+        net: ControlNet::new(m, 3),
+        rules: vec![None; set.len()],
+        mismatch: 0.0,
+    };
+    let rank = |parts: &[(usize, usize)]| set.rank_of(parts).expect("depth-3 index");
+
+    // 1. Corners.
+    for (c, side) in plan.sides.iter().enumerate() {
+        let corner = match *side {
+            Side::Edge(k) => edge_blends[k].control[2][0],
+            Side::Face {
+                face,
+                part: FacePart::Whole | FacePart::ToCrossing,
+            } => edge_blends[face].control[0][0],
+            Side::Face {
+                face,
+                part: FacePart::FromCrossing,
+            } => homogeneous(face_frames[face].crossing, 1.0),
+        };
+        b.set(rank(&[(c, 3)]), corner, Rule::Corner);
+    }
+
+    // 2. Edge sides: boundary row by degree elevation, then the C1 rule.
+    for (s, side) in plan.sides.iter().enumerate() {
+        let Side::Edge(k) = *side else { continue };
+        let e = &edge_blends[k];
+        let (r0, r1) = (e.row(0), e.row(1));
+        b.set(rank(&[(s, 3)]), r0[2], Rule::EdgeBoundary(s));
+        b.set(
+            rank(&[(s, 2), (s + 1, 1)]),
+            (r0[2] + r0[1] * 2.0) / 3.0,
+            Rule::EdgeBoundary(s),
+        );
+        b.set(
+            rank(&[(s, 1), (s + 1, 2)]),
+            (r0[0] + r0[1] * 2.0) / 3.0,
+            Rule::EdgeBoundary(s),
+        );
+        b.set(rank(&[(s + 1, 3)]), r0[0], Rule::EdgeBoundary(s));
+        let o = line_crossing(
+            domain.corner(s + m - 1),
+            domain.corner(s),
+            domain.corner(s + 1),
+            domain.corner(s + 2),
+        );
+        let (ps, ps1) = (domain.corner(s), domain.corner(s + 1));
+        // i0 = a e_s + b e_{s+1} with its second-row point R(i0).
+        for (a, row1) in [(2, r1[2]), (1, r1[1]), (0, r1[0])] {
+            let i0 = [(s, a), (s + 1, 2 - a)];
+            let at_s = b.get(rank(&[i0[0], i0[1], (s, 1)]));
+            let at_s1 = b.get(rank(&[i0[0], i0[1], (s + 1, 1)]));
+            for j in (0..m).filter(|&j| j != s && j != (s + 1) % m) {
+                let (u, vv, w) = barycentric(domain.corner(j), ps, ps1, o);
+                let h = at_s * u + at_s1 * vv + row1 * w;
+                b.set(rank(&[i0[0], i0[1], (j, 1)]), h, Rule::EdgeC1(s));
+            }
+        }
+    }
+
+    let corners: Vec<DVec3> = (0..m).map(|c| affine(b.get(rank(&[(c, 3)]))).0).collect();
+    let corner_point = |c: usize| corners[c % m];
+    // Eq. 32 with every corner weight 1 (contact points and crossings).
+    let centroid = |index: &[u8]| -> DVec3 {
+        index
+            .iter()
+            .zip(&corners)
+            .map(|(&e, &p)| p * (e as f64 / 3.0))
+            .sum()
+    };
+
+    // 3. Face sides: the rest of B_s onto the plane (Theorem 1).
+    for (s, side) in plan.sides.iter().enumerate() {
+        let Side::Face { face, part } = *side else {
+            continue;
+        };
+        let normal = config.faces[face].normal.normalize();
+        let on_plane = |p: DVec3| p - normal * (p - v).dot(normal);
+        // The contact line this side runs along, if it is straight.
+        let line = match part {
+            FacePart::Whole => None,
+            FacePart::ToCrossing => Some((corner_point(s), edge_frames[face].t)),
+            FacePart::FromCrossing => Some((corner_point(s + 1), edge_frames[(face + 1) % me].t)),
+        };
+        for r in set.near_side(s) {
+            let index = set.get(r);
+            if let Some(old) = b.net.get(r) {
+                // Fixed by an edge side: it must already lie on the plane.
+                let p = affine(old).0;
+                b.mismatch = b.mismatch.max((p - v).dot(normal).abs());
+                continue;
+            }
+            let p = centroid(index);
+            let on_boundary = set.distance_to_side(index, s) == 0;
+            match line {
+                Some((origin, dir)) if on_boundary => {
+                    let q = origin + dir * (p - origin).dot(dir);
+                    b.set(r, homogeneous(q, 1.0), Rule::ContactLine(s));
+                }
+                _ => b.set(r, homogeneous(on_plane(p), 1.0), Rule::FacePlane(s)),
+            }
+        }
+    }
+
+    // 4. Free points: the fullness rule (eq. 34).
+    let nbar = config
+        .faces
+        .iter()
+        .map(|f| f.normal.normalize())
+        .sum::<DVec3>()
+        .normalize_or_zero();
+    let full = v + nbar * config.fullness;
+    for r in set.free() {
+        b.set(r, homogeneous(full, 1.0), Rule::Fullness);
+    }
+
+    // 5. Everything else: eq. 32-33 (corner weights are 1).
+    for r in 0..set.len() {
+        if !b.net.is_set(r) {
+            b.set(r, homogeneous(centroid(set.get(r)), 1.0), Rule::Centroid);
+        }
+    }
+
+    let rules = b
+        .rules
+        .iter()
+        .map(|r| r.expect("every point set"))
+        .collect();
+    let patch = b.net.build(domain)?;
+    Ok(SetbackVertexBlend {
+        config: config.clone(),
+        edge_frames: edge_frames.to_vec(),
+        face_frames: face_frames.to_vec(),
+        plan,
+        patch,
+        edge_blends,
+        effective_mu,
+        rules,
+        shared_mismatch: b.mismatch,
+    })
+}
+
+/// Where line `a0 a1` crosses line `b0 b1`.
+fn line_crossing(a0: DVec2, a1: DVec2, b0: DVec2, b1: DVec2) -> DVec2 {
+    let (da, db) = (a1 - a0, b1 - b0);
+    let t = (b0 - a0).perp_dot(db) / da.perp_dot(db);
+    a0 + da * t
+}
+
+/// Barycentric coordinates of `p` with respect to triangle `(a, b, c)` (eq. 24-25).
+fn barycentric(p: DVec2, a: DVec2, b: DVec2, c: DVec2) -> (f64, f64, f64) {
+    let area = (b - a).perp_dot(c - a);
+    let u = (b - p).perp_dot(c - p) / area;
+    let v = (c - p).perp_dot(a - p) / area;
+    (u, v, 1.0 - u - v)
+}
