@@ -41,7 +41,11 @@ pub enum DomainError {
 #[derive(Clone, Debug, PartialEq)]
 pub struct DomainPolygon {
     corners: Vec<DVec2>,
-    /// `sigma_j(p) = a_j + b_j x + c_j y`: the areas are affine in `p`.
+    /// The centroid of the corners: the areas are evaluated relative to it,
+    /// which keeps them accurate for a polygon far from the origin.
+    origin: DVec2,
+    /// `sigma_j(p) = a_j + b_j x' + c_j y'` with `(x', y') = p - origin`:
+    /// the areas are affine in `p`.
     areas: Vec<[f64; 3]>,
 }
 
@@ -81,7 +85,9 @@ impl DomainPolygon {
         let scale = matrix.determinant().abs().sqrt();
         for (k, (&r, &c)) in reg.iter().zip(&corners).enumerate() {
             let error = (matrix * (r - reg[0]) + corners[0] - c).length();
-            if !(error <= 1e-9 * scale.max(f64::MIN_POSITIVE)) || matrix.determinant() <= 0.0 {
+            // Written so that a NaN error also rejects.
+            let fits = error <= 1e-9 * scale.max(f64::MIN_POSITIVE);
+            if !fits || matrix.determinant() <= 0.0 {
                 return Err(DomainError::NotRegular {
                     sides: m,
                     corner: k,
@@ -103,14 +109,30 @@ impl DomainPolygon {
 
     fn from_corners_unchecked(corners: Vec<DVec2>) -> Self {
         let m = corners.len();
+        let origin = corners.iter().copied().sum::<DVec2>() / m as f64;
         let areas = (0..m)
             .map(|j| {
-                let (a, b) = (corners[j], corners[(j + 1) % m]);
-                // 2 sigma = (a - p) x (b - p) = a x b - p x (b - a).
+                let (a, b) = (corners[j] - origin, corners[(j + 1) % m] - origin);
+                // 2 sigma = (a - p) x (b - p) = a x b - p x (b - a), all relative to the origin.
                 [0.5 * a.perp_dot(b), 0.5 * (a.y - b.y), 0.5 * (b.x - a.x)]
             })
             .collect();
-        DomainPolygon { corners, areas }
+        DomainPolygon {
+            corners,
+            origin,
+            areas,
+        }
+    }
+
+    /// `sigma_j(p) = a + b x' + c y'` as `[a, b, c]`, one per side, with
+    /// `(x', y') = p - origin()`.
+    pub(crate) fn areas(&self) -> &[[f64; 3]] {
+        &self.areas
+    }
+
+    /// The point the areas are evaluated relative to (the centroid).
+    pub(crate) fn origin(&self) -> DVec2 {
+        self.origin
     }
 
     /// Number of sides `m`.
@@ -140,9 +162,10 @@ impl DomainPolygon {
 
     /// Whether `p` is inside or on the polygon (within `tol` in area units).
     pub fn contains(&self, p: DVec2, tol: f64) -> bool {
+        let q = p - self.origin;
         self.areas
             .iter()
-            .all(|a| a[0] + a[1] * p.x + a[2] * p.y >= -tol)
+            .all(|a| a[0] + a[1] * q.x + a[2] * q.y >= -tol)
     }
 
     /// The embedding `l(p)` into `out` (length m), for any scalar type.
@@ -152,6 +175,8 @@ impl DomainPolygon {
     pub fn embed_into<T: Scalar>(&self, x: T, y: T, out: &mut [T]) {
         let m = self.sides();
         debug_assert_eq!(out.len(), m);
+        let x = x - T::constant(self.origin.x);
+        let y = y - T::constant(self.origin.y);
         let sigma = |j: usize| {
             let a = &self.areas[j];
             T::constant(a[0]) + x.scale(a[1]) + y.scale(a[2])
@@ -160,8 +185,8 @@ impl DomainPolygon {
         // prefix(k-1) * suffix(k+1). The areas are recomputed rather than
         // stored: two multiply-adds each, and no buffer.
         let mut prefix = T::constant(1.0);
-        for k in 1..m {
-            out[k] = prefix;
+        for (k, o) in out.iter_mut().enumerate().skip(1) {
+            *o = prefix;
             prefix = prefix * sigma(k - 1);
         }
         let mut suffix = T::constant(1.0);

@@ -215,6 +215,7 @@ impl Mul for Jet2 {
 }
 impl Div for Jet2 {
     type Output = Self;
+    #[allow(clippy::suspicious_arithmetic_impl)]
     fn div(self, o: Self) -> Self {
         self * o.recip()
     }

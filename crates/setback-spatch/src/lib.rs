@@ -22,12 +22,21 @@
 //! assert!((patch.jet(q).normal() - DVec3::Z).length() < 1e-12);
 //! ```
 
+pub mod basis;
+pub mod convert;
 pub mod curve;
 pub mod domain;
+mod fast;
 pub mod jet;
 pub mod multi_index;
+pub mod naive;
+pub mod rect;
 pub mod spatch;
 pub mod surface;
+pub mod tessellate;
+#[cfg(test)]
+mod testing;
+pub mod triangle;
 
 pub use curve::{affine, homogeneous, project_derivative, RationalBezierCurve};
 pub use domain::{DomainError, DomainPolygon};

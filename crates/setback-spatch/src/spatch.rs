@@ -12,6 +12,7 @@
 
 use crate::curve::{affine, homogeneous, RationalBezierCurve};
 use crate::domain::DomainPolygon;
+use crate::fast::{self, TermLayout};
 use crate::jet::{Dual2, Jet2, Scalar};
 use crate::multi_index::{multinomial, MultiIndexSet};
 use crate::surface::{Surface, SurfaceJet, SurfaceJet2};
@@ -63,6 +64,10 @@ pub struct RationalSPatch {
     exponents: Vec<(u16, u8)>,
     /// Start of each index's run in `exponents` (len = count + 1).
     starts: Vec<u32>,
+    /// The terms regrouped for the `f64` fast path.
+    layout: TermLayout,
+    /// `scaled` in the order of `layout`.
+    coeffs: Vec<[f64; 4]>,
 }
 
 /// A control net under construction: every slot set once, then checked.
@@ -157,6 +162,8 @@ impl RationalSPatch {
             starts.push(exponents.len() as u32);
             scaled.push(*h * multinomial(i));
         }
+        let layout = TermLayout::new(&indices);
+        let coeffs = layout.coefficients(&indices, &control);
         Ok(RationalSPatch {
             domain,
             indices,
@@ -164,6 +171,8 @@ impl RationalSPatch {
             scaled,
             exponents,
             starts,
+            layout,
+            coeffs,
         })
     }
 
@@ -246,15 +255,45 @@ impl RationalSPatch {
         acc
     }
 
+    /// The homogeneous point `[sum w_i b_i B_i(l(p)), sum w_i B_i(l(p))]`
+    /// in `f64` by the fast path: the same sums as [`Self::homogeneous`]
+    /// with the terms regrouped (and fused multiply-adds where the CPU has
+    /// them), so it agrees with it to rounding, not bit for bit.
+    pub fn homogeneous_f64(&self, p: DVec2) -> DVec4 {
+        DVec4::from_array(fast::homogeneous(
+            &self.domain,
+            &self.layout,
+            &self.coeffs,
+            p,
+        ))
+    }
+
     /// The surface point at domain point `p`.
     pub fn point(&self, p: DVec2) -> DVec3 {
-        let h = self.homogeneous(p.x, p.y);
-        DVec3::new(h[0], h[1], h[2]) / h[3]
+        let h = self.homogeneous_f64(p);
+        h.truncate() / h.w
+    }
+
+    /// Surface points at many domain points: `out[j] = self.point(ps[j])`
+    /// to rounding, evaluated several points at a time (vectorised across
+    /// points). This is the fastest way to evaluate positions.
+    ///
+    /// # Panics
+    /// If `out.len() != ps.len()`.
+    pub fn points_into(&self, ps: &[DVec2], out: &mut [DVec3]) {
+        fast::points(&self.domain, &self.layout, &self.coeffs, ps, out)
+    }
+
+    /// Surface points at many domain points (see [`Self::points_into`]).
+    pub fn points(&self, ps: &[DVec2]) -> Vec<DVec3> {
+        let mut out = vec![DVec3::ZERO; ps.len()];
+        self.points_into(ps, &mut out);
+        out
     }
 
     /// The denominator `sum_i w_i B_i(l(p))`: a pole where it vanishes.
     pub fn denominator(&self, p: DVec2) -> f64 {
-        self.homogeneous(p.x, p.y)[3]
+        self.homogeneous_f64(p).w
     }
 
     /// Point and exact partials in the domain coordinates `x`, `y`.

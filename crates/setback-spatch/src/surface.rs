@@ -65,3 +65,50 @@ pub trait Surface {
     /// Point, first and second partials at `uv`.
     fn jet2(&self, uv: DVec2) -> SurfaceJet2;
 }
+
+/// Why a control net does not make a triangular or tensor-product patch.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum PatchError {
+    /// Wrong number of control points for the degree(s).
+    #[error("expected {expected} control points, got {got}")]
+    WrongCount {
+        /// What the degree(s) need.
+        expected: usize,
+        /// Supplied.
+        got: usize,
+    },
+    /// A control point or weight is NaN or infinite.
+    #[error("control point {0} is not finite")]
+    NotFinite(usize),
+    /// No control points, or rows of different lengths.
+    #[error("the control net is empty or not rectangular")]
+    Shape,
+}
+
+/// The surface jet of `h.xyz / h.w` from a homogeneous point carried as dual numbers.
+pub(crate) fn jet_from_homogeneous(h: [crate::jet::Dual2; 4]) -> SurfaceJet {
+    let w = h[3];
+    let q = [h[0] / w, h[1] / w, h[2] / w];
+    SurfaceJet {
+        point: DVec3::new(q[0].v, q[1].v, q[2].v),
+        du: DVec3::new(q[0].x, q[1].x, q[2].x),
+        dv: DVec3::new(q[0].y, q[1].y, q[2].y),
+    }
+}
+
+/// The second-order jet of `h.xyz / h.w` from a homogeneous point carried as [`crate::Jet2`].
+pub(crate) fn jet2_from_homogeneous(h: [crate::jet::Jet2; 4]) -> SurfaceJet2 {
+    let w = h[3];
+    let q = [h[0] / w, h[1] / w, h[2] / w];
+    let v = |f: fn(&crate::jet::Jet2) -> f64| DVec3::new(f(&q[0]), f(&q[1]), f(&q[2]));
+    SurfaceJet2 {
+        first: SurfaceJet {
+            point: v(|j| j.v),
+            du: v(|j| j.x),
+            dv: v(|j| j.y),
+        },
+        duu: v(|j| j.xx),
+        duv: v(|j| j.xy),
+        dvv: v(|j| j.yy),
+    }
+}

@@ -1,0 +1,417 @@
+//! The `f64` fast path of S-patch evaluation (internal).
+//!
+//! The generic evaluator ([`crate::RationalSPatch::homogeneous`]) walks the
+//! multi-indices in rank order with a variable-length run of exponents per
+//! term. This module evaluates the same sums with the terms regrouped by
+//! their number `c` of non-zero exponents (so the inner product loop has a
+//! fixed length per group), and, for batches, for `LANES` domain points at
+//! once (structure of arrays: every arithmetic step is the same for all
+//! points, so the compiler vectorises across points). On x86-64 CPUs with
+//! AVX2 and FMA (detected at run time, no build flags) a copy compiled for
+//! those features is used, with fused multiply-adds.
+//!
+//! **Floating-point operations per point** (counting a fused multiply-add
+//! as 2), with `m` sides, depth `n`, `K = C(n+m-1, m-1)` terms and `c_r` the
+//! number of non-zero exponents of term `r`:
+//!
+//! ```text
+//! embedding   2 + 4m (areas) + (m-2) + 2(m-1) + (m-3) (prefix, suffix, pi_0 products)
+//!             + (m-1) (sum) + 1 (division) + m (normalise)       = 9m - 5
+//! powers      m (n-1)
+//! terms       sum_r (c_r - 1) products + 4 multiply-adds (8)      = sum_r (c_r + 7)
+//! projection  3 divisions
+//! ```
+//!
+//! For m = 6, n = 3: 49 + 12 + (56*7 + 6*1 + 30*2 + 20*3) + 3 = 582.
+
+#![allow(clippy::needless_range_loop)] // lane loops read best indexed
+
+use crate::domain::DomainPolygon;
+use crate::multi_index::{multinomial, MultiIndexSet};
+use glam::{DVec2, DVec3, DVec4};
+use smallvec::SmallVec;
+
+/// Points evaluated together by the batch kernel.
+pub(crate) const LANES: usize = 8;
+
+/// The terms of `sum_i C(n,i) c_i l^i` regrouped by their number of
+/// non-zero exponents.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct TermLayout {
+    pub sides: usize,
+    pub depth: usize,
+    /// Number of terms with `c = 1, 2, ..` non-zero exponents.
+    pub group_sizes: Vec<usize>,
+    /// `c` power-table slots per term, in term order: `k * n + e - 1` for `l_k^e`.
+    pub factors: Vec<u32>,
+    /// The rank of each term, in term order.
+    pub order: Vec<u32>,
+}
+
+impl TermLayout {
+    pub fn new(indices: &MultiIndexSet) -> Self {
+        let (m, n) = (indices.sides(), indices.depth());
+        let cmax = m.min(n).max(1);
+        let mut groups: Vec<Vec<(u32, Vec<u32>)>> = vec![Vec::new(); cmax];
+        for (r, i) in indices.iter().enumerate() {
+            let f: Vec<u32> = i
+                .iter()
+                .enumerate()
+                .filter(|(_, &e)| e > 0)
+                .map(|(k, &e)| (k * n + e as usize - 1) as u32)
+                .collect();
+            groups[f.len() - 1].push((r as u32, f));
+        }
+        let mut layout = TermLayout {
+            sides: m,
+            depth: n,
+            group_sizes: groups.iter().map(Vec::len).collect(),
+            factors: Vec::new(),
+            order: Vec::new(),
+        };
+        for g in groups {
+            for (r, f) in g {
+                layout.order.push(r);
+                layout.factors.extend(f);
+            }
+        }
+        layout
+    }
+
+    /// `multinomial(i) * control[i]` in term order.
+    pub fn coefficients(&self, indices: &MultiIndexSet, control: &[DVec4]) -> Vec<[f64; 4]> {
+        self.order
+            .iter()
+            .map(|&r| {
+                let r = r as usize;
+                (control[r] * multinomial(indices.get(r))).to_array()
+            })
+            .collect()
+    }
+}
+
+#[inline(always)]
+fn madd<const F: bool>(a: f64, b: f64, c: f64) -> f64 {
+    if F {
+        a.mul_add(b, c)
+    } else {
+        a * b + c
+    }
+}
+
+/// The embedding `l(p)` of `L` points into `powers[k * n]` and the powers
+/// `l_k^e` into `powers[k * n + e - 1]`, the same arithmetic as
+/// [`crate::DomainPolygon::embed_into`].
+#[inline(always)]
+fn embed_powers<const L: usize, const F: bool>(
+    origin: DVec2,
+    areas: &[[f64; 3]],
+    depth: usize,
+    x: &[f64; L],
+    y: &[f64; L],
+    sigma: &mut [[f64; L]],
+    powers: &mut [[f64; L]],
+) {
+    let m = areas.len();
+    let n = depth;
+    let mut xo = [0.0; L];
+    let mut yo = [0.0; L];
+    for l in 0..L {
+        xo[l] = x[l] - origin.x;
+        yo[l] = y[l] - origin.y;
+    }
+    for (s, a) in sigma.iter_mut().zip(areas) {
+        for l in 0..L {
+            s[l] = madd::<F>(yo[l], a[2], madd::<F>(xo[l], a[1], a[0]));
+        }
+    }
+    let mut prefix = [1.0; L];
+    for k in 1..m {
+        powers[k * n] = prefix;
+        let s = &sigma[k - 1];
+        for l in 0..L {
+            prefix[l] *= s[l];
+        }
+    }
+    let mut suffix = [1.0; L];
+    for k in (1..m).rev() {
+        let s = &sigma[k];
+        let p = &mut powers[k * n];
+        for l in 0..L {
+            p[l] *= suffix[l];
+            suffix[l] *= s[l];
+        }
+    }
+    let mut p0 = [1.0; L];
+    for s in &sigma[1..m - 1] {
+        for l in 0..L {
+            p0[l] *= s[l];
+        }
+    }
+    powers[0] = p0;
+    let mut total = [0.0; L];
+    for k in 0..m {
+        let p = &powers[k * n];
+        for l in 0..L {
+            total[l] += p[l];
+        }
+    }
+    let mut inverse = [0.0; L];
+    for l in 0..L {
+        inverse[l] = 1.0 / total[l];
+    }
+    for k in 0..m {
+        let base = k * n;
+        let mut lk = powers[base];
+        for l in 0..L {
+            lk[l] *= inverse[l];
+        }
+        powers[base] = lk;
+        let mut pe = lk;
+        for e in 1..n {
+            for l in 0..L {
+                pe[l] *= lk[l];
+            }
+            powers[base + e] = pe;
+        }
+    }
+}
+
+/// `H = sum_r coeffs[r] * prod powers[factors]` for `L` points.
+#[inline(always)]
+fn sum_terms_lanes<const L: usize, const F: bool>(
+    layout: &TermLayout,
+    coeffs: &[[f64; 4]],
+    powers: &[[f64; L]],
+) -> [[f64; L]; 4] {
+    let mut acc = [[0.0; L]; 4];
+    let mut t = 0;
+    let mut f = 0;
+    #[inline(always)]
+    fn add<const L: usize, const F: bool>(acc: &mut [[f64; L]; 4], term: &[f64; L], c: &[f64; 4]) {
+        for (a, &cc) in acc.iter_mut().zip(c) {
+            for l in 0..L {
+                a[l] = madd::<F>(term[l], cc, a[l]);
+            }
+        }
+    }
+    for (ci, &count) in layout.group_sizes.iter().enumerate() {
+        let c = ci + 1;
+        let fs = &layout.factors[f..f + c * count];
+        let cs = &coeffs[t..t + count];
+        match c {
+            1 => {
+                for (fi, cc) in fs.iter().zip(cs) {
+                    add::<L, F>(&mut acc, &powers[*fi as usize], cc);
+                }
+            }
+            2 => {
+                for (fi, cc) in fs.chunks_exact(2).zip(cs) {
+                    let (a, b) = (&powers[fi[0] as usize], &powers[fi[1] as usize]);
+                    let mut term = [0.0; L];
+                    for l in 0..L {
+                        term[l] = a[l] * b[l];
+                    }
+                    add::<L, F>(&mut acc, &term, cc);
+                }
+            }
+            3 => {
+                for (fi, cc) in fs.chunks_exact(3).zip(cs) {
+                    let (a, b, d) = (
+                        &powers[fi[0] as usize],
+                        &powers[fi[1] as usize],
+                        &powers[fi[2] as usize],
+                    );
+                    let mut term = [0.0; L];
+                    for l in 0..L {
+                        term[l] = a[l] * b[l] * d[l];
+                    }
+                    add::<L, F>(&mut acc, &term, cc);
+                }
+            }
+            _ => {
+                for (fi, cc) in fs.chunks_exact(c).zip(cs) {
+                    let mut term = powers[fi[0] as usize];
+                    for &g in &fi[1..] {
+                        let p = &powers[g as usize];
+                        for l in 0..L {
+                            term[l] *= p[l];
+                        }
+                    }
+                    add::<L, F>(&mut acc, &term, cc);
+                }
+            }
+        }
+        t += count;
+        f += c * count;
+    }
+    acc
+}
+
+/// One point: the terms accumulate into two alternating `[f64; 4]`
+/// accumulators (the compiler keeps each in one vector register).
+#[inline(always)]
+fn sum_terms_single<const F: bool>(
+    layout: &TermLayout,
+    coeffs: &[[f64; 4]],
+    powers: &[[f64; 1]],
+) -> [f64; 4] {
+    let mut acc = [[0.0; 4]; 2];
+    let mut t = 0;
+    let mut f = 0;
+    for (ci, &count) in layout.group_sizes.iter().enumerate() {
+        let c = ci + 1;
+        let fs = &layout.factors[f..f + c * count];
+        for (j, (fi, cc)) in fs.chunks_exact(c).zip(&coeffs[t..t + count]).enumerate() {
+            let mut term = powers[fi[0] as usize][0];
+            for &g in &fi[1..] {
+                term *= powers[g as usize][0];
+            }
+            let a = &mut acc[j & 1];
+            for q in 0..4 {
+                a[q] = madd::<F>(term, cc[q], a[q]);
+            }
+        }
+        t += count;
+        f += c * count;
+    }
+    [
+        acc[0][0] + acc[1][0],
+        acc[0][1] + acc[1][1],
+        acc[0][2] + acc[1][2],
+        acc[0][3] + acc[1][3],
+    ]
+}
+
+#[inline(always)]
+fn homogeneous_one<const F: bool>(
+    domain: &DomainPolygon,
+    layout: &TermLayout,
+    coeffs: &[[f64; 4]],
+    p: DVec2,
+) -> [f64; 4] {
+    let areas = domain.areas();
+    let m = areas.len();
+    let mut sigma: SmallVec<[[f64; 1]; 32]> = SmallVec::from_elem([0.0], m);
+    let mut powers: SmallVec<[[f64; 1]; 128]> = SmallVec::from_elem([0.0], m * layout.depth);
+    embed_powers::<1, F>(
+        domain.origin(),
+        areas,
+        layout.depth,
+        &[p.x],
+        &[p.y],
+        &mut sigma,
+        &mut powers,
+    );
+    sum_terms_single::<F>(layout, coeffs, &powers)
+}
+
+#[inline(always)]
+fn points_impl<const F: bool>(
+    domain: &DomainPolygon,
+    layout: &TermLayout,
+    coeffs: &[[f64; 4]],
+    ps: &[DVec2],
+    out: &mut [DVec3],
+) {
+    let areas = domain.areas();
+    let m = areas.len();
+    let mut sigma = vec![[0.0; LANES]; m];
+    let mut powers = vec![[0.0; LANES]; m * layout.depth];
+    let mut chunks = ps.chunks_exact(LANES);
+    let mut outs = out.chunks_exact_mut(LANES);
+    for (pc, oc) in (&mut chunks).zip(&mut outs) {
+        let mut x = [0.0; LANES];
+        let mut y = [0.0; LANES];
+        for l in 0..LANES {
+            x[l] = pc[l].x;
+            y[l] = pc[l].y;
+        }
+        embed_powers::<LANES, F>(
+            domain.origin(),
+            areas,
+            layout.depth,
+            &x,
+            &y,
+            &mut sigma,
+            &mut powers,
+        );
+        let h = sum_terms_lanes::<LANES, F>(layout, coeffs, &powers);
+        for l in 0..LANES {
+            oc[l] = DVec3::new(h[0][l] / h[3][l], h[1][l] / h[3][l], h[2][l] / h[3][l]);
+        }
+    }
+    for (p, o) in chunks.remainder().iter().zip(outs.into_remainder()) {
+        let h = homogeneous_one::<F>(domain, layout, coeffs, *p);
+        *o = DVec3::new(h[0] / h[3], h[1] / h[3], h[2] / h[3]);
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn points_avx2(
+    domain: &DomainPolygon,
+    layout: &TermLayout,
+    coeffs: &[[f64; 4]],
+    ps: &[DVec2],
+    out: &mut [DVec3],
+) {
+    points_impl::<true>(domain, layout, coeffs, ps, out)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn homogeneous_avx2(
+    domain: &DomainPolygon,
+    layout: &TermLayout,
+    coeffs: &[[f64; 4]],
+    p: DVec2,
+) -> [f64; 4] {
+    homogeneous_one::<true>(domain, layout, coeffs, p)
+}
+
+/// Whether the AVX2 + FMA copies can run here.
+#[inline]
+pub(crate) fn has_avx2_fma() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// The homogeneous point at one domain point.
+pub(crate) fn homogeneous(
+    domain: &DomainPolygon,
+    layout: &TermLayout,
+    coeffs: &[[f64; 4]],
+    p: DVec2,
+) -> [f64; 4] {
+    #[cfg(target_arch = "x86_64")]
+    if has_avx2_fma() {
+        // SAFETY: the CPU has the features the function was compiled for.
+        return unsafe { homogeneous_avx2(domain, layout, coeffs, p) };
+    }
+    homogeneous_one::<false>(domain, layout, coeffs, p)
+}
+
+/// Surface points at many domain points (`out.len() == ps.len()`).
+pub(crate) fn points(
+    domain: &DomainPolygon,
+    layout: &TermLayout,
+    coeffs: &[[f64; 4]],
+    ps: &[DVec2],
+    out: &mut [DVec3],
+) {
+    assert_eq!(ps.len(), out.len(), "one output per domain point");
+    #[cfg(target_arch = "x86_64")]
+    if has_avx2_fma() {
+        // SAFETY: the CPU has the features the function was compiled for.
+        unsafe { points_avx2(domain, layout, coeffs, ps, out) };
+        return;
+    }
+    points_impl::<false>(domain, layout, coeffs, ps, out)
+}

@@ -1,0 +1,223 @@
+//! Rational tensor-product Bezier patches of any bidegree (the edge blends,
+//! paper eq. 22-23, are of bidegree (2, 2)).
+//!
+//! ```text
+//! R(u, v) = sum_ij B^p_i(u) B^q_j(v) [w b]_ij / sum_ij B^p_i(u) B^q_j(v) w_ij,
+//! B^p_i(u) = C(p, i) u^i (1-u)^(p-i),      (u, v) in [0, 1]^2.
+//! ```
+//!
+//! `control[i][j]` is homogeneous `[w b, w]`; `i = 0..=p` runs along `u`,
+//! `j = 0..=q` along `v`.
+
+use crate::curve::{homogeneous, RationalBezierCurve};
+use crate::jet::{Dual2, Jet2, Scalar};
+use crate::surface::{
+    jet2_from_homogeneous, jet_from_homogeneous, PatchError, Surface, SurfaceJet, SurfaceJet2,
+};
+use glam::{DVec2, DVec3, DVec4};
+use smallvec::SmallVec;
+
+/// A rational tensor-product Bezier patch of bidegree `(p, q)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RationalTensorPatch {
+    /// `control[i][j]`, homogeneous, `(p+1)` rows of `(q+1)`.
+    control: Vec<Vec<DVec4>>,
+}
+
+/// The Bernstein values `B^n_i(t)`, `i = 0..=n`, by the triangular recurrence
+/// `B^d_i = (1-t) B^{d-1}_i + t B^{d-1}_{i-1}` (no binomials, stable on `[0, 1]`).
+fn bernstein<T: Scalar>(n: usize, t: T) -> SmallVec<[T; 8]> {
+    let one = T::constant(1.0);
+    let s = one - t;
+    let mut b: SmallVec<[T; 8]> = SmallVec::from_elem(T::constant(0.0), n + 1);
+    b[0] = one;
+    for d in 1..=n {
+        b[d] = t * b[d - 1];
+        for i in (1..d).rev() {
+            b[i] = s * b[i] + t * b[i - 1];
+        }
+        b[0] = s * b[0];
+    }
+    b
+}
+
+impl RationalTensorPatch {
+    /// From homogeneous control points `control[i][j]` (non-empty, rectangular, finite).
+    pub fn new(control: Vec<Vec<DVec4>>) -> Result<Self, PatchError> {
+        let cols = control.first().map_or(0, Vec::len);
+        if cols == 0 || control.iter().any(|row| row.len() != cols) {
+            return Err(PatchError::Shape);
+        }
+        if let Some(k) = control.iter().flatten().position(|h| !h.is_finite()) {
+            return Err(PatchError::NotFinite(k));
+        }
+        Ok(RationalTensorPatch { control })
+    }
+
+    /// From affine points and weights, `points[i][j]`, `weights[i][j]`.
+    pub fn from_points_weights(
+        points: &[Vec<DVec3>],
+        weights: &[Vec<f64>],
+    ) -> Result<Self, PatchError> {
+        if points.len() != weights.len()
+            || points.iter().zip(weights).any(|(p, w)| p.len() != w.len())
+        {
+            return Err(PatchError::Shape);
+        }
+        Self::new(
+            points
+                .iter()
+                .zip(weights)
+                .map(|(p, w)| p.iter().zip(w).map(|(&p, &w)| homogeneous(p, w)).collect())
+                .collect(),
+        )
+    }
+
+    /// The bidegree `(p, q)`: degree in `u`, degree in `v`.
+    pub fn degrees(&self) -> (usize, usize) {
+        (self.control.len() - 1, self.control[0].len() - 1)
+    }
+
+    /// The homogeneous control points, `control()[i][j]`.
+    pub fn control(&self) -> &[Vec<DVec4>] {
+        &self.control
+    }
+
+    /// The homogeneous point `sum_ij B^p_i(u) B^q_j(v) [w b, w]_ij` for any scalar type.
+    pub fn homogeneous<T: Scalar>(&self, u: T, v: T) -> [T; 4] {
+        let (p, q) = self.degrees();
+        let bu = bernstein(p, u);
+        let bv = bernstein(q, v);
+        let zero = T::constant(0.0);
+        let mut acc = [zero; 4];
+        for (row, &a) in self.control.iter().zip(&bu) {
+            let mut inner = [zero; 4];
+            for (c, &b) in row.iter().zip(&bv) {
+                inner[0] = inner[0] + b.scale(c.x);
+                inner[1] = inner[1] + b.scale(c.y);
+                inner[2] = inner[2] + b.scale(c.z);
+                inner[3] = inner[3] + b.scale(c.w);
+            }
+            for k in 0..4 {
+                acc[k] = acc[k] + a * inner[k];
+            }
+        }
+        acc
+    }
+
+    /// The point at `uv`.
+    pub fn point(&self, uv: DVec2) -> DVec3 {
+        let h = self.homogeneous(uv.x, uv.y);
+        DVec3::new(h[0], h[1], h[2]) / h[3]
+    }
+
+    /// Point and exact partials `R_u`, `R_v`.
+    pub fn jet(&self, uv: DVec2) -> SurfaceJet {
+        jet_from_homogeneous(self.homogeneous(Dual2::var_x(uv.x), Dual2::var_y(uv.y)))
+    }
+
+    /// Point with exact first and second partials `R_uu`, `R_uv`, `R_vv`.
+    pub fn jet2(&self, uv: DVec2) -> SurfaceJet2 {
+        jet2_from_homogeneous(self.homogeneous(Jet2::var_x(uv.x), Jet2::var_y(uv.y)))
+    }
+
+    /// The unit normal `R_u x R_v / |R_u x R_v|`.
+    pub fn normal(&self, uv: DVec2) -> DVec3 {
+        self.jet(uv).normal()
+    }
+
+    /// The boundary `u = 0`: a curve in `v` of degree q, control `[0][j]`.
+    pub fn boundary_u0(&self) -> RationalBezierCurve {
+        RationalBezierCurve::new(self.control[0].clone())
+    }
+
+    /// The boundary `u = 1`: a curve in `v`, control `[p][j]`.
+    pub fn boundary_u1(&self) -> RationalBezierCurve {
+        RationalBezierCurve::new(self.control[self.control.len() - 1].clone())
+    }
+
+    /// The boundary `v = 0`: a curve in `u` of degree p, control `[i][0]`.
+    pub fn boundary_v0(&self) -> RationalBezierCurve {
+        RationalBezierCurve::new(self.control.iter().map(|row| row[0]).collect())
+    }
+
+    /// The boundary `v = 1`: a curve in `u`, control `[i][q]`.
+    pub fn boundary_v1(&self) -> RationalBezierCurve {
+        RationalBezierCurve::new(self.control.iter().map(|row| row[row.len() - 1]).collect())
+    }
+}
+
+impl Surface for RationalTensorPatch {
+    fn point(&self, uv: DVec2) -> DVec3 {
+        RationalTensorPatch::point(self, uv)
+    }
+    fn jet(&self, uv: DVec2) -> SurfaceJet {
+        RationalTensorPatch::jet(self, uv)
+    }
+    fn jet2(&self, uv: DVec2) -> SurfaceJet2 {
+        RationalTensorPatch::jet2(self, uv)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A quarter of a cylinder of radius 1 around the z axis, height 2:
+    /// bidegree (2, 1), the arc in u.
+    fn cylinder() -> RationalTensorPatch {
+        let s = std::f64::consts::FRAC_1_SQRT_2;
+        let arc = [DVec3::X, DVec3::new(1.0, 1.0, 0.0), DVec3::Y];
+        let points: Vec<Vec<DVec3>> = arc.iter().map(|&a| vec![a, a + DVec3::Z * 2.0]).collect();
+        let weights = vec![vec![1.0, 1.0], vec![s, s], vec![1.0, 1.0]];
+        RationalTensorPatch::from_points_weights(&points, &weights).unwrap()
+    }
+
+    #[test]
+    fn cylinder_is_exact_with_exact_derivatives() {
+        let c = cylinder();
+        assert_eq!(c.degrees(), (2, 1));
+        for a in 0..=8 {
+            for b in 0..=8 {
+                let uv = DVec2::new(a as f64 / 8.0, b as f64 / 8.0);
+                let j2 = c.jet2(uv);
+                let p = j2.first.point;
+                assert!((p.truncate().length() - 1.0).abs() < 1e-15);
+                assert!((p.z - 2.0 * uv.y).abs() < 1e-15);
+                // The normal is radial and outward: at u = 0, R_u is along +y, R_v along +z.
+                let n = j2.first.normal();
+                assert!(
+                    (n - p.truncate().extend(0.0)).length() < 1e-14,
+                    "{n} at {p}"
+                );
+                assert!((j2.first.dv - DVec3::Z * 2.0).length() < 1e-14);
+                assert!(j2.dvv.length() < 1e-14 && j2.duv.length() < 1e-14);
+                // |R_u| is constant times the speed; R_uu has a component along -p.
+                let (k, h) = j2.curvatures();
+                assert!(
+                    k.abs() < 1e-12 && (h.abs() - 0.5).abs() < 1e-12,
+                    "K {k} H {h}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn boundaries_and_bernstein() {
+        let c = cylinder();
+        for j in 0..=10 {
+            let t = j as f64 / 10.0;
+            assert!((c.boundary_u0().point(t) - c.point(DVec2::new(0.0, t))).length() < 1e-15);
+            assert!((c.boundary_u1().point(t) - c.point(DVec2::new(1.0, t))).length() < 1e-15);
+            assert!((c.boundary_v0().point(t) - c.point(DVec2::new(t, 0.0))).length() < 1e-15);
+            assert!((c.boundary_v1().point(t) - c.point(DVec2::new(t, 1.0))).length() < 1e-15);
+        }
+        let b = bernstein(4, 0.3);
+        assert!((b.iter().sum::<f64>() - 1.0).abs() < 1e-15);
+        assert!((b[1] - 4.0 * 0.3 * 0.7f64.powi(3)).abs() < 1e-15);
+        assert_eq!(
+            RationalTensorPatch::new(vec![vec![DVec4::W], vec![]]),
+            Err(PatchError::Shape)
+        );
+    }
+}
