@@ -7,6 +7,10 @@
 //! accessor. There is one material per patch kind present, coloured with
 //! [`kind_colour`]. The single buffer holds positions, then normals, then all
 //! indices, each in its own buffer view.
+//!
+//! Both forms of the test sphere ([`shapes::sphere`](crate::shapes::sphere))
+//! pass the Khronos glTF validator (npm `gltf-validator` 2.0.0-dev.3.10,
+//! `validateBytes`) with no errors, warnings, infos or hints.
 
 use crate::colour::{kind_colour, srgb_to_linear};
 use crate::mesh::{Mesh, PatchKind};

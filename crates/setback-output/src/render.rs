@@ -287,23 +287,29 @@ impl Frame {
             range(lo.x, hi.x, self.width),
             range(lo.y, hi.y, self.height),
         );
+        // Barycentrics are affine in the sample position: step them along each row.
         let inv_area = 1.0 / area;
+        let (du_dx, dv_dx) = ((b.y - c.y) * inv_area, (c.y - a.y) * inv_area);
         for y in ys {
-            let py = y as f64 + 0.5;
+            let (px, py) = (*xs.start() as f64 + 0.5, y as f64 + 0.5);
+            let mut u = edge(b, c, px, py) * inv_area;
+            let mut v = edge(c, a, px, py) * inv_area;
+            let mut entered = false;
             for x in xs.clone() {
-                let px = x as f64 + 0.5;
-                let u = edge(b, c, px, py) * inv_area;
-                let v = edge(c, a, px, py) * inv_area;
                 let w = 1.0 - u - v;
-                if u < 0.0 || v < 0.0 || w < 0.0 {
-                    continue;
+                if u >= 0.0 && v >= 0.0 && w >= 0.0 {
+                    entered = true;
+                    let z = (u * a.z + v * b.z + w * c.z) as f32;
+                    let i = y * self.width + x;
+                    if z > self.depth[i] {
+                        self.depth[i] = z;
+                        self.triangle[i] = t;
+                    }
+                } else if entered {
+                    break; // a row crosses a triangle once
                 }
-                let z = (u * a.z + v * b.z + w * c.z) as f32;
-                let i = y * self.width + x;
-                if z > self.depth[i] {
-                    self.depth[i] = z;
-                    self.triangle[i] = t;
-                }
+                u += du_dx;
+                v += dv_dx;
             }
         }
     }
@@ -321,6 +327,12 @@ struct Shader<'a> {
     mesh: &'a Mesh,
     projected: &'a [DVec3],
     kinds: Vec<PatchKind>,
+    /// [`kind_colour`] in linear light, indexed like [`PatchKind::ALL`].
+    palette: [[f32; 3]; 3],
+    /// Unit facet normal per triangle (towards the eye if degenerate).
+    facets: Vec<DVec3>,
+    /// Whether the vertex normals can be used (one per position).
+    smooth: bool,
     /// Per triangle, whether the edge opposite each corner is a seam.
     seams: Option<Vec<[bool; 3]>>,
     edges: bool,
@@ -356,6 +368,11 @@ impl<'a> Shader<'a> {
             mesh,
             projected,
             kinds,
+            palette: PatchKind::ALL.map(|k| kind_colour(k).map(srgb_to_linear)),
+            facets: (0..mesh.triangles.len())
+                .map(|t| mesh.triangle_normal(t).unwrap_or(camera.toward_eye))
+                .collect(),
+            smooth: mesh.normals.len() == mesh.positions.len(),
             seams: options.draw_seams.then(|| seam_flags(mesh, &group_of)),
             edges: options.draw_edges,
             zebra: options.zebra.as_ref().map(|z| {
@@ -379,15 +396,16 @@ impl<'a> Shader<'a> {
         let Some((b, area)) = barycentric(screen, px, py) else {
             return [0.0; 3];
         };
-        let facet = self.mesh.triangle_normal(t).unwrap_or(self.toward_eye);
+        let facet = self.facets[t];
         let front = facet.dot(self.toward_eye) >= 0.0;
-        let interpolated = (0..3)
-            .filter_map(|k| self.mesh.normals.get(tri[k] as usize).map(|n| b[k] * *n))
-            .sum::<DVec3>()
-            .try_normalize()
-            .filter(|n| n.is_finite() && self.mesh.normals.len() == self.mesh.positions.len());
+        let interpolated = if self.smooth {
+            let n = tri.map(|i| self.mesh.normals[i as usize]);
+            (b[0] * n[0] + b[1] * n[1] + b[2] * n[2]).try_normalize()
+        } else {
+            None
+        };
         let mut n = interpolated.unwrap_or(facet);
-        let mut base = kind_colour(self.kinds[t]).map(srgb_to_linear);
+        let mut base = self.palette[self.kinds[t] as usize];
         if !front {
             n = -n;
             base = [0, 1, 2].map(|k| base[k] * BACK_TINT[k]);
@@ -398,7 +416,22 @@ impl<'a> Shader<'a> {
             None => self.lit_colour(n, base),
         };
 
-        // Lines: distance from the sample to each edge, in output pixels.
+        if self.edges || self.seams.is_some() {
+            colour = self.lines(t, screen, b, area, colour);
+        }
+        colour
+    }
+
+    /// Darkens `colour` near drawn edges: triangle edges and seams.
+    fn lines(
+        &self,
+        t: usize,
+        screen: [DVec3; 3],
+        b: [f64; 3],
+        area: f64,
+        mut colour: [f32; 3],
+    ) -> [f32; 3] {
+        // Distance from the sample to the edge opposite corner k, in output pixels.
         let lengths = [1, 2, 0].map(|k| {
             screen[k]
                 .truncate()
@@ -418,7 +451,7 @@ impl<'a> Shader<'a> {
 
     /// Key + fill Lambert lighting, a sky/ground ambient term and a Blinn-Phong highlight.
     fn lit_colour(&self, n: DVec3, base: [f32; 3]) -> [f32; 3] {
-        let ambient = 0.10 + 0.08 * (0.5 + 0.5 * n.dot(self.sky)) as f32;
+        let ambient = 0.12 + 0.10 * (0.5 + 0.5 * n.dot(self.sky)) as f32;
         let diffuse: f32 = self
             .lights
             .iter()
@@ -619,6 +652,18 @@ mod tests {
                 .sum::<u32>()
         };
         assert!(lum(48, 33) > lum(72, 57));
+    }
+
+    #[test]
+    fn png_of_a_render_decodes_to_the_same_pixels() {
+        let image = render(&shapes::sphere(4), &small(33, 21));
+        let mut bytes = Vec::new();
+        image.write_png(&mut bytes).unwrap();
+        let mut reader = png::Decoder::new(bytes.as_slice()).read_info().unwrap();
+        let mut buf = vec![0; reader.output_buffer_size()];
+        let info = reader.next_frame(&mut buf).unwrap();
+        assert_eq!((info.width, info.height), (33, 21));
+        assert_eq!(buf, image.pixels.as_flattened());
     }
 
     #[test]
