@@ -54,10 +54,11 @@ pub struct RenderOptions {
     /// Samples per pixel along each axis (1 = no anti-aliasing), clamped to
     /// `1..=`[`MAX_SUPERSAMPLE`].
     pub supersample: u32,
-    /// Direction from the mesh centre towards the eye (world coordinates).
-    pub view: DVec3,
+    /// Direction from the mesh centre towards the eye (world coordinates;
+    /// need not be unit). The camera looks along its opposite at the centre.
+    pub view_direction: DVec3,
     /// World direction that appears upwards in the picture (need not be
-    /// perpendicular to `view`).
+    /// perpendicular to `view_direction`).
     pub up: DVec3,
     /// Free border around the bounding sphere, as a fraction of the picture's
     /// smaller side.
@@ -85,7 +86,7 @@ impl Default for RenderOptions {
             width: 1000,
             height: 800,
             supersample: 3,
-            view: DVec3::new(1.0, -1.3, 0.9),
+            view_direction: DVec3::new(1.0, -1.3, 0.9),
             up: DVec3::Z,
             margin: 0.05,
             zebra: None,
@@ -188,9 +189,9 @@ impl Camera {
         let radius = if radius > 0.0 { radius } else { 1.0 };
 
         let toward_eye = options
-            .view
+            .view_direction
             .try_normalize()
-            .unwrap_or(RenderOptions::default().view.normalize());
+            .unwrap_or(RenderOptions::default().view_direction.normalize());
         let right = [options.up, DVec3::Z, DVec3::Y, DVec3::X]
             .into_iter()
             .find_map(|up| {
@@ -326,9 +327,8 @@ const SEAM_WIDTH: f64 = 1.6;
 struct Shader<'a> {
     mesh: &'a Mesh,
     projected: &'a [DVec3],
-    kinds: Vec<PatchKind>,
-    /// [`kind_colour`] in linear light, indexed like [`PatchKind::ALL`].
-    palette: [[f32; 3]; 3],
+    /// Per triangle, its kind's colour in linear light.
+    base_colours: Vec<[f32; 3]>,
     /// Unit facet normal per triangle (towards the eye if degenerate).
     facets: Vec<DVec3>,
     /// Whether the vertex normals can be used (one per position).
@@ -340,6 +340,7 @@ struct Shader<'a> {
     toward_eye: DVec3,
     /// Key and fill light directions and intensities.
     lights: [(DVec3, f32); 2],
+    /// Up in the picture: ambient light is brighter on normals facing it.
     sky: DVec3,
     /// Supersampling factor: output pixel size in samples.
     ss: f64,
@@ -353,11 +354,11 @@ impl<'a> Shader<'a> {
         projected: &'a [DVec3],
         ss: f64,
     ) -> Self {
-        let groups = mesh.covering_groups();
-        let mut kinds = vec![PatchKind::Face; mesh.triangles.len()];
+        let linear = |kind| kind_colour(kind).map(srgb_to_linear);
+        let mut base_colours = vec![linear(PatchKind::Face); mesh.triangles.len()];
         let mut group_of = vec![0; mesh.triangles.len()];
-        for (index, g) in groups.iter().enumerate() {
-            kinds[g.triangles.clone()].fill(g.kind);
+        for (index, g) in mesh.covering_groups().iter().enumerate() {
+            base_colours[g.triangles.clone()].fill(linear(g.kind));
             group_of[g.triangles.clone()].fill(index);
         }
         // Lights are fixed to the camera, so every view is lit alike.
@@ -367,8 +368,7 @@ impl<'a> Shader<'a> {
         Shader {
             mesh,
             projected,
-            kinds,
-            palette: PatchKind::ALL.map(|k| kind_colour(k).map(srgb_to_linear)),
+            base_colours,
             facets: (0..mesh.triangles.len())
                 .map(|t| mesh.triangle_normal(t).unwrap_or(camera.toward_eye))
                 .collect(),
@@ -405,7 +405,7 @@ impl<'a> Shader<'a> {
             None
         };
         let mut n = interpolated.unwrap_or(facet);
-        let mut base = self.palette[self.kinds[t] as usize];
+        let mut base = self.base_colours[t];
         if !front {
             n = -n;
             base = [0, 1, 2].map(|k| base[k] * BACK_TINT[k]);
@@ -674,7 +674,7 @@ mod tests {
             g.kind = PatchKind::VertexBlend;
         }
         let options = RenderOptions {
-            view: DVec3::Y,
+            view_direction: DVec3::Y,
             ..small(64, 64)
         };
         let [r, g, b] = render(&mesh, &options).pixel(32, 32).unwrap();
@@ -743,7 +743,7 @@ mod tests {
             &point,
             &RenderOptions {
                 supersample: 0,
-                view: DVec3::ZERO,
+                view_direction: DVec3::ZERO,
                 ..options
             },
         );
@@ -753,7 +753,7 @@ mod tests {
     fn overlay_lines_show_in_front_and_hide_behind() {
         let mesh = shapes::cube();
         let base = RenderOptions {
-            view: DVec3::Y,
+            view_direction: DVec3::Y,
             supersample: 1,
             background: [255, 255, 255],
             ..small(100, 100)
