@@ -107,7 +107,9 @@ pub enum SolidError {
     },
     /// A polygon passes through the same point twice (the same vertex, or
     /// two vertices at exactly the same position), not consecutively.
-    #[error("polygon {polygon} is degenerate: its corners {first} and {second} are the same point")]
+    #[error(
+        "polygon {polygon} is degenerate: its corners {first} and {second} are the same point"
+    )]
     RepeatedVertex {
         /// The polygon.
         polygon: u32,
@@ -188,7 +190,9 @@ pub enum SolidError {
     },
     /// Coplanar polygons merged into something that is not a face with one
     /// outer boundary (only possible for nearly degenerate input).
-    #[error("the coplanar polygons merged with polygon {polygon} do not form a valid face: {reason}")]
+    #[error(
+        "the coplanar polygons merged with polygon {polygon} do not form a valid face: {reason}"
+    )]
     InvalidMergedFace {
         /// The lowest polygon of the face.
         polygon: u32,
@@ -261,7 +265,11 @@ impl Solid {
                 position: vertices[v],
             });
         }
-        let referenced = soup.polygons.iter().flatten().map(|&v| vertices[v as usize]);
+        let referenced = soup
+            .polygons
+            .iter()
+            .flatten()
+            .map(|&v| vertices[v as usize]);
         let bounds = BoundingBox::from_points(referenced).ok_or(SolidError::Empty)?;
         let tol = options.linear_tolerance * bounds.diagonal();
 
@@ -305,7 +313,14 @@ impl Solid {
             he = HalfEdges::build(&polygons, vertices.len())?;
         }
 
-        let groups = group_coplanar(&he, &polygons, vertices, &normals, tol, options.angular_tolerance);
+        let groups = group_coplanar(
+            &he,
+            &polygons,
+            vertices,
+            &normals,
+            tol,
+            options.angular_tolerance,
+        );
         let faces = merge_faces(&he, groups, vertices, tol)?;
         Solid::assemble(vertices, faces, warnings)
     }
@@ -392,4 +407,253 @@ fn check_polygon(
         }
     }
     Ok(normal)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shapes;
+    use glam::DVec2;
+
+    fn build(soup: &PolygonSoup) -> Result<Solid, SolidError> {
+        Solid::from_soup(soup)
+    }
+
+    fn cube() -> PolygonSoup {
+        shapes::cube(1.0)
+    }
+
+    #[test]
+    fn malformed_soups() {
+        assert_eq!(build(&PolygonSoup::new()).unwrap_err(), SolidError::Empty);
+
+        let mut s = cube();
+        s.polygons[2][1] = 8;
+        assert!(matches!(
+            build(&s).unwrap_err(),
+            SolidError::IndexOutOfRange {
+                polygon: 2,
+                index: 8,
+                vertex_count: 8
+            }
+        ));
+
+        let mut s = cube();
+        s.polygons[4].truncate(2);
+        assert!(matches!(
+            build(&s).unwrap_err(),
+            SolidError::TooFewVertices {
+                polygon: 4,
+                count: 2
+            }
+        ));
+
+        let mut s = cube();
+        s.vertices[5].y = f64::NAN;
+        assert!(matches!(
+            build(&s).unwrap_err(),
+            SolidError::NonFiniteVertex { vertex: 5, .. }
+        ));
+    }
+
+    #[test]
+    fn degenerate_polygons() {
+        // A cube whose top quad has a corner twice in a row.
+        let mut s = cube();
+        let top = s.polygons[1].clone();
+        s.polygons[1] = vec![top[0], top[1], top[1], top[2], top[3]];
+        let e = build(&s).unwrap_err();
+        assert!(
+            matches!(e, SolidError::ZeroLengthEdge { polygon: 1, .. }),
+            "{e}"
+        );
+
+        // Two vertex indices at the same position, consecutive.
+        let mut s = cube();
+        let dup = s.add_vertex(s.vertices[top[1] as usize]);
+        s.polygons[1] = vec![top[0], top[1], dup, top[2], top[3]];
+        let e = build(&s).unwrap_err();
+        assert!(
+            matches!(e, SolidError::ZeroLengthEdge { polygon: 1, a, b, length } if a == top[1] && b == dup && length == 0.0),
+            "{e}"
+        );
+
+        // A corner visited twice, not consecutively: a degenerate polygon.
+        let mut s = PolygonSoup::new();
+        for (x, y) in [(0., 0.), (2., 0.), (2., 2.), (1., 1.), (0., 2.)] {
+            s.add_vertex(DVec3::new(x, y, 0.0));
+        }
+        let again = s.add_vertex(DVec3::new(2.0, 0.0, 0.0));
+        s.add_polygon([0, 1, 2, 3, 4, again, 3]);
+        let e = build(&s).unwrap_err();
+        assert!(
+            matches!(e, SolidError::RepeatedVertex { polygon: 0, .. }),
+            "{e}"
+        );
+
+        // Collinear triangle: zero area.
+        let mut s = PolygonSoup::new();
+        s.add_polygon_points([DVec3::ZERO, DVec3::X, DVec3::X * 2.0]);
+        s.add_polygon_points([DVec3::ZERO, DVec3::X, DVec3::Y]);
+        let e = build(&s).unwrap_err();
+        assert!(
+            matches!(e, SolidError::ZeroAreaPolygon { polygon: 0, .. }),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn non_planar_quad() {
+        let mut s = cube();
+        // Lift one corner of the cube: its three quads bend.
+        let v = s.polygons[1][2];
+        s.vertices[v as usize].z += 0.01;
+        let e = build(&s).unwrap_err();
+        match e {
+            SolidError::NonPlanarPolygon {
+                deviation,
+                tolerance,
+                ..
+            } => {
+                assert!((deviation - 0.0025).abs() < 1e-5, "{deviation}");
+                assert!(tolerance < 1e-8);
+            }
+            e => panic!("{e}"),
+        }
+        assert!(build(&s).unwrap_err().to_string().contains("is not planar"));
+    }
+
+    #[test]
+    fn self_intersecting_outline() {
+        // A pentagram: planar, non-zero Newell area, crossing itself.
+        let five = shapes::regular_polygon(5, 1.0);
+        let mut s = PolygonSoup::new();
+        s.add_polygon_points([0, 2, 4, 1, 3].map(|i| five[i].extend(0.0)));
+        let e = build(&s).unwrap_err();
+        assert!(
+            matches!(e, SolidError::SelfIntersectingPolygon { polygon: 0, .. }),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn open_surface() {
+        let mut s = cube();
+        s.polygons.remove(3);
+        let e = build(&s).unwrap_err();
+        assert!(matches!(e, SolidError::OpenSurface { .. }), "{e}");
+        assert!(e
+            .to_string()
+            .starts_with("the surface is open: the edge from vertex"));
+    }
+
+    #[test]
+    fn non_manifold_edge_with_three_polygons() {
+        // A fin hanging off a cube edge.
+        let mut s = cube();
+        let (a, b) = (s.polygons[0][0], s.polygons[0][1]);
+        let tip = s.add_vertex(DVec3::new(0.5, -1.0, -1.0));
+        s.add_polygon([a, b, tip]);
+        let e = build(&s).unwrap_err();
+        assert!(
+            matches!(&e, SolidError::NonManifoldEdge { polygons, .. } if polygons.len() == 3),
+            "{e}"
+        );
+        // Two cubes sharing one edge: four polygons along it.
+        let e = build(&shapes::polycube(&[[0, 0, 0], [1, 1, 0]])).unwrap_err();
+        assert!(
+            matches!(&e, SolidError::NonManifoldEdge { polygons, .. } if polygons.len() == 4),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn inconsistent_orientation() {
+        let mut s = cube();
+        s.polygons[5].reverse();
+        let e = build(&s).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                SolidError::InconsistentOrientation {
+                    polygons: [_, _],
+                    ..
+                }
+            ),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn two_cubes_touching_at_a_vertex() {
+        // Separate vertex lists, welded where the corners coincide.
+        let mut s = cube();
+        s.append(&cube().translated(DVec3::ONE));
+        let e = build(&s).unwrap_err();
+        assert!(
+            matches!(e, SolidError::NonManifoldVertex { fans: 2, .. }),
+            "{e}"
+        );
+        // The same as a polycube.
+        let e = build(&shapes::polycube(&[[0, 0, 0], [1, 1, 1]])).unwrap_err();
+        assert!(
+            matches!(e, SolidError::NonManifoldVertex { fans: 2, .. }),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn inside_out_is_flipped_with_a_warning() {
+        let solid = build(&cube().flipped()).unwrap();
+        assert!((solid.volume() - 1.0).abs() < 1e-12);
+        assert!(matches!(
+            solid.warnings(),
+            [BuildWarning::FlippedShell { first_polygon: 0, polygons: 6, volume }] if *volume < 0.0
+        ));
+        assert!(solid.warnings()[0].to_string().contains("inside out"));
+    }
+
+    #[test]
+    fn cavity_is_not_flipped() {
+        let solid = build(&shapes::hollow_cube(3.0, 1.0)).unwrap();
+        assert!(solid.warnings().is_empty());
+        assert_eq!(solid.shell_count(), 2);
+        assert_eq!(solid.euler_characteristic(), 4);
+        assert!((solid.volume() - 26.0).abs() < 1e-12);
+        // Inside out as a whole: both shells flip.
+        let solid = build(&shapes::hollow_cube(3.0, 1.0).flipped()).unwrap();
+        assert_eq!(solid.warnings().len(), 2);
+        assert!((solid.volume() - 26.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn duplicate_vertices_are_welded_with_a_warning() {
+        // Each face with its own four corners, as some OBJ exporters write.
+        let c = cube();
+        let mut s = PolygonSoup::new();
+        for p in &c.polygons {
+            s.add_polygon_points(p.iter().map(|&i| c.vertices[i as usize]));
+        }
+        let solid = build(&s).unwrap();
+        assert_eq!(
+            solid.warnings(),
+            &[BuildWarning::WeldedVertices { count: 16 }]
+        );
+        assert_eq!(solid.vertices().len(), 8);
+    }
+
+    #[test]
+    fn tolerances_are_relative_to_size() {
+        for scale in [1e-6, 1.0, 1e6] {
+            let base: Vec<DVec2> = shapes::regular_polygon(9, scale);
+            let solid = build(&shapes::prism(&base, scale)).unwrap();
+            assert_eq!(solid.faces().len(), 11, "scale {scale}");
+        }
+        // A slightly bent quad passes with looser tolerances.
+        let mut s = cube();
+        let v = s.polygons[1][2];
+        s.vertices[v as usize].z += 1e-8;
+        assert!(build(&s).is_err());
+        assert!(Solid::from_soup_with(&s, &BuildOptions::single_precision()).is_ok());
+    }
 }

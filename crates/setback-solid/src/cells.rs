@@ -32,7 +32,11 @@ pub fn grid_cells(axes: [&[f64]; 3], filled: impl Fn([usize; 3]) -> bool) -> Pol
                     for side in 0..2 {
                         let mut neighbour = cell;
                         // wrapping_sub: below 0 becomes huge, i.e. outside.
-                        neighbour[a] = if side == 1 { cell[a] + 1 } else { cell[a].wrapping_sub(1) };
+                        neighbour[a] = if side == 1 {
+                            cell[a] + 1
+                        } else {
+                            cell[a].wrapping_sub(1)
+                        };
                         if is_filled(neighbour) {
                             continue;
                         }
@@ -49,7 +53,11 @@ pub fn grid_cells(axes: [&[f64]; 3], filled: impl Fn([usize; 3]) -> bool) -> Pol
                             p[c] += dc;
                             let id = &mut vertex_of[point_id(p)];
                             if *id == u32::MAX {
-                                *id = soup.add_vertex(DVec3::new(axes[0][p[0]], axes[1][p[1]], axes[2][p[2]]));
+                                *id = soup.add_vertex(DVec3::new(
+                                    axes[0][p[0]],
+                                    axes[1][p[1]],
+                                    axes[2][p[2]],
+                                ));
                             }
                             *id
                         });
@@ -99,7 +107,8 @@ pub fn box_union(boxes: &[BoundingBox]) -> PolygonSoup {
         c
     });
     grid_cells([&axes[0], &axes[1], &axes[2]], |c| {
-        let center = DVec3::from_array([0, 1, 2].map(|a| (axes[a][c[a]] + axes[a][c[a] + 1]) / 2.0));
+        let center =
+            DVec3::from_array([0, 1, 2].map(|a| (axes[a][c[a]] + axes[a][c[a] + 1]) / 2.0));
         boxes.iter().any(|b| b.contains(center))
     })
 }

@@ -75,6 +75,9 @@ impl HalfEdges {
         self.twin[self.prev[h as usize] as usize]
     }
 
+    /// Pairs half-edges into twins. Of several defects, the first (in
+    /// order of vertex pair) of the most telling kind is reported: a
+    /// non-manifold edge, else an open edge, else an orientation conflict.
     fn link_twins(&mut self) -> Result<(), SolidError> {
         // Sort half-edges by their unordered vertex pair: equal pairs are adjacent.
         let key = |h: usize| {
@@ -83,32 +86,34 @@ impl HalfEdges {
         };
         let mut order: Vec<(u64, u32)> = (0..self.len()).map(|h| (key(h), h as u32)).collect();
         order.sort_unstable();
+        let (mut open, mut misoriented) = (None, None);
         for group in order.chunk_by(|x, y| x.0 == y.0) {
             let h = group[0].1;
             let (a, b) = (self.origin[h as usize], self.target(h));
             match group {
                 [_] => {
-                    return Err(SolidError::OpenSurface {
+                    open.get_or_insert(SolidError::OpenSurface {
                         a,
                         b,
                         polygon: self.polygon[h as usize],
-                    })
+                    });
+                }
+                [_, (_, g)] if self.origin[*g as usize] == a => {
+                    misoriented.get_or_insert(SolidError::InconsistentOrientation {
+                        a,
+                        b,
+                        polygons: [self.polygon[h as usize], self.polygon[*g as usize]],
+                    });
                 }
                 [_, (_, g)] => {
-                    let g = *g;
-                    if self.origin[g as usize] == a {
-                        return Err(SolidError::InconsistentOrientation {
-                            a,
-                            b,
-                            polygons: [self.polygon[h as usize], self.polygon[g as usize]],
-                        });
-                    }
-                    self.twin[h as usize] = g;
-                    self.twin[g as usize] = h;
+                    self.twin[h as usize] = *g;
+                    self.twin[*g as usize] = h;
                 }
                 _ => {
-                    let mut polygons: Vec<u32> =
-                        group.iter().map(|&(_, h)| self.polygon[h as usize]).collect();
+                    let mut polygons: Vec<u32> = group
+                        .iter()
+                        .map(|&(_, h)| self.polygon[h as usize])
+                        .collect();
                     polygons.sort_unstable();
                     return Err(SolidError::NonManifoldEdge {
                         a: a.min(b),
@@ -118,7 +123,10 @@ impl HalfEdges {
                 }
             }
         }
-        Ok(())
+        match open.or(misoriented) {
+            Some(e) => Err(e),
+            None => Ok(()),
+        }
     }
 
     /// Fails on the lowest vertex whose polygons form more than one fan
@@ -209,7 +217,10 @@ mod tests {
     fn topology_errors() {
         let mut open = tetra();
         open.pop();
-        assert!(matches!(HalfEdges::build(&open, 4), Err(SolidError::OpenSurface { .. })));
+        assert!(matches!(
+            HalfEdges::build(&open, 4),
+            Err(SolidError::OpenSurface { .. })
+        ));
 
         let mut flipped = tetra();
         flipped[3].reverse();
@@ -229,9 +240,11 @@ mod tests {
 
         // Two tetrahedra sharing only vertex 3.
         let mut two = tetra();
-        two.extend(tetra().iter().map(|p| {
-            p.iter().map(|&v| if v == 3 { 3 } else { v + 4 }).collect()
-        }));
+        two.extend(
+            tetra()
+                .iter()
+                .map(|p| p.iter().map(|&v| if v == 3 { 3 } else { v + 4 }).collect()),
+        );
         assert!(matches!(
             HalfEdges::build(&two, 7),
             Err(SolidError::NonManifoldVertex { vertex: 3, fans: 2 })

@@ -20,7 +20,9 @@ use std::collections::HashSet;
 /// assert_eq!(Solid::from_soup(&hull).unwrap().faces().len(), 6);
 /// ```
 pub fn convex_hull(points: &[DVec3]) -> Option<PolygonSoup> {
-    let scale = points.iter().fold(0.0f64, |m, p| m.max(p.abs().max_element()));
+    let scale = points
+        .iter()
+        .fold(0.0f64, |m, p| m.max(p.abs().max_element()));
     let eps = 1e-12 * scale.max(f64::MIN_POSITIVE);
     let [a, b, c, d] = initial_tetrahedron(points, eps)?;
     let mut faces: Vec<[usize; 3]> = vec![[a, b, c], [a, c, d], [a, d, b], [b, d, c]];

@@ -29,15 +29,15 @@
 //! ```
 //!
 //! Modules, one concept each:
-//! - [`soup`]: [`PolygonSoup`], what readers return and generators make;
-//! - [`read`]: [`read_path`], [`read_bytes`], [`Format`], [`ReadError`];
-//!   the formats in [`obj`], [`off`] and [`stl`], each with its writer;
-//! - [`build`]: [`Solid::from_soup`] with [`BuildOptions`], [`SolidError`]
+//! - [`soup`] has [`PolygonSoup`], what readers return and generators make;
+//! - [`read`] has [`read_path`], [`read_bytes`], [`Format`] and [`ReadError`];
+//!   the formats are in [`obj`], [`off`] and [`stl`], each with its writer;
+//! - [`build`] has [`Solid::from_soup`] with [`BuildOptions`], [`SolidError`]
 //!   and [`BuildWarning`];
-//! - [`solid`]: [`Solid`] and its [`Face`]s, [`Edge`]s, [`VertexRing`]s and
-//!   [`VertexStar`]s;
-//! - [`shapes`]: test solids;
-//! - [`bbox`]: [`BoundingBox`].
+//! - [`solid`] has [`Solid`] and its [`Face`]s, [`Edge`]s, [`VertexRing`]s
+//!   and [`VertexStar`]s;
+//! - [`shapes`] has the test solids;
+//! - [`bbox`] has [`BoundingBox`].
 
 pub mod bbox;
 pub mod build;

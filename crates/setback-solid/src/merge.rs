@@ -42,7 +42,10 @@ pub(crate) fn group_coplanar(
         let face = faces.len() as u32;
         let n = normals[seed];
         let corners = &polygons[seed];
-        let offset = corners.iter().map(|&v| n.dot(vertices[v as usize])).sum::<f64>()
+        let offset = corners
+            .iter()
+            .map(|&v| n.dot(vertices[v as usize]))
+            .sum::<f64>()
             / corners.len() as f64;
         let coplanar = |q: usize| {
             let m = normals[q];
@@ -154,21 +157,34 @@ fn shape_face(
     let points = |l: &[u32]| l.iter().map(|&v| vertices[v as usize]).collect::<Vec<_>>();
     let areas: Vec<DVec3> = loops.iter().map(|l| newell(&points(l))).collect();
     let normal = areas.iter().sum::<DVec3>().normalize_or_zero();
-    let outer: Vec<usize> = (0..loops.len()).filter(|&i| areas[i].dot(normal) > 0.0).collect();
+    let outer: Vec<usize> = (0..loops.len())
+        .filter(|&i| areas[i].dot(normal) > 0.0)
+        .collect();
     if outer.len() != 1 {
         return Err(SolidError::InvalidMergedFace {
             polygon: polygons[0],
-            reason: format!("{} of its {} boundary loops run counter-clockwise, not 1", outer.len(), loops.len()),
+            reason: format!(
+                "{} of its {} boundary loops run counter-clockwise, not 1",
+                outer.len(),
+                loops.len()
+            ),
         });
     }
     let mut ordered = vec![loops[outer[0]].clone()];
-    ordered.extend((0..loops.len()).filter(|&i| i != outer[0]).map(|i| loops[i].clone()));
+    ordered.extend(
+        (0..loops.len())
+            .filter(|&i| i != outer[0])
+            .map(|i| loops[i].clone()),
+    );
 
     for l in &mut ordered {
         let straight = |k: usize| {
             let n = l.len();
             let v = l[k] as usize;
-            let (a, b) = (vertices[l[(k + n - 1) % n] as usize], vertices[l[(k + 1) % n] as usize]);
+            let (a, b) = (
+                vertices[l[(k + n - 1) % n] as usize],
+                vertices[l[(k + 1) % n] as usize],
+            );
             let p = vertices[v];
             degree[v] == 2
                 && (b - a).cross(p - a).length() <= linear_tol * (b - a).length()

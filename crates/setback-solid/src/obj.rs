@@ -155,7 +155,11 @@ fn vertex_reference(token: &str, line: usize) -> Result<i64, ReadError> {
         token: excerpt(token),
     };
     let mut parts = token.split('/');
-    let vertex = parts.next().unwrap_or("").parse::<i64>().map_err(|_| invalid())?;
+    let vertex = parts
+        .next()
+        .unwrap_or("")
+        .parse::<i64>()
+        .map_err(|_| invalid())?;
     let mut others = 0;
     for part in parts {
         others += 1;
@@ -187,6 +191,9 @@ impl PolygonSoup {
 
 #[cfg(test)]
 mod tests {
+    /// An input and a check of the error it must give.
+    type Case = (String, fn(&ReadError) -> bool);
+
     use super::*;
     use glam::DVec3;
 
@@ -241,16 +248,32 @@ mod tests {
 
     #[test]
     fn hostile_inputs() {
-        let cases: Vec<(String, fn(&ReadError) -> bool)> = vec![
+        let cases: Vec<Case> = vec![
             (String::new(), |e| matches!(e, ReadError::Empty)),
             (" \n\t\n".into(), |e| matches!(e, ReadError::Empty)),
             (TRIANGLE.into(), |e| matches!(e, ReadError::NoPolygons)),
-            (format!("{TRIANGLE}f 1 2 0\n"), |e| matches!(e, ReadError::ZeroIndex { line: 4 })),
+            (format!("{TRIANGLE}f 1 2 0\n"), |e| {
+                matches!(e, ReadError::ZeroIndex { line: 4 })
+            }),
             (format!("{TRIANGLE}f 1 2 4\n"), |e| {
-                matches!(e, ReadError::IndexOutOfRange { line: 4, index: 4, vertex_count: 3 })
+                matches!(
+                    e,
+                    ReadError::IndexOutOfRange {
+                        line: 4,
+                        index: 4,
+                        vertex_count: 3
+                    }
+                )
             }),
             (format!("{TRIANGLE}f -1 -2 -4\n"), |e| {
-                matches!(e, ReadError::IndexOutOfRange { line: 4, index: -4, .. })
+                matches!(
+                    e,
+                    ReadError::IndexOutOfRange {
+                        line: 4,
+                        index: -4,
+                        ..
+                    }
+                )
             }),
             (format!("{TRIANGLE}f 1 2 99999999999999\n"), |e| {
                 matches!(e, ReadError::IndexOutOfRange { line: 4, .. })
@@ -258,20 +281,48 @@ mod tests {
             (format!("{TRIANGLE}f 1 2 99999999999999999999999\n"), |e| {
                 matches!(e, ReadError::InvalidIndex { line: 4, .. })
             }),
-            (format!("{TRIANGLE}f 1 2 x\n"), |e| matches!(e, ReadError::InvalidIndex { line: 4, .. })),
-            (format!("{TRIANGLE}f 1 2 3/a\n"), |e| matches!(e, ReadError::InvalidIndex { line: 4, .. })),
-            (format!("{TRIANGLE}f 1 2 3/1/1/1\n"), |e| matches!(e, ReadError::InvalidIndex { line: 4, .. })),
-            (format!("{TRIANGLE}f 1 2\n"), |e| matches!(e, ReadError::TooFewVertices { line: 4, count: 2 })),
-            (format!("{TRIANGLE}f\n"), |e| matches!(e, ReadError::TooFewVertices { line: 4, count: 0 })),
-            ("v 0 0 nan\n".into(), |e| matches!(e, ReadError::NonFiniteCoordinate { line: 1, .. })),
-            ("\nv 0 inf 0\n".into(), |e| matches!(e, ReadError::NonFiniteCoordinate { line: 2, .. })),
-            ("v 1e400 0 0\n".into(), |e| matches!(e, ReadError::NonFiniteCoordinate { line: 1, .. })),
-            ("v 0 0 zero\n".into(), |e| matches!(e, ReadError::InvalidNumber { line: 1, .. })),
-            ("v 0 0 0 w\n".into(), |e| matches!(e, ReadError::InvalidNumber { line: 1, .. })),
-            ("v 0 0\n".into(), |e| {
-                matches!(e, ReadError::Missing { line: 1, what: "z coordinate" })
+            (format!("{TRIANGLE}f 1 2 x\n"), |e| {
+                matches!(e, ReadError::InvalidIndex { line: 4, .. })
             }),
-            ("v 0 \\\n 0 \\\n nan\n".into(), |e| matches!(e, ReadError::NonFiniteCoordinate { line: 1, .. })),
+            (format!("{TRIANGLE}f 1 2 3/a\n"), |e| {
+                matches!(e, ReadError::InvalidIndex { line: 4, .. })
+            }),
+            (format!("{TRIANGLE}f 1 2 3/1/1/1\n"), |e| {
+                matches!(e, ReadError::InvalidIndex { line: 4, .. })
+            }),
+            (format!("{TRIANGLE}f 1 2\n"), |e| {
+                matches!(e, ReadError::TooFewVertices { line: 4, count: 2 })
+            }),
+            (format!("{TRIANGLE}f\n"), |e| {
+                matches!(e, ReadError::TooFewVertices { line: 4, count: 0 })
+            }),
+            ("v 0 0 nan\n".into(), |e| {
+                matches!(e, ReadError::NonFiniteCoordinate { line: 1, .. })
+            }),
+            ("\nv 0 inf 0\n".into(), |e| {
+                matches!(e, ReadError::NonFiniteCoordinate { line: 2, .. })
+            }),
+            ("v 1e400 0 0\n".into(), |e| {
+                matches!(e, ReadError::NonFiniteCoordinate { line: 1, .. })
+            }),
+            ("v 0 0 zero\n".into(), |e| {
+                matches!(e, ReadError::InvalidNumber { line: 1, .. })
+            }),
+            ("v 0 0 0 w\n".into(), |e| {
+                matches!(e, ReadError::InvalidNumber { line: 1, .. })
+            }),
+            ("v 0 0\n".into(), |e| {
+                matches!(
+                    e,
+                    ReadError::Missing {
+                        line: 1,
+                        what: "z coordinate"
+                    }
+                )
+            }),
+            ("v 0 \\\n 0 \\\n nan\n".into(), |e| {
+                matches!(e, ReadError::NonFiniteCoordinate { line: 1, .. })
+            }),
         ];
         for (text, expected) in cases {
             let e = read_str(&text).unwrap_err();
@@ -282,6 +333,9 @@ mod tests {
     #[test]
     fn error_messages_say_where() {
         let e = read_str(&format!("{TRIANGLE}f 1 2 4\n")).unwrap_err();
-        assert_eq!(e.to_string(), "line 4: vertex index 4 is out of range (3 vertices)");
+        assert_eq!(
+            e.to_string(),
+            "line 4: vertex index 4 is out of range (3 vertices)"
+        );
     }
 }

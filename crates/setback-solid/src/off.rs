@@ -86,7 +86,8 @@ pub fn read(bytes: &[u8]) -> Result<PolygonSoup, ReadError> {
     let mut soup = PolygonSoup::new();
     soup.vertices.reserve(vertex_lines.len());
     for (n, line) in vertex_lines {
-        soup.vertices.push(text::point(&mut line.split_ascii_whitespace(), *n)?);
+        soup.vertices
+            .push(text::point(&mut line.split_ascii_whitespace(), *n)?);
     }
     for (n, line) in &rest[..face_count as usize] {
         soup.polygons.push(face(line, *n, soup.vertices.len())?);
@@ -188,6 +189,9 @@ impl PolygonSoup {
 
 #[cfg(test)]
 mod tests {
+    /// An input and a check of the error it must give.
+    type Case = (String, fn(&ReadError) -> bool);
+
     use super::*;
     use glam::DVec3;
 
@@ -209,7 +213,14 @@ mod tests {
     #[test]
     fn header_forms_comments_and_colours() {
         let body = "0 0 0\n1 0 0\n0 1 0 # comment\n\n3 0 1 2 0.5 0.5 0.5 1\n";
-        for head in ["OFF\n3 1 0\n", "OFF 3 1 0\n", "# c\nOFF\n# c\n3 1\n", "3 1 0\n", "COFF\n3 1 0\n", "off 3 1 3\n"] {
+        for head in [
+            "OFF\n3 1 0\n",
+            "OFF 3 1 0\n",
+            "# c\nOFF\n# c\n3 1\n",
+            "3 1 0\n",
+            "COFF\n3 1 0\n",
+            "off 3 1 3\n",
+        ] {
             let soup = read_str(&format!("{head}{body}")).unwrap();
             assert_eq!(soup.vertices[2], DVec3::Y, "{head:?}");
             assert_eq!(soup.polygons, vec![vec![0, 1, 2]], "{head:?}");
@@ -218,37 +229,100 @@ mod tests {
 
     #[test]
     fn hostile_inputs() {
-        let cases: Vec<(String, fn(&ReadError) -> bool)> = vec![
+        let cases: Vec<Case> = vec![
             (String::new(), |e| matches!(e, ReadError::Empty)),
-            ("# only a comment\n".into(), |e| matches!(e, ReadError::Empty)),
-            ("OFF\n".into(), |e| matches!(e, ReadError::Missing { line: 1, .. })),
-            ("OFF\n3\n".into(), |e| matches!(e, ReadError::Missing { line: 2, what: "face count" })),
-            ("OFF\n3 -1 0\n".into(), |e| matches!(e, ReadError::InvalidCount { line: 2, .. })),
-            ("PLY\n3 1 0\n".into(), |e| matches!(e, ReadError::MissingHeader { line: 1, .. })),
-            ("4OFF\n3 1 0\n".into(), |e| matches!(e, ReadError::UnsupportedVariant { line: 1, .. })),
-            ("nOFF\n3\n3 1 0\n".into(), |e| matches!(e, ReadError::UnsupportedVariant { .. })),
-            ("OFF BINARY\n".into(), |e| matches!(e, ReadError::UnsupportedVariant { .. })),
+            ("# only a comment\n".into(), |e| {
+                matches!(e, ReadError::Empty)
+            }),
+            ("OFF\n".into(), |e| {
+                matches!(e, ReadError::Missing { line: 1, .. })
+            }),
+            ("OFF\n3\n".into(), |e| {
+                matches!(
+                    e,
+                    ReadError::Missing {
+                        line: 2,
+                        what: "face count"
+                    }
+                )
+            }),
+            ("OFF\n3 -1 0\n".into(), |e| {
+                matches!(e, ReadError::InvalidCount { line: 2, .. })
+            }),
+            ("PLY\n3 1 0\n".into(), |e| {
+                matches!(e, ReadError::MissingHeader { line: 1, .. })
+            }),
+            ("4OFF\n3 1 0\n".into(), |e| {
+                matches!(e, ReadError::UnsupportedVariant { line: 1, .. })
+            }),
+            ("nOFF\n3\n3 1 0\n".into(), |e| {
+                matches!(e, ReadError::UnsupportedVariant { .. })
+            }),
+            ("OFF BINARY\n".into(), |e| {
+                matches!(e, ReadError::UnsupportedVariant { .. })
+            }),
             ("OFF\n1000000000 1 0\n0 0 0\n".into(), |e| {
-                matches!(e, ReadError::CountExceedsFile { line: 2, what: "vertices", declared: 1000000000, available: 1 })
+                matches!(
+                    e,
+                    ReadError::CountExceedsFile {
+                        line: 2,
+                        what: "vertices",
+                        declared: 1000000000,
+                        available: 1
+                    }
+                )
             }),
-            ("OFF\n3 1000000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n".into(), |e| {
-                matches!(e, ReadError::CountExceedsFile { what: "faces", available: 1, .. })
+            (
+                "OFF\n3 1000000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n".into(),
+                |e| {
+                    matches!(
+                        e,
+                        ReadError::CountExceedsFile {
+                            what: "faces",
+                            available: 1,
+                            ..
+                        }
+                    )
+                },
+            ),
+            ("OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n".into(), |e| {
+                matches!(e, ReadError::NoPolygons)
             }),
-            ("OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n".into(), |e| matches!(e, ReadError::NoPolygons)),
             ("OFF\n3 1 0\n0 0 0\n1 0 nan\n0 1 0\n3 0 1 2\n".into(), |e| {
                 matches!(e, ReadError::NonFiniteCoordinate { line: 4, .. })
             }),
-            ("OFF\n3 1 0\n0 0 0\n1 0 1e400\n0 1 0\n3 0 1 2\n".into(), |e| {
-                matches!(e, ReadError::NonFiniteCoordinate { line: 4, .. })
-            }),
+            (
+                "OFF\n3 1 0\n0 0 0\n1 0 1e400\n0 1 0\n3 0 1 2\n".into(),
+                |e| matches!(e, ReadError::NonFiniteCoordinate { line: 4, .. }),
+            ),
             ("OFF\n3 1 0\n0 0 0\n1 0\n0 1 0\n3 0 1 2\n".into(), |e| {
-                matches!(e, ReadError::Missing { line: 4, what: "z coordinate" })
+                matches!(
+                    e,
+                    ReadError::Missing {
+                        line: 4,
+                        what: "z coordinate"
+                    }
+                )
             }),
             ("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n".into(), |e| {
-                matches!(e, ReadError::IndexOutOfRange { line: 6, index: 3, vertex_count: 3 })
+                matches!(
+                    e,
+                    ReadError::IndexOutOfRange {
+                        line: 6,
+                        index: 3,
+                        vertex_count: 3
+                    }
+                )
             }),
             ("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n".into(), |e| {
-                matches!(e, ReadError::IndexOutOfRange { line: 6, index: -1, .. })
+                matches!(
+                    e,
+                    ReadError::IndexOutOfRange {
+                        line: 6,
+                        index: -1,
+                        ..
+                    }
+                )
             }),
             ("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1.5 2\n".into(), |e| {
                 matches!(e, ReadError::InvalidIndex { line: 6, .. })
@@ -256,9 +330,18 @@ mod tests {
             ("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n".into(), |e| {
                 matches!(e, ReadError::TooFewVertices { line: 6, count: 2 })
             }),
-            ("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n4000000000 0 1 2\n".into(), |e| {
-                matches!(e, ReadError::Missing { line: 6, what: "vertex index" })
-            }),
+            (
+                "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n4000000000 0 1 2\n".into(),
+                |e| {
+                    matches!(
+                        e,
+                        ReadError::Missing {
+                            line: 6,
+                            what: "vertex index"
+                        }
+                    )
+                },
+            ),
         ];
         for (text, expected) in cases {
             let e = read_str(&text).unwrap_err();

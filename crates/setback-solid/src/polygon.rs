@@ -159,19 +159,21 @@ pub(crate) fn triangulate(points: &[DVec3]) -> Vec<[usize; 3]> {
 
 /// Whether `p` lies in the closed counter-clockwise triangle `abc`.
 fn inside_triangle(p: DVec2, a: DVec2, b: DVec2, c: DVec2) -> bool {
-    (b - a).perp_dot(p - a) >= 0.0 && (c - b).perp_dot(p - b) >= 0.0 && (a - c).perp_dot(p - c) >= 0.0
+    (b - a).perp_dot(p - a) >= 0.0
+        && (c - b).perp_dot(p - b) >= 0.0
+        && (a - c).perp_dot(p - c) >= 0.0
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-/// Twice the signed area of a 2D polygon (positive when counter-clockwise).
-fn signed_area2(points: &[DVec2]) -> f64 {
-    (0..points.len())
-        .map(|i| points[i].perp_dot(points[(i + 1) % points.len()]))
-        .sum()
-}
+    /// Twice the signed area of a 2D polygon (positive when counter-clockwise).
+    fn signed_area2(points: &[DVec2]) -> f64 {
+        (0..points.len())
+            .map(|i| points[i].perp_dot(points[(i + 1) % points.len()]))
+            .sum()
+    }
 
     fn square() -> Vec<DVec3> {
         vec![DVec3::ZERO, DVec3::X, DVec3::new(1.0, 1.0, 0.0), DVec3::Y]
@@ -205,9 +207,15 @@ fn signed_area2(points: &[DVec2]) -> f64 {
     #[test]
     fn self_intersections() {
         let p = |v: &[(f64, f64)]| v.iter().map(|&(x, y)| DVec2::new(x, y)).collect::<Vec<_>>();
-        assert_eq!(self_intersection(&p(&[(0., 0.), (1., 0.), (1., 1.), (0., 1.)]), 1e-12), None);
+        assert_eq!(
+            self_intersection(&p(&[(0., 0.), (1., 0.), (1., 1.), (0., 1.)]), 1e-12),
+            None
+        );
         // Bow tie: edges 0 and 2 cross.
-        assert_eq!(self_intersection(&p(&[(0., 0.), (1., 1.), (1., 0.), (0., 1.)]), 1e-12), Some((0, 2)));
+        assert_eq!(
+            self_intersection(&p(&[(0., 0.), (1., 1.), (1., 0.), (0., 1.)]), 1e-12),
+            Some((0, 2))
+        );
         // Spike folding back.
         assert!(self_intersection(&p(&[(0., 0.), (2., 0.), (1., 0.), (1., 1.)]), 1e-12).is_some());
         // A corner touching another edge.
@@ -235,7 +243,11 @@ fn signed_area2(points: &[DVec2]) -> f64 {
                 .map(|&[a, b, c]| (rotated[b] - rotated[a]).cross(rotated[c] - rotated[a]).z / 2.0)
                 .sum();
             assert!((area - 3.0).abs() < 1e-12);
-            assert!(t.iter().all(|&[a, b, c]| (rotated[b] - rotated[a]).cross(rotated[c] - rotated[a]).z > 0.0));
+            assert!(t
+                .iter()
+                .all(
+                    |&[a, b, c]| (rotated[b] - rotated[a]).cross(rotated[c] - rotated[a]).z > 0.0
+                ));
         }
     }
 }

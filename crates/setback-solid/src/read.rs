@@ -184,7 +184,9 @@ pub enum ReadError {
         token: String,
     },
     /// A header declares more elements than the rest of the file has lines for.
-    #[error("line {line}: the header declares {declared} {what} but only {available} lines follow")]
+    #[error(
+        "line {line}: the header declares {declared} {what} but only {available} lines follow"
+    )]
     CountExceedsFile {
         /// 1-based line of the header.
         line: usize,

@@ -10,7 +10,9 @@ use crate::{BoundingBox, PolygonSoup};
 use glam::{DVec2, DVec3};
 use std::f64::consts::TAU;
 
-pub use crate::cells::{box_union, grid_cells, menger_sponge, plate_with_post, polycube, three_beam};
+pub use crate::cells::{
+    box_union, grid_cells, menger_sponge, plate_with_post, polycube, three_beam,
+};
 pub use crate::hull::{convex_hull, random_convex_polytope};
 
 /// The axis-aligned box from `min` to `max`: 8 vertices, 6 quads.
@@ -70,7 +72,10 @@ pub fn pyramid(base: &[DVec2], apex: DVec3) -> PolygonSoup {
 /// A pyramid over the regular `sides`-gon of circumradius `radius` centred
 /// at the origin (`sides >= 3`), apex at height `height` above the centre.
 pub fn regular_pyramid(sides: usize, radius: f64, height: f64) -> PolygonSoup {
-    pyramid(&regular_polygon(sides, radius), DVec3::new(0.0, 0.0, height))
+    pyramid(
+        &regular_polygon(sides, radius),
+        DVec3::new(0.0, 0.0, height),
+    )
 }
 
 /// The regular `n`-gon of circumradius `radius` around the origin, counter-
@@ -175,7 +180,10 @@ mod tests {
     #[test]
     fn plus_profile_is_counter_clockwise() {
         let soup = plus_prism(2.0, 1.0, 1.0);
-        let top: Vec<DVec3> = soup.polygons[1].iter().map(|&i| soup.vertices[i as usize]).collect();
+        let top: Vec<DVec3> = soup.polygons[1]
+            .iter()
+            .map(|&i| soup.vertices[i as usize])
+            .collect();
         let n = crate::polygon::newell(&top);
         // Area of a plus: 2 * (4 * 1) - 1 = 7; Newell length is twice that.
         assert!((n.z - 14.0).abs() < 1e-12, "{n}");

@@ -111,7 +111,10 @@ pub(crate) fn inside_out(shells: &[Shell], polygons: &[Vec<u32>], vertices: &[DV
                         && other.bounds.contains(shell.bounds.max)
                         && winding_number(
                             point,
-                            other.polygons.iter().map(|&p| polygons[p as usize].as_slice()),
+                            other
+                                .polygons
+                                .iter()
+                                .map(|&p| polygons[p as usize].as_slice()),
                             vertices,
                         )
                         .abs()
@@ -137,7 +140,11 @@ mod tests {
         assert!((winding_number(DVec3::ONE, polys(), &cube.vertices) - 1.0).abs() < 1e-12);
         assert!(winding_number(DVec3::splat(5.0), polys(), &cube.vertices).abs() < 1e-12);
         let flipped = cube.clone().flipped();
-        let w = winding_number(DVec3::ONE, flipped.polygons.iter().map(Vec::as_slice), &cube.vertices);
+        let w = winding_number(
+            DVec3::ONE,
+            flipped.polygons.iter().map(Vec::as_slice),
+            &cube.vertices,
+        );
         assert!((w + 1.0).abs() < 1e-12);
     }
 
@@ -148,6 +155,9 @@ mod tests {
         soup.append(&shapes::cuboid(DVec3::splat(5.0), DVec3::splat(6.0)).flipped());
         let shell_of: Vec<u32> = (0..18).map(|p| p / 6).collect();
         let shells = Shell::collect(&shell_of, 3, &soup.polygons, &soup.vertices);
-        assert_eq!(inside_out(&shells, &soup.polygons, &soup.vertices), vec![false, false, true]);
+        assert_eq!(
+            inside_out(&shells, &soup.polygons, &soup.vertices),
+            vec![false, false, true]
+        );
     }
 }

@@ -160,8 +160,12 @@ impl Solid {
                     .iter()
                     .map(|l| l.iter().map(|&v| new_id[v as usize]).collect())
                     .collect();
-                let corners = loops.iter().flatten().map(|&v| f.normal.dot(vertices[v as usize]));
-                let offset = corners.sum::<f64>() / loops.iter().map(Vec::len).sum::<usize>() as f64;
+                let corners = loops
+                    .iter()
+                    .flatten()
+                    .map(|&v| f.normal.dot(vertices[v as usize]));
+                let offset =
+                    corners.sum::<f64>() / loops.iter().map(Vec::len).sum::<usize>() as f64;
                 Face {
                     normal: f.normal,
                     offset,
@@ -180,7 +184,10 @@ impl Solid {
             for (l, lp) in face.loops.iter().enumerate() {
                 for k in 0..lp.len() {
                     let key = (lp[k], lp[(k + 1) % lp.len()]);
-                    if corner_of.insert(key, (f as u32, l as u32, k as u32)).is_some() {
+                    if corner_of
+                        .insert(key, (f as u32, l as u32, k as u32))
+                        .is_some()
+                    {
                         return Err(broken(f, "an edge is traversed twice after merging"));
                     }
                 }
@@ -387,13 +394,19 @@ impl Solid {
     /// Area of face `f` (holes subtracted).
     pub fn face_area(&self, f: u32) -> f64 {
         let face = &self.faces[f as usize];
-        let twice: DVec3 = face.loops.iter().map(|l| newell(&self.loop_points(l))).sum();
+        let twice: DVec3 = face
+            .loops
+            .iter()
+            .map(|l| newell(&self.loop_points(l)))
+            .sum();
         twice.dot(face.normal) / 2.0
     }
 
     /// Total surface area.
     pub fn surface_area(&self) -> f64 {
-        (0..self.faces.len() as u32).map(|f| self.face_area(f)).sum()
+        (0..self.faces.len() as u32)
+            .map(|f| self.face_area(f))
+            .sum()
     }
 
     /// Enclosed volume (cavities subtracted), by the divergence theorem.
@@ -435,13 +448,330 @@ fn shells_of_faces(face_count: usize, edges: &[Edge]) -> (Vec<u32>, usize) {
     let mut id = vec![u32::MAX; face_count];
     let mut shell = vec![0; face_count];
     let mut count = 0;
-    for f in 0..face_count {
+    for (f, shell) in shell.iter_mut().enumerate() {
         let root = find(&mut parent, f as u32) as usize;
         if id[root] == u32::MAX {
             id[root] = count;
             count += 1;
         }
-        shell[f] = id[root];
+        *shell = id[root];
     }
     (shell, count as usize)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{shapes, PolygonSoup};
+    use glam::DVec2;
+    use std::f64::consts::FRAC_PI_2;
+
+    fn build(soup: &PolygonSoup) -> Solid {
+        Solid::from_soup(soup).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    fn counts(s: &Solid) -> (usize, usize, usize) {
+        (s.vertices().len(), s.edges().len(), s.faces().len())
+    }
+
+    /// Euler characteristic of the soup itself (every polygon a disk).
+    fn soup_euler(soup: &PolygonSoup) -> i64 {
+        let mut edges = std::collections::HashSet::new();
+        for p in &soup.polygons {
+            for k in 0..p.len() {
+                let (a, b) = (p[k], p[(k + 1) % p.len()]);
+                edges.insert((a.min(b), a.max(b)));
+            }
+        }
+        let used: std::collections::HashSet<u32> =
+            soup.polygons.iter().flatten().copied().collect();
+        used.len() as i64 - edges.len() as i64 + soup.polygons.len() as i64
+    }
+
+    /// Checks every structural promise of a solid.
+    fn check_invariants(s: &Solid) {
+        let tol = 1e-9 * s.bounding_box().diagonal();
+        let loop_has = |f: u32, a: u32, b: u32| {
+            s.faces[f as usize]
+                .loops
+                .iter()
+                .any(|l| (0..l.len()).any(|k| l[k] == a && l[(k + 1) % l.len()] == b))
+        };
+        for (f, face) in s.faces().iter().enumerate() {
+            assert!((face.normal.length() - 1.0).abs() < 1e-12);
+            for &v in face.loops.iter().flatten() {
+                assert!((face.normal.dot(s.vertices[v as usize]) - face.offset).abs() <= tol);
+            }
+            for (i, l) in face.loops.iter().enumerate() {
+                let pts: Vec<DVec3> = l.iter().map(|&v| s.vertices[v as usize]).collect();
+                let a = newell(&pts).dot(face.normal);
+                assert!(if i == 0 { a > 0.0 } else { a < 0.0 }, "face {f} loop {i}");
+            }
+            assert!(s.face_area(f as u32) > 0.0);
+        }
+        for e in s.edges() {
+            assert!(loop_has(e.faces[0], e.a, e.b) && loop_has(e.faces[1], e.b, e.a));
+            assert!(e.dihedral > 0.0 && e.dihedral < TAU && (e.dihedral - PI).abs() > 1e-6);
+            assert_eq!(e.convex, e.dihedral < PI);
+            assert_eq!(s.edge_between(e.b, e.a), s.edge_between(e.a, e.b));
+        }
+        let mut corners = 0;
+        for v in 0..s.vertices().len() as u32 {
+            let ring = s.ring(v);
+            let n = ring.edges.len();
+            assert!(n >= 3, "vertex {v} has {n} edges");
+            assert_eq!(ring.faces.len(), n);
+            corners += n;
+            let star = s.vertex_star(v);
+            for i in 0..n {
+                let (e0, e1) = (star.edges[i], star.edges[(i + 1) % n]);
+                // Face i lies between edges i and i + 1: its loop leaves v
+                // along edge i and arrives along edge i + 1.
+                assert!(loop_has(ring.faces[i], v, e0.other));
+                assert!(loop_has(ring.faces[i], e1.other, v));
+                assert!(star.faces[i].corner_angle > 0.0 && star.faces[i].corner_angle < TAU);
+            }
+        }
+        assert_eq!(
+            corners,
+            s.faces()
+                .iter()
+                .flat_map(|f| &f.loops)
+                .map(Vec::len)
+                .sum::<usize>()
+        );
+        assert_eq!(s.euler_characteristic() % 2, 0);
+    }
+
+    #[test]
+    fn cube() {
+        let s = build(&shapes::cube(1.0));
+        check_invariants(&s);
+        assert_eq!(counts(&s), (8, 12, 6));
+        assert!(s
+            .edges()
+            .iter()
+            .all(|e| e.convex && (e.dihedral - FRAC_PI_2).abs() < 1e-12));
+        assert_eq!(
+            (s.euler_characteristic(), s.genus(), s.shell_count()),
+            (2, 0, 1)
+        );
+        assert!((s.volume() - 1.0).abs() < 1e-12 && (s.surface_area() - 6.0).abs() < 1e-12);
+        for v in 0..8 {
+            let star = s.vertex_star(v);
+            assert_eq!(star.edges.len(), 3);
+            // Counter-clockwise seen from outside (from the corner's outward diagonal).
+            let out = star.position - DVec3::splat(0.5);
+            for i in 0..3 {
+                let (d0, d1) = (star.edges[i].direction, star.edges[(i + 1) % 3].direction);
+                assert!(d0.cross(d1).dot(out) > 0.0);
+                assert!((star.faces[i].corner_angle - FRAC_PI_2).abs() < 1e-12);
+            }
+        }
+        let b = s.bounding_box();
+        assert_eq!((b.min, b.max), (DVec3::ZERO, DVec3::ONE));
+    }
+
+    #[test]
+    fn triangulated_cube_from_stl_merges_to_six_faces() {
+        for bytes in [
+            shapes::cube(1.0).to_stl_binary(),
+            shapes::cube(1.0).to_stl_ascii().into_bytes(),
+        ] {
+            let soup = crate::stl::read(&bytes).unwrap();
+            assert_eq!(soup.polygons.len(), 12);
+            let s = build(&soup);
+            check_invariants(&s);
+            assert_eq!(counts(&s), (8, 12, 6));
+            assert!(s
+                .faces()
+                .iter()
+                .all(|f| f.source_polygons.len() == 2 && f.loops[0].len() == 4));
+        }
+    }
+
+    #[test]
+    fn straight_vertices_between_two_faces_are_dropped() {
+        // Two unit cubes side by side: the four corners where they meet lie
+        // on straight edges of the 2 x 1 x 1 box.
+        let soup = shapes::polycube(&[[0, 0, 0], [1, 0, 0]]);
+        assert_eq!(soup.vertices.len(), 12);
+        let s = build(&soup);
+        check_invariants(&s);
+        assert_eq!(counts(&s), (8, 12, 6));
+        assert!((s.volume() - 2.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn l_bracket_has_a_concave_edge_and_reflex_corners() {
+        let s = build(&shapes::l_bracket(3.0, 2.0, 0.5, 1.0));
+        check_invariants(&s);
+        assert_eq!(counts(&s), (12, 18, 8));
+        let concave: Vec<&Edge> = s.edges().iter().filter(|e| !e.convex).collect();
+        assert_eq!(concave.len(), 1);
+        assert!((concave[0].dihedral - 3.0 * FRAC_PI_2).abs() < 1e-12);
+        let inner = concave[0].a;
+        assert_eq!(s.vertices()[inner as usize].truncate(), DVec2::splat(0.5));
+        let star = s.vertex_star(inner);
+        let reflex: Vec<f64> = star
+            .faces
+            .iter()
+            .map(|f| f.corner_angle)
+            .filter(|&a| a > PI)
+            .collect();
+        assert_eq!(reflex.len(), 1);
+        assert!((reflex[0] - 3.0 * FRAC_PI_2).abs() < 1e-12);
+        assert_eq!(star.edges.iter().filter(|e| !e.convex).count(), 1);
+        assert!((s.volume() - (3.0 * 0.5 + 1.5 * 0.5)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn plate_with_post_has_a_face_with_a_hole() {
+        let soup = shapes::plate_with_post(4.0, 1.0, 2.0, 3.0);
+        let s = build(&soup);
+        check_invariants(&s);
+        assert_eq!(counts(&s), (16, 24, 11));
+        let holed: Vec<&Face> = s.faces().iter().filter(|f| f.loops.len() > 1).collect();
+        assert_eq!(holed.len(), 1);
+        assert_eq!(holed[0].normal, DVec3::Z);
+        assert_eq!((holed[0].loops[0].len(), holed[0].loops[1].len()), (4, 4));
+        assert_eq!(s.hole_count(), 1);
+        assert_eq!(s.euler_characteristic(), 2);
+        assert_eq!(s.edges().iter().filter(|e| !e.convex).count(), 4);
+        assert!((s.volume() - (16.0 + 12.0)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn pyramids() {
+        for n in 3..=12 {
+            let s = build(&shapes::regular_pyramid(n, 1.0, 1.5));
+            check_invariants(&s);
+            assert_eq!(counts(&s), (n + 1, 2 * n, n + 1), "n = {n}");
+            assert!(s.edges().iter().all(|e| e.convex));
+            let degrees: Vec<usize> = (0..=n as u32).map(|v| s.ring(v).edges.len()).collect();
+            let base_corners = degrees.iter().filter(|&&d| d == 3).count();
+            assert_eq!(base_corners, if n == 3 { 4 } else { n });
+            assert!(degrees.contains(&n));
+            assert_eq!(s.euler_characteristic(), 2);
+        }
+    }
+
+    #[test]
+    fn pyramid_over_a_star() {
+        // A five-pointed star base (non-convex): five concave side edges.
+        let outer = shapes::regular_polygon(5, 2.0);
+        let inner = shapes::regular_polygon(10, 0.8);
+        let base: Vec<DVec2> = (0..10)
+            .map(|i| if i % 2 == 0 { outer[i / 2] } else { inner[i] })
+            .collect();
+        let s = build(&shapes::pyramid(&base, DVec3::new(0.0, 0.0, 1.0)));
+        check_invariants(&s);
+        assert_eq!(counts(&s), (11, 20, 11));
+        assert_eq!(s.edges().iter().filter(|e| !e.convex).count(), 5);
+        let bottom = s
+            .faces()
+            .iter()
+            .position(|f| f.normal == -DVec3::Z)
+            .unwrap() as u32;
+        let reflex = (0..11)
+            .flat_map(|v| s.vertex_star(v).faces)
+            .filter(|f| f.face == bottom && f.corner_angle > PI)
+            .count();
+        assert_eq!(reflex, 5);
+    }
+
+    #[test]
+    fn extruded_profiles() {
+        let s = build(&shapes::stepped_block(4, 1.0, 0.5, 2.0));
+        check_invariants(&s);
+        assert_eq!(s.edges().iter().filter(|e| !e.convex).count(), 3);
+        assert_eq!(s.faces().len(), 2 + 10);
+        let s = build(&shapes::plus_prism(2.0, 1.0, 0.5));
+        check_invariants(&s);
+        assert_eq!(counts(&s), (24, 36, 14));
+        assert_eq!(s.edges().iter().filter(|e| !e.convex).count(), 4);
+        assert!((s.volume() - 3.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn three_beam_corner() {
+        let s = build(&shapes::three_beam(3.0, 1.0));
+        check_invariants(&s);
+        // Faces: 3 bar ends, 3 L-shaped faces on the coordinate planes, 6
+        // bar sides. Vertices: 4 per bar end, the origin, (1, 1, 1) and the
+        // three inner corners (1, 1, 0), (1, 0, 1), (0, 1, 1).
+        assert_eq!(counts(&s), (17, 27, 12));
+        let inner = s.vertices().iter().position(|&p| p == DVec3::ONE).unwrap() as u32;
+        let star = s.vertex_star(inner);
+        // Six edges around (1, 1, 1), alternately convex (along the bars)
+        // and concave (where two bars meet).
+        assert_eq!(star.edges.len(), 6);
+        for i in 0..6 {
+            assert_ne!(star.edges[i].convex, star.edges[(i + 1) % 6].convex);
+        }
+        assert!((s.volume() - 7.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn several_shells() {
+        let s = build(&shapes::box_grid(3, 1.0, 0.5));
+        check_invariants(&s);
+        assert_eq!(counts(&s), (72, 108, 54));
+        assert_eq!(
+            (s.shell_count(), s.euler_characteristic(), s.genus()),
+            (9, 18, 0)
+        );
+        assert!((s.volume() - 9.0).abs() < 1e-12);
+        assert_eq!(s.shell_of_face(53), 8);
+    }
+
+    #[test]
+    fn menger_sponges() {
+        let s = build(&shapes::menger_sponge(0));
+        assert_eq!(counts(&s), (8, 12, 6));
+
+        let soup = shapes::menger_sponge(1);
+        let s = build(&soup);
+        check_invariants(&s);
+        assert_eq!(s.euler_characteristic(), soup_euler(&soup));
+        assert_eq!((s.euler_characteristic(), s.genus()), (-8, 5));
+        assert!((s.volume() - 20.0).abs() < 1e-12);
+        assert_eq!(counts(&s), (40, 72, 30));
+        assert_eq!(s.hole_count(), 6);
+
+        let soup = shapes::menger_sponge(2);
+        let s = build(&soup);
+        check_invariants(&s);
+        assert_eq!(s.euler_characteristic(), soup_euler(&soup));
+        assert!((s.volume() - 400.0).abs() < 1e-9);
+        println!(
+            "menger 2: V {} E {} F {} H {} chi {} genus {}",
+            s.vertices().len(),
+            s.edges().len(),
+            s.faces().len(),
+            s.hole_count(),
+            s.euler_characteristic(),
+            s.genus()
+        );
+    }
+
+    #[test]
+    fn convex_hull_of_cube_corners_and_inner_points() {
+        let mut points: Vec<DVec3> = (0..8)
+            .map(|i| DVec3::new((i & 1) as f64, (i >> 1 & 1) as f64, (i >> 2) as f64))
+            .collect();
+        points.extend([DVec3::splat(0.5), DVec3::new(0.2, 0.3, 0.4)]);
+        let s = build(&shapes::convex_hull(&points).unwrap());
+        check_invariants(&s);
+        assert_eq!(counts(&s), (8, 12, 6));
+    }
+
+    #[test]
+    fn random_polytopes_satisfy_invariants() {
+        for seed in 0..10 {
+            let s = build(&shapes::random_convex_polytope(40, seed));
+            check_invariants(&s);
+            assert_eq!(s.euler_characteristic(), 2);
+        }
+    }
 }

@@ -80,7 +80,10 @@ impl PolygonSoup {
 
     /// Number of triangles the polygons split into (`n - 2` for an n-gon).
     pub fn triangle_count(&self) -> usize {
-        self.polygons.iter().map(|p| p.len().saturating_sub(2)).sum()
+        self.polygons
+            .iter()
+            .map(|p| p.len().saturating_sub(2))
+            .sum()
     }
 }
 

@@ -50,7 +50,10 @@ pub fn is_binary(bytes: &[u8]) -> bool {
             return true;
         }
     }
-    let start = bytes.iter().position(|b| !b.is_ascii_whitespace()).unwrap_or(bytes.len());
+    let start = bytes
+        .iter()
+        .position(|b| !b.is_ascii_whitespace())
+        .unwrap_or(bytes.len());
     let solid = bytes[start..]
         .get(..5)
         .is_some_and(|w| w.eq_ignore_ascii_case(b"solid"));
@@ -102,7 +105,12 @@ fn read_binary(bytes: &[u8]) -> Result<PolygonSoup, ReadError> {
             for (c, value) in xyz.iter_mut().enumerate() {
                 // Corners start after the 12-byte normal.
                 let at = 12 + 12 * k + 4 * c;
-                let v = f32::from_le_bytes([record[at], record[at + 1], record[at + 2], record[at + 3]]);
+                let v = f32::from_le_bytes([
+                    record[at],
+                    record[at + 1],
+                    record[at + 2],
+                    record[at + 3],
+                ]);
                 if !v.is_finite() {
                     return Err(ReadError::StlNonFinite {
                         triangle: triangle as u64,
@@ -163,7 +171,12 @@ fn read_ascii(bytes: &[u8]) -> Result<PolygonSoup, ReadError> {
             State::InSolid => return Err(unexpected("\"facet\" or \"endsolid\"")),
             State::InFacet if is("outer") => match tokens.next() {
                 Some(t) if t.eq_ignore_ascii_case("loop") => State::InLoop(0),
-                _ => return Err(ReadError::Missing { line, what: "\"loop\" after \"outer\"" }),
+                _ => {
+                    return Err(ReadError::Missing {
+                        line,
+                        what: "\"loop\" after \"outer\"",
+                    })
+                }
             },
             State::InFacet => return Err(unexpected("\"outer loop\"")),
             State::InLoop(n) if n < 3 && is("vertex") => {
@@ -225,10 +238,22 @@ impl PolygonSoup {
     pub fn to_stl_ascii(&self) -> String {
         let mut s = String::from("solid setback\n");
         for (n, t) in self.stl_triangles() {
-            let _ = writeln!(s, "  facet normal {} {} {}", fmt_f64(n.x), fmt_f64(n.y), fmt_f64(n.z));
+            let _ = writeln!(
+                s,
+                "  facet normal {} {} {}",
+                fmt_f64(n.x),
+                fmt_f64(n.y),
+                fmt_f64(n.z)
+            );
             s.push_str("    outer loop\n");
             for v in t {
-                let _ = writeln!(s, "      vertex {} {} {}", fmt_f64(v.x), fmt_f64(v.y), fmt_f64(v.z));
+                let _ = writeln!(
+                    s,
+                    "      vertex {} {} {}",
+                    fmt_f64(v.x),
+                    fmt_f64(v.y),
+                    fmt_f64(v.z)
+                );
             }
             s.push_str("    endloop\n  endfacet\n");
         }
@@ -259,6 +284,9 @@ impl PolygonSoup {
 
 #[cfg(test)]
 mod tests {
+    /// An input and a check of the error it must give.
+    type Case = (String, fn(&ReadError) -> bool);
+
     use super::*;
     use crate::shapes;
 
@@ -288,8 +316,16 @@ mod tests {
     fn ascii_coordinates_are_exact() {
         let soup = shapes::regular_pyramid(5, 1.0, 0.3);
         let back = read(soup.to_stl_ascii().as_bytes()).unwrap();
-        let mut a: Vec<_> = soup.vertices.iter().map(|v| v.to_array().map(f64::to_bits)).collect();
-        let mut b: Vec<_> = back.vertices.iter().map(|v| v.to_array().map(f64::to_bits)).collect();
+        let mut a: Vec<_> = soup
+            .vertices
+            .iter()
+            .map(|v| v.to_array().map(f64::to_bits))
+            .collect();
+        let mut b: Vec<_> = back
+            .vertices
+            .iter()
+            .map(|v| v.to_array().map(f64::to_bits))
+            .collect();
         a.sort();
         b.sort();
         assert_eq!(a, b);
@@ -324,18 +360,43 @@ mod tests {
         huge[80..84].copy_from_slice(&1_000_000_000u32.to_le_bytes());
         let e = read(&huge).unwrap_err();
         assert!(
-            matches!(e, ReadError::StlTruncated { declared: 1_000_000_000, len: 184, first_incomplete: 2, offset: 184, .. }),
+            matches!(
+                e,
+                ReadError::StlTruncated {
+                    declared: 1_000_000_000,
+                    len: 184,
+                    first_incomplete: 2,
+                    offset: 184,
+                    ..
+                }
+            ),
             "{e:?}"
         );
 
         let e = read(&good[..good.len() - 7]).unwrap_err();
-        assert!(matches!(e, ReadError::StlTruncated { first_incomplete: 11, offset: 634, .. }), "{e:?}");
+        assert!(
+            matches!(
+                e,
+                ReadError::StlTruncated {
+                    first_incomplete: 11,
+                    offset: 634,
+                    ..
+                }
+            ),
+            "{e:?}"
+        );
 
         let mut long = good.clone();
         long.push(0);
-        assert!(matches!(read(&long).unwrap_err(), ReadError::StlTrailingBytes { .. }));
+        assert!(matches!(
+            read(&long).unwrap_err(),
+            ReadError::StlTrailingBytes { .. }
+        ));
 
-        assert!(matches!(read(b"hello").unwrap_err(), ReadError::StlTooShort { len: 5 }));
+        assert!(matches!(
+            read(b"hello").unwrap_err(),
+            ReadError::StlTooShort { len: 5 }
+        ));
         assert!(matches!(read(b"").unwrap_err(), ReadError::Empty));
         assert!(matches!(read(b"  \n").unwrap_err(), ReadError::Empty));
 
@@ -347,18 +408,43 @@ mod tests {
         let at = 84 + 50 * 3 + 12 + 4; // triangle 3, first corner, y
         nan[at..at + 4].copy_from_slice(&f32::NAN.to_le_bytes());
         let e = read(&nan).unwrap_err();
-        assert!(matches!(e, ReadError::StlNonFinite { triangle: 3, offset: 250, .. }), "{e:?}");
+        assert!(
+            matches!(
+                e,
+                ReadError::StlNonFinite {
+                    triangle: 3,
+                    offset: 250,
+                    ..
+                }
+            ),
+            "{e:?}"
+        );
         let mut inf = good;
         inf[84 + 12..84 + 16].copy_from_slice(&f32::INFINITY.to_le_bytes());
-        assert!(matches!(read(&inf).unwrap_err(), ReadError::StlNonFinite { triangle: 0, offset: 96, .. }));
+        assert!(matches!(
+            read(&inf).unwrap_err(),
+            ReadError::StlNonFinite {
+                triangle: 0,
+                offset: 96,
+                ..
+            }
+        ));
     }
 
     #[test]
     fn ascii_hostile_inputs() {
-        let cases: Vec<(String, fn(&ReadError) -> bool)> = vec![
-            ("solid t\nendsolid t\n".into(), |e| matches!(e, ReadError::NoPolygons)),
+        let cases: Vec<Case> = vec![
+            ("solid t\nendsolid t\n".into(), |e| {
+                matches!(e, ReadError::NoPolygons)
+            }),
             (TRIANGLE.replace("endsolid t\n", ""), |e| {
-                matches!(e, ReadError::Missing { line: 9, what: "\"endsolid\"" })
+                matches!(
+                    e,
+                    ReadError::Missing {
+                        line: 9,
+                        what: "\"endsolid\""
+                    }
+                )
             }),
             (TRIANGLE.replace("vertex 1 0 0", "vertex 1 0 nan"), |e| {
                 matches!(e, ReadError::NonFiniteCoordinate { line: 5, .. })
@@ -367,7 +453,13 @@ mod tests {
                 matches!(e, ReadError::NonFiniteCoordinate { line: 5, .. })
             }),
             (TRIANGLE.replace("vertex 1 0 0", "vertex 1 0"), |e| {
-                matches!(e, ReadError::Missing { line: 5, what: "z coordinate" })
+                matches!(
+                    e,
+                    ReadError::Missing {
+                        line: 5,
+                        what: "z coordinate"
+                    }
+                )
             }),
             (TRIANGLE.replace("vertex 1 0 0", "vertex 1 O 0"), |e| {
                 matches!(e, ReadError::InvalidNumber { line: 5, .. })
@@ -375,15 +467,22 @@ mod tests {
             (TRIANGLE.replace("vertex 0 1 0\n", ""), |e| {
                 matches!(e, ReadError::TooFewVertices { line: 6, count: 2 })
             }),
-            (TRIANGLE.replace("vertex 0 1 0\n", "vertex 0 1 0\nvertex 1 1 0\n"), |e| {
-                matches!(e, ReadError::UnexpectedToken { line: 7, .. })
-            }),
+            (
+                TRIANGLE.replace("vertex 0 1 0\n", "vertex 0 1 0\nvertex 1 1 0\n"),
+                |e| matches!(e, ReadError::UnexpectedToken { line: 7, .. }),
+            ),
             (TRIANGLE.replace("endfacet\n", ""), |e| {
                 matches!(e, ReadError::UnexpectedToken { line: 8, .. })
             }),
-            (TRIANGLE.replace("outer loop", "outer"), |e| matches!(e, ReadError::Missing { line: 3, .. })),
-            (TRIANGLE[..38].to_owned(), |e| matches!(e, ReadError::Missing { .. })),
-            ("solid t\nfoo\n".into(), |e| matches!(e, ReadError::UnexpectedToken { line: 2, .. })),
+            (TRIANGLE.replace("outer loop", "outer"), |e| {
+                matches!(e, ReadError::Missing { line: 3, .. })
+            }),
+            (TRIANGLE[..38].to_owned(), |e| {
+                matches!(e, ReadError::Missing { .. })
+            }),
+            ("solid t\nfoo\n".into(), |e| {
+                matches!(e, ReadError::UnexpectedToken { line: 2, .. })
+            }),
         ];
         for (text, expected) in cases {
             let e = read(text.as_bytes()).unwrap_err();

@@ -93,16 +93,42 @@ mod tests {
     #[test]
     fn coordinates() {
         assert_eq!(coordinate("-1.5e3", 1).unwrap(), -1500.0);
-        assert!(matches!(coordinate("nan", 4), Err(ReadError::NonFiniteCoordinate { line: 4, .. })));
-        assert!(matches!(coordinate("1e400", 4), Err(ReadError::NonFiniteCoordinate { .. })));
-        assert!(matches!(coordinate("-inf", 4), Err(ReadError::NonFiniteCoordinate { .. })));
-        assert!(matches!(coordinate("1,5", 2), Err(ReadError::InvalidNumber { line: 2, .. })));
+        assert!(matches!(
+            coordinate("nan", 4),
+            Err(ReadError::NonFiniteCoordinate { line: 4, .. })
+        ));
+        assert!(matches!(
+            coordinate("1e400", 4),
+            Err(ReadError::NonFiniteCoordinate { .. })
+        ));
+        assert!(matches!(
+            coordinate("-inf", 4),
+            Err(ReadError::NonFiniteCoordinate { .. })
+        ));
+        assert!(matches!(
+            coordinate("1,5", 2),
+            Err(ReadError::InvalidNumber { line: 2, .. })
+        ));
     }
 
     #[test]
     fn floats_round_trip() {
-        for x in [0.0, -0.0, 1.0, 0.1, -2.5e-7, 1e300, 5e-324, f64::MAX, 123456.789] {
-            assert_eq!(fmt_f64(x).parse::<f64>().unwrap().to_bits(), x.to_bits(), "{x}");
+        for x in [
+            0.0,
+            -0.0,
+            1.0,
+            0.1,
+            -2.5e-7,
+            1e300,
+            5e-324,
+            f64::MAX,
+            123456.789,
+        ] {
+            assert_eq!(
+                fmt_f64(x).parse::<f64>().unwrap().to_bits(),
+                x.to_bits(),
+                "{x}"
+            );
         }
         assert_eq!(fmt_f64(1e300), "1e300");
         assert_eq!(fmt_f64(0.5), "0.5");

@@ -8,7 +8,11 @@ use std::collections::HashMap;
 /// The hash key of a finite position: its bits with `-0.0` normalised to `0.0`.
 fn key(p: DVec3) -> [u64; 3] {
     // `x + 0.0` turns -0.0 into +0.0 and leaves every other value alone.
-    [(p.x + 0.0).to_bits(), (p.y + 0.0).to_bits(), (p.z + 0.0).to_bits()]
+    [
+        (p.x + 0.0).to_bits(),
+        (p.y + 0.0).to_bits(),
+        (p.z + 0.0).to_bits(),
+    ]
 }
 
 /// Collects positions, giving equal positions the same index.
