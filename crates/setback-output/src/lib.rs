@@ -3,8 +3,8 @@
 //! A [`Mesh`] is an indexed triangle mesh with exact vertex normals and one
 //! [`MeshGroup`] per patch (face, edge blend or vertex blend). This crate
 //! checks meshes ([`Mesh::validate`], [`Mesh::manifold_report`]), writes them
-//! as STL, OBJ, PLY, glTF and GLB, and draws them without a GPU ([`render`]),
-//! with reflection lines ([`ZebraOptions`]) and contact sheets ([`sheet`]).
+//! as STL, OBJ, PLY, glTF and GLB, and draws them without a GPU ([`render()`]),
+//! with reflection lines ([`ZebraOptions`]) and contact sheets ([`sheet()`]).
 //!
 //! ```
 //! use setback_output::{render, shapes, write_mesh, OutputFormat, RenderOptions, ZebraOptions};
