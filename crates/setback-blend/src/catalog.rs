@@ -99,7 +99,17 @@ pub fn examples() -> Vec<Example> {
         ],
         &[],
     );
-    let mut mu78 = suitcase.clone();
+    // The mu study needs room: a long setback and a short run keep the
+    // spring curve of mu = 7/8 on its faces.
+    let roomy = {
+        let mut c = suitcase.clone();
+        for e in &mut c.edges {
+            e.setback = 3.0;
+            e.run = 1.5;
+        }
+        c
+    };
+    let mut mu78 = roomy.clone();
     mu78.edges[0].mu = 7.0 / 8.0;
     let mut full = suitcase.clone();
     full.fullness = 1.0;
@@ -187,6 +197,12 @@ pub fn examples() -> Vec<Example> {
             "threebeam",
             "three orthogonal bars: 3 convex + 3 concave edges (Fig. 1h)",
             threebeam,
+            true,
+        ),
+        ex(
+            "suitcase-mu13",
+            "study: mu = 1/3 on every edge, long setbacks (Fig. 6a)",
+            roomy,
             true,
         ),
         ex(

@@ -11,7 +11,7 @@
 
 use crate::config::EdgeFrame;
 use glam::{DVec3, DVec4};
-use setback_spatch::{homogeneous, SurfaceJet};
+use setback_spatch::{homogeneous, RationalTensorPatch};
 
 /// The circular blend of one edge, from its setback onwards.
 #[derive(Clone, Debug, PartialEq)]
@@ -69,26 +69,10 @@ impl EdgeBlend {
         [self.control[0][j], self.control[1][j], self.control[2][j]]
     }
 
-    /// Point and exact partials at `(u, v)` (u across the edge, v along it).
-    // TODO: evaluate through setback_spatch::RationalTensorPatch once it lands.
-    pub fn jet(&self, u: f64, v: f64) -> SurfaceJet {
-        let b = |t: f64| [(1.0 - t) * (1.0 - t), 2.0 * t * (1.0 - t), t * t];
-        let db = |t: f64| [-2.0 * (1.0 - t), 2.0 - 4.0 * t, 2.0 * t];
-        let (bu, bv, dbu, dbv) = (b(u), b(v), db(u), db(v));
-        let (mut h, mut hu, mut hv) = (DVec4::ZERO, DVec4::ZERO, DVec4::ZERO);
-        for i in 0..3 {
-            for j in 0..3 {
-                let c = self.control[i][j];
-                h += c * (bu[i] * bv[j]);
-                hu += c * (dbu[i] * bv[j]);
-                hv += c * (bu[i] * dbv[j]);
-            }
-        }
-        SurfaceJet {
-            point: h.truncate() / h.w,
-            du: setback_spatch::project_derivative(h, hu),
-            dv: setback_spatch::project_derivative(h, hv),
-        }
+    /// The patch, for evaluation (u across the edge, v along it).
+    pub fn patch(&self) -> RationalTensorPatch {
+        RationalTensorPatch::new(self.control.iter().map(|col| col.to_vec()).collect())
+            .expect("a 3 x 3 net of finite points")
     }
 
     /// Distance of `p` from the rolling-ball axis.

@@ -4,12 +4,17 @@
 pub mod catalog;
 pub mod config;
 pub mod edge;
+pub mod exact;
 pub mod plan;
 pub mod report;
 pub mod vertex;
 
 pub use config::{ConfigError, EdgeFrame, EdgeSpec, FaceFrame, FaceSides, FaceSpec, VertexConfig};
 pub use edge::EdgeBlend;
+pub use exact::{
+    Continuity, DocumentError, ExactModel, ExactPatch, GeometryDocument, SeamCheck, SeamEnd,
+    Tolerances,
+};
 pub use plan::{FacePart, Side, SidePlan};
 pub use report::{BlendReport, Neighbour, Regularity, SeamReport};
 pub use vertex::{BlendError, Rule, SetbackVertexBlend};

@@ -110,10 +110,11 @@ impl SetbackVertexBlend {
             .edge_blends
             .iter()
             .map(|e| {
+                let patch = e.patch();
                 let mut worst: f64 = 0.0;
                 for a in 0..=samples {
                     for c in 0..=4 {
-                        let p = e.jet(a as f64 / samples as f64, c as f64 / 4.0).point;
+                        let p = patch.point(DVec2::new(a as f64 / samples as f64, c as f64 / 4.0));
                         worst = worst.max((e.axis_distance(p) - e.radius).abs() / e.radius);
                     }
                 }
@@ -139,6 +140,10 @@ impl SetbackVertexBlend {
             max_angle: 0.0,
             consistent: true,
         };
+        let edge_patch = match self.plan.sides[s] {
+            Side::Edge(k) => Some(self.edge_blends[k].patch()),
+            Side::Face { .. } => None,
+        };
         for j in 0..=samples {
             let t = j as f64 / samples as f64;
             let a: SurfaceJet = self.patch.jet(domain.side_point(s, t));
@@ -146,7 +151,10 @@ impl SetbackVertexBlend {
                 Side::Edge(k) => {
                     rep.neighbour = Neighbour::EdgeBlend(k);
                     // The S-patch runs the section backwards: t <-> u = 1 - t.
-                    let e = self.edge_blends[k].jet(1.0 - t, 0.0);
+                    let e = edge_patch
+                        .as_ref()
+                        .expect("edge side")
+                        .jet(DVec2::new(1.0 - t, 0.0));
                     ((a.point - e.point).length(), e.normal())
                 }
                 Side::Face { face, .. } => {

@@ -26,6 +26,7 @@
 
 use crate::config::{ConfigError, EdgeFrame, FaceFrame, FaceSides, VertexConfig};
 use crate::edge::EdgeBlend;
+use crate::exact::{Continuity, GeometryDocument, SeamEnd};
 use crate::plan::{FacePart, Side, SidePlan};
 use glam::{DVec2, DVec3, DVec4};
 use setback_spatch::{
@@ -119,8 +120,10 @@ impl SetbackVertexBlend {
     }
 
     /// Whether the one-sided spring curve of face `k` stays in what is left
-    /// of the face beside the edge blends (beyond both contact lines for a
-    /// convex corner, beyond either for a reflex one). `true` for two-sided faces.
+    /// of the face beside the edge blends: inside the face's corner, out of
+    /// both edge blends' strips beyond the setbacks, and for a convex corner
+    /// beyond both contact lines (inside the triangle of the setback points
+    /// and the crossing). `true` for two-sided faces.
     pub fn spring_curve_inside(&self, k: usize) -> bool {
         let Some(s) = self.plan.sides.iter().position(|&s| {
             s == Side::Face {
@@ -131,20 +134,29 @@ impl SetbackVertexBlend {
             return true;
         };
         let me = self.edge_frames.len();
+        let next = (k + 1) % me;
         let v = self.config.vertex;
-        let (a, b) = (&self.edge_frames[k], &self.edge_frames[(k + 1) % me]);
+        let (a, b) = (&self.edge_frames[k], &self.edge_frames[next]);
+        let (da, db) = (
+            self.config.edges[k].setback,
+            self.config.edges[next].setback,
+        );
+        let normal = self.config.faces[k].normal.normalize();
+        let corner = self.face_frames[k].angle;
         let tol = 1e-9 * self.config.size();
-        let reflex = self.face_frames[k].angle > PI;
         let curve = self.patch.boundary_curve(s);
         (1..64).all(|j| {
             let p = curve.point(j as f64 / 64.0) - v;
-            let beyond_a = p.dot(a.q_after) - a.contact >= -tol;
-            let beyond_b = p.dot(b.q_before) - b.contact >= -tol;
-            if reflex {
-                beyond_a || beyond_b
-            } else {
-                beyond_a && beyond_b
+            let mut turn = a.t.cross(p).dot(normal).atan2(a.t.dot(p));
+            if turn < 0.0 {
+                turn += 2.0 * PI;
             }
+            let in_corner = turn <= corner;
+            let (ha, hb) = (p.dot(a.q_after) - a.contact, p.dot(b.q_before) - b.contact);
+            let in_strip_a = p.dot(a.t) > da + tol && ha < -tol;
+            let in_strip_b = p.dot(b.t) > db + tol && hb < -tol;
+            let beyond_both = ha >= -tol && hb >= -tol;
+            in_corner && !in_strip_a && !in_strip_b && (corner > PI || beyond_both)
         })
     }
 }
@@ -373,4 +385,61 @@ fn barycentric(p: DVec2, a: DVec2, b: DVec2, c: DVec2) -> (f64, f64, f64) {
     let u = (b - p).perp_dot(c - p) / area;
     let v = (c - p).perp_dot(a - p) / area;
     (u, v, 1.0 - u - v)
+}
+
+impl SetbackVertexBlend {
+    /// Adds the blend to an exact-geometry document: the S-patch `v{prefix}`,
+    /// edge blends `{prefix}e{k}`, face planes `{prefix}f{k}`, and every seam
+    /// between them (S-patch to edge blends and faces, edge blends to faces).
+    pub fn write_exact(&self, doc: &mut GeometryDocument, prefix: &str) {
+        let me = self.edge_blends.len();
+        let vid = format!("{prefix}v");
+        let eid = |k: usize| format!("{prefix}e{k}");
+        let fid = |k: usize| format!("{prefix}f{k}");
+        doc.push_spatch(&vid, &self.patch);
+        for e in &self.edge_blends {
+            doc.push_rect(&eid(e.edge), &e.control.map(|c| c.to_vec()));
+        }
+        for (k, f) in self.config.faces.iter().enumerate() {
+            doc.push_plane(&fid(k), self.config.vertex, f.normal.normalize());
+        }
+        for (s, side) in self.plan.sides.iter().enumerate() {
+            let b = match *side {
+                // The section runs u = 1 -> 0 along the S-patch side.
+                Side::Edge(k) => {
+                    doc.push_seam(
+                        SeamEnd::side(&vid, s),
+                        SeamEnd::boundary(&eid(k), "v0"),
+                        true,
+                        Continuity::G1,
+                    );
+                    continue;
+                }
+                Side::Face { face, .. } => SeamEnd::plane(&fid(face)),
+            };
+            doc.push_seam(SeamEnd::side(&vid, s), b, false, Continuity::G1);
+        }
+        for k in 0..me {
+            let before = (k + me - 1) % me;
+            doc.push_seam(
+                SeamEnd::boundary(&eid(k), "u0"),
+                SeamEnd::plane(&fid(k)),
+                false,
+                Continuity::G1,
+            );
+            doc.push_seam(
+                SeamEnd::boundary(&eid(k), "u1"),
+                SeamEnd::plane(&fid(before)),
+                false,
+                Continuity::G1,
+            );
+        }
+    }
+
+    /// The blend as an exact-geometry document of its own.
+    pub fn to_document(&self) -> GeometryDocument {
+        let mut doc = GeometryDocument::new();
+        self.write_exact(&mut doc, "");
+        doc
+    }
 }

@@ -1,0 +1,706 @@
+//! The exact-geometry JSON format (`setback-geometry`, version 1; see
+//! `shared/geometry-format.md`): control nets, weights and planes, and the
+//! seams between them, so that any program can evaluate the surfaces and
+//! check the continuity claims independently.
+//!
+//! [`GeometryDocument`] is the file as data (serde); [`ExactModel`] is the
+//! same after validation, ready to evaluate; [`ExactModel::check`] samples
+//! every seam with exact derivatives.
+
+use glam::{DVec2, DVec3, DVec4};
+use serde::{Deserialize, Serialize};
+use setback_spatch::{
+    homogeneous, DomainPolygon, MultiIndexSet, RationalSPatch, RationalTensorPatch, Surface,
+    SurfaceJet,
+};
+use std::collections::HashMap;
+
+/// The value of the `format` field.
+pub const FORMAT: &str = "setback-geometry";
+/// The version written.
+pub const VERSION: u32 = 1;
+
+/// A whole file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GeometryDocument {
+    /// Always [`FORMAT`].
+    pub format: String,
+    /// Always [`VERSION`].
+    pub version: u32,
+    /// Every patch, ids unique.
+    pub patches: Vec<PatchRecord>,
+    /// Every seam.
+    pub seams: Vec<SeamRecord>,
+}
+
+/// One patch: an id and its geometry.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PatchRecord {
+    /// Unique in the file.
+    pub id: String,
+    /// The geometry, tagged by `"type"`.
+    #[serde(flatten)]
+    pub geometry: PatchGeometry,
+}
+
+/// The three kinds of patch.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case")]
+pub enum PatchGeometry {
+    /// A rational regular S-patch.
+    Spatch {
+        /// m.
+        sides: usize,
+        /// n.
+        depth: usize,
+        /// The corners, counter-clockwise.
+        domain: Vec<[f64; 2]>,
+        /// One entry per multi-index.
+        control_points: Vec<IndexedPoint>,
+    },
+    /// A rational tensor-product Bezier patch.
+    RationalBezierRect {
+        /// Degrees along u and v.
+        degree: [usize; 2],
+        /// `control_points[i][j]`, i along u.
+        control_points: Vec<Vec<WeightedPoint>>,
+    },
+    /// A plane (a face of the polyhedron).
+    Plane {
+        /// A point on it.
+        origin: [f64; 3],
+        /// Unit outward normal.
+        normal: [f64; 3],
+        /// Optional trimming loops, kept as they are.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        boundary: Option<serde_json::Value>,
+    },
+}
+
+/// An S-patch control point.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct IndexedPoint {
+    /// The multi-index, `sides` entries summing to `depth`.
+    pub index: Vec<u32>,
+    /// The affine point.
+    pub point: [f64; 3],
+    /// The weight.
+    pub weight: f64,
+}
+
+/// A tensor-patch control point.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct WeightedPoint {
+    /// The affine point.
+    pub point: [f64; 3],
+    /// The weight.
+    pub weight: f64,
+}
+
+/// One end of a seam.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct SeamEnd {
+    /// The patch id.
+    pub patch: String,
+    /// S-patch side, 1-based.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub side: Option<usize>,
+    /// Tensor-patch boundary: `u0`, `u1`, `v0` or `v1`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub boundary: Option<String>,
+}
+
+/// The continuity a seam claims.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Continuity {
+    /// Positional.
+    G0,
+    /// Tangent-plane.
+    G1,
+}
+
+/// A seam between two patches.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct SeamRecord {
+    /// Always a curved patch.
+    pub a: SeamEnd,
+    /// A curved patch or a plane.
+    pub b: SeamEnd,
+    /// Whether t on `a` is 1 - t on `b`.
+    #[serde(default)]
+    pub reversed: bool,
+    /// What the file claims.
+    pub continuity: Continuity,
+}
+
+/// What is wrong with a document.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum DocumentError {
+    /// Not JSON, or not of the format's shape.
+    #[error("line {line}, column {column}: {message}")]
+    Syntax {
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// What serde said.
+        message: String,
+    },
+    /// The wrong `format` or `version`.
+    #[error("not a setback-geometry version 1 file (format {format:?}, version {version})")]
+    Format {
+        /// The format field.
+        format: String,
+        /// The version field.
+        version: u32,
+    },
+    /// A patch that cannot be evaluated.
+    #[error("patch {id:?}: {what}")]
+    Patch {
+        /// Its id.
+        id: String,
+        /// What is wrong.
+        what: String,
+    },
+    /// A seam that names what is not there.
+    #[error("seam {index}: {what}")]
+    Seam {
+        /// 0-based position in `seams`.
+        index: usize,
+        /// What is wrong.
+        what: String,
+    },
+}
+
+impl GeometryDocument {
+    /// An empty document.
+    pub fn new() -> Self {
+        GeometryDocument {
+            format: FORMAT.into(),
+            version: VERSION,
+            patches: Vec::new(),
+            seams: Vec::new(),
+        }
+    }
+
+    /// Parses a file's text; errors carry the line and column.
+    pub fn from_json(text: &str) -> Result<Self, DocumentError> {
+        let doc: GeometryDocument =
+            serde_json::from_str(text).map_err(|e| DocumentError::Syntax {
+                line: e.line(),
+                column: e.column(),
+                message: e
+                    .to_string()
+                    .split(" at line")
+                    .next()
+                    .unwrap_or_default()
+                    .to_string(),
+            })?;
+        if doc.format != FORMAT || doc.version != VERSION {
+            return Err(DocumentError::Format {
+                format: doc.format,
+                version: doc.version,
+            });
+        }
+        Ok(doc)
+    }
+
+    /// The file's text (pretty-printed; floats round-trip exactly).
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("documents serialise")
+    }
+
+    /// Adds an S-patch.
+    pub fn push_spatch(&mut self, id: &str, patch: &RationalSPatch) {
+        let control_points = patch
+            .indices()
+            .iter()
+            .enumerate()
+            .map(|(r, i)| {
+                let (p, w) = patch.point_weight(r);
+                IndexedPoint {
+                    index: i.iter().map(|&e| e as u32).collect(),
+                    point: p.to_array(),
+                    weight: w,
+                }
+            })
+            .collect();
+        self.patches.push(PatchRecord {
+            id: id.into(),
+            geometry: PatchGeometry::Spatch {
+                sides: patch.sides(),
+                depth: patch.depth(),
+                domain: patch
+                    .domain()
+                    .corners()
+                    .iter()
+                    .map(|c| c.to_array())
+                    .collect(),
+                control_points,
+            },
+        });
+    }
+
+    /// Adds a tensor patch from homogeneous control points `control[i][j]`.
+    pub fn push_rect(&mut self, id: &str, control: &[Vec<DVec4>]) {
+        let rows: Vec<Vec<WeightedPoint>> = control
+            .iter()
+            .map(|col| {
+                col.iter()
+                    .map(|h| WeightedPoint {
+                        point: (h.truncate() / h.w).to_array(),
+                        weight: h.w,
+                    })
+                    .collect()
+            })
+            .collect();
+        let degree = [
+            rows.len().saturating_sub(1),
+            rows.first().map_or(0, |c| c.len().saturating_sub(1)),
+        ];
+        self.patches.push(PatchRecord {
+            id: id.into(),
+            geometry: PatchGeometry::RationalBezierRect {
+                degree,
+                control_points: rows,
+            },
+        });
+    }
+
+    /// Adds a plane.
+    pub fn push_plane(&mut self, id: &str, origin: DVec3, normal: DVec3) {
+        self.patches.push(PatchRecord {
+            id: id.into(),
+            geometry: PatchGeometry::Plane {
+                origin: origin.to_array(),
+                normal: normal.to_array(),
+                boundary: None,
+            },
+        });
+    }
+
+    /// Adds a seam.
+    pub fn push_seam(&mut self, a: SeamEnd, b: SeamEnd, reversed: bool, continuity: Continuity) {
+        self.seams.push(SeamRecord {
+            a,
+            b,
+            reversed,
+            continuity,
+        });
+    }
+}
+
+impl Default for GeometryDocument {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl SeamEnd {
+    /// S-patch `patch`, side `side` (0-based here, written 1-based).
+    pub fn side(patch: &str, side: usize) -> Self {
+        SeamEnd {
+            patch: patch.into(),
+            side: Some(side + 1),
+            boundary: None,
+        }
+    }
+    /// Tensor patch `patch`, boundary `name`.
+    pub fn boundary(patch: &str, name: &str) -> Self {
+        SeamEnd {
+            patch: patch.into(),
+            side: None,
+            boundary: Some(name.into()),
+        }
+    }
+    /// A plane.
+    pub fn plane(patch: &str) -> Self {
+        SeamEnd {
+            patch: patch.into(),
+            side: None,
+            boundary: None,
+        }
+    }
+}
+
+/// A patch ready to evaluate.
+#[derive(Clone, Debug)]
+pub enum ExactPatch {
+    /// An S-patch.
+    SPatch(RationalSPatch),
+    /// A tensor patch.
+    Rect(RationalTensorPatch),
+    /// A plane through `origin` with unit `normal`.
+    Plane {
+        /// A point on it.
+        origin: DVec3,
+        /// Unit normal.
+        normal: DVec3,
+    },
+}
+
+/// A validated document: every patch evaluable, every seam resolvable.
+#[derive(Clone, Debug)]
+pub struct ExactModel {
+    /// Patches in file order with their ids.
+    pub patches: Vec<(String, ExactPatch)>,
+    /// The seams.
+    pub seams: Vec<SeamRecord>,
+    by_id: HashMap<String, usize>,
+}
+
+/// The result of sampling one seam.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SeamCheck {
+    /// Position in the file's `seams`.
+    pub index: usize,
+    /// `a`'s description, e.g. `v0 side 3`.
+    pub a: String,
+    /// `b`'s description.
+    pub b: String,
+    /// What the file claims.
+    pub claimed: Continuity,
+    /// Largest positional gap.
+    pub max_gap: f64,
+    /// Largest angle between unit normals (radians).
+    pub max_angle: f64,
+    /// Whether the normals agree in orientation everywhere.
+    pub consistent: bool,
+}
+
+/// Tolerances that decide whether a seam meets its claim.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tolerances {
+    /// Largest gap, relative to the model's size.
+    pub gap: f64,
+    /// Largest normal angle in radians (G1 seams).
+    pub angle: f64,
+}
+
+impl Default for Tolerances {
+    fn default() -> Self {
+        Tolerances {
+            gap: 1e-9,
+            angle: 1e-9,
+        }
+    }
+}
+
+impl SeamCheck {
+    /// Whether the seam meets its claim within `tol` (`size` scales the gap).
+    pub fn meets(&self, tol: &Tolerances, size: f64) -> bool {
+        let g0 = self.max_gap <= tol.gap * size;
+        match self.claimed {
+            Continuity::G0 => g0,
+            Continuity::G1 => g0 && self.max_angle <= tol.angle && self.consistent,
+        }
+    }
+}
+
+/// A point on a curved patch's boundary: position and exact partials.
+enum Curved<'a> {
+    S(&'a RationalSPatch, usize),
+    R(&'a RationalTensorPatch, Boundary),
+}
+
+#[derive(Clone, Copy)]
+enum Boundary {
+    U0,
+    U1,
+    V0,
+    V1,
+}
+
+impl Curved<'_> {
+    fn at(&self, t: f64) -> SurfaceJet {
+        match self {
+            Curved::S(p, s) => p.jet(p.domain().side_point(*s, t)),
+            Curved::R(p, b) => {
+                let uv = match b {
+                    Boundary::U0 => DVec2::new(0.0, t),
+                    Boundary::U1 => DVec2::new(1.0, t),
+                    Boundary::V0 => DVec2::new(t, 0.0),
+                    Boundary::V1 => DVec2::new(t, 1.0),
+                };
+                p.jet(uv)
+            }
+        }
+    }
+}
+
+impl ExactModel {
+    /// Validates a document.
+    pub fn new(doc: &GeometryDocument) -> Result<Self, DocumentError> {
+        let mut patches = Vec::with_capacity(doc.patches.len());
+        let mut by_id = HashMap::new();
+        for rec in &doc.patches {
+            let err = |what: String| DocumentError::Patch {
+                id: rec.id.clone(),
+                what,
+            };
+            if by_id.insert(rec.id.clone(), patches.len()).is_some() {
+                return Err(err("the id is used twice".into()));
+            }
+            patches.push((rec.id.clone(), exact_patch(&rec.geometry).map_err(err)?));
+        }
+        let model = ExactModel {
+            patches,
+            seams: doc.seams.clone(),
+            by_id,
+        };
+        for (index, seam) in doc.seams.iter().enumerate() {
+            model
+                .curved(&seam.a)
+                .map_err(|what| DocumentError::Seam { index, what })?;
+            if !matches!(model.patch(&seam.b.patch), Some(ExactPatch::Plane { .. })) {
+                model
+                    .curved(&seam.b)
+                    .map_err(|what| DocumentError::Seam { index, what })?;
+            }
+        }
+        Ok(model)
+    }
+
+    /// The patch with id `id`.
+    pub fn patch(&self, id: &str) -> Option<&ExactPatch> {
+        self.by_id.get(id).map(|&i| &self.patches[i].1)
+    }
+
+    /// A size for relative tolerances: the diagonal of the control points' box.
+    pub fn size(&self) -> f64 {
+        let mut lo = DVec3::splat(f64::MAX);
+        let mut hi = DVec3::splat(f64::MIN);
+        let mut add = |p: DVec3| {
+            lo = lo.min(p);
+            hi = hi.max(p);
+        };
+        for (_, p) in &self.patches {
+            match p {
+                ExactPatch::SPatch(s) => {
+                    (0..s.control().len()).for_each(|r| add(s.point_weight(r).0))
+                }
+                ExactPatch::Rect(r) => r
+                    .control()
+                    .iter()
+                    .flatten()
+                    .for_each(|h| add(h.truncate() / h.w)),
+                ExactPatch::Plane { origin, .. } => add(*origin),
+            }
+        }
+        if lo.x > hi.x {
+            1.0
+        } else {
+            (hi - lo).length().max(f64::MIN_POSITIVE)
+        }
+    }
+
+    fn curved(&self, end: &SeamEnd) -> Result<Curved<'_>, String> {
+        let patch = self
+            .patch(&end.patch)
+            .ok_or_else(|| format!("no patch {:?}", end.patch))?;
+        match (patch, end.side, end.boundary.as_deref()) {
+            (ExactPatch::SPatch(p), Some(s), None) if s >= 1 && s <= p.sides() => {
+                Ok(Curved::S(p, s - 1))
+            }
+            (ExactPatch::SPatch(p), side, _) => Err(format!(
+                "S-patch {:?} needs a side from 1 to {}, got {side:?}",
+                end.patch,
+                p.sides()
+            )),
+            (ExactPatch::Rect(p), None, Some(b)) => {
+                let b = match b {
+                    "u0" => Boundary::U0,
+                    "u1" => Boundary::U1,
+                    "v0" => Boundary::V0,
+                    "v1" => Boundary::V1,
+                    other => return Err(format!("unknown boundary {other:?} (u0, u1, v0 or v1)")),
+                };
+                Ok(Curved::R(p, b))
+            }
+            (ExactPatch::Rect(_), ..) => Err(format!(
+                "patch {:?} needs a boundary u0, u1, v0 or v1",
+                end.patch
+            )),
+            (ExactPatch::Plane { .. }, ..) => Err(format!(
+                "{:?} is a plane: it can only be seam end b",
+                end.patch
+            )),
+        }
+    }
+
+    /// Samples every seam at `samples + 1` parameters.
+    pub fn check(&self, samples: usize) -> Vec<SeamCheck> {
+        let samples = samples.max(1);
+        self.seams
+            .iter()
+            .enumerate()
+            .map(|(index, seam)| {
+                let a = self.curved(&seam.a).expect("validated");
+                let mut c = SeamCheck {
+                    index,
+                    a: describe(&seam.a),
+                    b: describe(&seam.b),
+                    claimed: seam.continuity,
+                    max_gap: 0.0,
+                    max_angle: 0.0,
+                    consistent: true,
+                };
+                let plane = match self.patch(&seam.b.patch) {
+                    Some(ExactPatch::Plane { origin, normal }) => {
+                        Some((*origin, normal.normalize()))
+                    }
+                    _ => None,
+                };
+                let b = if plane.is_none() {
+                    Some(self.curved(&seam.b).expect("validated"))
+                } else {
+                    None
+                };
+                for j in 0..=samples {
+                    let t = j as f64 / samples as f64;
+                    let ja = a.at(t);
+                    let (gap, nb) = match (&plane, &b) {
+                        (Some((o, n)), _) => ((ja.point - *o).dot(*n).abs(), *n),
+                        (None, Some(b)) => {
+                            let jb = b.at(if seam.reversed { 1.0 - t } else { t });
+                            ((ja.point - jb.point).length(), jb.normal())
+                        }
+                        (None, None) => unreachable!(),
+                    };
+                    let na = ja.normal();
+                    let angle = na.cross(nb).length().atan2(na.dot(nb));
+                    c.max_gap = c.max_gap.max(gap);
+                    c.max_angle = c.max_angle.max(angle.min(std::f64::consts::PI - angle));
+                    c.consistent &= na.dot(nb) > 0.0;
+                    if !gap.is_finite() || !angle.is_finite() {
+                        c.max_gap = f64::INFINITY;
+                        c.max_angle = f64::INFINITY;
+                        c.consistent = false;
+                    }
+                }
+                c
+            })
+            .collect()
+    }
+}
+
+fn describe(end: &SeamEnd) -> String {
+    match (&end.side, &end.boundary) {
+        (Some(s), _) => format!("{} side {s}", end.patch),
+        (None, Some(b)) => format!("{} {b}", end.patch),
+        (None, None) => end.patch.clone(),
+    }
+}
+
+fn finite3(p: [f64; 3]) -> bool {
+    p.iter().all(|v| v.is_finite())
+}
+
+fn exact_patch(g: &PatchGeometry) -> Result<ExactPatch, String> {
+    match g {
+        PatchGeometry::Spatch {
+            sides,
+            depth,
+            domain,
+            control_points,
+        } => {
+            if *sides < 3 || *sides > 4096 || *depth < 1 || *depth > 32 {
+                return Err(format!("unsupported S-patch: {sides} sides, depth {depth}"));
+            }
+            if domain.len() != *sides {
+                return Err(format!(
+                    "domain has {} corners for {sides} sides",
+                    domain.len()
+                ));
+            }
+            let domain =
+                DomainPolygon::from_corners(domain.iter().map(|c| DVec2::from_array(*c)).collect())
+                    .map_err(|e| e.to_string())?;
+            let set = MultiIndexSet::new(*sides, *depth);
+            if control_points.len() != set.len() {
+                return Err(format!(
+                    "{} control points, a {sides}-sided depth-{depth} S-patch has {}",
+                    control_points.len(),
+                    set.len()
+                ));
+            }
+            let mut control = vec![None; set.len()];
+            for cp in control_points {
+                let index: Option<Vec<u8>> =
+                    cp.index.iter().map(|&e| u8::try_from(e).ok()).collect();
+                let r = index.and_then(|i| set.rank(&i)).ok_or_else(|| {
+                    format!(
+                        "control point index {:?} is not {sides} parts summing to {depth}",
+                        cp.index
+                    )
+                })?;
+                if !finite3(cp.point) || !cp.weight.is_finite() {
+                    return Err(format!("control point {:?} is not finite", cp.index));
+                }
+                if control[r]
+                    .replace(homogeneous(DVec3::from_array(cp.point), cp.weight))
+                    .is_some()
+                {
+                    return Err(format!("control point {:?} is listed twice", cp.index));
+                }
+            }
+            let control: Vec<DVec4> = control.into_iter().map(|c| c.expect("counted")).collect();
+            RationalSPatch::new(domain, *depth, control)
+                .map(ExactPatch::SPatch)
+                .map_err(|e| e.to_string())
+        }
+        PatchGeometry::RationalBezierRect {
+            degree,
+            control_points,
+        } => {
+            if control_points.len() != degree[0] + 1
+                || control_points.iter().any(|c| c.len() != degree[1] + 1)
+            {
+                return Err(format!(
+                    "control points are not {} x {} for degree {degree:?}",
+                    degree[0] + 1,
+                    degree[1] + 1
+                ));
+            }
+            if control_points
+                .iter()
+                .flatten()
+                .any(|p| !finite3(p.point) || !p.weight.is_finite())
+            {
+                return Err("a control point is not finite".into());
+            }
+            let control = control_points
+                .iter()
+                .map(|c| {
+                    c.iter()
+                        .map(|p| homogeneous(DVec3::from_array(p.point), p.weight))
+                        .collect()
+                })
+                .collect();
+            RationalTensorPatch::new(control)
+                .map(ExactPatch::Rect)
+                .map_err(|e| e.to_string())
+        }
+        PatchGeometry::Plane { origin, normal, .. } => {
+            let n = DVec3::from_array(*normal);
+            if !finite3(*origin) || !finite3(*normal) || n.length() < 1e-300 {
+                return Err("plane origin and normal must be finite, the normal non-zero".into());
+            }
+            Ok(ExactPatch::Plane {
+                origin: DVec3::from_array(*origin),
+                normal: n.normalize(),
+            })
+        }
+    }
+}
+
+impl ExactPatch {
+    /// The curved surface, if any.
+    pub fn surface(&self) -> Option<&dyn Surface> {
+        match self {
+            ExactPatch::SPatch(p) => Some(p),
+            ExactPatch::Rect(p) => Some(p),
+            ExactPatch::Plane { .. } => None,
+        }
+    }
+}

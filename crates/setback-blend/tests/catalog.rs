@@ -1,0 +1,146 @@
+//! Every catalog example: exact G1 on every seam, regular over the whole
+//! domain, exact circles, and an exact-geometry round trip.
+
+use setback_blend::catalog::{self, Example};
+use setback_blend::{ExactModel, GeometryDocument, Rule, SetbackVertexBlend, Tolerances};
+
+const ANGLE: f64 = 1e-10;
+const GAP: f64 = 1e-12;
+
+fn blend(ex: &Example) -> SetbackVertexBlend {
+    SetbackVertexBlend::new(&ex.config).unwrap_or_else(|e| panic!("{}: {e}", ex.name))
+}
+
+#[test]
+fn every_example_is_g1_on_every_seam() {
+    for ex in catalog::examples() {
+        let b = blend(&ex);
+        let r = b.report(64, 16);
+        let size = ex.config.size();
+        for s in &r.seams {
+            assert!(
+                s.max_gap <= GAP * size,
+                "{} side {}: gap {:e}",
+                ex.name,
+                s.side,
+                s.max_gap
+            );
+            assert!(
+                s.max_angle <= ANGLE,
+                "{} side {}: angle {:e}",
+                ex.name,
+                s.side,
+                s.max_angle
+            );
+            assert!(
+                s.consistent,
+                "{} side {}: normals disagree",
+                ex.name, s.side
+            );
+        }
+        assert!(
+            r.circle_error <= 1e-12,
+            "{}: circle error {:e}",
+            ex.name,
+            r.circle_error
+        );
+        assert!(
+            r.shared_mismatch <= 1e-12 * size,
+            "{}: rules disagree by {:e}",
+            ex.name,
+            r.shared_mismatch
+        );
+    }
+}
+
+#[test]
+fn examples_meant_to_be_regular_are_regular_over_the_whole_domain() {
+    for ex in catalog::examples().into_iter().filter(|e| e.expect_regular) {
+        let r = blend(&ex).report(16, 32).regularity;
+        assert!(r.is_regular(), "{}: {r:?}", ex.name);
+        assert_eq!(
+            r.inward, 0,
+            "{}: normals point inward at {} samples",
+            ex.name, r.inward
+        );
+    }
+}
+
+#[test]
+fn one_sided_spring_curve_on_a_reflex_face_leaves_it_and_auto_picks_two() {
+    let one = blend(&catalog::example("concave90-one").unwrap());
+    assert!(!one.spring_curve_inside(0));
+    let auto = blend(&catalog::example("lbracket").unwrap());
+    assert!(auto.plan.is_two_sided(0));
+    assert_eq!(auto.plan.len(), 7, "the paper's 7-sided case");
+    let wide = blend(&catalog::example("concave150-one").unwrap());
+    assert!(
+        wide.spring_curve_inside(0),
+        "at 210 degrees one side stays on the face"
+    );
+}
+
+#[test]
+fn every_control_point_is_set_by_one_rule_of_the_construction() {
+    let b = blend(&catalog::example("suitcase").unwrap());
+    let count = |f: fn(&Rule) -> bool| b.rules.iter().filter(|r| f(r)).count();
+    assert_eq!(b.rules.len(), 56);
+    assert_eq!(
+        count(|r| matches!(r, Rule::Fullness)),
+        2,
+        "b101010 and b010101"
+    );
+    // M = {b101001, b100101} per face (paper section 5.3).
+    assert_eq!(count(|r| matches!(r, Rule::FacePlane(_))), 6);
+    assert_eq!(count(|r| matches!(r, Rule::Corner)), 6);
+}
+
+#[test]
+fn exact_json_round_trips_and_checks_independently() {
+    for name in ["suitcase", "threebeam", "lbracket", "pyramid12"] {
+        let b = blend(&catalog::example(name).unwrap());
+        let doc = b.to_document();
+        let text = doc.to_json();
+        let back = GeometryDocument::from_json(&text).unwrap();
+        assert_eq!(back, doc, "{name}: the round trip changes nothing");
+        let model = ExactModel::new(&back).unwrap();
+        let size = model.size();
+        let checks = model.check(50);
+        assert_eq!(checks.len(), b.plan.len() + 2 * b.edge_blends.len());
+        for c in &checks {
+            assert!(
+                c.meets(
+                    &Tolerances {
+                        gap: GAP,
+                        angle: ANGLE
+                    },
+                    size
+                ),
+                "{name}: {c:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_checker_catches_a_broken_seam() {
+    let b = blend(&catalog::example("suitcase").unwrap());
+    let mut doc = b.to_document();
+    // Move one control point next to side 1 off the face plane.
+    if let setback_blend::exact::PatchGeometry::Spatch { control_points, .. } =
+        &mut doc.patches[0].geometry
+    {
+        let cp = control_points
+            .iter_mut()
+            .find(|c| c.index == [1, 1, 0, 0, 0, 1])
+            .unwrap();
+        cp.point[2] += 1e-3;
+    }
+    let model = ExactModel::new(&doc).unwrap();
+    let bad = model
+        .check(50)
+        .into_iter()
+        .filter(|c| !c.meets(&Tolerances::default(), model.size()))
+        .count();
+    assert!(bad >= 1);
+}
