@@ -656,4 +656,31 @@ mod tests {
         assert!(build(&s).is_err());
         assert!(Solid::from_soup_with(&s, &BuildOptions::single_precision()).is_ok());
     }
+
+    #[test]
+    fn extreme_coordinates_do_not_panic() {
+        let mut huge = cube();
+        for v in &mut huge.vertices {
+            *v = (*v - DVec3::splat(0.5)) * 3e307;
+        }
+        let _ = build(&huge);
+        let mut point = cube();
+        point.vertices.iter_mut().for_each(|v| *v = DVec3::ONE);
+        assert!(matches!(
+            build(&point).unwrap_err(),
+            SolidError::ZeroLengthEdge { .. }
+        ));
+        let tiny = cube().translated(DVec3::splat(-0.5));
+        let tiny = PolygonSoup {
+            vertices: tiny.vertices.iter().map(|&v| v * 1e-100).collect(),
+            ..tiny.clone()
+        };
+        assert_eq!(build(&tiny).unwrap().faces().len(), 6);
+        // Squared lengths underflow at 1e-300: an error, not a panic.
+        let tinier = PolygonSoup {
+            vertices: tiny.vertices.iter().map(|&v| v * 1e-200).collect(),
+            ..tiny
+        };
+        assert!(build(&tinier).is_err());
+    }
 }

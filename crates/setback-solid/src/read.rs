@@ -278,4 +278,179 @@ mod tests {
         std::fs::remove_dir_all(&dir).unwrap();
         assert_eq!(read, cube);
     }
+
+    /// Reader and builder speed on a Menger sponge of level 3: run with
+    /// `cargo test -p setback-solid --release throughput -- --ignored --nocapture`.
+    #[test]
+    #[ignore]
+    fn throughput() {
+        use std::time::Instant;
+        let soup = crate::shapes::menger_sponge(3);
+        let files = [
+            ("obj", Format::Obj, soup.to_obj_string().into_bytes()),
+            ("off", Format::Off, soup.to_off_string().into_bytes()),
+            ("stl ascii", Format::Stl, soup.to_stl_ascii().into_bytes()),
+            ("stl binary", Format::Stl, soup.to_stl_binary()),
+        ];
+        for (name, format, bytes) in files {
+            let t = Instant::now();
+            let read = read_bytes(&bytes, format).unwrap();
+            let s = t.elapsed().as_secs_f64();
+            println!(
+                "{name:>10}: {:7.1} MB in {:6.3} s = {:6.1} MB/s ({} polygons)",
+                bytes.len() as f64 / 1e6,
+                s,
+                bytes.len() as f64 / 1e6 / s,
+                read.polygons.len()
+            );
+        }
+        let t = Instant::now();
+        let solid = crate::Solid::from_soup(&soup).unwrap();
+        println!(
+            "build: {} polygons -> {} faces in {:.3} s",
+            soup.polygons.len(),
+            solid.faces().len(),
+            t.elapsed().as_secs_f64()
+        );
+    }
+
+    mod fuzz {
+        //! Readers (and the builder, on whatever they accept) must return, not
+        //! panic or hang, on any bytes.
+        use super::*;
+        use crate::{shapes, Solid};
+        use proptest::prelude::*;
+
+        /// Bytes that steer parsers into their interesting branches.
+        const SNIPPETS: &[&[u8]] = &[
+            b" ",
+            b"\n",
+            b"\r\n",
+            b"\\\n",
+            b"#",
+            b"/",
+            b"//",
+            b"-",
+            b"-1",
+            b"0",
+            b"9",
+            b".",
+            b"e400",
+            b"nan",
+            b"inf",
+            b"f ",
+            b"v ",
+            b"OFF",
+            b"4294967295",
+            b"99999999999",
+            b"solid",
+            b"facet",
+            b"vertex",
+            b"endloop",
+            b"endfacet",
+            b"endsolid",
+            b"\0",
+            b"\xff",
+        ];
+
+        fn valid_files() -> Vec<(Format, Vec<u8>)> {
+            let cube = shapes::cube(1.0);
+            let bracket = shapes::l_bracket(3.0, 2.0, 0.5, 1.0);
+            let pyramid = shapes::regular_pyramid(5, 1.0, 1.0);
+            vec![
+                (Format::Obj, cube.to_obj_string().into_bytes()),
+                (Format::Obj, bracket.to_obj_string().into_bytes()),
+                (Format::Off, pyramid.to_off_string().into_bytes()),
+                (Format::Off, cube.to_off_string().into_bytes()),
+                (Format::Stl, cube.to_stl_ascii().into_bytes()),
+                (Format::Stl, cube.to_stl_binary()),
+                (Format::Stl, pyramid.to_stl_binary()),
+            ]
+        }
+
+        /// Reads with every reader; builds a solid from what parses.
+        fn exercise(bytes: &[u8]) {
+            for format in [Format::Obj, Format::Off, Format::Stl] {
+                if let Ok(soup) = read_bytes(bytes, format) {
+                    let _ = Solid::from_soup(&soup);
+                }
+            }
+        }
+
+        #[derive(Debug, Clone)]
+        enum Mutation {
+            Replace(usize, u8),
+            Insert(usize, usize),
+            Delete(usize, usize),
+            Truncate(usize),
+        }
+
+        fn mutation() -> impl Strategy<Value = Mutation> {
+            prop_oneof![
+                (any::<usize>(), any::<u8>()).prop_map(|(i, b)| Mutation::Replace(i, b)),
+                (any::<usize>(), 0..SNIPPETS.len()).prop_map(|(i, s)| Mutation::Insert(i, s)),
+                (any::<usize>(), 1usize..8).prop_map(|(i, n)| Mutation::Delete(i, n)),
+                any::<usize>().prop_map(Mutation::Truncate),
+            ]
+        }
+
+        fn apply(bytes: &mut Vec<u8>, m: &Mutation) {
+            let at = |i: usize, len: usize| if len == 0 { 0 } else { i % len };
+            match *m {
+                Mutation::Replace(i, b) if !bytes.is_empty() => {
+                    let i = at(i, bytes.len());
+                    bytes[i] = b;
+                }
+                Mutation::Insert(i, s) => {
+                    let i = at(i, bytes.len() + 1);
+                    bytes.splice(i..i, SNIPPETS[s].iter().copied());
+                }
+                Mutation::Delete(i, n) if !bytes.is_empty() => {
+                    let i = at(i, bytes.len());
+                    bytes.drain(i..(i + n).min(bytes.len()));
+                }
+                Mutation::Truncate(n) => bytes.truncate(at(n, bytes.len() + 1)),
+                _ => {}
+            }
+        }
+
+        proptest! {
+            #![proptest_config(ProptestConfig { failure_persistence: None, ..ProptestConfig::default() })]
+
+            #[test]
+            fn random_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..400)) {
+                exercise(&bytes);
+            }
+
+            #[test]
+            fn random_tokens_never_panic(parts in proptest::collection::vec(0..SNIPPETS.len(), 0..60)) {
+                let bytes: Vec<u8> = parts.iter().flat_map(|&s| SNIPPETS[s].iter().copied()).collect();
+                exercise(&bytes);
+            }
+
+            #[test]
+            fn mutated_files_never_panic(
+                file in 0usize..7,
+                mutations in proptest::collection::vec(mutation(), 1..6),
+            ) {
+                let (format, mut bytes) = valid_files().swap_remove(file);
+                for m in &mutations {
+                    apply(&mut bytes, m);
+                }
+                if let Ok(soup) = read_bytes(&bytes, format) {
+                    let _ = Solid::from_soup(&soup);
+                }
+                exercise(&bytes);
+            }
+
+            #[test]
+            fn binary_stl_counts_are_checked(count in any::<u32>(), triangles in 0usize..4) {
+                let mut bytes = shapes::cube(1.0).to_stl_binary();
+                bytes.truncate(84 + 50 * triangles);
+                bytes[80..84].copy_from_slice(&count.to_le_bytes());
+                let result = stl::read(&bytes);
+                prop_assert_eq!(result.is_ok(), count as usize == triangles && triangles > 0);
+            }
+        }
+    }
 }
