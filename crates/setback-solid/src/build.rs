@@ -672,13 +672,13 @@ mod tests {
         ));
         let tiny = cube().translated(DVec3::splat(-0.5));
         let tiny = PolygonSoup {
-            vertices: tiny.vertices.iter().map(|&v| v * 1e-100).collect(),
+            vertices: tiny.vertices.iter().map(|&v| v * 1e-50).collect(),
             ..tiny.clone()
         };
         assert_eq!(build(&tiny).unwrap().faces().len(), 6);
-        // Squared lengths underflow at 1e-300: an error, not a panic.
+        // Squared areas underflow below about 1e-75: an error, not a panic.
         let tinier = PolygonSoup {
-            vertices: tiny.vertices.iter().map(|&v| v * 1e-200).collect(),
+            vertices: tiny.vertices.iter().map(|&v| v * 1e-250).collect(),
             ..tiny
         };
         assert!(build(&tinier).is_err());
