@@ -10,19 +10,7 @@
 //! AVX2 and FMA (detected at run time, no build flags) a copy compiled for
 //! those features is used, with fused multiply-adds.
 //!
-//! **Floating-point operations per point** (counting a fused multiply-add
-//! as 2), with `m` sides, depth `n`, `K = C(n+m-1, m-1)` terms and `c_r` the
-//! number of non-zero exponents of term `r`:
-//!
-//! ```text
-//! embedding   2 + 4m (areas) + (m-2) + 2(m-1) + (m-3) (prefix, suffix, pi_0 products)
-//!             + (m-1) (sum) + 1 (division) + m (normalise)       = 9m - 5
-//! powers      m (n-1)
-//! terms       sum_r (c_r - 1) products + 4 multiply-adds (8)      = sum_r (c_r + 7)
-//! projection  3 divisions
-//! ```
-//!
-//! For m = 6, n = 3: 49 + 12 + (56*7 + 6*1 + 30*2 + 20*3) + 3 = 582.
+//! The operation count is [`crate::spatch::position_flops`].
 
 #![allow(clippy::needless_range_loop)] // lane loops read best indexed
 
@@ -356,7 +344,37 @@ unsafe fn points_avx2(
     ps: &[DVec2],
     out: &mut [DVec3],
 ) {
-    points_impl::<true>(domain, layout, coeffs, ps, out)
+    let areas = domain.areas();
+    let m = areas.len();
+    let mut sigma = vec![[0.0; LANES]; m];
+    let mut powers = vec![[0.0; LANES]; m * layout.depth];
+    let mut chunks = ps.chunks_exact(LANES);
+    let mut outs = out.chunks_exact_mut(LANES);
+    for (pc, oc) in (&mut chunks).zip(&mut outs) {
+        let mut x = [0.0; LANES];
+        let mut y = [0.0; LANES];
+        for l in 0..LANES {
+            x[l] = pc[l].x;
+            y[l] = pc[l].y;
+        }
+        embed_powers::<LANES, true>(
+            domain.origin(),
+            areas,
+            layout.depth,
+            &x,
+            &y,
+            &mut sigma,
+            &mut powers,
+        );
+        let h = avx2::sum_terms8(layout, coeffs, &powers);
+        for l in 0..LANES {
+            oc[l] = DVec3::new(h[0][l] / h[3][l], h[1][l] / h[3][l], h[2][l] / h[3][l]);
+        }
+    }
+    for (p, o) in chunks.remainder().iter().zip(outs.into_remainder()) {
+        let h = homogeneous_avx2(domain, layout, coeffs, *p);
+        *o = DVec3::new(h[0] / h[3], h[1] / h[3], h[2] / h[3]);
+    }
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -367,7 +385,149 @@ unsafe fn homogeneous_avx2(
     coeffs: &[[f64; 4]],
     p: DVec2,
 ) -> [f64; 4] {
-    homogeneous_one::<true>(domain, layout, coeffs, p)
+    let areas = domain.areas();
+    let m = areas.len();
+    let mut sigma: SmallVec<[[f64; 1]; 32]> = SmallVec::from_elem([0.0], m);
+    let mut powers: SmallVec<[[f64; 1]; 128]> = SmallVec::from_elem([0.0], m * layout.depth);
+    embed_powers::<1, true>(
+        domain.origin(),
+        areas,
+        layout.depth,
+        &[p.x],
+        &[p.y],
+        &mut sigma,
+        &mut powers,
+    );
+    avx2::sum_terms1(layout, coeffs, &powers)
+}
+
+/// The term sums written with AVX2 + FMA intrinsics: the compiler's own
+/// vectorisation of the portable loops shuffles more than it computes.
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use super::{TermLayout, LANES};
+    use std::arch::x86_64::*;
+
+    /// `H` for 8 points: per term, the product of its powers (2 vectors of
+    /// 4 points) and 4 x 2 fused multiply-adds into 8 accumulators.
+    ///
+    /// # Safety
+    /// AVX2 and FMA must be available; every factor must index `powers`.
+    #[target_feature(enable = "avx2,fma")]
+    pub unsafe fn sum_terms8(
+        layout: &TermLayout,
+        coeffs: &[[f64; 4]],
+        powers: &[[f64; LANES]],
+    ) -> [[f64; LANES]; 4] {
+        debug_assert!(layout.factors.iter().all(|&f| (f as usize) < powers.len()));
+        let pw = powers.as_ptr() as *const f64;
+        macro_rules! load {
+            ($f:expr) => {{
+                let p = pw.add($f as usize * LANES);
+                (_mm256_loadu_pd(p), _mm256_loadu_pd(p.add(4)))
+            }};
+        }
+        let z = _mm256_setzero_pd();
+        let (mut x0, mut x1, mut y0, mut y1) = (z, z, z, z);
+        let (mut z0, mut z1, mut w0, mut w1) = (z, z, z, z);
+        let mut f = layout.factors.as_ptr();
+        let mut c = coeffs.as_ptr();
+        for (ci, &count) in layout.group_sizes.iter().enumerate() {
+            let width = ci + 1;
+            for _ in 0..count {
+                let (mut t0, mut t1) = load!(*f);
+                match width {
+                    1 => {}
+                    2 => {
+                        let (a0, a1) = load!(*f.add(1));
+                        t0 = _mm256_mul_pd(t0, a0);
+                        t1 = _mm256_mul_pd(t1, a1);
+                    }
+                    3 => {
+                        let (a0, a1) = load!(*f.add(1));
+                        let (b0, b1) = load!(*f.add(2));
+                        t0 = _mm256_mul_pd(_mm256_mul_pd(t0, a0), b0);
+                        t1 = _mm256_mul_pd(_mm256_mul_pd(t1, a1), b1);
+                    }
+                    _ => {
+                        for g in 1..width {
+                            let (a0, a1) = load!(*f.add(g));
+                            t0 = _mm256_mul_pd(t0, a0);
+                            t1 = _mm256_mul_pd(t1, a1);
+                        }
+                    }
+                }
+                let cc = &*c;
+                let cx = _mm256_set1_pd(cc[0]);
+                let cy = _mm256_set1_pd(cc[1]);
+                let cz = _mm256_set1_pd(cc[2]);
+                let cw = _mm256_set1_pd(cc[3]);
+                x0 = _mm256_fmadd_pd(t0, cx, x0);
+                x1 = _mm256_fmadd_pd(t1, cx, x1);
+                y0 = _mm256_fmadd_pd(t0, cy, y0);
+                y1 = _mm256_fmadd_pd(t1, cy, y1);
+                z0 = _mm256_fmadd_pd(t0, cz, z0);
+                z1 = _mm256_fmadd_pd(t1, cz, z1);
+                w0 = _mm256_fmadd_pd(t0, cw, w0);
+                w1 = _mm256_fmadd_pd(t1, cw, w1);
+                f = f.add(width);
+                c = c.add(1);
+            }
+        }
+        let mut out = [[0.0; LANES]; 4];
+        for (o, (a, b)) in out.iter_mut().zip([(x0, x1), (y0, y1), (z0, z1), (w0, w1)]) {
+            _mm256_storeu_pd(o.as_mut_ptr(), a);
+            _mm256_storeu_pd(o.as_mut_ptr().add(4), b);
+        }
+        out
+    }
+
+    /// `H` for one point: scalar term products, one 4-wide fused
+    /// multiply-add per term into two alternating accumulators.
+    ///
+    /// # Safety
+    /// AVX2 and FMA must be available; every factor must index `powers`.
+    #[target_feature(enable = "avx2,fma")]
+    pub unsafe fn sum_terms1(
+        layout: &TermLayout,
+        coeffs: &[[f64; 4]],
+        powers: &[[f64; 1]],
+    ) -> [f64; 4] {
+        debug_assert!(layout.factors.iter().all(|&f| (f as usize) < powers.len()));
+        let pw = powers.as_ptr() as *const f64;
+        let mut f = layout.factors.as_ptr();
+        let mut c = coeffs.as_ptr();
+        macro_rules! term {
+            ($width:expr) => {{
+                let mut t = *pw.add(*f as usize);
+                for g in 1..$width {
+                    t *= *pw.add(*f.add(g) as usize);
+                }
+                f = f.add($width);
+                let h = _mm256_loadu_pd((*c).as_ptr());
+                c = c.add(1);
+                (_mm256_set1_pd(t), h)
+            }};
+        }
+        let mut a0 = _mm256_setzero_pd();
+        let mut a1 = _mm256_setzero_pd();
+        for (ci, &count) in layout.group_sizes.iter().enumerate() {
+            let width = ci + 1;
+            for _ in 0..count / 2 {
+                let (t, h) = term!(width);
+                a0 = _mm256_fmadd_pd(t, h, a0);
+                let (t, h) = term!(width);
+                a1 = _mm256_fmadd_pd(t, h, a1);
+            }
+            if count % 2 == 1 {
+                let (t, h) = term!(width);
+                a0 = _mm256_fmadd_pd(t, h, a0);
+            }
+        }
+        let mut out = [0.0; 4];
+        _mm256_storeu_pd(out.as_mut_ptr(), _mm256_add_pd(a0, a1));
+        out
+    }
 }
 
 /// Whether the AVX2 + FMA copies can run here.
@@ -414,4 +574,58 @@ pub(crate) fn points(
         return;
     }
     points_impl::<false>(domain, layout, coeffs, ps, out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testing::{net_size, random_domain, random_inside, random_patch, TestRng};
+
+    #[test]
+    fn portable_and_dispatched_kernels_agree_with_the_generic_evaluator() {
+        let mut rng = TestRng::new(30);
+        for (m, n) in [
+            (3, 1),
+            (3, 3),
+            (4, 2),
+            (5, 4),
+            (6, 3),
+            (7, 5),
+            (12, 3),
+            (20, 2),
+            (9, 7),
+        ] {
+            let domain = random_domain(m, &mut rng);
+            let patch = random_patch(domain.clone(), n, &mut rng);
+            let layout = TermLayout::new(patch.indices());
+            let coeffs = layout.coefficients(patch.indices(), patch.control());
+            let size = net_size(&patch);
+            // 19 points: two full batches and a remainder.
+            let ps: Vec<DVec2> = (0..19).map(|_| random_inside(&domain, &mut rng)).collect();
+            let mut portable = vec![DVec3::ZERO; ps.len()];
+            points_impl::<false>(&domain, &layout, &coeffs, &ps, &mut portable);
+            let mut dispatched = vec![DVec3::ZERO; ps.len()];
+            points(&domain, &layout, &coeffs, &ps, &mut dispatched);
+            for (j, &p) in ps.iter().enumerate() {
+                let g = patch.homogeneous(p.x, p.y);
+                let generic = DVec3::new(g[0], g[1], g[2]) / g[3];
+                let one = homogeneous_one::<false>(&domain, &layout, &coeffs, p);
+                assert!(
+                    (DVec3::new(one[0], one[1], one[2]) / one[3] - generic).length() < 1e-13 * size
+                );
+                assert!(
+                    (homogeneous(&domain, &layout, &coeffs, p)[3] - g[3]).abs()
+                        < 1e-13 * g[3].abs()
+                );
+                assert!(
+                    (portable[j] - generic).length() < 1e-13 * size,
+                    "m {m} n {n}: portable"
+                );
+                assert!(
+                    (dispatched[j] - generic).length() < 1e-13 * size,
+                    "m {m} n {n}: dispatched"
+                );
+            }
+        }
+    }
 }

@@ -38,10 +38,15 @@ pub mod tessellate;
 mod testing;
 pub mod triangle;
 
+pub use basis::SPatchBasis;
 pub use curve::{affine, homogeneous, project_derivative, RationalBezierCurve};
 pub use domain::{DomainError, DomainPolygon};
 pub use glam;
 pub use jet::{Dual2, Jet2, Scalar};
 pub use multi_index::{binomial, multinomial, MultiIndexSet};
-pub use spatch::{ControlNet, RationalSPatch, SPatchError};
-pub use surface::{Surface, SurfaceJet, SurfaceJet2};
+pub use naive::NaiveSPatch;
+pub use rect::RationalTensorPatch;
+pub use spatch::{position_flops, ControlNet, RationalSPatch, SPatchError};
+pub use surface::{PatchError, Surface, SurfaceJet, SurfaceJet2};
+pub use tessellate::{tessellate, tessellate_with, BasisTable, DomainSampling, PatchTessellation};
+pub use triangle::RationalTriangularPatch;

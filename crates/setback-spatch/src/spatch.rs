@@ -365,3 +365,28 @@ impl Surface for RationalSPatch {
         RationalSPatch::jet2(self, uv)
     }
 }
+
+/// Floating-point operations per point of the `f64` position kernel
+/// ([`RationalSPatch::point`], [`RationalSPatch::points_into`]), counting a
+/// fused multiply-add as 2, for `m` sides and depth `n`:
+///
+/// ```text
+/// embedding   2 (shift to the centroid) + 4m (areas sigma_j, 2 multiply-adds each)
+///             + (m-2) + 2(m-1) + (m-3) (prefix, suffix and pi_0 products)
+///             + (m-1) (sum) + 1 (reciprocal) + m (normalise)            = 9m - 5
+/// powers      l_k^2 .. l_k^n                                            = m (n-1)
+/// terms       per index i with c_i non-zero exponents:
+///             (c_i - 1) products + 4 multiply-adds (8)                  = sum_i (c_i + 7)
+/// projection  H.xyz / H.w                                               = 3
+/// ```
+///
+/// For m = 6, n = 3 (56 terms: 6 with one non-zero exponent, 30 with two,
+/// 20 with three): 49 + 12 + 518 + 3 = 582.
+pub fn position_flops(sides: usize, depth: usize) -> usize {
+    let (m, n) = (sides, depth);
+    let terms: usize = MultiIndexSet::new(m, n)
+        .iter()
+        .map(|i| i.iter().filter(|&&e| e > 0).count() + 7)
+        .sum();
+    (9 * m - 5) + m * (n - 1) + terms + 3
+}

@@ -488,3 +488,13 @@ mod tests {
         }
     }
 }
+
+#[cfg(test)]
+mod flop_tests {
+    #[test]
+    fn flop_formula() {
+        assert_eq!(crate::position_flops(6, 3), 582);
+        // m = 3, n = 1: 22 + 0 + 3 * 8 + 3.
+        assert_eq!(crate::position_flops(3, 1), 49);
+    }
+}
