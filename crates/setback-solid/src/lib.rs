@@ -39,6 +39,8 @@
 //! - [`shapes`] has the test solids;
 //! - [`bbox`] has [`BoundingBox`].
 
+#![warn(missing_docs)]
+
 pub mod bbox;
 pub mod build;
 mod cells;

@@ -279,6 +279,44 @@ mod tests {
         assert_eq!(read, cube);
     }
 
+    #[test]
+    fn every_format_round_trips_to_the_same_solid() {
+        let shapes = [
+            crate::shapes::cube(1.0),
+            crate::shapes::l_bracket(3.0, 2.0, 0.5, 1.0),
+            crate::shapes::plate_with_post(4.0, 1.0, 2.0, 3.0),
+            crate::shapes::menger_sponge(1),
+            crate::shapes::box_grid(2, 1.0, 1.0),
+        ];
+        let shape_of = |s: &crate::Solid| {
+            (
+                s.vertices().len(),
+                s.edges().len(),
+                s.faces().len(),
+                s.hole_count(),
+            )
+        };
+        for soup in shapes {
+            let expected = shape_of(&crate::Solid::from_soup(&soup).unwrap());
+            let files = [
+                (Format::Obj, soup.to_obj_string().into_bytes()),
+                (Format::Off, soup.to_off_string().into_bytes()),
+                (Format::Stl, soup.to_stl_ascii().into_bytes()),
+                (Format::Stl, soup.to_stl_binary()),
+            ];
+            for (format, bytes) in files {
+                let read = read_bytes(&bytes, format).unwrap();
+                let solid = crate::Solid::from_soup(&read).unwrap();
+                assert_eq!(shape_of(&solid), expected, "{format:?}");
+                // CRLF line ends read the same.
+                if format != Format::Stl || !stl::is_binary(&bytes) {
+                    let crlf = String::from_utf8(bytes).unwrap().replace('\n', "\r\n");
+                    assert_eq!(read_bytes(crlf.as_bytes(), format).unwrap(), read);
+                }
+            }
+        }
+    }
+
     /// Reader and builder speed on a Menger sponge of level 3: run with
     /// `cargo test -p setback-solid --release throughput -- --ignored --nocapture`.
     #[test]

@@ -744,15 +744,23 @@ mod tests {
         check_invariants(&s);
         assert_eq!(s.euler_characteristic(), soup_euler(&soup));
         assert!((s.volume() - 400.0).abs() < 1e-9);
-        println!(
-            "menger 2: V {} E {} F {} H {} chi {} genus {}",
-            s.vertices().len(),
-            s.edges().len(),
-            s.faces().len(),
-            s.hole_count(),
-            s.euler_characteristic(),
-            s.genus()
-        );
+        assert_eq!(counts(&s), (488, 984, 414));
+        assert_eq!(s.hole_count(), 78);
+        // 20 level-1 sponges (genus 5) glued along 24 annuli: genus 81.
+        assert_eq!((s.euler_characteristic(), s.genus()), (-160, 81));
+    }
+
+    #[test]
+    fn menger_sponge_level_3() {
+        let soup = shapes::menger_sponge(3);
+        let s = build(&soup);
+        assert_eq!(s.euler_characteristic(), soup_euler(&soup));
+        assert!((s.volume() - 8000.0).abs() < 1e-6);
+        assert_eq!(counts(&s), (7912, 16920, 7326));
+        assert_eq!(s.hole_count(), 1134);
+        // 20 level-2 sponges (genus 81) glued along 24 level-2 carpets
+        // (chi -8 each): chi of the body 20 * (1 - 81) + 24 * 8 = -1408.
+        assert_eq!((s.euler_characteristic(), s.genus()), (-2816, 1409));
     }
 
     #[test]
