@@ -22,6 +22,12 @@ use smallvec::SmallVec;
 /// Points evaluated together by the batch kernel.
 pub(crate) const LANES: usize = 8;
 
+/// Sizes up to which the one-point kernel keeps its buffers on the stack.
+#[cfg(target_arch = "x86_64")]
+const SMALL_SIDES: usize = 32;
+#[cfg(target_arch = "x86_64")]
+const SMALL_POWERS: usize = 128;
+
 /// The terms of `sum_i C(n,i) c_i l^i` regrouped by their number of
 /// non-zero exponents.
 #[derive(Clone, Debug, PartialEq)]
@@ -387,18 +393,35 @@ unsafe fn homogeneous_avx2(
 ) -> [f64; 4] {
     let areas = domain.areas();
     let m = areas.len();
-    let mut sigma: SmallVec<[[f64; 1]; 32]> = SmallVec::from_elem([0.0], m);
-    let mut powers: SmallVec<[[f64; 1]; 128]> = SmallVec::from_elem([0.0], m * layout.depth);
-    embed_powers::<1, true>(
-        domain.origin(),
-        areas,
-        layout.depth,
-        &[p.x],
-        &[p.y],
-        &mut sigma,
-        &mut powers,
-    );
-    avx2::sum_terms1(layout, coeffs, &powers)
+    let count = m * layout.depth;
+    if m <= SMALL_SIDES && count <= SMALL_POWERS {
+        // Fixed-size stack buffers: no heap, and no move of a large inline vector.
+        let mut sigma = [[0.0; 1]; SMALL_SIDES];
+        let mut powers = [[0.0; 1]; SMALL_POWERS];
+        embed_powers::<1, true>(
+            domain.origin(),
+            areas,
+            layout.depth,
+            &[p.x],
+            &[p.y],
+            &mut sigma[..m],
+            &mut powers[..count],
+        );
+        avx2::sum_terms1(layout, coeffs, &powers[..count])
+    } else {
+        let mut sigma = vec![[0.0; 1]; m];
+        let mut powers = vec![[0.0; 1]; count];
+        embed_powers::<1, true>(
+            domain.origin(),
+            areas,
+            layout.depth,
+            &[p.x],
+            &[p.y],
+            &mut sigma,
+            &mut powers,
+        );
+        avx2::sum_terms1(layout, coeffs, &powers)
+    }
 }
 
 /// The term sums written with AVX2 + FMA intrinsics: the compiler's own
