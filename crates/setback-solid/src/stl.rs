@@ -50,15 +50,16 @@ pub fn is_binary(bytes: &[u8]) -> bool {
             return true;
         }
     }
-    let start = bytes
+    let text = bytes.strip_prefix(text::BOM).unwrap_or(bytes);
+    let start = text
         .iter()
         .position(|b| !b.is_ascii_whitespace())
-        .unwrap_or(bytes.len());
-    let solid = bytes[start..]
+        .unwrap_or(text.len());
+    let solid = text[start..]
         .get(..5)
         .is_some_and(|w| w.eq_ignore_ascii_case(b"solid"));
-    let blank = start == bytes.len();
-    !(blank || solid && !bytes.contains(&0))
+    let blank = start == text.len();
+    !(blank || solid && !text.contains(&0))
 }
 
 /// The triangle count at byte 80 of a binary STL.
@@ -345,6 +346,14 @@ mod tests {
             + "facet normal 0 0 1\nouter loop\nvertex 0 1 0\nvertex 1 0 0\nvertex 1 1 0\nendloop\nendfacet\nendsolid\n";
         let soup = read(text.as_bytes()).unwrap();
         assert_eq!(soup.vertices.len(), 4);
+    }
+
+    #[test]
+    fn byte_order_mark() {
+        let text = format!("\u{feff}{TRIANGLE}");
+        assert_eq!(read(text.as_bytes()).unwrap().polygons.len(), 1);
+        let obj = format!("\u{feff}{}", crate::shapes::cube(1.0).to_obj_string());
+        assert_eq!(crate::obj::read(obj.as_bytes()).unwrap().polygons.len(), 6);
     }
 
     #[test]

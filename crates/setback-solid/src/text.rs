@@ -4,15 +4,24 @@
 use crate::ReadError;
 use std::borrow::Cow;
 
-/// The lines of `bytes`, numbered from 1, without their `\n` or `\r\n`.
+/// The UTF-8 byte order mark some editors put at the start of text files.
+pub(crate) const BOM: &[u8] = b"\xEF\xBB\xBF";
+
+/// The lines of `bytes`, numbered from 1, without their `\n` or `\r\n`
+/// (or `\r` alone, in files with no `\n` at all), after any byte order mark.
 ///
 /// Bytes that are not UTF-8 are replaced (they can only be in comments or
 /// names; in a number they make it unparsable and the error names the line).
 pub(crate) fn lines(bytes: &[u8]) -> impl Iterator<Item = (usize, Cow<'_, str>)> {
-    bytes.split(|&b| b == b'\n').enumerate().map(|(i, line)| {
-        let line = line.strip_suffix(b"\r").unwrap_or(line);
-        (i + 1, String::from_utf8_lossy(line))
-    })
+    let bytes = bytes.strip_prefix(BOM).unwrap_or(bytes);
+    let end = if bytes.contains(&b'\n') { b'\n' } else { b'\r' };
+    bytes
+        .split(move |&b| b == end)
+        .enumerate()
+        .map(|(i, line)| {
+            let line = line.strip_suffix(b"\r").unwrap_or(line);
+            (i + 1, String::from_utf8_lossy(line))
+        })
 }
 
 /// Whether the input has nothing but white space.
@@ -88,6 +97,15 @@ mod tests {
         assert_eq!(l[1], (2, Cow::Borrowed("b")));
         assert_eq!(l[2].0, 3);
         assert!(l[2].1.ends_with('c'));
+    }
+
+    #[test]
+    fn byte_order_mark_and_old_mac_line_ends() {
+        let l: Vec<_> = lines(b"\xEF\xBB\xBFv 1\rv 2\r")
+            .map(|(n, l)| (n, l.into_owned()))
+            .collect();
+        assert_eq!(l[0], (1, "v 1".to_owned()));
+        assert_eq!(l[1], (2, "v 2".to_owned()));
     }
 
     #[test]
