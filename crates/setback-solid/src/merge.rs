@@ -108,19 +108,21 @@ pub(crate) fn merge_faces(
                 if seen[start as usize] || !is_boundary(start) {
                     continue;
                 }
+                let open = || SolidError::InvalidMergedFace {
+                    polygon: group[0],
+                    reason: "its boundary does not close".into(),
+                };
                 let mut corners = Vec::new();
                 let mut h = start;
                 loop {
                     seen[h as usize] = true;
                     corners.push(he.origin[h as usize]);
-                    h = next_on_boundary(he, h, &is_boundary).ok_or_else(|| {
-                        SolidError::InvalidMergedFace {
-                            polygon: group[0],
-                            reason: "its boundary does not close".into(),
-                        }
-                    })?;
+                    h = next_on_boundary(he, h, &is_boundary).ok_or_else(open)?;
                     if h == start {
                         break;
+                    }
+                    if seen[h as usize] {
+                        return Err(open()); // a cycle not through `start`
                     }
                 }
                 loops.push(corners);

@@ -60,7 +60,8 @@ pub(crate) fn self_intersection(points: &[DVec2], tol: f64) -> Option<(usize, us
         let c = points[(i + 2) % n];
         let (e, f) = (b - a, c - b);
         if e.perp_dot(f).abs() <= tol * e.length().max(f.length()) && e.dot(f) < 0.0 {
-            return Some((i, (i + 1) % n)).map(|(i, j)| (i.min(j), i.max(j)));
+            let j = (i + 1) % n;
+            return Some((i.min(j), i.max(j)));
         }
     }
     // Other pairs: sweep along x so only edges with overlapping x ranges meet.
