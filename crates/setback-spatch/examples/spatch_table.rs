@@ -2,7 +2,7 @@
 //!
 //! `cargo run --release -p setback-spatch --example spatch_table`
 //!
-//! Each rate is the best of 3 rounds of repeated runs (at least 0.2 s each)
+//! Each rate is the best of 5 rounds of repeated runs (at least 0.15 s each)
 //! with `std::time::Instant`. Positions and derivatives are at random
 //! interior points of the regular m-gon; tessellation is at the ring
 //! sampling with 16 segments per side. The batch path evaluates 64 patches
@@ -20,14 +20,14 @@ use setback_spatch::{
 use std::hint::black_box;
 use std::time::Instant;
 
-/// Items per second of `run`, which processes `items` items: best of 3 rounds.
+/// Items per second of `run`, which processes `items` items: best of 5 rounds.
 fn rate(items: usize, mut run: impl FnMut()) -> f64 {
     run(); // warm up
     let mut best = 0.0f64;
-    for _ in 0..3 {
+    for _ in 0..5 {
         let start = Instant::now();
         let mut reps = 0usize;
-        while start.elapsed().as_secs_f64() < 0.2 {
+        while start.elapsed().as_secs_f64() < 0.15 {
             run();
             reps += 1;
         }
@@ -51,11 +51,17 @@ fn si(x: f64) -> String {
 fn main() {
     let ghz = clock_ghz().unwrap_or(2.6);
     let peak = 16.0 * ghz; // 2 FMA units x 4 lanes (AVX2) x 2 flops, one core
+    let avx512 = std::arch::is_x86_feature_detected!("avx512f");
     println!(
-        "Clock {ghz:.3} GHz (/proc/cpuinfo); assumed one-core DP peak {peak:.1} GFLOP/s (AVX2 + FMA: 16 flop/cycle).\n"
+        "Clock {ghz:.3} GHz (/proc/cpuinfo); assumed one-core DP peak {peak:.1} GFLOP/s \
+         (AVX2 + FMA: 2 FMA units x 4 lanes x 2 = 16 flop/cycle). The CPU {} AVX-512 \
+         (dgemm of the matrixmultiply crate uses it when present; with two 512-bit FMA \
+         units the peak would be {:.1} GFLOP/s, the last column).\n",
+        if avx512 { "has" } else { "does not have" },
+        2.0 * peak
     );
-    println!("| m | n | K | flop/pt | point (pt/s) | points_into (pt/s) | naive (pt/s) | point / naive | points_into / naive | jet (pt/s) | tessellate, jet per sample (samples/s) | batch, {BATCH} patches (samples/s) | batch GFLOP/s | % of peak |");
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("| m | n | K | flop/pt | point (pt/s) | points_into (pt/s) | naive (pt/s) | point / naive | points_into / naive | jet (pt/s) | tessellate, jet per sample (samples/s) | batch, {BATCH} patches (samples/s) | batch GFLOP/s | % of AVX2 peak | % of AVX-512 peak |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     let mut rng = Rng::new(7);
     for (m, n) in CASES {
         let patch = random_patch(m, n, &mut rng);
@@ -100,7 +106,7 @@ fn main() {
         });
         let gflops = batch / (s * BATCH) as f64 * table.product_flops(BATCH) / 1e9;
         println!(
-            "| {m} | {n} | {} | {} | {} | {} | {} | {:.0}x | {:.0}x | {} | {} | {} | {:.1} | {:.0}% |",
+            "| {m} | {n} | {} | {} | {} | {} | {} | {:.0}x | {:.0}x | {} | {} | {} | {:.1} | {:.0}% | {:.0}% |",
             patch.control().len(),
             position_flops(m, n),
             si(point),
@@ -112,7 +118,8 @@ fn main() {
             si(single),
             si(batch),
             gflops,
-            100.0 * gflops / peak
+            100.0 * gflops / peak,
+            50.0 * gflops / peak
         );
     }
 }

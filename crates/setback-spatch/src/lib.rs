@@ -22,6 +22,8 @@
 //! assert!((patch.jet(q).normal() - DVec3::Z).length() < 1e-12);
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod basis;
 pub mod convert;
 pub mod curve;
