@@ -327,7 +327,7 @@ impl SeamEnd {
 #[derive(Clone, Debug)]
 pub enum ExactPatch {
     /// An S-patch.
-    SPatch(RationalSPatch),
+    SPatch(Box<RationalSPatch>),
     /// A tensor patch.
     Rect(RationalTensorPatch),
     /// A plane through `origin` with unit `normal`.
@@ -646,7 +646,7 @@ fn exact_patch(g: &PatchGeometry) -> Result<ExactPatch, String> {
             }
             let control: Vec<DVec4> = control.into_iter().map(|c| c.expect("counted")).collect();
             RationalSPatch::new(domain, *depth, control)
-                .map(ExactPatch::SPatch)
+                .map(|p| ExactPatch::SPatch(Box::new(p)))
                 .map_err(|e| e.to_string())
         }
         PatchGeometry::RationalBezierRect {
@@ -698,7 +698,7 @@ impl ExactPatch {
     /// The curved surface, if any.
     pub fn surface(&self) -> Option<&dyn Surface> {
         match self {
-            ExactPatch::SPatch(p) => Some(p),
+            ExactPatch::SPatch(p) => Some(p.as_ref()),
             ExactPatch::Rect(p) => Some(p),
             ExactPatch::Plane { .. } => None,
         }

@@ -34,22 +34,26 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod blend_mesh;
 pub mod colour;
 pub mod gltf;
 pub mod image;
 pub mod mesh;
 pub mod obj;
+pub mod planar;
 pub mod ply;
 pub mod render;
 pub mod shapes;
 pub mod sheet;
 pub mod stl;
 
+pub use blend_mesh::{control_net_lines, mesh_vertex_blend, MeshOptions};
 pub use colour::kind_colour;
 pub use gltf::{write_glb, write_gltf};
 pub use image::Image;
 pub use mesh::{EdgeUse, ManifoldReport, Mesh, MeshError, MeshGroup, PatchKind};
 pub use obj::write_obj;
+pub use planar::{triangulate_region, PlanarError, PlanarRegion};
 pub use ply::{write_ply, PlyEncoding};
 pub use render::{render, RenderOptions, ZebraOptions};
 pub use sheet::{caption, sheet};
