@@ -8,7 +8,7 @@
 //!    planar, outline not self-intersecting;
 //! 4. half-edges: closed (no open edge), manifold (two polygons per edge, one
 //!    fan per vertex), consistently oriented;
-//! 5. each shell's signed volume positive (negative for a cavity): shells
+//! 5. each shell encloses volume, positive (negative for a cavity): shells
 //!    that are inside out are flipped, with a warning;
 //! 6. adjacent coplanar polygons merged into faces with holes, and vertices
 //!    where only two faces meet dropped.
@@ -188,6 +188,15 @@ pub enum SolidError {
         /// Number of fans.
         fans: usize,
     },
+    /// A closed shell that encloses no volume (its mean thickness, volume
+    /// over area, is at most the tolerance): two sheets lying on each other.
+    #[error("the shell of polygon {polygon} encloses no volume (signed volume {volume:e})")]
+    FlatShell {
+        /// The lowest polygon of the shell.
+        polygon: u32,
+        /// Its signed volume.
+        volume: f64,
+    },
     /// Coplanar polygons merged into something that is not a face with one
     /// outer boundary (only possible for nearly degenerate input).
     #[error(
@@ -257,6 +266,7 @@ impl Solid {
     /// Validates `soup` as the boundary of a solid and builds the solid
     /// (see the [module docs](crate::build) for the steps).
     pub fn from_soup_with(soup: &PolygonSoup, options: &BuildOptions) -> Result<Solid, SolidError> {
+        // 1. Indices, corner counts, finite coordinates; the tolerance.
         let vertices = &soup.vertices;
         check_indices(soup)?;
         if let Some(v) = vertices.iter().position(|p| !p.is_finite()) {
@@ -273,6 +283,7 @@ impl Solid {
         let bounds = BoundingBox::from_points(referenced).ok_or(SolidError::Empty)?;
         let tol = options.linear_tolerance * bounds.diagonal();
 
+        // 2. Exactly coincident vertices become one.
         let mut warnings = Vec::new();
         let representative = weld::representatives(vertices);
         let mut merged_away = vec![false; vertices.len()];
@@ -289,14 +300,24 @@ impl Solid {
             .map(|p| p.iter().map(|&v| representative[v as usize]).collect())
             .collect();
 
+        // 3. Each polygon on its own.
         let mut normals = Vec::with_capacity(polygons.len());
         for (p, (original, welded)) in soup.polygons.iter().zip(&polygons).enumerate() {
             normals.push(check_polygon(p as u32, original, welded, vertices, tol)?);
         }
 
+        // 4. Closed, manifold, consistently oriented.
         let mut he = HalfEdges::build(&polygons, vertices.len())?;
+
+        // 5. Shells the right way out.
         let (shell_of, shell_count) = he.shells();
         let shells = Shell::collect(&shell_of, shell_count, &polygons, vertices);
+        if let Some(flat) = shells.iter().find(|s| s.volume.abs() <= tol * s.area) {
+            return Err(SolidError::FlatShell {
+                polygon: flat.polygons[0],
+                volume: flat.volume,
+            });
+        }
         let flip = inside_out(&shells, &polygons, vertices);
         if flip.iter().any(|&f| f) {
             for (shell, _) in shells.iter().zip(&flip).filter(|(_, &f)| f) {
@@ -313,6 +334,7 @@ impl Solid {
             he = HalfEdges::build(&polygons, vertices.len())?;
         }
 
+        // 6. Faces from coplanar polygons; only true corners stay vertices.
         let groups = group_coplanar(
             &he,
             &polygons,
@@ -611,6 +633,16 @@ mod tests {
             [BuildWarning::FlippedShell { first_polygon: 0, polygons: 6, volume }] if *volume < 0.0
         ));
         assert!(solid.warnings()[0].to_string().contains("inside out"));
+    }
+
+    #[test]
+    fn flat_shell() {
+        // Two triangles back to back: closed and manifold, but no volume.
+        let mut s = PolygonSoup::new();
+        s.add_polygon_points([DVec3::ZERO, DVec3::X, DVec3::Y]);
+        s.add_polygon([0, 2, 1]);
+        let e = build(&s).unwrap_err();
+        assert!(matches!(e, SolidError::FlatShell { polygon: 0, .. }), "{e}");
     }
 
     #[test]

@@ -2,6 +2,7 @@
 //! signed volume must be positive, unless the shell bounds a cavity (lies
 //! inside an odd number of other shells), where it must be negative.
 
+use crate::polygon::newell;
 use crate::BoundingBox;
 use glam::DVec3;
 use std::f64::consts::PI;
@@ -12,6 +13,8 @@ pub(crate) struct Shell {
     pub bounds: BoundingBox,
     /// Positive when the polygons face away from the enclosed space.
     pub volume: f64,
+    /// Surface area.
+    pub area: f64,
 }
 
 impl Shell {
@@ -40,10 +43,21 @@ impl Shell {
                     vertices,
                     bounds.center(),
                 );
+                let area = polygons_of
+                    .iter()
+                    .map(|&p| {
+                        let corners: Vec<DVec3> = polygons[p as usize]
+                            .iter()
+                            .map(|&v| vertices[v as usize])
+                            .collect();
+                        newell(&corners).length() / 2.0
+                    })
+                    .sum();
                 Shell {
                     polygons: polygons_of,
                     bounds,
                     volume,
+                    area,
                 }
             })
             .collect()
