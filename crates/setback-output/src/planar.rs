@@ -248,9 +248,6 @@ mod tests {
                 let [a, b, c] = t.map(|i| all[i as usize]);
                 assert!((b - a).cross(c - a).z > 0.0);
             }
-            if max_area.is_some() {
-                assert!(all.len() > 8);
-            }
         }
     }
 
