@@ -5,8 +5,9 @@
 //! Groups (throughput in elements = points, or samples x patches):
 //! `point` (one `RationalSPatch::point` per point), `points_into` (the
 //! batched, vectorised position kernel), `naive` (the textbook evaluator),
-//! `jet` (point and exact first partials), `tessellate_single` (one jet per
-//! sample of the ring sampling with 16 segments per side) and
+//! `jet` (point and exact first partials, one point per call), `jets_into`
+//! (the same, batched), `tessellate_single` (`tessellate_with`: exact jets at
+//! every sample of the ring sampling with 16 segments per side) and
 //! `tessellate_batch` (64 patches through one `BasisTable`). The
 //! `spatch_table` example prints the same cases as one Markdown table with
 //! GFLOP/s.
@@ -17,7 +18,9 @@ mod common;
 use common::{random_patch, random_points, Rng, BATCH, CASES, SEGMENTS};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use setback_spatch::glam::DVec3;
-use setback_spatch::{tessellate_with, BasisTable, DomainSampling, NaiveSPatch, RationalSPatch};
+use setback_spatch::{
+    tessellate_with, BasisTable, DomainSampling, NaiveSPatch, RationalSPatch, SurfaceJet,
+};
 use std::hint::black_box;
 
 fn label(m: usize, n: usize) -> String {
@@ -61,6 +64,22 @@ fn positions(c: &mut Criterion) {
                 for &p in &points[..256] {
                     black_box(naive.point(black_box(p)));
                 }
+            })
+        });
+        g.finish();
+
+        let zero = SurfaceJet {
+            point: DVec3::ZERO,
+            du: DVec3::ZERO,
+            dv: DVec3::ZERO,
+        };
+        let mut jets = vec![zero; points.len()];
+        let mut g = c.benchmark_group("jets_into");
+        g.throughput(Throughput::Elements(points.len() as u64));
+        g.bench_function(BenchmarkId::from_parameter(&id), |b| {
+            b.iter(|| {
+                patch.jets_into(black_box(&points), &mut jets);
+                black_box(&jets);
             })
         });
         g.finish();

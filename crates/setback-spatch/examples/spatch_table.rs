@@ -16,6 +16,7 @@ use common::{clock_ghz, random_patch, random_points, Rng, BATCH, CASES, SEGMENTS
 use setback_spatch::glam::DVec3;
 use setback_spatch::{
     position_flops, tessellate_with, BasisTable, DomainSampling, NaiveSPatch, RationalSPatch,
+    SurfaceJet,
 };
 use std::hint::black_box;
 use std::time::Instant;
@@ -60,8 +61,8 @@ fn main() {
         if avx512 { "has" } else { "does not have" },
         2.0 * peak
     );
-    println!("| m | n | K | flop/pt | point (pt/s) | points_into (pt/s) | naive (pt/s) | point / naive | points_into / naive | jet (pt/s) | tessellate, jet per sample (samples/s) | batch, {BATCH} patches (samples/s) | batch GFLOP/s | % of AVX2 peak | % of AVX-512 peak |");
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("| m | n | K | flop/pt | point (pt/s) | points_into (pt/s) | naive (pt/s) | point / naive | points_into / naive | jet (pt/s) | jets_into (pt/s) | tessellate_with (samples/s) | batch, {BATCH} patches (samples/s) | batch GFLOP/s | % of AVX2 peak | % of AVX-512 peak |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     let mut rng = Rng::new(7);
     for (m, n) in CASES {
         let patch = random_patch(m, n, &mut rng);
@@ -89,6 +90,16 @@ fn main() {
                 black_box(patch.jet(black_box(p)));
             }
         });
+        let zero = SurfaceJet {
+            point: DVec3::ZERO,
+            du: DVec3::ZERO,
+            dv: DVec3::ZERO,
+        };
+        let mut jet_out = vec![zero; points.len()];
+        let jets = rate(points.len(), || {
+            patch.jets_into(black_box(&points), &mut jet_out);
+            black_box(&jet_out);
+        });
         let sampling = DomainSampling::new(&domain, SEGMENTS);
         let s = sampling.len();
         let single = rate(s, || {
@@ -106,7 +117,7 @@ fn main() {
         });
         let gflops = batch / (s * BATCH) as f64 * table.product_flops(BATCH) / 1e9;
         println!(
-            "| {m} | {n} | {} | {} | {} | {} | {} | {:.0}x | {:.0}x | {} | {} | {} | {:.1} | {:.0}% | {:.0}% |",
+            "| {m} | {n} | {} | {} | {} | {} | {} | {:.0}x | {:.0}x | {} | {} | {} | {} | {:.1} | {:.0}% | {:.0}% |",
             patch.control().len(),
             position_flops(m, n),
             si(point),
@@ -115,6 +126,7 @@ fn main() {
             point / naive_rate,
             batch_points / naive_rate,
             si(jet),
+            si(jets),
             si(single),
             si(batch),
             gflops,

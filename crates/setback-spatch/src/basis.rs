@@ -87,9 +87,9 @@ impl SPatchBasis {
         let m = self.domain.sides();
         let n = self.indices.depth();
         let zero = T::constant(0.0);
-        let mut l: SmallVec<[T; 32]> = SmallVec::from_elem(zero, m);
+        let mut l: SmallVec<[T; 24]> = SmallVec::from_elem(zero, m);
         self.domain.embed_into(x, y, &mut l);
-        let mut powers: SmallVec<[T; 128]> = SmallVec::from_elem(zero, m * n);
+        let mut powers: SmallVec<[T; 64]> = SmallVec::from_elem(zero, m * n);
         for (k, &lk) in l.iter().enumerate() {
             let mut p = lk;
             powers[k * n] = p;

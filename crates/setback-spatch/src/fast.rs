@@ -16,6 +16,7 @@
 
 use crate::domain::DomainPolygon;
 use crate::multi_index::{multinomial, MultiIndexSet};
+use crate::surface::SurfaceJet;
 use glam::{DVec2, DVec3, DVec4};
 use smallvec::SmallVec;
 
@@ -428,7 +429,7 @@ unsafe fn homogeneous_avx2(
 /// vectorisation of the portable loops shuffles more than it computes.
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{TermLayout, LANES};
+    use super::{DualLanes, TermLayout, JET_LANES, LANES};
     use std::arch::x86_64::*;
 
     /// `H` for 8 points: per term, the product of its powers (2 vectors of
@@ -501,6 +502,74 @@ mod avx2 {
         for (o, (a, b)) in out.iter_mut().zip([(x0, x1), (y0, y1), (z0, z1), (w0, w1)]) {
             _mm256_storeu_pd(o.as_mut_ptr(), a);
             _mm256_storeu_pd(o.as_mut_ptr().add(4), b);
+        }
+        out
+    }
+
+    /// `H`, `H_x`, `H_y` for 4 points: per term the dual product of its
+    /// powers and 12 fused multiply-adds.
+    ///
+    /// # Safety
+    /// AVX2 and FMA must be available; every factor must index `powers`.
+    #[target_feature(enable = "avx2,fma")]
+    pub unsafe fn sum_terms_jet4(
+        layout: &TermLayout,
+        coeffs: &[[f64; 4]],
+        powers: &[DualLanes<JET_LANES>],
+    ) -> [DualLanes<JET_LANES>; 4] {
+        debug_assert!(layout.factors.iter().all(|&f| (f as usize) < powers.len()));
+        let pw = powers.as_ptr();
+        macro_rules! load {
+            ($f:expr) => {{
+                let e = &*pw.add($f as usize);
+                (
+                    _mm256_loadu_pd(e.v.as_ptr()),
+                    _mm256_loadu_pd(e.x.as_ptr()),
+                    _mm256_loadu_pd(e.y.as_ptr()),
+                )
+            }};
+        }
+        macro_rules! dmul {
+            ($a:expr, $b:expr) => {{
+                let (av, ax, ay) = $a;
+                let (bv, bx, by) = $b;
+                (
+                    _mm256_mul_pd(av, bv),
+                    _mm256_fmadd_pd(ax, bv, _mm256_mul_pd(av, bx)),
+                    _mm256_fmadd_pd(ay, bv, _mm256_mul_pd(av, by)),
+                )
+            }};
+        }
+        let z = _mm256_setzero_pd();
+        let mut hv = [z; 4];
+        let mut hx = [z; 4];
+        let mut hy = [z; 4];
+        let mut f = layout.factors.as_ptr();
+        let mut c = coeffs.as_ptr();
+        for (ci, &count) in layout.group_sizes.iter().enumerate() {
+            let width = ci + 1;
+            for _ in 0..count {
+                let mut t = load!(*f);
+                for g in 1..width {
+                    t = dmul!(t, load!(*f.add(g)));
+                }
+                let (tv, tx, ty) = t;
+                let cc = &*c;
+                for q in 0..4 {
+                    let cq = _mm256_set1_pd(cc[q]);
+                    hv[q] = _mm256_fmadd_pd(tv, cq, hv[q]);
+                    hx[q] = _mm256_fmadd_pd(tx, cq, hx[q]);
+                    hy[q] = _mm256_fmadd_pd(ty, cq, hy[q]);
+                }
+                f = f.add(width);
+                c = c.add(1);
+            }
+        }
+        let mut out = [DualLanes::<JET_LANES>::ZERO; 4];
+        for q in 0..4 {
+            _mm256_storeu_pd(out[q].v.as_mut_ptr(), hv[q]);
+            _mm256_storeu_pd(out[q].x.as_mut_ptr(), hx[q]);
+            _mm256_storeu_pd(out[q].y.as_mut_ptr(), hy[q]);
         }
         out
     }
@@ -597,6 +666,247 @@ pub(crate) fn points(
         return;
     }
     points_impl::<false>(domain, layout, coeffs, ps, out)
+}
+
+/// The term sum of the jet kernel (portable or AVX2).
+type JetTerms =
+    unsafe fn(&TermLayout, &[[f64; 4]], &[DualLanes<JET_LANES>]) -> [DualLanes<JET_LANES>; 4];
+
+/// Lanes of the batched jet kernel (12 accumulators fill the AVX2 registers).
+pub(crate) const JET_LANES: usize = 4;
+
+/// A power-table entry of the jet kernel: value and x-, y-partials for `L` points.
+#[derive(Clone, Copy, Debug)]
+#[repr(C)]
+pub(crate) struct DualLanes<const L: usize> {
+    pub v: [f64; L],
+    pub x: [f64; L],
+    pub y: [f64; L],
+}
+
+impl<const L: usize> DualLanes<L> {
+    const ONE: Self = DualLanes {
+        v: [1.0; L],
+        x: [0.0; L],
+        y: [0.0; L],
+    };
+    const ZERO: Self = DualLanes {
+        v: [0.0; L],
+        x: [0.0; L],
+        y: [0.0; L],
+    };
+
+    #[inline(always)]
+    fn mul<const F: bool>(&self, o: &Self) -> Self {
+        let mut r = Self::ZERO;
+        for l in 0..L {
+            r.v[l] = self.v[l] * o.v[l];
+            r.x[l] = madd::<F>(self.x[l], o.v[l], self.v[l] * o.x[l]);
+            r.y[l] = madd::<F>(self.y[l], o.v[l], self.v[l] * o.y[l]);
+        }
+        r
+    }
+}
+
+/// [`embed_powers`] carrying exact first partials (forward mode): the
+/// embedding and `l_k^e` with their x- and y-derivatives.
+#[inline(always)]
+fn embed_powers_jet<const L: usize, const F: bool>(
+    origin: DVec2,
+    areas: &[[f64; 3]],
+    depth: usize,
+    x: &[f64; L],
+    y: &[f64; L],
+    sigma: &mut [DualLanes<L>],
+    powers: &mut [DualLanes<L>],
+) {
+    let m = areas.len();
+    let n = depth;
+    for (s, a) in sigma.iter_mut().zip(areas) {
+        for l in 0..L {
+            s.v[l] = madd::<F>(
+                y[l] - origin.y,
+                a[2],
+                madd::<F>(x[l] - origin.x, a[1], a[0]),
+            );
+            s.x[l] = a[1];
+            s.y[l] = a[2];
+        }
+    }
+    let mut prefix = DualLanes::<L>::ONE;
+    for k in 1..m {
+        powers[k * n] = prefix;
+        prefix = prefix.mul::<F>(&sigma[k - 1]);
+    }
+    let mut suffix = DualLanes::<L>::ONE;
+    for k in (1..m).rev() {
+        powers[k * n] = powers[k * n].mul::<F>(&suffix);
+        suffix = suffix.mul::<F>(&sigma[k]);
+    }
+    let mut p0 = DualLanes::<L>::ONE;
+    for s in &sigma[1..m - 1] {
+        p0 = p0.mul::<F>(s);
+    }
+    powers[0] = p0;
+    let mut total = DualLanes::<L>::ZERO;
+    for k in 0..m {
+        let p = &powers[k * n];
+        for l in 0..L {
+            total.v[l] += p.v[l];
+            total.x[l] += p.x[l];
+            total.y[l] += p.y[l];
+        }
+    }
+    let mut inverse = DualLanes::<L>::ZERO;
+    for l in 0..L {
+        let r = 1.0 / total.v[l];
+        inverse.v[l] = r;
+        inverse.x[l] = -total.x[l] * r * r;
+        inverse.y[l] = -total.y[l] * r * r;
+    }
+    for k in 0..m {
+        let base = k * n;
+        let lk = powers[base].mul::<F>(&inverse);
+        powers[base] = lk;
+        let mut pe = lk;
+        for e in 1..n {
+            pe = pe.mul::<F>(&lk);
+            powers[base + e] = pe;
+        }
+    }
+}
+
+/// The jet of `H.xyz / H.w` from `H` and its partials, lane `l`.
+#[inline(always)]
+fn project_jet<const L: usize>(h: &[DualLanes<L>; 4], l: usize) -> SurfaceJet {
+    let inv = 1.0 / h[3].v[l];
+    let point = DVec3::new(h[0].v[l], h[1].v[l], h[2].v[l]) * inv;
+    let du = (DVec3::new(h[0].x[l], h[1].x[l], h[2].x[l]) - point * h[3].x[l]) * inv;
+    let dv = (DVec3::new(h[0].y[l], h[1].y[l], h[2].y[l]) - point * h[3].y[l]) * inv;
+    SurfaceJet { point, du, dv }
+}
+
+/// Portable term sums of the jet kernel.
+#[inline(always)]
+fn sum_terms_jet<const L: usize, const F: bool>(
+    layout: &TermLayout,
+    coeffs: &[[f64; 4]],
+    powers: &[DualLanes<L>],
+) -> [DualLanes<L>; 4] {
+    let mut acc = [DualLanes::<L>::ZERO; 4];
+    let mut t = 0;
+    let mut f = 0;
+    for (ci, &count) in layout.group_sizes.iter().enumerate() {
+        let c = ci + 1;
+        let fs = &layout.factors[f..f + c * count];
+        for (fi, cc) in fs.chunks_exact(c).zip(&coeffs[t..t + count]) {
+            let mut term = powers[fi[0] as usize];
+            for &g in &fi[1..] {
+                term = term.mul::<F>(&powers[g as usize]);
+            }
+            for (a, &cq) in acc.iter_mut().zip(cc) {
+                for l in 0..L {
+                    a.v[l] = madd::<F>(term.v[l], cq, a.v[l]);
+                    a.x[l] = madd::<F>(term.x[l], cq, a.x[l]);
+                    a.y[l] = madd::<F>(term.y[l], cq, a.y[l]);
+                }
+            }
+        }
+        t += count;
+        f += c * count;
+    }
+    acc
+}
+
+#[inline(always)]
+fn jets_impl<const F: bool>(
+    domain: &DomainPolygon,
+    layout: &TermLayout,
+    coeffs: &[[f64; 4]],
+    ps: &[DVec2],
+    out: &mut [SurfaceJet],
+    terms: JetTerms,
+) {
+    const L: usize = JET_LANES;
+    let areas = domain.areas();
+    let m = areas.len();
+    let mut sigma = vec![DualLanes::<L>::ZERO; m];
+    let mut powers = vec![DualLanes::<L>::ZERO; m * layout.depth];
+    for (pc, oc) in ps.chunks(L).zip(out.chunks_mut(L)) {
+        // A short last chunk repeats its last point in the idle lanes.
+        let mut x = [0.0; L];
+        let mut y = [0.0; L];
+        for l in 0..L {
+            let p = pc[l.min(pc.len() - 1)];
+            x[l] = p.x;
+            y[l] = p.y;
+        }
+        embed_powers_jet::<L, F>(
+            domain.origin(),
+            areas,
+            layout.depth,
+            &x,
+            &y,
+            &mut sigma,
+            &mut powers,
+        );
+        // SAFETY: `terms` is the portable sum or, from `jets_avx2`, the AVX2 one.
+        let h = unsafe { terms(layout, coeffs, &powers) };
+        for (l, o) in oc.iter_mut().enumerate() {
+            *o = project_jet(&h, l);
+        }
+    }
+}
+
+/// # Safety
+/// None (unsafe only to share the signature of the AVX2 sum).
+unsafe fn sum_terms_jet_portable(
+    layout: &TermLayout,
+    coeffs: &[[f64; 4]],
+    powers: &[DualLanes<JET_LANES>],
+) -> [DualLanes<JET_LANES>; 4] {
+    sum_terms_jet::<JET_LANES, false>(layout, coeffs, powers)
+}
+
+/// # Safety
+/// AVX2 and FMA must be available.
+#[cfg(target_arch = "x86_64")]
+unsafe fn sum_terms_jet_avx2(
+    layout: &TermLayout,
+    coeffs: &[[f64; 4]],
+    powers: &[DualLanes<JET_LANES>],
+) -> [DualLanes<JET_LANES>; 4] {
+    avx2::sum_terms_jet4(layout, coeffs, powers)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn jets_avx2(
+    domain: &DomainPolygon,
+    layout: &TermLayout,
+    coeffs: &[[f64; 4]],
+    ps: &[DVec2],
+    out: &mut [SurfaceJet],
+) {
+    jets_impl::<true>(domain, layout, coeffs, ps, out, sum_terms_jet_avx2)
+}
+
+/// Points and exact first partials at many domain points.
+pub(crate) fn jets(
+    domain: &DomainPolygon,
+    layout: &TermLayout,
+    coeffs: &[[f64; 4]],
+    ps: &[DVec2],
+    out: &mut [SurfaceJet],
+) {
+    assert_eq!(ps.len(), out.len(), "one output per domain point");
+    #[cfg(target_arch = "x86_64")]
+    if has_avx2_fma() {
+        // SAFETY: the CPU has the features the function was compiled for.
+        unsafe { jets_avx2(domain, layout, coeffs, ps, out) };
+        return;
+    }
+    jets_impl::<false>(domain, layout, coeffs, ps, out, sum_terms_jet_portable)
 }
 
 #[cfg(test)]

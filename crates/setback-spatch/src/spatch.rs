@@ -227,10 +227,10 @@ impl RationalSPatch {
         let m = self.sides();
         let n = self.depth();
         let zero = T::constant(0.0);
-        let mut l: SmallVec<[T; 32]> = SmallVec::from_elem(zero, m);
+        let mut l: SmallVec<[T; 24]> = SmallVec::from_elem(zero, m);
         self.domain.embed_into(x, y, &mut l);
         // powers[k * n + e - 1] = l_k^e, e = 1..=n.
-        let mut powers: SmallVec<[T; 128]> = SmallVec::from_elem(zero, m * n);
+        let mut powers: SmallVec<[T; 64]> = SmallVec::from_elem(zero, m * n);
         for (k, &lk) in l.iter().enumerate() {
             let mut p = lk;
             powers[k * n] = p;
@@ -306,6 +306,28 @@ impl RationalSPatch {
             du: DVec3::new(q[0].x, q[1].x, q[2].x),
             dv: DVec3::new(q[0].y, q[1].y, q[2].y),
         }
+    }
+
+    /// Points and exact first partials at many domain points:
+    /// `out[j] = self.jet(ps[j])` to rounding, several points at a time by
+    /// the `f64` fast path (dual-number arithmetic vectorised across points).
+    ///
+    /// # Panics
+    /// If `out.len() != ps.len()`.
+    pub fn jets_into(&self, ps: &[DVec2], out: &mut [SurfaceJet]) {
+        fast::jets(&self.domain, &self.layout, &self.coeffs, ps, out)
+    }
+
+    /// Points and exact first partials at many domain points (see [`Self::jets_into`]).
+    pub fn jets(&self, ps: &[DVec2]) -> Vec<SurfaceJet> {
+        let zero = SurfaceJet {
+            point: DVec3::ZERO,
+            du: DVec3::ZERO,
+            dv: DVec3::ZERO,
+        };
+        let mut out = vec![zero; ps.len()];
+        self.jets_into(ps, &mut out);
+        out
     }
 
     /// Point with exact first and second partials.

@@ -17,8 +17,8 @@
 //! `t = 1` end of side `s - 1`). [`DomainSampling::boundary`] lists, per side,
 //! the `k + 1` vertex ids at `t = 0, 1/k, .., 1`.
 //!
-//! **Two evaluation paths.** [`tessellate_with`] evaluates one patch sample
-//! by sample with exact first partials ([`RationalSPatch::jet`]).
+//! **Two evaluation paths.** [`tessellate_with`] evaluates one patch with
+//! exact first partials at every sample ([`RationalSPatch::jets`]).
 //! [`BasisTable`] tabulates the basis functions and their derivatives at the
 //! samples once, and then evaluates any number of patches over the same
 //! domain and depth as one dense matrix product.
@@ -181,7 +181,9 @@ pub fn tessellate(patch: &RationalSPatch, segments: usize) -> PatchTessellation 
     tessellate_with(patch, &DomainSampling::new(patch.domain(), segments))
 }
 
-/// Tessellates `patch` at a given sampling, one [`RationalSPatch::jet`] per sample.
+/// Tessellates `patch` at a given sampling: the point and exact first
+/// partials at every sample ([`RationalSPatch::jets`], the batched form of
+/// [`RationalSPatch::jet`]), the normal from their cross product.
 ///
 /// # Panics
 /// If the sampling is of another domain.
@@ -191,14 +193,9 @@ pub fn tessellate_with(patch: &RationalSPatch, sampling: &DomainSampling) -> Pat
         sampling.domain(),
         "the sampling is of another domain"
     );
-    let (positions, normals) = sampling
-        .points()
-        .iter()
-        .map(|&p| {
-            let j = patch.jet(p);
-            (j.point, j.normal())
-        })
-        .unzip();
+    let jets = patch.jets(sampling.points());
+    let positions = jets.iter().map(|j| j.point).collect();
+    let normals = jets.iter().map(|j| j.normal()).collect();
     sampling.with_values(positions, normals)
 }
 
