@@ -4,11 +4,13 @@
 //! multi-indices in rank order with a variable-length run of exponents per
 //! term. This module evaluates the same sums with the terms regrouped by
 //! their number `c` of non-zero exponents (so the inner product loop has a
-//! fixed length per group), and, for batches, for `LANES` domain points at
-//! once (structure of arrays: every arithmetic step is the same for all
-//! points, so the compiler vectorises across points). On x86-64 CPUs with
-//! AVX2 and FMA (detected at run time, no build flags) a copy compiled for
-//! those features is used, with fused multiply-adds.
+//! fixed length per group), and, for batches, for several domain points at
+//! once (structure of arrays: every step is the same for all points, so it
+//! vectorises across points): 8 points for positions, 4 for jets (value and
+//! exact x-, y-partials in forward mode). On x86-64 CPUs with AVX2 and FMA
+//! (detected at run time, no build flags) the term sums are written with
+//! intrinsics and the rest is compiled for those features; elsewhere a
+//! portable copy without fused multiply-adds runs.
 //!
 //! The operation count is [`crate::spatch::position_flops`].
 

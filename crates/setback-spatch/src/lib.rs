@@ -1,6 +1,16 @@
 //! Rational S-patches (multi-sided Bezier surfaces, Loop & DeRose 1989) and
 //! the rational Bezier curves and patches they meet, with exact derivatives.
 //!
+//! * [`RationalSPatch`] over a [`DomainPolygon`] (paper eq. 1-6): point,
+//!   exact first and second partials for any [`Scalar`], batched `f64`
+//!   fast paths ([`RationalSPatch::points_into`], [`RationalSPatch::jets_into`]).
+//! * [`RationalTriangularPatch`], [`RationalTensorPatch`], [`RationalBezierCurve`],
+//!   and the exact conversions of 3- and 4-sided S-patches to them
+//!   ([`convert`]: paper section 2).
+//! * [`mod@tessellate`]: ring samplings of the domain with exact shared seams,
+//!   one patch at a time or many at once through a [`BasisTable`] (one matrix product).
+//! * [`naive`]: the textbook term-by-term evaluator, the baseline of the benchmarks.
+//!
 //! ```
 //! use setback_spatch::{DomainPolygon, RationalSPatch, MultiIndexSet};
 //! use glam::{DVec2, DVec3, DVec4};
