@@ -7,6 +7,7 @@ pub mod edge;
 pub mod exact;
 pub mod plan;
 pub mod report;
+pub mod spec;
 pub mod vertex;
 
 pub use config::{ConfigError, EdgeFrame, EdgeSpec, FaceFrame, FaceSides, FaceSpec, VertexConfig};
@@ -17,4 +18,5 @@ pub use exact::{
 };
 pub use plan::{FacePart, Side, SidePlan};
 pub use report::{BlendReport, Neighbour, Regularity, SeamReport};
+pub use spec::{SpecError, VertexSpec};
 pub use vertex::{BlendError, Rule, SetbackVertexBlend};
