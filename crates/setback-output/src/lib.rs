@@ -36,6 +36,7 @@
 
 pub mod blend_mesh;
 pub mod colour;
+pub mod exact_mesh;
 pub mod gltf;
 pub mod image;
 pub mod mesh;
@@ -49,6 +50,9 @@ pub mod stl;
 
 pub use blend_mesh::{control_net_lines, mesh_vertex_blend, MeshOptions};
 pub use colour::kind_colour;
+pub use exact_mesh::{
+    exact_control_net_lines, mesh_document, mesh_exact, mesh_plane_boundaries, BoundaryError,
+};
 pub use gltf::{write_glb, write_gltf};
 pub use image::Image;
 pub use mesh::{EdgeUse, ManifoldReport, Mesh, MeshError, MeshGroup, PatchKind};
