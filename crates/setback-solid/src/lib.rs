@@ -51,6 +51,8 @@ pub mod obj;
 pub mod off;
 mod polygon;
 pub mod read;
+pub mod round;
+pub mod round_params;
 pub mod shapes;
 mod shells;
 pub mod solid;
@@ -62,5 +64,10 @@ mod weld;
 pub use bbox::BoundingBox;
 pub use build::{BuildOptions, BuildWarning, SolidError};
 pub use read::{read_bytes, read_path, Format, ReadError};
+pub use round::{
+    round, round_with_progress, BoundaryPiece, Progress, RoundError, RoundNote, RoundOptions,
+    RoundedEdge, RoundedSolid, RoundedVertex, Setback,
+};
+pub use round_params::{Params, ParamsError};
 pub use solid::{Edge, Face, Solid, StarEdge, StarFace, VertexRing, VertexStar};
 pub use soup::PolygonSoup;
