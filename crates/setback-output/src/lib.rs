@@ -46,6 +46,7 @@ pub mod ply;
 pub mod render;
 pub mod shapes;
 pub mod sheet;
+pub mod solid_mesh;
 pub mod stl;
 
 pub use blend_mesh::{control_net_lines, mesh_vertex_blend, MeshOptions};
@@ -61,6 +62,10 @@ pub use planar::{triangulate_region, PlanarError, PlanarRegion};
 pub use ply::{write_ply, PlyEncoding};
 pub use render::{render, RenderOptions, ZebraOptions};
 pub use sheet::{caption, sheet};
+pub use solid_mesh::{
+    mesh_rounded_solid, mesh_rounded_solid_with_progress, SolidMeshError, SolidMeshOptions,
+    SolidMeshResolution,
+};
 pub use stl::write_stl;
 
 use std::io::{self, Write};

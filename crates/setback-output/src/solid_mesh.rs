@@ -1,0 +1,494 @@
+//! Triangle meshes of whole rounded solids: watertight and 2-manifold by
+//! construction (every seam vertex is computed once and shared, nothing is
+//! welded by distance), oriented outward.
+//!
+//! With one global `k` (segments per S-patch side and across every edge
+//! blend):
+//!
+//! - each vertex's S-patch is sampled with `k` segments per side (one
+//!   [`BasisTable`] product per side count `m`);
+//! - each edge blend piece is a `(k + 1) x (along + 1)` grid whose `v = 0`
+//!   row is the S-patch side's vertices reversed (`u = 1 - t`), and whose
+//!   `v = 1` row (the middle of the edge) is the other piece's, reversed;
+//! - each face is the planar region bounded by its loops of contact-line
+//!   columns (`u0`/`u1` of the pieces) and S-patch face sides, triangulated
+//!   by [`triangulate_region`] with interior points only.
+//!
+//! `k` comes from the tolerance: enough segments that every edge blend's
+//! arc is within the tolerance of its chords. `along` keeps the edge blend
+//! triangles at most `max_aspect` times longer than wide.
+
+use crate::mesh::{Mesh, MeshGroup, PatchKind};
+use crate::planar::{triangulate_region, PlanarError, PlanarRegion};
+use crate::MeshOptions;
+use glam::{DVec2, DVec3};
+use rayon::prelude::*;
+use setback_solid::{BoundaryPiece, Progress, RoundedSolid};
+use setback_spatch::{BasisTable, DomainSampling};
+use std::collections::HashMap;
+use std::f64::consts::PI;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// How finely to mesh a rounded solid.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SolidMeshOptions {
+    /// Chordal tolerance (a length); `None` takes [`RoundedSolid::tolerance`].
+    pub tolerance: Option<f64>,
+    /// Segments per S-patch side and across every edge blend; `None`
+    /// derives them from the tolerance.
+    pub segments: Option<usize>,
+    /// Least segments per side when derived from the tolerance (default 2).
+    pub min_segments: usize,
+    /// Largest segments per side when derived from the tolerance (default 64).
+    pub max_segments: usize,
+    /// Longest side of an edge blend triangle along the edge relative to
+    /// its side across (default 4).
+    pub max_aspect: f64,
+    /// Add interior points to the faces (triangles no larger than those of
+    /// the edge blends' ends); `false` keeps only their boundary vertices.
+    pub refine_faces: bool,
+}
+
+impl Default for SolidMeshOptions {
+    fn default() -> Self {
+        SolidMeshOptions {
+            tolerance: None,
+            segments: None,
+            min_segments: 2,
+            max_segments: 64,
+            max_aspect: 4.0,
+            refine_faces: true,
+        }
+    }
+}
+
+/// Why a rounded solid could not be meshed.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SolidMeshError {
+    /// A face's trimmed boundary could not be triangulated (it crosses
+    /// itself at this resolution: the radii are too large for the face).
+    #[error("face {face}: {source}: the radii are too large for this face")]
+    Face {
+        /// The face.
+        face: u32,
+        /// What the triangulation said.
+        #[source]
+        source: PlanarError,
+    },
+}
+
+/// The segment counts a mesh uses.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SolidMeshResolution {
+    /// Segments per S-patch side and across every edge blend.
+    pub segments: usize,
+    /// The chordal tolerance.
+    pub tolerance: f64,
+}
+
+/// The global `k`: the most segments any edge blend's arc needs for the
+/// tolerance, clamped to `[min_segments, max_segments]`, unless given.
+pub fn resolution(rounded: &RoundedSolid, options: &SolidMeshOptions) -> SolidMeshResolution {
+    let tolerance = options.tolerance.unwrap_or_else(|| rounded.tolerance());
+    let segments = options.segments.unwrap_or_else(|| {
+        let mut k = 1;
+        for (e, edge) in rounded.solid().edges().iter().enumerate() {
+            let re = &rounded.edges[e];
+            let alpha = rounded.vertices[edge.a as usize].blend.edge_frames[re.local[0]].alpha;
+            k = k.max(MeshOptions::segments_for(re.radius, PI - alpha, tolerance));
+        }
+        k.clamp(options.min_segments.max(1), options.max_segments.max(1))
+    });
+    SolidMeshResolution {
+        segments: segments.max(1),
+        tolerance,
+    }
+}
+
+/// Meshes a rounded solid: groups `v{i}` (S-patches), `e{j}a`/`e{j}b`
+/// (edge blend pieces) and `f{k}` (faces), as in
+/// [`RoundedSolid::to_document`].
+pub fn mesh_rounded_solid(
+    rounded: &RoundedSolid,
+    options: &SolidMeshOptions,
+) -> Result<Mesh, SolidMeshError> {
+    mesh_rounded_solid_with_progress(rounded, options, &|_, _| {})
+}
+
+/// Where each patch's own vertices start in the mesh.
+struct Layout {
+    /// Per vertex: first id of its S-patch samples.
+    spatch: Vec<u32>,
+    /// Per edge: first id of its pieces' inner rows.
+    edge: Vec<u32>,
+    /// Per edge: segments along each piece.
+    along: Vec<usize>,
+    /// Ids before the faces' interior points.
+    total: u32,
+}
+
+/// [`mesh_rounded_solid`], calling `progress(done, total)` as vertices and
+/// faces are meshed.
+pub fn mesh_rounded_solid_with_progress(
+    rounded: &RoundedSolid,
+    options: &SolidMeshOptions,
+    progress: Progress,
+) -> Result<Mesh, SolidMeshError> {
+    let solid = rounded.solid();
+    let res = resolution(rounded, options);
+    let k = res.segments;
+    let (nv, ne, nf) = (
+        solid.vertices().len(),
+        solid.edges().len(),
+        solid.faces().len(),
+    );
+    let total_work = nv + nf;
+    let done = AtomicUsize::new(0);
+    let tick = |n: usize| progress(done.fetch_add(n, Ordering::Relaxed) + n, total_work);
+
+    // One sampling per side count.
+    let mut samplings: HashMap<usize, (DomainSampling, BasisTable)> = HashMap::new();
+    for rv in &rounded.vertices {
+        let patch = &rv.blend.patch;
+        samplings.entry(patch.sides()).or_insert_with(|| {
+            let s = DomainSampling::new(patch.domain(), k);
+            let t = BasisTable::new(&s, patch.sides(), patch.depth());
+            (s, t)
+        });
+    }
+    let sampling = |v: usize| &samplings[&rounded.vertices[v].blend.patch.sides()].0;
+
+    // Along counts: the arc's segment length times the aspect.
+    let along: Vec<usize> = (0..ne)
+        .map(|e| {
+            let re = &rounded.edges[e];
+            let a = solid.edges()[e].a as usize;
+            let alpha = rounded.vertices[a].blend.edge_frames[re.local[0]].alpha;
+            let across = re.radius * (PI - alpha) / k as f64;
+            let n = (re.run / (options.max_aspect.max(0.1) * across)).ceil();
+            (n as usize).clamp(1, 4096)
+        })
+        .collect();
+
+    let mut layout = Layout {
+        spatch: Vec::with_capacity(nv),
+        edge: Vec::with_capacity(ne),
+        along,
+        total: 0,
+    };
+    let mut next = 0usize;
+    for v in 0..nv {
+        layout.spatch.push(next as u32);
+        next += sampling(v).len();
+    }
+    for e in 0..ne {
+        layout.edge.push(next as u32);
+        next += (k + 1) * (2 * layout.along[e] - 1);
+    }
+    assert!(next < u32::MAX as usize / 2, "too many mesh vertices");
+    layout.total = next as u32;
+
+    // S-patches: per side count, batched products over chunks of patches.
+    let mut positions = vec![DVec3::ZERO; next];
+    let mut normals = vec![DVec3::ZERO; next];
+    {
+        let mut by_sides: HashMap<usize, Vec<usize>> = HashMap::new();
+        for v in 0..nv {
+            by_sides
+                .entry(rounded.vertices[v].blend.patch.sides())
+                .or_default()
+                .push(v);
+        }
+        let chunks: Vec<&[usize]> = by_sides.values().flat_map(|vs| vs.chunks(64)).collect();
+        let results: Vec<(Vec<usize>, Vec<DVec3>, Vec<DVec3>)> = chunks
+            .par_iter()
+            .map(|vs| {
+                let m = rounded.vertices[vs[0]].blend.patch.sides();
+                let (s, table) = &samplings[&m];
+                let patches: Vec<_> = vs
+                    .iter()
+                    .map(|&v| &rounded.vertices[v].blend.patch)
+                    .collect();
+                let mut p = vec![DVec3::ZERO; s.len() * vs.len()];
+                let mut n = vec![DVec3::ZERO; s.len() * vs.len()];
+                table.evaluate_into(&patches, &mut p, &mut n);
+                tick(vs.len());
+                (vs.to_vec(), p, n)
+            })
+            .collect();
+        for (vs, p, n) in results {
+            let len = p.len() / vs.len();
+            for (i, &v) in vs.iter().enumerate() {
+                let base = layout.spatch[v] as usize;
+                positions[base..base + len].copy_from_slice(&p[i * len..(i + 1) * len]);
+                normals[base..base + len].copy_from_slice(&n[i * len..(i + 1) * len]);
+            }
+        }
+    }
+
+    // Edge pieces: inner rows (j >= 1) of piece a, then of piece b without the shared middle row.
+    let edge_values: Vec<(Vec<DVec3>, Vec<DVec3>)> = (0..ne)
+        .into_par_iter()
+        .map(|e| {
+            let edge = solid.edges()[e];
+            let along = layout.along[e];
+            let mut p = Vec::with_capacity((k + 1) * (2 * along - 1));
+            let mut n = Vec::with_capacity(p.capacity());
+            for (v, rows) in [(edge.a, 1..=along), (edge.b, 1..=along - 1)] {
+                let patch = rounded.edge_piece(e as u32, v).patch();
+                for i in 0..=k {
+                    for j in rows.clone() {
+                        let jet =
+                            patch.jet(DVec2::new(i as f64 / k as f64, j as f64 / along as f64));
+                        p.push(jet.point);
+                        n.push(jet.normal());
+                    }
+                }
+            }
+            (p, n)
+        })
+        .collect();
+    for (e, (p, n)) in edge_values.into_iter().enumerate() {
+        let base = layout.edge[e] as usize;
+        positions[base..base + p.len()].copy_from_slice(&p);
+        normals[base..base + n.len()].copy_from_slice(&n);
+    }
+
+    let grids = Grids {
+        rounded,
+        layout: &layout,
+        k,
+        boundary: &|v: usize| sampling(v).boundary(),
+    };
+
+    // Faces: loops of existing ids, triangulated in parallel.
+    let max_area = options.refine_faces.then(|| {
+        // Triangles about as large as the edge blends' (aspect-limited) cells.
+        let (_, r_max) = rounded.radius_range();
+        let h = options.max_aspect.max(1.0) * r_max * (PI / 2.0) / k as f64;
+        h * h * 3f64.sqrt() / 4.0
+    });
+    let face_results: Vec<Result<(Vec<[u32; 3]>, Vec<DVec3>), SolidMeshError>> = (0..nf as u32)
+        .into_par_iter()
+        .map(|f| {
+            let r = mesh_face(&grids, f, &positions, max_area);
+            tick(1);
+            r
+        })
+        .collect();
+
+    // Assemble: S-patches, edge pieces, faces, in element order.
+    let mut mesh = Mesh {
+        positions,
+        normals,
+        triangles: Vec::new(),
+        groups: Vec::with_capacity(nv + 2 * ne + nf),
+    };
+    let group = |mesh: &mut Mesh,
+                 name: String,
+                 kind: PatchKind,
+                 tris: &mut dyn Iterator<Item = [u32; 3]>| {
+        let start = mesh.triangles.len();
+        mesh.triangles.extend(tris);
+        let end = mesh.triangles.len();
+        mesh.groups.push(MeshGroup {
+            name,
+            kind,
+            triangles: start..end,
+        });
+    };
+    for v in 0..nv {
+        let base = layout.spatch[v];
+        group(
+            &mut mesh,
+            format!("v{v}"),
+            PatchKind::VertexBlend,
+            &mut sampling(v).triangles().iter().map(|t| t.map(|i| i + base)),
+        );
+    }
+    for e in 0..ne {
+        let edge = solid.edges()[e];
+        for (end, v) in [("a", edge.a), ("b", edge.b)] {
+            let g = grids.grid(e as u32, v);
+            let along = layout.along[e];
+            let mut tris = (0..k).flat_map(|i| {
+                let g = &g;
+                (0..along).flat_map(move |j| {
+                    let (a, b, c, d) = (g[i][j], g[i + 1][j], g[i + 1][j + 1], g[i][j + 1]);
+                    [[a, b, c], [a, c, d]]
+                })
+            });
+            group(
+                &mut mesh,
+                format!("e{e}{end}"),
+                PatchKind::EdgeBlend,
+                &mut tris,
+            );
+        }
+    }
+    for (f, result) in face_results.into_iter().enumerate() {
+        let (tris, added) = result?;
+        let base = mesh.positions.len() as u32;
+        let normal = solid.faces()[f].normal;
+        mesh.positions.extend_from_slice(&added);
+        mesh.normals
+            .extend(std::iter::repeat(normal).take(added.len()));
+        // Interior points are numbered from `layout.total` in `mesh_face`.
+        let shift = |i: u32| {
+            if i >= layout.total {
+                i - layout.total + base
+            } else {
+                i
+            }
+        };
+        group(
+            &mut mesh,
+            format!("f{f}"),
+            PatchKind::Face,
+            &mut tris.iter().map(|t| t.map(shift)),
+        );
+    }
+    Ok(mesh)
+}
+
+/// The vertex ids of the edge pieces' grids.
+struct Grids<'a> {
+    rounded: &'a RoundedSolid,
+    layout: &'a Layout,
+    k: usize,
+    boundary: &'a (dyn Fn(usize) -> &'a [Vec<u32>] + Sync),
+}
+
+impl Grids<'_> {
+    /// `grid[i][j]` of edge `e`'s piece at vertex `v`: `i` across (0 on the
+    /// face after the edge at `v`), `j` along (0 at the S-patch, `along` at
+    /// the middle of the edge).
+    fn grid(&self, e: u32, v: u32) -> Vec<Vec<u32>> {
+        let k = self.k;
+        let edge = self.rounded.solid().edges()[e as usize];
+        let along = self.layout.along[e as usize];
+        let base = self.layout.edge[e as usize];
+        let spatch_row = |v: u32, end: usize| -> Vec<u32> {
+            let rv = &self.rounded.vertices[v as usize];
+            let side = rv
+                .blend
+                .edge_side(self.rounded.edges[e as usize].local[end]);
+            let ids = &(self.boundary)(v as usize)[side];
+            let b = self.layout.spatch[v as usize];
+            // The section runs backwards along the S-patch side: u = 1 - t.
+            (0..=k).map(|i| ids[k - i] + b).collect()
+        };
+        let row0_a = spatch_row(edge.a, 0);
+        let a_id = |i: usize, j: usize| -> u32 {
+            if j == 0 {
+                row0_a[i]
+            } else {
+                base + (i * along + j - 1) as u32
+            }
+        };
+        if v == edge.a {
+            return (0..=k)
+                .map(|i| (0..=along).map(|j| a_id(i, j)).collect())
+                .collect();
+        }
+        let row0_b = spatch_row(edge.b, 1);
+        let base_b = base + ((k + 1) * along) as u32;
+        (0..=k)
+            .map(|i| {
+                (0..=along)
+                    .map(|j| match j {
+                        0 => row0_b[i],
+                        j if j == along => a_id(k - i, along),
+                        j => base_b + (i * (along - 1) + j - 1) as u32,
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// The ids of face `f`'s boundary loops, in loop order.
+    fn face_loops(&self, f: u32) -> Vec<Vec<u32>> {
+        let k = self.k;
+        self.rounded
+            .face_boundary(f)
+            .iter()
+            .map(|pieces| {
+                let mut lp: Vec<u32> = Vec::new();
+                for p in pieces {
+                    match p {
+                        BoundaryPiece::Contact { edge, from, to } => {
+                            let g_from = self.grid(*edge, *from);
+                            let g_to = self.grid(*edge, *to);
+                            lp.extend(g_from[0].iter());
+                            lp.extend(g_to[k].iter().rev());
+                        }
+                        BoundaryPiece::Spring { vertex, sides } => {
+                            let ids = (self.boundary)(*vertex as usize);
+                            let b = self.layout.spatch[*vertex as usize];
+                            for &s in sides {
+                                lp.extend(ids[s].iter().rev().map(|&i| i + b));
+                            }
+                        }
+                    }
+                }
+                lp.dedup();
+                while lp.len() > 1 && lp.first() == lp.last() {
+                    lp.pop();
+                }
+                lp
+            })
+            .collect()
+    }
+}
+
+/// Triangulates face `f`; interior points get ids from `layout.total` on.
+fn mesh_face(
+    grids: &Grids,
+    f: u32,
+    positions: &[DVec3],
+    max_area: Option<f64>,
+) -> Result<(Vec<[u32; 3]>, Vec<DVec3>), SolidMeshError> {
+    let loops = grids.face_loops(f);
+    // Local numbering of the loop vertices.
+    let mut local: HashMap<u32, u32> = HashMap::new();
+    let mut global: Vec<u32> = Vec::new();
+    let mut points: Vec<DVec3> = Vec::new();
+    let local_loops: Vec<Vec<u32>> = loops
+        .iter()
+        .map(|lp| {
+            lp.iter()
+                .map(|&g| {
+                    *local.entry(g).or_insert_with(|| {
+                        global.push(g);
+                        points.push(positions[g as usize]);
+                        (global.len() - 1) as u32
+                    })
+                })
+                .collect()
+        })
+        .collect();
+    let face = &grids.rounded.solid().faces()[f as usize];
+    let region = PlanarRegion {
+        origin: points[0],
+        normal: face.normal,
+        loops: &local_loops,
+        max_area,
+    };
+    let (tris, added) = triangulate_region(&region, &points)
+        .map_err(|source| SolidMeshError::Face { face: f, source })?;
+    let n = global.len() as u32;
+    let total = grids.layout.total;
+    let tris = tris
+        .into_iter()
+        .map(|t| {
+            t.map(|i| {
+                if i < n {
+                    global[i as usize]
+                } else {
+                    total + (i - n)
+                }
+            })
+        })
+        .collect();
+    Ok((tris, added))
+}

@@ -1,0 +1,179 @@
+//! Meshes of whole rounded solids: closed, 2-manifold, outward, of the
+//! solid's topology, converging in volume as the tolerance shrinks.
+
+use glam::{DVec2, DVec3};
+use setback_output::{mesh_rounded_solid, Mesh, SolidMeshOptions};
+use setback_solid::{round, shapes, PolygonSoup, RoundOptions, RoundedSolid, Solid};
+
+fn solid(soup: &PolygonSoup) -> Solid {
+    Solid::from_soup(soup).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn star_base() -> Vec<DVec2> {
+    let outer = shapes::regular_polygon(5, 2.0);
+    let inner = shapes::regular_polygon(10, 0.8);
+    (0..10)
+        .map(|i| if i % 2 == 0 { outer[i / 2] } else { inner[i] })
+        .collect()
+}
+
+/// Name, solid, radius, whether it is convex.
+fn suite() -> Vec<(String, Solid, f64, bool)> {
+    let mut out = vec![("cube".to_string(), solid(&shapes::cube(1.0)), 0.1, true)];
+    for n in 4..=12 {
+        out.push((
+            format!("pyramid{n}"),
+            solid(&shapes::regular_pyramid(n, 1.0, 1.5)),
+            0.04,
+            true,
+        ));
+    }
+    let arrow = [
+        DVec2::new(1.5, 0.0),
+        DVec2::new(-1.0, 1.0),
+        DVec2::new(-0.3, 0.0),
+        DVec2::new(-1.0, -1.0),
+    ];
+    out.extend([
+        (
+            "l_bracket".into(),
+            solid(&shapes::l_bracket(3.0, 2.0, 0.5, 1.0)),
+            0.1,
+            false,
+        ),
+        (
+            "stepped_block".into(),
+            solid(&shapes::stepped_block(4, 1.0, 0.5, 2.0)),
+            0.1,
+            false,
+        ),
+        (
+            "plus_prism".into(),
+            solid(&shapes::plus_prism(2.0, 1.0, 0.5)),
+            0.1,
+            false,
+        ),
+        (
+            "star_pyramid".into(),
+            solid(&shapes::pyramid(&star_base(), DVec3::Z)),
+            0.03,
+            false,
+        ),
+        (
+            "arrow_pyramid".into(),
+            solid(&shapes::pyramid(&arrow, DVec3::Z)),
+            0.03,
+            false,
+        ),
+        (
+            "three_beam".into(),
+            solid(&shapes::three_beam(3.0, 1.0)),
+            0.1,
+            false,
+        ),
+        (
+            "plate_with_post".into(),
+            solid(&shapes::plate_with_post(4.0, 1.0, 2.0, 3.0)),
+            0.1,
+            false,
+        ),
+        (
+            "box_grid".into(),
+            solid(&shapes::box_grid(2, 1.0, 0.5)),
+            0.1,
+            true,
+        ),
+        (
+            "menger1".into(),
+            solid(&shapes::menger_sponge(1)),
+            0.1,
+            false,
+        ),
+        (
+            "menger2".into(),
+            solid(&shapes::menger_sponge(2)),
+            0.1,
+            false,
+        ),
+    ]);
+    out
+}
+
+fn rounded(name: &str, s: &Solid, r: f64) -> RoundedSolid {
+    round(s, &RoundOptions::new(r)).unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+fn mesh(name: &str, r: &RoundedSolid, tolerance: f64) -> Mesh {
+    let options = SolidMeshOptions {
+        tolerance: Some(tolerance),
+        ..SolidMeshOptions::default()
+    };
+    mesh_rounded_solid(r, &options).unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+#[test]
+fn suite_meshes_are_closed_oriented_manifolds() {
+    for (name, s, radius, convex) in suite() {
+        let r = rounded(&name, &s, radius);
+        let m = mesh(&name, &r, radius / 50.0);
+        m.validate().unwrap();
+        let rep = m.manifold_report();
+        assert!(rep.is_closed_manifold(), "{name}: {rep:?}");
+        assert_eq!(m.euler_characteristic(), s.euler_characteristic(), "{name}");
+        // Every group is non-empty and named as in the exact document.
+        assert_eq!(
+            m.groups.len(),
+            s.vertices().len() + 2 * s.edges().len() + s.faces().len()
+        );
+        assert!(m.groups.iter().all(|g| !g.triangles.is_empty()), "{name}");
+        // Outward: the exact normals agree with the triangles' winding.
+        for t in 0..m.triangles.len() {
+            let facet = m.triangle_normal(t).unwrap();
+            for &i in &m.triangles[t] {
+                let n = m.normals[i as usize];
+                assert!((n.length() - 1.0).abs() < 1e-9, "{name}: normal {n}");
+                assert!(
+                    facet.dot(n) > 0.3,
+                    "{name}: triangle {t} against its normals"
+                );
+            }
+        }
+        let (v, v0) = (m.signed_volume(), s.volume());
+        assert!(v > 0.0, "{name}: volume {v}");
+        if convex {
+            assert!(v < v0, "{name}: volume {v} not below the solid's {v0}");
+        }
+        // Close to the solid's: blends change the volume by O(r^2) per edge length.
+        assert!((v - v0).abs() < 0.05 * v0, "{name}: volume {v} vs {v0}");
+    }
+}
+
+#[test]
+fn volume_converges_as_the_tolerance_shrinks() {
+    for (name, s, radius) in [
+        ("cube", solid(&shapes::cube(1.0)), 0.2),
+        (
+            "pyramid6",
+            solid(&shapes::regular_pyramid(6, 1.0, 1.5)),
+            0.08,
+        ),
+        (
+            "l_bracket",
+            solid(&shapes::l_bracket(3.0, 2.0, 0.5, 1.0)),
+            0.15,
+        ),
+        ("three_beam", solid(&shapes::three_beam(3.0, 1.0)), 0.2),
+    ] {
+        let r = rounded(name, &s, radius);
+        let volumes: Vec<f64> = (0..5)
+            .map(|i| mesh(name, &r, radius * 0.1 / 4f64.powi(i)).signed_volume())
+            .collect();
+        let diffs: Vec<f64> = volumes.windows(2).map(|w| (w[1] - w[0]).abs()).collect();
+        for d in diffs.windows(2) {
+            assert!(
+                d[1] < d[0],
+                "{name}: volume differences {diffs:?} do not decrease"
+            );
+        }
+    }
+}
