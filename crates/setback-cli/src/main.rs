@@ -1,1 +1,110 @@
-fn main() {}
+//! `setback`: round polyhedral vertices with exact G1 blends.
+//!
+//! The command holds no geometry: it parses the command line, calls the
+//! libraries (`setback-blend` to blend, `setback-output` to mesh, write and
+//! draw, `setback-solid` to read mesh files), writes files and prints.
+//!
+//! Output: results (what was written, continuity summaries, check tables)
+//! go to stdout; errors go to stderr as one line, `setback: error: ...`,
+//! with these exit statuses:
+//!
+//! | status | meaning |
+//! | --- | --- |
+//! | 0 | success |
+//! | 1 | `setback check`: some seam does not meet its claim |
+//! | 2 | bad usage or unreadable input (flag, missing or malformed file, unknown example) |
+//! | 3 | infeasible geometry (a setback too small, parallel edges, faces too sharp, ...) |
+//! | 4 | an output file could not be written |
+//! | 5 | internal error (a bug) |
+
+/// `println!` that ignores a closed stdout (`setback examples | head -1`).
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($arg)*);
+    }};
+}
+
+mod cli;
+mod cmd;
+mod failure;
+mod par;
+mod picture;
+mod report;
+mod source;
+mod write;
+
+use clap::Parser;
+use cli::{Cli, Command, DemoArgs};
+use failure::{Exit, Failure, Outcome};
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return usage_error(e),
+    };
+    // A panic is a bug: one line, exit 5, no backtrace.
+    std::panic::set_hook(Box::new(|info| {
+        let what = info
+            .payload()
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| info.payload().downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "panic".into());
+        let place = info
+            .location()
+            .map(|l| format!(" at {}:{}", l.file(), l.line()))
+            .unwrap_or_default();
+        eprintln!("setback: internal error: {what}{place} (please report this)");
+    }));
+    match std::panic::catch_unwind(|| run(cli)) {
+        Ok(Ok(())) => ExitCode::SUCCESS,
+        Ok(Err(failure)) => {
+            eprintln!("setback: error: {}", failure.message);
+            ExitCode::from(failure.exit as u8)
+        }
+        Err(_) => ExitCode::from(Exit::Internal as u8),
+    }
+}
+
+fn run(cli: Cli) -> Outcome {
+    match cli.command {
+        None => cmd::demo::run(&DemoArgs::default()),
+        Some(Command::Demo(args)) => cmd::demo::run(&args),
+        Some(Command::Examples(args)) => cmd::examples::run(&args),
+        Some(Command::Vertex(args)) => cmd::vertex::run(&args),
+        Some(Command::Sheet(args)) => cmd::sheet::run(&args),
+        Some(Command::Check(args)) => cmd::check::run(&args),
+        Some(Command::Render(args)) => cmd::render::run(&args),
+    }
+}
+
+/// Help and version go to stdout (exit 0); a usage error becomes one line
+/// naming the flag and the help to read (exit 2).
+fn usage_error(e: clap::Error) -> ExitCode {
+    use clap::error::ErrorKind;
+    if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
+        let _ = e.print();
+        return ExitCode::SUCCESS;
+    }
+    let text = e.render().to_string();
+    let message = text
+        .lines()
+        .next()
+        .unwrap_or("invalid command line")
+        .trim_start_matches("error: ");
+    // "Usage: setback vertex [OPTIONS] ..." names the subcommand.
+    let command: Vec<&str> = text
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("Usage: "))
+        .map(|u| {
+            u.split_whitespace()
+                .take_while(|w| !w.starts_with(['[', '<', '-']))
+                .collect()
+        })
+        .unwrap_or_else(|| vec!["setback"]);
+    let failure = Failure::input(format!("{message} (see `{} --help`)", command.join(" ")));
+    eprintln!("setback: error: {}", failure.message);
+    ExitCode::from(failure.exit as u8)
+}

@@ -1,0 +1,376 @@
+//! The command line: every subcommand, flag and help text (clap derive).
+//!
+//! Numbers are checked here, before anything is computed, so that a bad
+//! value is a usage error (exit 2) naming the flag.
+
+use clap::{Args, Parser, Subcommand};
+use std::path::PathBuf;
+
+const MAIN_HELP: &str = "\
+With no subcommand, `setback` runs `setback demo`.
+
+Examples:
+  setback                                    # the demo gallery in ./setback-demo/
+  setback examples                           # the built-in vertices
+  setback vertex --example suitcase -o suitcase.glb -o suitcase.png
+  setback vertex --spec corner.json --radius 0.5 -o corner.json
+  setback check corner.json                  # exit 1 if a seam misses its claim
+  setback render corner.json -o corner.png --zebra
+  setback sheet -e suitcase -e pyramid6 -o sheet.png
+
+Exit status: 0 ok, 1 a check failed, 2 bad input or usage, 3 infeasible
+geometry, 4 cannot write an output file, 5 internal error (a bug).";
+
+/// Round polyhedral vertices with exact G1 blends: circular edge blends and
+/// one rational S-patch per vertex (Zhou & Qian 2010).
+#[derive(Debug, Parser)]
+#[command(name = "setback", version, after_help = MAIN_HELP)]
+pub struct Cli {
+    /// What to do (default: demo).
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Blend every built-in example and write meshes, exact JSON, pictures,
+    /// parameter-study sheets and a continuity report into a folder.
+    #[command(after_help = DEMO_HELP)]
+    Demo(DemoArgs),
+    /// List the built-in example vertices, or show one (as a vertex spec with --spec).
+    #[command(after_help = EXAMPLES_HELP)]
+    Examples(ExamplesArgs),
+    /// Blend one vertex (a built-in example or a vertex spec file) and write it.
+    #[command(after_help = VERTEX_HELP, allow_negative_numbers = true)]
+    Vertex(VertexArgs),
+    /// Draw several vertex blends side by side with captions, into one PNG.
+    #[command(after_help = SHEET_HELP, allow_negative_numbers = true)]
+    Sheet(SheetArgs),
+    /// Check the continuity claims of an exact-geometry JSON file, seam by seam.
+    #[command(after_help = CHECK_HELP, allow_negative_numbers = true)]
+    Check(CheckArgs),
+    /// Draw an exact-geometry JSON file or a mesh file (.stl, .obj, .off) as PNG.
+    #[command(after_help = RENDER_HELP, allow_negative_numbers = true)]
+    Render(RenderArgs),
+}
+
+const DEMO_HELP: &str = "\
+Writes, for every example of `setback examples`:
+  meshes/NAME.glb, NAME.obj, NAME.stl   triangle meshes with exact normals
+  exact/NAME.json                       exact geometry (see `setback check`)
+  pictures/NAME.png, NAME-zebra.png     shaded and reflection lines
+and sheets/fig1.png, fig1-zebra.png, mu.png, fullness.png, concave.png (the
+paper's Fig. 1 and its parameter studies) and report.txt (the continuity
+report of every blend).
+
+Examples:
+  setback demo
+  setback demo --out /tmp/gallery --size 480x400";
+
+const EXAMPLES_HELP: &str = "\
+Examples:
+  setback examples                      # one line per example
+  setback examples lbracket             # its edges, faces and S-patch sides
+  setback examples lbracket --spec > lbracket.json
+  setback vertex --spec lbracket.json -o lbracket.glb";
+
+const VERTEX_HELP: &str = "\
+Output formats, by extension (give -o as often as you like):
+  .json  exact geometry: S-patch, edge blends, face planes and seams
+  .glb .gltf .obj .stl .ply   triangle mesh, normals from the exact surfaces
+  .png   picture (--zebra, --net, --size)
+
+Overrides apply to every edge. --setback D sets every setback and run to D
+(an error if too small for the radii). --radius R without --setback also
+recomputes the setbacks: 1.5 times the larger of R and the least feasible one.
+
+Prints the continuity summary on stdout: the largest gap and normal angle
+over all seams, and whether the S-patch is regular (no pole, no fold).
+
+Examples:
+  setback vertex --example suitcase -o suitcase.glb -o suitcase.json
+  setback vertex --example pyramid5 --radius 0.5 -o p5.png --zebra --size 800x600
+  setback vertex --example lbracket --setback 2.5 --mu 0.25 -o l.obj --report
+  setback vertex --spec corner.json -o corner.png --net";
+
+const SHEET_HELP: &str = "\
+Each picture is captioned with the example's name and summary (a spec's
+file name). Examples come first, in the order given, then specs.
+
+Examples:
+  setback sheet -e suitcase-mu13 -e suitcase-mu78 -o mu.png
+  setback sheet -e suitcase -e pyramid4 -e pyramid6 --zebra --columns 3 -o zebra.png
+  setback sheet --spec a.json --spec b.json --size 480x400 -o specs.png";
+
+const CHECK_HELP: &str = "\
+Reads any file in the exact-geometry format (setback-geometry version 1),
+samples every seam at N+1 parameters with exact derivatives, and prints a
+table: seam, its two ends, the claim (G0 or G1), the largest gap and normal
+angle, and whether the claim holds. A seam holds when its gap is at most
+REL times the size of the model (the diagonal of the control points' box)
+and, for G1, its angle at most RAD with the normals on the same side.
+
+Exit status: 0 every seam holds, 1 some seam does not, 2 the file cannot be
+read (missing, malformed JSON with line and column, wrong format or version,
+an invalid patch or seam).
+
+Examples:
+  setback check blend.json
+  setback check blend.json --json > report.json
+  setback check other.json --samples 200 --angle-tol 1e-6 --gap-tol 1e-7";
+
+const RENDER_HELP: &str = "\
+Exact geometry: every S-patch and rational_bezier_rect is tessellated; planes
+are drawn only if they carry a \"boundary\". Mesh files are drawn with facet
+normals.
+
+Examples:
+  setback render blend.json -o blend.png
+  setback render blend.json -o blend-zebra.png --zebra --size 1200x900
+  setback render part.stl -o part.png";
+
+/// `setback demo`.
+#[derive(Debug, Args)]
+pub struct DemoArgs {
+    /// Folder to write into (created if missing).
+    #[arg(long, value_name = "DIR", default_value = "setback-demo")]
+    pub out: PathBuf,
+    /// Size of each picture.
+    #[arg(long, value_name = "WxH", default_value = "360x300", value_parser = parse_size)]
+    pub size: (u32, u32),
+}
+
+impl Default for DemoArgs {
+    fn default() -> Self {
+        DemoArgs {
+            out: PathBuf::from("setback-demo"),
+            size: (360, 300),
+        }
+    }
+}
+
+/// `setback examples`.
+#[derive(Debug, Args)]
+pub struct ExamplesArgs {
+    /// Show this example in detail.
+    pub name: Option<String>,
+    /// Print the example as a vertex spec (JSON), to edit and use with `vertex --spec`.
+    #[arg(long, requires = "name")]
+    pub spec: bool,
+}
+
+/// Where a vertex comes from: `--example NAME` or `--spec FILE`.
+#[derive(Debug, Args)]
+#[group(required = true, multiple = false)]
+pub struct VertexSource {
+    /// A built-in example (see `setback examples`).
+    #[arg(long, short = 'e', value_name = "NAME")]
+    pub example: Option<String>,
+    /// A vertex spec file (JSON; see docs/vertex-spec.md).
+    #[arg(long, value_name = "FILE.json")]
+    pub spec: Option<PathBuf>,
+}
+
+/// Changes to the vertex, applied to every edge.
+#[derive(Debug, Clone, Default, Args)]
+pub struct Overrides {
+    /// Radius of every edge blend (> 0); recomputes the setbacks unless --setback is given.
+    #[arg(long, value_name = "R", value_parser = parse_positive)]
+    pub radius: Option<f64>,
+    /// Setback (and run) of every edge (> 0), used as given.
+    #[arg(long, value_name = "D", value_parser = parse_positive)]
+    pub setback: Option<f64>,
+    /// The paper's mu on every edge, in (0, 1).
+    #[arg(long, value_name = "MU", value_parser = parse_open_unit)]
+    pub mu: Option<f64>,
+    /// The paper's lambda: free control points at vertex + F * mean normal.
+    #[arg(long, value_name = "F", value_parser = parse_finite)]
+    pub fullness: Option<f64>,
+}
+
+/// How pictures look.
+#[derive(Debug, Clone, Args)]
+pub struct PictureArgs {
+    /// Reflection lines instead of plain shading.
+    #[arg(long)]
+    pub zebra: bool,
+    /// Draw the S-patch control net over the surface.
+    #[arg(long)]
+    pub net: bool,
+}
+
+/// `setback vertex`.
+#[derive(Debug, Args)]
+pub struct VertexArgs {
+    #[command(flatten)]
+    pub source: VertexSource,
+    #[command(flatten)]
+    pub overrides: Overrides,
+    /// Output file; the extension picks the format (repeat for several).
+    #[arg(short, long = "output", value_name = "FILE", required = true)]
+    pub outputs: Vec<PathBuf>,
+    /// Mesh segments per S-patch side and across each edge blend.
+    #[arg(long, value_name = "N", default_value_t = 16, value_parser = clap::value_parser!(u32).range(1..=256))]
+    pub segments: u32,
+    #[command(flatten)]
+    pub picture: PictureArgs,
+    /// Picture size in pixels.
+    #[arg(long, value_name = "WxH", default_value = "800x640", value_parser = parse_size)]
+    pub size: (u32, u32),
+    /// Also print the full continuity report (per seam, regularity, curvature).
+    #[arg(long)]
+    pub report: bool,
+}
+
+/// `setback sheet`.
+#[derive(Debug, Args)]
+pub struct SheetArgs {
+    /// A built-in example (repeat for several).
+    #[arg(long, short = 'e', value_name = "NAME")]
+    pub example: Vec<String>,
+    /// A vertex spec file (repeat for several).
+    #[arg(long, value_name = "FILE.json")]
+    pub spec: Vec<PathBuf>,
+    #[command(flatten)]
+    pub overrides: Overrides,
+    /// The sheet (.png).
+    #[arg(short, long = "output", value_name = "FILE.png")]
+    pub output: PathBuf,
+    /// Pictures per row (default: up to 4).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=64))]
+    pub columns: Option<u32>,
+    #[command(flatten)]
+    pub picture: PictureArgs,
+    /// Size of each picture.
+    #[arg(long, value_name = "WxH", default_value = "360x300", value_parser = parse_size)]
+    pub size: (u32, u32),
+    /// Mesh segments per S-patch side.
+    #[arg(long, value_name = "N", default_value_t = 16, value_parser = clap::value_parser!(u32).range(1..=256))]
+    pub segments: u32,
+}
+
+/// `setback check`.
+#[derive(Debug, Args)]
+pub struct CheckArgs {
+    /// An exact-geometry JSON file.
+    #[arg(value_name = "FILE.json")]
+    pub file: PathBuf,
+    /// Print the report as JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Samples per seam (the seam is checked at N+1 parameters).
+    #[arg(long, value_name = "N", default_value_t = 64, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub samples: u32,
+    /// Largest normal angle of a G1 seam, radians.
+    #[arg(long, value_name = "RAD", default_value_t = 1e-9, value_parser = parse_positive)]
+    pub angle_tol: f64,
+    /// Largest gap, relative to the model's size.
+    #[arg(long, value_name = "REL", default_value_t = 1e-9, value_parser = parse_positive)]
+    pub gap_tol: f64,
+}
+
+/// `setback render`.
+#[derive(Debug, Args)]
+pub struct RenderArgs {
+    /// An exact-geometry .json file, or a mesh: .stl, .obj or .off.
+    #[arg(value_name = "FILE")]
+    pub file: PathBuf,
+    /// The picture (.png).
+    #[arg(short, long = "output", value_name = "IMAGE.png")]
+    pub output: PathBuf,
+    /// Reflection lines instead of plain shading.
+    #[arg(long)]
+    pub zebra: bool,
+    /// Draw the control nets of the curved patches (exact geometry only).
+    #[arg(long)]
+    pub net: bool,
+    /// Picture size in pixels.
+    #[arg(long, value_name = "WxH", default_value = "800x640", value_parser = parse_size)]
+    pub size: (u32, u32),
+    /// Tessellation segments per patch side (exact geometry).
+    #[arg(long, value_name = "N", default_value_t = 16, value_parser = clap::value_parser!(u32).range(1..=256))]
+    pub segments: u32,
+}
+
+/// The largest picture side accepted.
+pub const MAX_SIDE: u32 = 8192;
+
+fn parse_number(text: &str) -> Result<f64, String> {
+    let value: f64 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("{text:?} is not a number"))?;
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err("not a finite number".into())
+    }
+}
+
+/// A finite number.
+pub fn parse_finite(text: &str) -> Result<f64, String> {
+    parse_number(text)
+}
+
+/// A finite number above zero.
+pub fn parse_positive(text: &str) -> Result<f64, String> {
+    let value = parse_number(text)?;
+    if value > 0.0 {
+        Ok(value)
+    } else {
+        Err("must be a positive number".into())
+    }
+}
+
+/// A number strictly between 0 and 1.
+pub fn parse_open_unit(text: &str) -> Result<f64, String> {
+    let value = parse_number(text)?;
+    if value > 0.0 && value < 1.0 {
+        Ok(value)
+    } else {
+        Err("must be between 0 and 1 (exclusive)".into())
+    }
+}
+
+/// `WxH`, both sides from 16 to [`MAX_SIDE`] pixels.
+pub fn parse_size(text: &str) -> Result<(u32, u32), String> {
+    let bad = || format!("{text:?} is not a size like 800x600");
+    let (w, h) = text.split_once(['x', 'X']).ok_or_else(bad)?;
+    let w: u32 = w.trim().parse().map_err(|_| bad())?;
+    let h: u32 = h.trim().parse().map_err(|_| bad())?;
+    let range = 16..=MAX_SIDE;
+    if range.contains(&w) && range.contains(&h) {
+        Ok((w, h))
+    } else {
+        Err(format!("each side must be 16 to {MAX_SIDE} pixels"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    #[test]
+    fn the_command_line_is_consistent() {
+        Cli::command().debug_assert();
+    }
+
+    #[test]
+    fn numbers() {
+        assert_eq!(parse_positive("2.5"), Ok(2.5));
+        assert!(parse_positive("0").is_err());
+        assert!(parse_positive("-1").is_err());
+        assert_eq!(parse_positive("nan"), Err("not a finite number".into()));
+        assert!(parse_positive("inf").is_err());
+        assert!(parse_positive("one").is_err());
+        assert!(parse_open_unit("1").is_err());
+        assert_eq!(parse_open_unit("0.25"), Ok(0.25));
+        assert_eq!(parse_finite("-3"), Ok(-3.0));
+        assert_eq!(parse_size("360x300"), Ok((360, 300)));
+        assert!(parse_size("360").is_err());
+        assert!(parse_size("0x300").is_err());
+        assert!(parse_size("100000x300").is_err());
+    }
+}

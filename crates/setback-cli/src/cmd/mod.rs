@@ -1,0 +1,8 @@
+//! One module per subcommand; each has `run(args) -> Outcome`.
+
+pub mod check;
+pub mod demo;
+pub mod examples;
+pub mod render;
+pub mod sheet;
+pub mod vertex;

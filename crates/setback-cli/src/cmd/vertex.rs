@@ -1,0 +1,38 @@
+//! `setback vertex`: blend one vertex and write it in every format asked for.
+
+use crate::cli::VertexArgs;
+use crate::failure::Outcome;
+use crate::picture::blend_look;
+use crate::report::{full_report, report, summary_line};
+use crate::source;
+use crate::write::{blend_bytes, blend_mesh, describe, targets, write_file};
+use setback_output::{Mesh, OutputFormat};
+
+/// Runs the subcommand.
+pub fn run(args: &VertexArgs) -> Outcome {
+    let targets = targets(&args.outputs)?;
+    let named = source::load(&args.source, &args.overrides)?;
+    let blend = &named.blend;
+    let mesh = if targets.iter().any(|t| t.format != OutputFormat::Json) {
+        blend_mesh(&named.name, blend, args.segments)?
+    } else {
+        Mesh::default()
+    };
+    let look = blend_look(blend, &args.picture, args.size);
+    for t in &targets {
+        let bytes = blend_bytes(blend, &mesh, t.format, &look)?;
+        write_file(&t.path, &bytes)?;
+        say!(
+            "wrote {} ({})",
+            t.path.display(),
+            describe(t.format, &mesh, &look)
+        );
+    }
+    let r = report(blend);
+    if args.report {
+        say!("{}", full_report(&named.name, blend, &r).trim_end());
+    } else {
+        say!("{}", summary_line(&named.name, blend, &r));
+    }
+    Ok(())
+}
