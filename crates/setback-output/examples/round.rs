@@ -164,7 +164,7 @@ fn run() -> Result<(), Error> {
         || args
             .outputs
             .iter()
-            .any(|p| OutputFormat::from_path(p).map_or(true, |f| f != OutputFormat::Json));
+            .any(|p| !OutputFormat::from_path(p).is_ok_and(|f| f == OutputFormat::Json));
     let mut mesh_options = args.mesh;
     mesh_options.tolerance = args.options.tolerance;
     let res = resolution(&rounded, &mesh_options);

@@ -268,7 +268,7 @@ pub fn mesh_rounded_solid_with_progress(
         let h = options.max_aspect.max(1.0) * r_max * (PI / 2.0) / k as f64;
         h * h * 3f64.sqrt() / 4.0
     });
-    let face_results: Vec<Result<(Vec<[u32; 3]>, Vec<DVec3>), SolidMeshError>> = (0..nf as u32)
+    let face_results: Vec<Result<FaceMesh, SolidMeshError>> = (0..nf as u32)
         .into_par_iter()
         .map(|f| {
             let r = mesh_face(&grids, f, &positions, max_area);
@@ -332,7 +332,7 @@ pub fn mesh_rounded_solid_with_progress(
         let normal = solid.faces()[f].normal;
         mesh.positions.extend_from_slice(&added);
         mesh.normals
-            .extend(std::iter::repeat(normal).take(added.len()));
+            .extend(std::iter::repeat_n(normal, added.len()));
         // Interior points are numbered from `layout.total` in `mesh_face`.
         let shift = |i: u32| {
             if i >= layout.total {
@@ -441,13 +441,16 @@ impl Grids<'_> {
     }
 }
 
+/// A face's triangles and the interior points they added.
+type FaceMesh = (Vec<[u32; 3]>, Vec<DVec3>);
+
 /// Triangulates face `f`; interior points get ids from `layout.total` on.
 fn mesh_face(
     grids: &Grids,
     f: u32,
     positions: &[DVec3],
     max_area: Option<f64>,
-) -> Result<(Vec<[u32; 3]>, Vec<DVec3>), SolidMeshError> {
+) -> Result<FaceMesh, SolidMeshError> {
     let loops = grids.face_loops(f);
     // Local numbering of the loop vertices.
     let mut local: HashMap<u32, u32> = HashMap::new();

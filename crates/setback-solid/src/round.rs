@@ -182,7 +182,8 @@ pub enum RoundError {
         radius: f64,
         /// The least feasible setbacks at its ends.
         minimum: [f64; 2],
-        /// About the largest radius (all radii around the edge scaled alike) that fits.
+        /// About the largest radius (all radii around the edge scaled alike)
+        /// for which the edge fits: an upper bound, its faces may need less.
         largest_radius: f64,
     },
     /// A face whose trimmed boundary crosses itself or turns inside out.
@@ -663,14 +664,18 @@ impl<'a> Planner<'a> {
         match explicit {
             [None, None] => {
                 if floor[0] + floor[1] > room {
-                    let least = (minimum[0] + minimum[1]).max(floor[0] + floor[1]);
+                    // The least setbacks grow linearly with the radii.
+                    let least = match minimum[0] + minimum[1] {
+                        m if m > 0.0 => m * (1.0 + FLOOR_MARGIN),
+                        _ => floor[0] + floor[1],
+                    };
                     return Err(RoundError::RadiusTooLargeForEdge {
                         edge: e,
                         vertices: ends,
                         length,
                         radius,
                         minimum,
-                        largest_radius: radius * room / least / (1.0 + FLOOR_MARGIN),
+                        largest_radius: radius * room / least,
                     });
                 }
                 let s = room / (want[0] + want[1]);
@@ -931,6 +936,40 @@ fn boundary_polyline<'b>(
     pts
 }
 
+/// Whether the closed segments `ab` and `cd` share a point (touching and
+/// collinear overlap count), orientation values within `eps` being zero.
+fn segments_meet(a: DVec2, b: DVec2, c: DVec2, d: DVec2, eps: f64) -> bool {
+    if a.x.max(b.x) < c.x.min(d.x)
+        || c.x.max(d.x) < a.x.min(b.x)
+        || a.y.max(b.y) < c.y.min(d.y)
+        || c.y.max(d.y) < a.y.min(b.y)
+    {
+        return false;
+    }
+    let sign = |x: f64| {
+        if x > eps {
+            1
+        } else if x < -eps {
+            -1
+        } else {
+            0
+        }
+    };
+    let o1 = sign((b - a).perp_dot(c - a));
+    let o2 = sign((b - a).perp_dot(d - a));
+    let o3 = sign((d - c).perp_dot(a - c));
+    let o4 = sign((d - c).perp_dot(b - c));
+    // On the segment pq, given collinear: within its extent.
+    let within = |p: DVec2, q: DVec2, x: DVec2| (x - p).dot(x - q) <= eps;
+    if o1 != o2 && o3 != o4 && o1 * o2 <= 0 && o3 * o4 <= 0 && !(o1 == 0 && o2 == 0) {
+        return true;
+    }
+    (o1 == 0 && within(a, b, c))
+        || (o2 == 0 && within(a, b, d))
+        || (o3 == 0 && within(c, d, a))
+        || (o4 == 0 && within(c, d, b))
+}
+
 /// Checks loops of points in the plane with normal `normal`: the first
 /// counter-clockwise about the normal, the rest clockwise, no two segments
 /// crossing.
@@ -985,24 +1024,25 @@ fn check_loops(normal: DVec3, loops: &[Vec<DVec3>]) -> Result<(), (String, DVec3
         let s = &segs[i];
         let xmax = s.a.x.max(s.b.x);
         for t in segs[i + 1..].iter() {
-            if t.a.x.min(t.b.x) > xmax {
+            if t.a.x.min(t.b.x) > xmax + 1e-12 * size {
                 break;
             }
-            if s.lp == t.lp {
+            let consecutive = s.lp == t.lp && {
                 let n = flat[s.lp].len();
-                if (s.k + 1) % n == t.k || (t.k + 1) % n == s.k {
-                    continue;
-                }
-            }
-            if s.a.y.max(s.b.y) < t.a.y.min(t.b.y) || t.a.y.max(t.b.y) < s.a.y.min(s.b.y) {
-                continue;
-            }
-            let d1 = (s.b - s.a).perp_dot(t.a - s.a);
-            let d2 = (s.b - s.a).perp_dot(t.b - s.a);
-            let d3 = (t.b - t.a).perp_dot(s.a - t.a);
-            let d4 = (t.b - t.a).perp_dot(s.b - t.a);
-            let cross = |x: f64, y: f64| (x > eps && y < -eps) || (x < -eps && y > eps);
-            if cross(d1, d2) && cross(d3, d4) {
+                (s.k + 1) % n == t.k || (t.k + 1) % n == s.k
+            };
+            let hit = if consecutive {
+                // Sharing an end: only a fold back along the same line is wrong.
+                let (p, q, r) = if (s.k + 1) % flat[s.lp].len() == t.k {
+                    (s.a, s.b, t.b)
+                } else {
+                    (t.a, t.b, s.b)
+                };
+                (q - p).perp_dot(r - p).abs() <= eps && (r - q).dot(p - q) > 0.0
+            } else {
+                segments_meet(s.a, s.b, t.a, t.b, eps)
+            };
+            if hit {
                 return Err(("crosses itself".into(), back(s.a)));
             }
         }

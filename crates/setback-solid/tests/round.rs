@@ -11,9 +11,13 @@ fn solid(soup: &PolygonSoup) -> Solid {
 }
 
 /// Every seam of the exact document meets its G1 claim to 1e-10 rad and
-/// 1e-12 of the model size.
+/// 1e-12 of the model size, and every S-patch is regular.
 fn check_exact(name: &str, s: &Solid, radius: f64) {
     let r = round(s, &RoundOptions::new(radius)).unwrap_or_else(|e| panic!("{name}: {e}"));
+    check_exact_rounded(name, &r);
+}
+
+fn check_exact_rounded(name: &str, r: &setback_solid::RoundedSolid) {
     let doc = r.to_document();
     let model = ExactModel::new(&doc).unwrap_or_else(|e| panic!("{name}: {e}"));
     let size = model.size();
@@ -108,4 +112,298 @@ fn suite_seams_are_exact_and_patches_regular() {
     for (name, s, r) in suite() {
         check_exact(&name, &s, r);
     }
+}
+
+fn cube() -> Solid {
+    solid(&shapes::cube(1.0))
+}
+
+fn with_setback(radius: f64, setback: Setback) -> RoundOptions {
+    RoundOptions {
+        setback,
+        ..RoundOptions::new(radius)
+    }
+}
+
+#[test]
+fn default_setbacks_are_clamped_and_reported() {
+    // 1.5 * 0.4 at both ends of unit edges: 1.2 > 0.98, shrunk to 0.49 each.
+    let s = cube();
+    let r = round(&s, &RoundOptions::new(0.4)).unwrap();
+    assert_eq!(r.notes.len(), 12);
+    for n in &r.notes {
+        let RoundNote::SetbackClamped {
+            requested, used, ..
+        } = n;
+        assert!(
+            (requested[0] - 0.6).abs() < 1e-12 && (used[0] - 0.49).abs() < 1e-12,
+            "{n}"
+        );
+        assert!(n.to_string().contains("do not fit"));
+    }
+    for e in &r.edges {
+        assert!((e.run - 0.01).abs() < 1e-12 && e.setbacks == [0.49, 0.49]);
+    }
+    check_exact_rounded("clamped cube", &r);
+    // Nothing clamped when it fits.
+    assert!(round(&s, &RoundOptions::new(0.1)).unwrap().notes.is_empty());
+}
+
+#[test]
+fn radius_too_large_for_an_edge_names_it_and_the_largest() {
+    let err = round(&cube(), &RoundOptions::new(0.6)).unwrap_err();
+    let RoundError::RadiusTooLargeForEdge {
+        minimum,
+        largest_radius,
+        length,
+        ..
+    } = &err
+    else {
+        panic!("{err}")
+    };
+    assert_eq!(*length, 1.0);
+    assert!((minimum[0] - 0.6).abs() < 1e-12);
+    assert!((largest_radius - 0.49 / 1.001).abs() < 1e-9, "{err}");
+    // An upper bound: the edge fits, the faces may need a little less.
+    match round(&cube(), &RoundOptions::new(*largest_radius)) {
+        Ok(_) | Err(RoundError::FaceTooSmall { .. }) => {}
+        Err(e) => panic!("{e}"),
+    }
+    assert!(round(&cube(), &RoundOptions::new(0.9 * largest_radius)).is_ok());
+    // The Menger sponge at 0.1 of its own size (2.7 cells) does not fit its unit cells.
+    let m = solid(&shapes::menger_sponge(2));
+    let err = round(&m, &RoundOptions::new(0.9)).unwrap_err();
+    assert!(
+        err.to_string().contains("largest radius that fits"),
+        "{err}"
+    );
+}
+
+#[test]
+fn explicit_setbacks_are_refused_not_clamped() {
+    let err = round(&cube(), &with_setback(0.1, Setback::Absolute(0.6))).unwrap_err();
+    let RoundError::SetbackTooLarge { largest, .. } = err else {
+        panic!("{err}")
+    };
+    assert!((largest - 0.38).abs() < 1e-12);
+    let err = round(&cube(), &with_setback(0.1, Setback::Absolute(0.05))).unwrap_err();
+    let RoundError::SetbackTooSmall { minimum, .. } = err else {
+        panic!("{err}")
+    };
+    assert!((minimum - 0.1).abs() < 1e-12);
+    let r = round(&cube(), &with_setback(0.1, Setback::Absolute(0.3))).unwrap();
+    assert!(r.edges.iter().all(|e| e.setbacks == [0.3, 0.3]));
+    check_exact_rounded("absolute setbacks", &r);
+
+    // One explicit end: the default end gives way, the explicit one never.
+    let s = cube();
+    let e = &s.edges()[0];
+    let text = format!(
+        r#"{{"setbacks": [{{"vertex": {}, "edge": 0, "setback": 0.95}}]}}"#,
+        e.a
+    );
+    let options = RoundOptions {
+        params: setback_solid::Params::from_json(&text).unwrap(),
+        ..RoundOptions::new(0.05)
+    };
+    let err = round(&s, &options).unwrap_err();
+    assert!(
+        matches!(err, RoundError::SetbackTooLarge { edge: 0, .. }),
+        "{err}"
+    );
+    let text = text.replace("0.95", "0.92");
+    let options = RoundOptions {
+        params: setback_solid::Params::from_json(&text).unwrap(),
+        ..RoundOptions::new(0.05)
+    };
+    let r = round(&s, &options).unwrap();
+    assert_eq!(r.edges[0].setbacks[0], 0.92);
+    assert!((r.edges[0].setbacks[1] - 0.06).abs() < 1e-12);
+    assert_eq!(r.notes.len(), 1);
+    check_exact_rounded("one explicit end", &r);
+}
+
+#[test]
+fn per_edge_radii_and_mu_from_a_parameter_file() {
+    let s = cube();
+    let options = RoundOptions {
+        params: setback_solid::Params::from_json(
+            r#"{"edges": [{"edge": 0, "radius": 0.2}, {"edge": 5, "radius": 0.05, "mu": 0.2}]}"#,
+        )
+        .unwrap(),
+        ..RoundOptions::new(0.1)
+    };
+    let r = round(&s, &options).unwrap();
+    assert_eq!(r.edges[0].radius, 0.2);
+    assert_eq!(r.edges[5].radius, 0.05);
+    assert_eq!(r.radius_range(), (0.05, 0.2));
+    check_exact_rounded("per-edge radii", &r);
+}
+
+#[test]
+fn sharp_edges_are_refused() {
+    let options = RoundOptions {
+        params: setback_solid::Params::from_json(r#"{"sharp": [3, 1]}"#).unwrap(),
+        ..RoundOptions::new(0.1)
+    };
+    let err = round(&cube(), &options).unwrap_err();
+    assert_eq!(err, RoundError::SharpEdgesUnsupported { edges: vec![1, 3] });
+    assert!(err.to_string().contains("not supported"));
+}
+
+#[test]
+fn bad_options_are_refused() {
+    for (o, what) in [
+        (RoundOptions::new(-1.0), "radius"),
+        (RoundOptions::new(f64::NAN), "radius"),
+        (with_setback(0.1, Setback::Factor(0.5)), "factor"),
+        (
+            RoundOptions {
+                mu: 1.5,
+                ..RoundOptions::new(0.1)
+            },
+            "mu",
+        ),
+        (
+            RoundOptions {
+                min_run: 1.0,
+                ..RoundOptions::new(0.1)
+            },
+            "min_run",
+        ),
+    ] {
+        let err = round(&cube(), &o).unwrap_err();
+        assert!(
+            matches!(err, RoundError::Options(_)) && err.to_string().contains(what),
+            "{err}"
+        );
+    }
+}
+
+/// Two 2 x 2 blocks joined by a 0.2 wide neck: the top and bottom faces
+/// cannot take radii of 0.1 and more (the neck's contact lines meet).
+fn dumbbell() -> Solid {
+    let profile = [
+        (0.0, 0.0),
+        (2.0, 0.0),
+        (2.0, 0.9),
+        (4.0, 0.9),
+        (4.0, 0.0),
+        (6.0, 0.0),
+        (6.0, 2.0),
+        (4.0, 2.0),
+        (4.0, 1.1),
+        (2.0, 1.1),
+        (2.0, 2.0),
+        (0.0, 2.0),
+    ]
+    .map(|(x, y)| DVec2::new(x, y));
+    solid(&shapes::prism(&profile, 1.0))
+}
+
+#[test]
+fn a_face_too_small_for_its_radii_is_refused_with_the_largest_scale() {
+    let s = dumbbell();
+    for radius in [0.12, 0.15, 0.3] {
+        let Err(err) = round(&s, &RoundOptions::new(radius)) else {
+            panic!("radius {radius} fits");
+        };
+        let RoundError::FaceTooSmall {
+            face,
+            largest_scale: Some(scale),
+            ..
+        } = &err
+        else {
+            panic!("{err}")
+        };
+        assert!(s.faces()[*face as usize].normal.z.abs() > 0.5, "{err}");
+        let largest = radius * scale;
+        // The neck's contact lines meet at r = 0.1.
+        assert!((0.085..=0.1).contains(&largest), "{err}");
+        assert!(round(&s, &RoundOptions::new(largest)).is_ok(), "{largest}");
+    }
+    check_exact("dumbbell", &s, 0.08);
+}
+
+#[test]
+fn too_sharp_edges_name_the_solid_vertex_and_edge() {
+    // A prism over a 2.9 degree wedge.
+    let s = solid(&shapes::prism(
+        &[DVec2::ZERO, DVec2::new(10.0, 0.0), DVec2::new(10.0, 0.5)],
+        1.0,
+    ));
+    let err = round(&s, &RoundOptions::new(0.01)).unwrap_err();
+    let RoundError::Vertex {
+        vertex, message, ..
+    } = &err
+    else {
+        panic!("{err}")
+    };
+    assert_eq!(s.vertices()[*vertex as usize].x, 0.0, "{err}");
+    assert!(message.contains("too sharp"), "{err}");
+    // The edge named is the solid's vertical edge at the wedge.
+    let id: u32 = message
+        .split_whitespace()
+        .nth(1)
+        .and_then(|w| w.trim_end_matches(':').parse().ok())
+        .unwrap();
+    let e = s.edges()[id as usize];
+    let (a, b) = (s.vertices()[e.a as usize], s.vertices()[e.b as usize]);
+    assert!(
+        a.truncate() == DVec2::ZERO && b.truncate() == DVec2::ZERO,
+        "{err}"
+    );
+}
+
+#[test]
+fn progress_counts_every_vertex() {
+    let s = solid(&shapes::menger_sponge(1));
+    let calls = std::sync::atomic::AtomicUsize::new(0);
+    let last = std::sync::Mutex::new((0, 0));
+    setback_solid::round_with_progress(&s, &RoundOptions::new(0.1), &|d, t| {
+        calls.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let mut l = last.lock().unwrap();
+        l.0 = l.0.max(d);
+        l.1 = t;
+    })
+    .unwrap();
+    assert_eq!(calls.into_inner(), 40);
+    assert_eq!(*last.lock().unwrap(), (40, 40));
+}
+
+#[test]
+fn document_planes_carry_their_trimmed_boundaries() {
+    let r = round(
+        &solid(&shapes::plate_with_post(4.0, 1.0, 2.0, 3.0)),
+        &RoundOptions::new(0.1),
+    )
+    .unwrap();
+    let doc = r.to_document();
+    let json: serde_json::Value = serde_json::from_str(&doc.to_json()).unwrap();
+    let holed = r
+        .solid()
+        .faces()
+        .iter()
+        .position(|f| f.loops.len() == 2)
+        .unwrap();
+    let plane = json["patches"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|p| p["id"] == format!("f{holed}"))
+        .unwrap();
+    let loops = plane["boundary"].as_array().unwrap();
+    assert_eq!(loops.len(), 2);
+    for lp in loops {
+        let lines = lp
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|p| p.get("line").is_some())
+            .count();
+        assert_eq!(lines, 4);
+    }
+    // Seams: S-patch sides, two per edge piece side, one per edge middle.
+    let sides: usize = r.vertices.iter().map(|v| v.blend.plan.len()).sum();
+    assert_eq!(doc.seams.len(), sides + 4 * r.edges.len() + r.edges.len());
 }
