@@ -13,9 +13,10 @@ Examples:
   setback                                    # the demo gallery in ./setback-demo/
   setback examples                           # the built-in vertices
   setback vertex --example suitcase -o suitcase.glb -o suitcase.png
-  setback vertex --spec corner.json --radius 0.5 -o corner.json
-  setback check corner.json                  # exit 1 if a seam misses its claim
-  setback render corner.json -o corner.png --zebra
+  setback examples lbracket --spec > corner.json   # a vertex spec to edit
+  setback vertex --spec corner.json --radius 0.5 -o blend.json -o blend.glb
+  setback check blend.json                   # exit 1 if a seam misses its claim
+  setback render blend.json -o blend.png --zebra
   setback sheet -e suitcase -e pyramid6 -o sheet.png
 
 Exit status: 0 ok, 1 a check failed, 2 bad input or usage, 3 infeasible

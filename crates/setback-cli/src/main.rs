@@ -34,7 +34,7 @@ mod report;
 mod source;
 mod write;
 
-use clap::Parser;
+use clap::{CommandFactory, Parser};
 use cli::{Cli, Command, DemoArgs};
 use failure::{Exit, Failure, Outcome};
 use std::process::ExitCode;
@@ -89,22 +89,33 @@ fn usage_error(e: clap::Error) -> ExitCode {
         return ExitCode::SUCCESS;
     }
     let text = e.render().to_string();
-    let message = text
-        .lines()
+    // The first line, with any indented lines below it that it introduces
+    // ("the following required arguments were not provided:").
+    let mut lines = text.lines();
+    let mut message = lines
         .next()
         .unwrap_or("invalid command line")
-        .trim_start_matches("error: ");
-    // "Usage: setback vertex [OPTIONS] ..." names the subcommand.
-    let command: Vec<&str> = text
-        .lines()
-        .find_map(|l| l.trim().strip_prefix("Usage: "))
-        .map(|u| {
-            u.split_whitespace()
-                .take_while(|w| !w.starts_with(['[', '<', '-']))
-                .collect()
-        })
-        .unwrap_or_else(|| vec!["setback"]);
-    let failure = Failure::input(format!("{message} (see `{} --help`)", command.join(" ")));
+        .trim_start_matches("error: ")
+        .to_string();
+    if message.ends_with(':') {
+        let items: Vec<&str> = lines
+            .take_while(|l| l.starts_with("  "))
+            .map(str::trim)
+            .collect();
+        message = format!("{} {}", message, items.join(", "));
+    }
+    // The subcommand whose help to read: the first argument naming one.
+    let command = Cli::command();
+    let sub = std::env::args().skip(1).find(|a| {
+        command
+            .get_subcommands()
+            .any(|s| s.get_name() == a.as_str())
+    });
+    let help = match sub {
+        Some(sub) => format!("setback {sub} --help"),
+        None => "setback --help".into(),
+    };
+    let failure = Failure::input(format!("{message} (see `{help}`)"));
     eprintln!("setback: error: {}", failure.message);
     ExitCode::from(failure.exit as u8)
 }

@@ -115,8 +115,8 @@ fn table(checks: &[SeamCheck], tol: &Tolerances, size: f64) -> String {
             c.a.clone(),
             c.b.clone(),
             claim(c).into(),
-            format!("{:.2e}", c.max_gap),
-            format!("{:.2e}", c.max_angle),
+            number(c.max_gap),
+            number(c.max_angle),
             verdict(c, tol, size).into(),
         ]);
     }
@@ -139,4 +139,13 @@ fn table(checks: &[SeamCheck], tol: &Tolerances, size: f64) -> String {
         out.push('\n');
     }
     out
+}
+
+/// `1.23e-15`, or `0` for an exact zero.
+fn number(x: f64) -> String {
+    if x == 0.0 {
+        "0".into()
+    } else {
+        format!("{x:.2e}")
+    }
 }

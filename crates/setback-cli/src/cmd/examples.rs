@@ -42,7 +42,7 @@ pub fn run(args: &ExamplesArgs) -> Outcome {
         let d = e.direction;
         say!(
             "  {k:>4}  {:<28} {:>7.3} {:>8.3} {:>6.3} {:>6.3}",
-            format!("({:.3}, {:.3}, {:.3})", d.x, d.y, d.z),
+            triple(d),
             e.radius,
             e.setback,
             e.mu,
@@ -52,11 +52,7 @@ pub fn run(args: &ExamplesArgs) -> Outcome {
     say!("  {:>4}  {:<28} sides", "face", "normal");
     for (k, f) in c.faces.iter().enumerate() {
         let n = f.normal;
-        say!(
-            "  {k:>4}  {:<28} {:?}",
-            format!("({:.3}, {:.3}, {:.3})", n.x, n.y, n.z),
-            f.sides
-        );
+        say!("  {k:>4}  {:<28} {:?}", triple(n), f.sides);
     }
     if let Ok(b) = SetbackVertexBlend::new(c) {
         let convex = b.edge_frames.iter().filter(|e| e.convex).count();
@@ -73,4 +69,10 @@ pub fn run(args: &ExamplesArgs) -> Outcome {
         );
     }
     Ok(())
+}
+
+/// `(x, y, z)` to three decimals, without negative zeros.
+fn triple(v: glam::DVec3) -> String {
+    let c = |x: f64| if x.abs() < 5e-4 { 0.0 } else { x };
+    format!("({:.3}, {:.3}, {:.3})", c(v.x), c(v.y), c(v.z))
 }

@@ -1,16 +1,20 @@
 //! `setback vertex`: blend one vertex and write it in every format asked for.
 
 use crate::cli::VertexArgs;
-use crate::failure::Outcome;
+use crate::failure::{Failure, Outcome};
 use crate::picture::blend_look;
 use crate::report::{full_report, report, summary_line};
 use crate::source;
-use crate::write::{blend_bytes, blend_mesh, describe, targets, write_file};
+use crate::write::{blend_bytes, blend_mesh, describe, targets, write_file, Target};
 use setback_output::{Mesh, OutputFormat};
+use std::path::Path;
 
 /// Runs the subcommand.
 pub fn run(args: &VertexArgs) -> Outcome {
     let targets = targets(&args.outputs)?;
+    if let Some(spec) = &args.source.spec {
+        refuse_to_overwrite(spec, &targets)?;
+    }
     let named = source::load(&args.source, &args.overrides)?;
     let blend = &named.blend;
     let mesh = if targets.iter().any(|t| t.format != OutputFormat::Json) {
@@ -35,4 +39,22 @@ pub fn run(args: &VertexArgs) -> Outcome {
         say!("{}", summary_line(&named.name, blend, &r));
     }
     Ok(())
+}
+
+/// `-o corner.json` with `--spec corner.json` would replace the spec by
+/// exact geometry: a usage error.
+fn refuse_to_overwrite(spec: &Path, targets: &[Target]) -> Result<(), Failure> {
+    let Ok(spec) = spec.canonicalize() else {
+        return Ok(()); // An unreadable spec fails on its own.
+    };
+    match targets
+        .iter()
+        .find(|t| t.path.canonicalize().is_ok_and(|p| p == spec))
+    {
+        Some(t) => Err(Failure::input(format!(
+            "-o {} would overwrite the vertex spec it is made from",
+            t.path.display()
+        ))),
+        None => Ok(()),
+    }
 }

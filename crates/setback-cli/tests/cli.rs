@@ -1,0 +1,703 @@
+//! The `setback` binary, run in temporary folders: every subcommand, every
+//! output format (checked by content), and the error paths with their exit
+//! statuses and one-line messages.
+
+use setback_blend::{catalog, ExactModel, GeometryDocument, Tolerances};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// What a run left: exit status and both streams.
+struct Run {
+    code: i32,
+    stdout: String,
+    stderr: String,
+}
+
+fn setback_in(dir: &Path, args: &[&str]) -> Run {
+    let out = Command::new(env!("CARGO_BIN_EXE_setback"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("the binary runs");
+    Run {
+        code: out.status.code().expect("no signal"),
+        stdout: String::from_utf8(out.stdout).expect("UTF-8 stdout"),
+        stderr: String::from_utf8(out.stderr).expect("UTF-8 stderr"),
+    }
+}
+
+fn tmp() -> tempfile::TempDir {
+    tempfile::tempdir().expect("a temporary folder")
+}
+
+/// Runs and expects success.
+fn ok(dir: &Path, args: &[&str]) -> Run {
+    let r = setback_in(dir, args);
+    assert_eq!(
+        r.code, 0,
+        "setback {args:?}\nstdout: {}\nstderr: {}",
+        r.stdout, r.stderr
+    );
+    assert!(r.stderr.is_empty(), "{}", r.stderr);
+    r
+}
+
+/// Runs and expects exit `code` with one error line containing every `needle`.
+fn fails(dir: &Path, args: &[&str], code: i32, needles: &[&str]) -> Run {
+    let r = setback_in(dir, args);
+    assert_eq!(
+        r.code, code,
+        "setback {args:?}\nstdout: {}\nstderr: {}",
+        r.stdout, r.stderr
+    );
+    let lines: Vec<&str> = r.stderr.lines().collect();
+    assert_eq!(lines.len(), 1, "one line: {:?}", r.stderr);
+    assert!(lines[0].starts_with("setback: error: "), "{}", lines[0]);
+    for needle in needles {
+        assert!(
+            lines[0].contains(needle),
+            "{needle:?} not in {:?}",
+            lines[0]
+        );
+    }
+    assert!(!r.stderr.contains("panicked") && !r.stderr.contains("backtrace"));
+    r
+}
+
+fn read(path: impl AsRef<Path>) -> Vec<u8> {
+    std::fs::read(path.as_ref()).unwrap_or_else(|e| panic!("{}: {e}", path.as_ref().display()))
+}
+
+fn png_size(path: impl AsRef<Path>) -> (u32, u32) {
+    let decoder = png::Decoder::new(std::io::Cursor::new(read(path)));
+    let reader = decoder.read_info().expect("a PNG");
+    let info = reader.info();
+    (info.width, info.height)
+}
+
+fn stl_triangles(bytes: &[u8]) -> usize {
+    assert!(bytes.len() >= 84);
+    let count = u32::from_le_bytes(bytes[80..84].try_into().unwrap()) as usize;
+    assert_eq!(bytes.len(), 84 + 50 * count, "STL length matches its count");
+    count
+}
+
+/// Parses an exact-geometry file and checks every seam at the default tolerances.
+fn check_exact(path: &Path) -> usize {
+    let text = String::from_utf8(read(path)).unwrap();
+    let doc = GeometryDocument::from_json(&text).unwrap();
+    let model = ExactModel::new(&doc).unwrap();
+    let checks = model.check(32);
+    for c in &checks {
+        assert!(c.meets(&Tolerances::default(), model.size()), "{c:?}");
+    }
+    checks.len()
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn help_for_every_subcommand_has_examples() {
+    let dir = tmp();
+    let top = ok(dir.path(), &["--help"]);
+    assert!(top.stdout.contains("Exit status"));
+    for sub in ["demo", "examples", "vertex", "sheet", "check", "render"] {
+        let r = ok(dir.path(), &[sub, "--help"]);
+        assert!(top.stdout.contains(sub), "{sub} is listed");
+        assert!(r.stdout.contains("Examples:"), "{sub}: {}", r.stdout);
+        assert!(r.stdout.contains(&format!("setback {sub}")), "{sub}");
+    }
+    assert!(ok(dir.path(), &["--version"])
+        .stdout
+        .starts_with("setback "));
+}
+
+#[test]
+fn examples_lists_and_shows_the_catalog() {
+    let dir = tmp();
+    let r = ok(dir.path(), &["examples"]);
+    let names: Vec<&str> = r
+        .stdout
+        .lines()
+        .map(|l| l.split_whitespace().next().unwrap())
+        .collect();
+    let expected: Vec<&str> = catalog::examples().iter().map(|e| e.name).collect();
+    assert_eq!(names, expected);
+    let one = ok(dir.path(), &["examples", "lbracket"]);
+    assert!(one.stdout.contains("7 sides"), "{}", one.stdout);
+    fails(
+        dir.path(),
+        &["examples", "lbracket2"],
+        2,
+        &["unknown example", "lbracket"],
+    );
+}
+
+#[test]
+fn a_spec_from_examples_gives_the_same_blend() {
+    let dir = tmp();
+    let d = dir.path();
+    let spec = ok(d, &["examples", "lbracket", "--spec"]).stdout;
+    write(d, "corner.json", &spec);
+    ok(
+        d,
+        &["vertex", "--spec", "corner.json", "-o", "from-spec.json"],
+    );
+    ok(
+        d,
+        &["vertex", "--example", "lbracket", "-o", "from-example.json"],
+    );
+    assert_eq!(
+        read(d.join("from-spec.json")),
+        read(d.join("from-example.json"))
+    );
+    assert_eq!(check_exact(&d.join("from-spec.json")), 7 + 2 * 3);
+    fails(
+        d,
+        &["vertex", "--spec", "corner.json", "-o", "corner.json"],
+        2,
+        &["overwrite"],
+    );
+}
+
+#[test]
+fn vertex_writes_every_format() {
+    let dir = tmp();
+    let d = dir.path();
+    let files = [
+        "v.json", "v.glb", "v.gltf", "v.obj", "v.stl", "v.ply", "v.png",
+    ];
+    let mut args = vec![
+        "vertex",
+        "--example",
+        "pyramid5",
+        "--size",
+        "320x240",
+        "--net",
+    ];
+    for f in &files {
+        args.extend(["-o", f]);
+    }
+    let r = ok(d, &args);
+    for f in &files {
+        assert!(r.stdout.contains(&format!("wrote {f}")), "{}", r.stdout);
+    }
+    let summary = r.stdout.lines().last().unwrap();
+    assert!(
+        summary.starts_with("pyramid5: 10-sided S-patch"),
+        "{summary}"
+    );
+    assert!(
+        summary.contains("max gap") && summary.contains("regular yes"),
+        "{summary}"
+    );
+
+    // Exact JSON: 10 S-patch sides, 2 plane seams per edge blend.
+    assert_eq!(check_exact(&d.join("v.json")), 10 + 2 * 5);
+
+    let triangles = stl_triangles(&read(d.join("v.stl")));
+    assert!(triangles > 1000);
+
+    let obj = String::from_utf8(read(d.join("v.obj"))).unwrap();
+    let count = |prefix: &str| obj.lines().filter(|l| l.starts_with(prefix)).count();
+    assert_eq!(count("v "), count("vn "));
+    assert_eq!(count("f "), triangles);
+    for group in ["g v", "g e0", "g e4", "g f0", "g f4"] {
+        assert!(obj.lines().any(|l| l == group), "{group}");
+    }
+
+    let ply = read(d.join("v.ply"));
+    let header = String::from_utf8_lossy(&ply[..300.min(ply.len())]);
+    assert!(header.starts_with("ply\nformat binary_little_endian 1.0\n"));
+    assert!(
+        header.contains(&format!("element face {triangles}\n")),
+        "{header}"
+    );
+
+    let glb = read(d.join("v.glb"));
+    assert_eq!(&glb[..4], b"glTF");
+    assert_eq!(u32::from_le_bytes(glb[4..8].try_into().unwrap()), 2);
+    assert_eq!(
+        u32::from_le_bytes(glb[8..12].try_into().unwrap()) as usize,
+        glb.len()
+    );
+
+    let gltf: serde_json::Value = serde_json::from_slice(&read(d.join("v.gltf"))).unwrap();
+    assert_eq!(gltf["asset"]["version"], "2.0");
+    assert!(gltf["buffers"][0]["uri"]
+        .as_str()
+        .unwrap()
+        .starts_with("data:"));
+
+    assert_eq!(png_size(d.join("v.png")), (320, 240));
+}
+
+#[test]
+fn overrides_and_specs() {
+    let dir = tmp();
+    let d = dir.path();
+    let r = ok(
+        d,
+        &[
+            "vertex",
+            "-e",
+            "suitcase",
+            "--radius",
+            "0.5",
+            "--mu",
+            "0.25",
+            "--fullness",
+            "0.2",
+            "-o",
+            "s.json",
+            "--report",
+        ],
+    );
+    assert!(
+        r.stdout.contains("edge blend 2"),
+        "full report: {}",
+        r.stdout
+    );
+    check_exact(&d.join("s.json"));
+    write(
+        d,
+        "corner.json",
+        r#"{
+  "radius": 0.8,
+  "edges": [
+    { "direction": [-1, 0, 0] },
+    { "direction": [0, -1, 0], "radius": 0.5 },
+    { "direction": [0, 0, -1], "setback": 2.0 }
+  ],
+  "faces": [ {}, { "sides": "one" }, {} ]
+}"#,
+    );
+    let r = ok(
+        d,
+        &[
+            "vertex",
+            "--spec",
+            "corner.json",
+            "-o",
+            "c.json",
+            "-o",
+            "c.png",
+            "--zebra",
+            "--size",
+            "200x160",
+        ],
+    );
+    assert!(r.stdout.contains("corner: 6-sided S-patch"), "{}", r.stdout);
+    assert!(
+        r.stdout.contains("normals agree, regular yes"),
+        "{}",
+        r.stdout
+    );
+    check_exact(&d.join("c.json"));
+    assert_eq!(png_size(d.join("c.png")), (200, 160));
+}
+
+#[test]
+fn bad_numbers_and_names_are_usage_errors() {
+    let dir = tmp();
+    let d = dir.path();
+    fn v<'a>(extra: &[&'a str]) -> Vec<&'a str> {
+        let mut args = vec!["vertex", "--example", "suitcase", "-o", "x.png"];
+        args.extend(extra);
+        args
+    }
+    fails(
+        d,
+        &v(&["--radius", "-1"]),
+        2,
+        &["--radius", "positive", "setback vertex --help"],
+    );
+    fails(
+        d,
+        &v(&["--radius", "nan"]),
+        2,
+        &["--radius", "not a finite number"],
+    );
+    fails(d, &v(&["--radius", "inf"]), 2, &["--radius"]);
+    fails(d, &v(&["--mu", "1.5"]), 2, &["--mu"]);
+    fails(d, &v(&["--size", "10x10"]), 2, &["--size"]);
+    fails(d, &v(&["--segments", "0"]), 2, &["--segments"]);
+    fails(d, &v(&["--frobnicate"]), 2, &["--frobnicate"]);
+    fails(
+        d,
+        &["vertex", "--example", "suitcas", "-o", "x.png"],
+        2,
+        &["unknown example \"suitcas\"", "suitcase"],
+    );
+    fails(
+        d,
+        &["vertex", "--example", "suitcase", "-o", "x.step"],
+        2,
+        &["x.step"],
+    );
+    fails(d, &["vertex", "-o", "x.png"], 2, &["--example"]);
+    fails(d, &["vertex", "--example", "suitcase"], 2, &["--output"]);
+    assert!(
+        !d.join("x.png").exists(),
+        "nothing written on a usage error"
+    );
+}
+
+#[test]
+fn infeasible_geometry_and_unwritable_files() {
+    let dir = tmp();
+    let d = dir.path();
+    fails(
+        d,
+        &[
+            "vertex",
+            "-e",
+            "suitcase",
+            "--setback",
+            "0.2",
+            "-o",
+            "x.json",
+        ],
+        3,
+        &["suitcase", "edge 0", "setback 0.2 is too small"],
+    );
+    write(
+        d,
+        "flat.json",
+        r#"{"edges": [{"direction": [1, 0, 0]}, {"direction": [0, 1, 0]}, {"direction": [-1, 0, 0]}, {"direction": [0, -1, 0]}],
+            "faces": [{"normal": [0,0,1]}, {"normal": [0,0,1]}, {"normal": [0,0,1]}, {"normal": [0,0,1]}]}"#,
+    );
+    fails(
+        d,
+        &["vertex", "--spec", "flat.json", "-o", "x.json"],
+        3,
+        &["flat.json", "coplanar"],
+    );
+    fails(
+        d,
+        &["vertex", "-e", "suitcase", "-o", "no/such/dir/x.json"],
+        4,
+        &["cannot write", "no/such/dir/x.json"],
+    );
+}
+
+#[test]
+fn bad_spec_files_name_the_place() {
+    let dir = tmp();
+    let d = dir.path();
+    fails(
+        d,
+        &["vertex", "--spec", "missing.json", "-o", "x.json"],
+        2,
+        &["cannot read missing.json"],
+    );
+    write(
+        d,
+        "syntax.json",
+        "{\n  \"edges\": [\n    {\"direction\": [1, 0, 0]},\n  ]\n}",
+    );
+    fails(
+        d,
+        &["vertex", "--spec", "syntax.json", "-o", "x.json"],
+        2,
+        &["syntax.json", "line 4"],
+    );
+    write(
+        d,
+        "typo.json",
+        "{\n  \"edges\": [\n    {\"direction\": [1, 0, 0], \"radiu\": 1}\n  ]\n}",
+    );
+    fails(
+        d,
+        &["vertex", "--spec", "typo.json", "-o", "x.json"],
+        2,
+        &["typo.json", "line 3", "unknown field `radiu`"],
+    );
+    write(
+        d,
+        "field.json",
+        r#"{"edges": [{"direction": [-1, 0, 0]}, {"direction": [0, -1, 0], "radius": -1}, {"direction": [0, 0, -1]}]}"#,
+    );
+    fails(
+        d,
+        &["vertex", "--spec", "field.json", "-o", "x.json"],
+        2,
+        &["field.json: edges[1].radius: must be positive, got -1"],
+    );
+}
+
+#[test]
+fn check_reports_seams_and_exit_statuses() {
+    let dir = tmp();
+    let d = dir.path();
+    ok(d, &["vertex", "-e", "suitcase", "-o", "s.json"]);
+    let r = ok(d, &["check", "s.json"]);
+    let header = r.stdout.lines().next().unwrap();
+    for column in ["seam", "a", "b", "claim", "gap", "angle", "ok"] {
+        assert!(header.split_whitespace().any(|w| w == column), "{header}");
+    }
+    assert_eq!(r.stdout.lines().count(), 1 + 12 + 1);
+    assert!(r
+        .stdout
+        .lines()
+        .last()
+        .unwrap()
+        .contains("12 seams, all meet their claims"));
+
+    let json = ok(d, &["check", "s.json", "--json", "--samples", "16"]);
+    let report: serde_json::Value = serde_json::from_str(&json.stdout).unwrap();
+    assert_eq!(report["ok"], true);
+    assert_eq!(report["seams"].as_array().unwrap().len(), 12);
+    assert_eq!(report["samples"], 16);
+
+    // Move one S-patch control point next to side 1 off the face plane.
+    let mut doc: serde_json::Value = serde_json::from_slice(&read(d.join("s.json"))).unwrap();
+    let points = doc["patches"][0]["control_points"].as_array_mut().unwrap();
+    let cp = points
+        .iter_mut()
+        .find(|c| c["index"] == serde_json::json!([1, 1, 0, 0, 0, 1]))
+        .unwrap();
+    cp["point"][2] = serde_json::json!(cp["point"][2].as_f64().unwrap() + 1e-3);
+    write(
+        d,
+        "broken.json",
+        &serde_json::to_string_pretty(&doc).unwrap(),
+    );
+    let r = fails(
+        d,
+        &["check", "broken.json"],
+        1,
+        &["broken.json", "do not meet their claims"],
+    );
+    assert!(
+        r.stdout
+            .lines()
+            .any(|l| l.ends_with("NO: angle") || l.ends_with("NO: gap")),
+        "{}",
+        r.stdout
+    );
+    assert!(r.stdout.contains("FAIL"), "{}", r.stdout);
+    let r = setback_in(d, &["check", "broken.json", "--json"]);
+    assert_eq!(r.code, 1);
+    let report: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    assert_eq!(report["ok"], false);
+    // A looser tolerance lets it pass.
+    ok(
+        d,
+        &[
+            "check",
+            "broken.json",
+            "--gap-tol",
+            "1e-2",
+            "--angle-tol",
+            "1e-1",
+        ],
+    );
+}
+
+#[test]
+fn check_rejects_unreadable_files() {
+    let dir = tmp();
+    let d = dir.path();
+    fails(
+        d,
+        &["check", "missing.json"],
+        2,
+        &["cannot read missing.json"],
+    );
+    write(
+        d,
+        "syntax.json",
+        "{\n  \"format\": \"setback-geometry\",\n  \"version\": 1,\n  \"patches\": [,]\n}",
+    );
+    fails(
+        d,
+        &["check", "syntax.json"],
+        2,
+        &["syntax.json: line 4, column"],
+    );
+    write(
+        d,
+        "format.json",
+        r#"{"format": "other", "version": 1, "patches": [], "seams": []}"#,
+    );
+    fails(
+        d,
+        &["check", "format.json"],
+        2,
+        &["format.json", "not a setback-geometry version 1 file"],
+    );
+    write(
+        d,
+        "patch.json",
+        r#"{"format": "setback-geometry", "version": 1, "seams": [],
+            "patches": [{"id": "r", "type": "rational_bezier_rect", "degree": [1, 1],
+                         "control_points": [[{"point": [0, 0, 0], "weight": 1}]]}]}"#,
+    );
+    fails(
+        d,
+        &["check", "patch.json"],
+        2,
+        &["patch.json", "patch \"r\""],
+    );
+}
+
+#[test]
+fn render_exact_files_and_meshes() {
+    let dir = tmp();
+    let d = dir.path();
+    ok(
+        d,
+        &[
+            "vertex",
+            "-e",
+            "threebeam",
+            "-o",
+            "t.json",
+            "-o",
+            "t.stl",
+            "-o",
+            "t.obj",
+        ],
+    );
+    for (input, extra) in [
+        ("t.json", &["--zebra"][..]),
+        ("t.json", &["--net"]),
+        ("t.stl", &[]),
+        ("t.obj", &[]),
+    ] {
+        let mut args = vec!["render", input, "-o", "r.png", "--size", "240x180"];
+        args.extend(extra);
+        let r = ok(d, &args);
+        assert!(r.stdout.starts_with("wrote r.png"), "{}", r.stdout);
+        assert_eq!(png_size(d.join("r.png")), (240, 180));
+    }
+    write(
+        d,
+        "cube.off",
+        "OFF\n8 6 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n\
+         4 0 3 2 1\n4 4 5 6 7\n4 0 1 5 4\n4 1 2 6 5\n4 2 3 7 6\n4 3 0 4 7\n",
+    );
+    let r = ok(
+        d,
+        &["render", "cube.off", "-o", "cube.png", "--size", "100x100"],
+    );
+    assert!(
+        r.stdout.contains("6 polygons, 12 triangles"),
+        "{}",
+        r.stdout
+    );
+    // A plane with a boundary (an L-shaped face) is drawn; one without is not.
+    write(
+        d,
+        "face.json",
+        r#"{"format": "setback-geometry", "version": 1, "seams": [],
+            "patches": [{"id": "f", "type": "plane", "origin": [0, 0, 0], "normal": [0, 0, 1],
+                         "boundary": [[0, 0, 0], [2, 0, 0], [2, 1, 0], [1, 1, 0], [1, 2, 0], [0, 2, 0]]}]}"#,
+    );
+    let r = ok(
+        d,
+        &["render", "face.json", "-o", "face.png", "--size", "100x100"],
+    );
+    assert!(r.stdout.contains("4 triangles"), "{}", r.stdout);
+    write(
+        d,
+        "bare.json",
+        r#"{"format": "setback-geometry", "version": 1, "seams": [],
+            "patches": [{"id": "f", "type": "plane", "origin": [0, 0, 0], "normal": [0, 0, 1]}]}"#,
+    );
+    fails(
+        d,
+        &["render", "bare.json", "-o", "x.png"],
+        2,
+        &["bare.json", "nothing to draw"],
+    );
+    write(d, "bad.obj", "v 0 0 0\nv 1 0 0\nv zero 1 0\nf 1 2 3\n");
+    fails(
+        d,
+        &["render", "bad.obj", "-o", "x.png"],
+        2,
+        &["bad.obj", "line 3"],
+    );
+    fails(
+        d,
+        &["render", "missing.stl", "-o", "x.png"],
+        2,
+        &["missing.stl"],
+    );
+    fails(
+        d,
+        &["render", "t.json", "-o", "x.jpg"],
+        2,
+        &["x.jpg", ".png"],
+    );
+    fails(d, &["render", "t.glb", "-o", "x.png"], 2, &["t.glb"]);
+}
+
+#[test]
+fn sheet_of_examples() {
+    let dir = tmp();
+    let d = dir.path();
+    let r = ok(
+        d,
+        &[
+            "sheet",
+            "-e",
+            "suitcase-mu13",
+            "-e",
+            "suitcase-mu78",
+            "--size",
+            "160x120",
+            "-o",
+            "mu.png",
+        ],
+    );
+    assert!(r.stdout.contains("2 pictures"), "{}", r.stdout);
+    let (w, h) = png_size(d.join("mu.png"));
+    assert!(w > 2 * 160 && h > 120, "{w}x{h}");
+    fails(d, &["sheet", "-o", "empty.png"], 2, &["--example"]);
+    fails(
+        d,
+        &["sheet", "-e", "nope", "-o", "x.png"],
+        2,
+        &["unknown example"],
+    );
+}
+
+#[test]
+fn demo_writes_the_gallery() {
+    let dir = tmp();
+    let d = dir.path();
+    let r = ok(d, &["demo", "--out", "gallery", "--size", "120x100"]);
+    assert!(r.stdout.lines().count() <= 8, "a few lines: {}", r.stdout);
+    let g = d.join("gallery");
+    let n = catalog::examples().len();
+    let count = |sub: &str| std::fs::read_dir(g.join(sub)).unwrap().count();
+    assert_eq!(count("meshes"), 3 * n);
+    assert_eq!(count("exact"), n);
+    assert_eq!(count("pictures"), 2 * n);
+    for sheet in ["fig1", "fig1-zebra", "mu", "fullness", "concave"] {
+        let (w, _) = png_size(g.join("sheets").join(format!("{sheet}.png")));
+        assert!(w > 120, "{sheet}");
+    }
+    assert_eq!(png_size(g.join("pictures/suitcase-zebra.png")), (120, 100));
+    let report = String::from_utf8(read(g.join("report.txt"))).unwrap();
+    for ex in catalog::examples() {
+        assert!(report.contains(&format!("{}: ", ex.name)), "{}", ex.name);
+    }
+    check_exact(&g.join("exact/threebeam.json"));
+    stl_triangles(&read(g.join("meshes/pyramid12.stl")));
+}
+
+#[test]
+fn no_arguments_runs_the_demo_here() {
+    let dir = tmp();
+    let r = ok(dir.path(), &[]);
+    assert!(r.stdout.starts_with("setback demo:"), "{}", r.stdout);
+    assert!(dir.path().join("setback-demo/report.txt").exists());
+    assert!(dir.path().join("setback-demo/sheets/fig1.png").exists());
+}
