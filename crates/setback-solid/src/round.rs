@@ -38,7 +38,7 @@ use rayon::prelude::*;
 use setback_blend::exact::{PatchGeometry, PatchRecord};
 use setback_blend::{
     BlendError, ConfigError, Continuity, EdgeBlend, EdgeSpec, FaceSides, FaceSpec,
-    GeometryDocument, SeamEnd, SetbackVertexBlend, Side, VertexConfig,
+    GeometryDocument, Regularity, SeamEnd, SetbackVertexBlend, Side, VertexConfig,
 };
 use setback_spatch::affine;
 use std::fmt;
@@ -87,6 +87,10 @@ pub struct RoundOptions {
     /// Least straight run left on every edge, as a fraction of its length
     /// (in [0, 1)). Default 0.02.
     pub min_run: f64,
+    /// Check every S-patch for regularity (no pole, fold or degenerate
+    /// point) and report the irregular ones as [`RoundNote::IrregularPatch`].
+    /// Costs about as much as the rounding itself; default `false`.
+    pub check_regularity: bool,
     /// Per-element overrides.
     pub params: Params,
 }
@@ -101,6 +105,7 @@ impl RoundOptions {
             fullness: 0.0,
             tolerance: None,
             min_run: 0.02,
+            check_regularity: false,
             params: Params::default(),
         }
     }
@@ -231,6 +236,16 @@ pub enum RoundNote {
         /// The setbacks used.
         used: [f64; 2],
     },
+    /// An S-patch that is not regular (with [`RoundOptions::check_regularity`]):
+    /// its tangent planes still agree with its neighbours' along every seam,
+    /// but it folds or degenerates (its normal may even turn over at a seam).
+    /// Seen at nearly flat edges and sliver faces (random polytopes).
+    IrregularPatch {
+        /// The vertex.
+        vertex: u32,
+        /// What the check found.
+        regularity: Regularity,
+    },
 }
 
 impl fmt::Display for RoundNote {
@@ -246,6 +261,11 @@ impl fmt::Display for RoundNote {
                 f,
                 "edge {edge} (vertices {} and {}, length {length:.6}): setbacks {:.6} + {:.6} do not fit, used {:.6} + {:.6}",
                 vertices[0], vertices[1], requested[0], requested[1], used[0], used[1]
+            ),
+            RoundNote::IrregularPatch { vertex, regularity } => write!(
+                f,
+                "vertex {vertex}: the S-patch is not regular ({} Jacobian flips, smallest Jacobian {:.2e} of the median, smallest weight sum {:.2e})",
+                regularity.flips, regularity.min_jacobian, regularity.min_denominator
             ),
         }
     }
@@ -316,7 +336,8 @@ pub struct RoundedSolid {
     pub vertices: Vec<RoundedVertex>,
     /// Per solid edge.
     pub edges: Vec<RoundedEdge>,
-    /// What was adjusted (setback clamps), in edge order.
+    /// What was adjusted (setback clamps, in edge order) and, with
+    /// [`RoundOptions::check_regularity`], the irregular S-patches.
     pub notes: Vec<RoundNote>,
 }
 
@@ -377,7 +398,21 @@ pub fn round_with_progress(
         });
     }
 
-    let notes = settled
+    let irregular: Vec<RoundNote> = if options.check_regularity {
+        (0..nv)
+            .into_par_iter()
+            .filter_map(|v| {
+                let regularity = blends[v].report(4, REGULARITY_RINGS).regularity;
+                (!regularity.is_regular()).then_some(RoundNote::IrregularPatch {
+                    vertex: v as u32,
+                    regularity,
+                })
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let mut notes: Vec<RoundNote> = settled
         .iter()
         .enumerate()
         .filter_map(|(e, s)| {
@@ -391,6 +426,7 @@ pub fn round_with_progress(
             })
         })
         .collect();
+    notes.extend(irregular);
     let vertices = blends
         .into_iter()
         .enumerate()
@@ -442,6 +478,9 @@ struct Settled {
     /// What the factor rule asked for, when it was clamped.
     requested: Option<[f64; 2]>,
 }
+
+/// Concentric rings of samples for [`RoundOptions::check_regularity`].
+const REGULARITY_RINGS: usize = 4;
 
 /// The largest mu handed to a piece (short runs): the tangent is then
 /// shorter than `mu * setback`, still exactly G1.

@@ -134,7 +134,10 @@ fn default_setbacks_are_clamped_and_reported() {
     for n in &r.notes {
         let RoundNote::SetbackClamped {
             requested, used, ..
-        } = n;
+        } = n
+        else {
+            panic!("{n}")
+        };
         assert!(
             (requested[0] - 0.6).abs() < 1e-12 && (used[0] - 0.49).abs() < 1e-12,
             "{n}"
@@ -406,4 +409,42 @@ fn document_planes_carry_their_trimmed_boundaries() {
     // Seams: S-patch sides, two per edge piece side, one per edge middle.
     let sides: usize = r.vertices.iter().map(|v| v.blend.plan.len()).sum();
     assert_eq!(doc.seams.len(), sides + 4 * r.edges.len() + r.edges.len());
+}
+
+#[test]
+fn regularity_notes_match_the_check() {
+    let options = RoundOptions {
+        check_regularity: true,
+        ..RoundOptions::new(0.01)
+    };
+    assert!(round(&cube(), &options).unwrap().notes.is_empty());
+    // Random polytopes have nearly flat edges and slivers of faces, where
+    // the vertex construction may fold: reported, not refused.
+    let s = solid(&shapes::random_convex_polytope(40, 3));
+    let r = round(&s, &options).unwrap();
+    let noted: Vec<u32> = r
+        .notes
+        .iter()
+        .filter_map(|n| match n {
+            RoundNote::IrregularPatch { vertex, .. } => Some(*vertex),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(noted, r.irregular_vertices(4));
+    check_seams_only(&r);
+}
+
+/// The tangent planes agree along every seam even where a patch is
+/// irregular (a folded patch's normal may turn over at a seam; where its
+/// Jacobian nearly vanishes the normal is only good to about 1e-10).
+fn check_seams_only(r: &setback_solid::RoundedSolid) {
+    let model = ExactModel::new(&r.to_document()).unwrap();
+    let size = model.size();
+    for c in model.check(32) {
+        assert!(
+            c.max_gap <= 1e-12 * size && c.max_angle <= 1e-8,
+            "seam {}: {c:?}",
+            c.index
+        );
+    }
 }
