@@ -14,6 +14,11 @@ fn main() {
         }
         match SetbackVertexBlend::new(&ex.config) {
             Ok(b) => {
+                let b = if std::env::var("FAIR").is_ok() {
+                    b.faired()
+                } else {
+                    b
+                };
                 let r = b.report(64, 24);
                 println!(
                     "{:<18} {:>3} {:>10.2e} {:>10.2e} {:>5} {:>9.2e} {:>9.2e} {:>5} {:>6} {:>7.2}..{:<7.2} mismatch {:.1e} circle {:.1e}",

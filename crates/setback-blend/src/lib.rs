@@ -5,6 +5,7 @@ pub mod catalog;
 pub mod config;
 pub mod edge;
 pub mod exact;
+pub mod fair;
 pub mod plan;
 pub mod report;
 pub mod spec;
@@ -19,4 +20,4 @@ pub use exact::{
 pub use plan::{FacePart, Side, SidePlan};
 pub use report::{BlendReport, Neighbour, Regularity, SeamReport};
 pub use spec::{SpecError, VertexSpec};
-pub use vertex::{BlendError, Rule, SetbackVertexBlend};
+pub use vertex::{BlendError, BlendOptions, FacePoints, Rule, SetbackVertexBlend};

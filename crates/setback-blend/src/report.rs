@@ -172,85 +172,115 @@ impl SetbackVertexBlend {
         rep
     }
 
-    /// Samples the domain on concentric polygons (ring q of `rings` at scale
-    /// q / rings, `q` points per side) and checks the Jacobian between
-    /// neighbours along and across rings.
-    fn regularity(&self, rings: usize) -> (Regularity, (f64, f64), (f64, f64)) {
+    /// Domain samples on concentric polygons: ring `q` of `rings` is the
+    /// polygon scaled by `q / rings` with `q` points per side.
+    fn ring_samples(&self, rings: usize) -> Vec<Vec<DVec2>> {
         let domain = self.patch.domain();
         let m = domain.sides();
         let centre = domain.centre();
+        (0..=rings)
+            .map(|q| {
+                if q == 0 {
+                    return vec![centre];
+                }
+                (0..m * q)
+                    .map(|i| {
+                        let (s, j) = (i / q, i % q);
+                        centre
+                            + (domain.side_point(s, j as f64 / q as f64) - centre)
+                                * (q as f64 / rings as f64)
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// Regularity and curvature ranges (second derivatives at every sample).
+    pub(crate) fn regularity(&self, rings: usize) -> (Regularity, (f64, f64), (f64, f64)) {
         let radius = self.config.edges.iter().map(|e| e.radius).sum::<f64>()
             / self.config.edges.len() as f64;
         let nbar = self.config.faces.iter().map(|f| f.normal).sum::<DVec3>();
-        // Ring q has m*q points (one at the centre for q = 0).
-        let point_at = |q: usize, i: usize| -> DVec2 {
-            if q == 0 {
-                return centre;
-            }
-            let (s, j) = (i / q, i % q);
-            centre
-                + (domain.side_point(s, j as f64 / q as f64) - centre) * (q as f64 / rings as f64)
-        };
-        let mut dens = Vec::new();
-        let mut jac: Vec<Vec<DVec3>> = Vec::new();
+        let samples = self.ring_samples(rings);
         let (mut kmin, mut kmax, mut hmin, mut hmax) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
         let mut inward = 0;
-        for q in 0..=rings {
-            let count = if q == 0 { 1 } else { m * q };
-            let mut ring = Vec::with_capacity(count);
-            for i in 0..count {
-                let p = point_at(q, i);
-                dens.push(self.patch.denominator(p));
-                let j2 = self.patch.jet2(p);
-                let c = j2.first.cross();
-                ring.push(c);
-                if c.dot(nbar) < 0.0 && nbar.length() > 1e-9 {
-                    inward += 1;
-                }
-                let (k, h) = j2.curvatures();
-                if k.is_finite() && h.is_finite() {
-                    kmin = kmin.min(k * radius * radius);
-                    kmax = kmax.max(k * radius * radius);
-                    hmin = hmin.min(h * radius);
-                    hmax = hmax.max(h * radius);
-                }
+        let mut dens = Vec::new();
+        let jac: Vec<Vec<DVec3>> = samples
+            .iter()
+            .map(|ring| {
+                ring.iter()
+                    .map(|&p| {
+                        dens.push(self.patch.denominator(p));
+                        let j2 = self.patch.jet2(p);
+                        let c = j2.first.cross();
+                        if c.dot(nbar) < 0.0 && nbar.length() > 1e-9 {
+                            inward += 1;
+                        }
+                        let (k, h) = j2.curvatures();
+                        if k.is_finite() && h.is_finite() {
+                            kmin = kmin.min(k * radius * radius);
+                            kmax = kmax.max(k * radius * radius);
+                            hmin = hmin.min(h * radius);
+                            hmax = hmax.max(h * radius);
+                        }
+                        c
+                    })
+                    .collect()
+            })
+            .collect();
+        let mut r = assess(&jac, &dens);
+        r.inward = inward;
+        (r, (kmin, kmax), (hmin, hmax))
+    }
+
+    /// Regularity alone, from batched first derivatives (cheap enough to
+    /// run on every vertex of a large solid).
+    pub fn regularity_first_order(&self, rings: usize) -> Regularity {
+        let samples = self.ring_samples(rings);
+        let flat: Vec<DVec2> = samples.iter().flatten().copied().collect();
+        let jets = self.patch.jets(&flat);
+        let dens: Vec<f64> = flat.iter().map(|&p| self.patch.denominator(p)).collect();
+        let mut it = jets.iter().map(|j| j.cross());
+        let jac: Vec<Vec<DVec3>> = samples
+            .iter()
+            .map(|ring| {
+                ring.iter()
+                    .map(|_| it.next().expect("one jet per sample"))
+                    .collect()
+            })
+            .collect();
+        assess(&jac, &dens)
+    }
+}
+
+/// Denominator range, smallest Jacobian relative to the median, and flips
+/// between neighbours along and across rings.
+fn assess(jac: &[Vec<DVec3>], dens: &[f64]) -> Regularity {
+    let max_den = dens.iter().cloned().fold(f64::MIN, f64::max);
+    let min_den = dens.iter().cloned().fold(f64::MAX, f64::min);
+    let mut lengths: Vec<f64> = jac.iter().flatten().map(|c| c.length()).collect();
+    lengths.sort_by(|a, b| a.total_cmp(b));
+    let median = lengths[lengths.len() / 2];
+    let mut flips = 0;
+    for q in 1..jac.len() {
+        let count = jac[q].len();
+        let inner_count = jac[q - 1].len();
+        for i in 0..count {
+            let c = jac[q][i];
+            if c.dot(jac[q][(i + 1) % count]) <= 0.0 {
+                flips += 1;
             }
-            jac.push(ring);
-        }
-        let max_den = dens.iter().cloned().fold(f64::MIN, f64::max);
-        let min_den = dens.iter().cloned().fold(f64::MAX, f64::min);
-        let mut lengths: Vec<f64> = jac.iter().flatten().map(|c| c.length()).collect();
-        lengths.sort_by(|a, b| a.total_cmp(b));
-        let median = lengths[lengths.len() / 2];
-        let mut flips = 0;
-        for q in 1..=rings {
-            let count = m * q;
-            for i in 0..count {
-                let c = jac[q][i];
-                // Along the ring.
-                if c.dot(jac[q][(i + 1) % count]) <= 0.0 {
-                    flips += 1;
-                }
-                // Across: the nearest point of the ring inside.
-                let inner = if q == 1 {
-                    0
-                } else {
-                    ((i as f64) * (q - 1) as f64 / q as f64).round() as usize % (m * (q - 1))
-                };
-                if c.dot(jac[q - 1][inner]) <= 0.0 {
-                    flips += 1;
-                }
+            // The nearest point of the ring inside.
+            let inner =
+                ((i as f64) * inner_count as f64 / count as f64).round() as usize % inner_count;
+            if c.dot(jac[q - 1][inner]) <= 0.0 {
+                flips += 1;
             }
         }
-        (
-            Regularity {
-                min_denominator: min_den / max_den,
-                min_jacobian: lengths[0] / median,
-                flips,
-                inward,
-            },
-            (kmin, kmax),
-            (hmin, hmax),
-        )
+    }
+    Regularity {
+        min_denominator: min_den / max_den,
+        min_jacobian: lengths[0] / median,
+        flips,
+        inward: 0,
     }
 }

@@ -34,6 +34,43 @@ use setback_spatch::{
 };
 use std::f64::consts::PI;
 
+/// How the face-side points that Theorem 1 leaves free are placed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum FacePoints {
+    /// The paper's rule: eq. 32 (centroid of the corners), projected onto
+    /// the face plane. Folds at irregular many-edge vertices.
+    #[default]
+    Projected,
+    /// An affine map from the domain into the face plane, fitted by least
+    /// squares to the points of `B_s` the edge sides fixed, evaluated where
+    /// linear precision puts each point: the patch continues the plane the
+    /// way its neighbours already do.
+    Fitted,
+}
+
+/// Choices of the construction beyond the vertex configuration.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BlendOptions {
+    /// Rule for the free points of face sides.
+    pub face_points: FacePoints,
+    /// Refuse a patch that folds or has a pole ([`BlendError::NotRegular`]).
+    pub check_regularity: bool,
+}
+
+impl Default for BlendOptions {
+    fn default() -> Self {
+        BlendOptions {
+            face_points: FacePoints::default(),
+            check_regularity: true,
+        }
+    }
+}
+
+/// How often the tangents next to an overshooting spring curve are shortened.
+const MAX_SHAPE_STEPS: usize = 12;
+/// By how much each time.
+const SHRINK: f64 = 0.7;
+
 /// Which rule set a control point.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Rule {
@@ -62,6 +99,30 @@ pub enum BlendError {
     /// The S-patch could not be assembled (a bug if it happens).
     #[error("S-patch construction failed: {0}")]
     SPatch(#[from] SPatchError),
+    /// Two sides were asked for on a face whose corner is not reflex.
+    #[error("face {face}: two sides are for reflex corners only (its corner is {angle_deg:.1} degrees); use one or auto")]
+    TwoSidesOnConvexFace {
+        /// The face.
+        face: usize,
+        /// Its corner angle.
+        angle_deg: f64,
+    },
+    /// A spring curve that cannot be kept on its face.
+    #[error("face {face}: the spring curve leaves the face even with shortened tangents; increase the setbacks of its edges")]
+    SpringCurveLeavesFace {
+        /// The face.
+        face: usize,
+    },
+    /// The S-patch would fold or have a pole.
+    #[error("the vertex blend would fold or have a pole (min denominator {min_denominator:.2e}, min Jacobian {min_jacobian:.2e}, {flips} flips); try setbacks that are larger and alike on neighbouring edges")]
+    NotRegular {
+        /// Smallest relative denominator.
+        min_denominator: f64,
+        /// Smallest relative Jacobian.
+        min_jacobian: f64,
+        /// Jacobian flips between neighbouring samples.
+        flips: usize,
+    },
 }
 
 /// A blended vertex: the edge blends and the vertex S-patch, exactly.
@@ -92,25 +153,71 @@ impl SetbackVertexBlend {
     /// Builds the blend; faces with [`FaceSides::Auto`] get one side unless
     /// its spring curve would leave the face, then two.
     pub fn new(config: &VertexConfig) -> Result<Self, BlendError> {
+        Self::with_options(config, &BlendOptions::default())
+    }
+
+    /// Builds the blend with the given construction choices.
+    pub fn with_options(config: &VertexConfig, options: &BlendOptions) -> Result<Self, BlendError> {
         let (edge_frames, face_frames) = config.validate()?;
+        let me = config.faces.len();
+        for (k, f) in config.faces.iter().enumerate() {
+            if f.sides == FaceSides::Two && face_frames[k].angle < PI {
+                return Err(BlendError::TwoSidesOnConvexFace {
+                    face: k,
+                    angle_deg: face_frames[k].angle.to_degrees(),
+                });
+            }
+        }
         let mut two: Vec<bool> = config
             .faces
             .iter()
             .map(|f| f.sides == FaceSides::Two)
             .collect();
-        loop {
+        // Per-edge factor on mu: shortened where a convex face's spring
+        // curve would overshoot the contact-line crossing.
+        let mut shrink = vec![1.0; me];
+        for _ in 0..MAX_SHAPE_STEPS {
             let plan = SidePlan::new(&two);
-            let blend = build(config, &edge_frames, &face_frames, plan)?;
-            let leaving: Vec<usize> = (0..config.faces.len())
+            let blend = build(config, options, &edge_frames, &face_frames, plan, &shrink)?;
+            let leaving: Vec<usize> = (0..me)
                 .filter(|&k| config.faces[k].sides == FaceSides::Auto && !two[k])
                 .filter(|&k| !blend.spring_curve_inside(k))
                 .collect();
             if leaving.is_empty() {
+                if options.check_regularity {
+                    blend.check_regular()?;
+                }
                 return Ok(blend);
             }
             for k in leaving {
-                two[k] = true;
+                if face_frames[k].angle > PI {
+                    two[k] = true;
+                } else {
+                    shrink[k] *= SHRINK;
+                    shrink[(k + 1) % me] *= SHRINK;
+                }
             }
+        }
+        let plan = SidePlan::new(&two);
+        let blend = build(config, options, &edge_frames, &face_frames, plan, &shrink)?;
+        let face = (0..me)
+            .find(|&k| !blend.spring_curve_inside(k))
+            .unwrap_or(0);
+        Err(BlendError::SpringCurveLeavesFace { face })
+    }
+
+    /// Refuses a patch with a pole or a fold: the denominator and the
+    /// Jacobian on 8 rings of samples (batched exact first derivatives).
+    fn check_regular(&self) -> Result<(), BlendError> {
+        let r = self.regularity_first_order(8);
+        if r.is_regular() {
+            Ok(())
+        } else {
+            Err(BlendError::NotRegular {
+                min_denominator: r.min_denominator,
+                min_jacobian: r.min_jacobian,
+                flips: r.flips,
+            })
         }
     }
 
@@ -196,9 +303,11 @@ impl NetBuilder {
 
 fn build(
     config: &VertexConfig,
+    options: &BlendOptions,
     edge_frames: &[EdgeFrame],
     face_frames: &[FaceFrame],
     plan: SidePlan,
+    shrink: &[f64],
 ) -> Result<SetbackVertexBlend, BlendError> {
     let m = plan.len();
     let me = config.edges.len();
@@ -213,7 +322,8 @@ fn build(
     let effective_mu: Vec<f64> = config
         .edges
         .iter()
-        .map(|e| (e.mu * scale).clamp(1e-6, 1.0 - 1e-6))
+        .zip(shrink)
+        .map(|(e, f)| (e.mu * scale * f).clamp(1e-6, 1.0 - 1e-6))
         .collect();
     let edge_blends: Vec<EdgeBlend> = (0..me)
         .map(|k| {
@@ -314,7 +424,24 @@ fn build(
             FacePart::ToCrossing => Some((corner_point(s), edge_frames[face].t)),
             FacePart::FromCrossing => Some((corner_point(s + 1), edge_frames[(face + 1) % me].t)),
         };
-        for r in set.near_side(s) {
+        let near = set.near_side(s);
+        // Where the fixed points of B_s sit in the domain (linear precision:
+        // b_i belongs at sum_k i_k p_k / 3), for the fitted rule.
+        let fit = match options.face_points {
+            FacePoints::Projected => None,
+            FacePoints::Fitted => {
+                let fixed: Vec<(DVec2, DVec3)> = near
+                    .iter()
+                    .filter_map(|&r| {
+                        b.net
+                            .get(r)
+                            .map(|h| (domain_position(&domain, set.get(r)), affine(h).0))
+                    })
+                    .collect();
+                Some(AffinePlaneMap::fit(&fixed, v, normal))
+            }
+        };
+        for r in near {
             let index = set.get(r);
             if let Some(old) = b.net.get(r) {
                 // Fixed by an edge side: it must already lie on the plane.
@@ -322,7 +449,10 @@ fn build(
                 b.mismatch = b.mismatch.max((p - v).dot(normal).abs());
                 continue;
             }
-            let p = centroid(index);
+            let p = match &fit {
+                Some(map) => map.apply(domain_position(&domain, index)),
+                None => centroid(index),
+            };
             let on_boundary = set.distance_to_side(index, s) == 0;
             match line {
                 Some((origin, dir)) if on_boundary => {
@@ -370,6 +500,62 @@ fn build(
         rules,
         shared_mismatch: b.mismatch,
     })
+}
+
+/// Where control point `index` belongs in the domain: `sum_k i_k p_k / n`.
+fn domain_position(domain: &DomainPolygon, index: &[u8]) -> DVec2 {
+    let n: u32 = index.iter().map(|&e| e as u32).sum();
+    index
+        .iter()
+        .enumerate()
+        .map(|(k, &e)| domain.corner(k) * e as f64)
+        .sum::<DVec2>()
+        / n as f64
+}
+
+/// An affine map from the domain into a face plane, fitted by least squares.
+struct AffinePlaneMap {
+    origin: DVec3,
+    axes: [DVec3; 2],
+    /// Plane coordinates `(a, b)` = `coef[c] . (1, x, y)`.
+    coef: [[f64; 3]; 2],
+}
+
+impl AffinePlaneMap {
+    fn fit(samples: &[(DVec2, DVec3)], origin: DVec3, normal: DVec3) -> Self {
+        let e1 = normal.any_orthonormal_vector();
+        let axes = [e1, normal.cross(e1)];
+        // Normal equations of [1 x y] c = coordinate, for both coordinates.
+        let mut ata = [[0.0; 3]; 3];
+        let mut atb = [[0.0; 3]; 2];
+        for &(p, q) in samples {
+            let row = [1.0, p.x, p.y];
+            for i in 0..3 {
+                for j in 0..3 {
+                    ata[i][j] += row[i] * row[j];
+                }
+                for (c, axis) in axes.iter().enumerate() {
+                    atb[c][i] += row[i] * (q - origin).dot(*axis);
+                }
+            }
+        }
+        let m = glam::DMat3::from_cols_array_2d(&ata).transpose();
+        let inv = m.inverse();
+        let coef = atb.map(|b| (inv * DVec3::from_array(b)).to_array());
+        AffinePlaneMap { origin, axes, coef }
+    }
+
+    fn apply(&self, p: DVec2) -> DVec3 {
+        let row = [1.0, p.x, p.y];
+        let c = |k: usize| {
+            self.coef[k]
+                .iter()
+                .zip(row)
+                .map(|(a, b)| a * b)
+                .sum::<f64>()
+        };
+        self.origin + self.axes[0] * c(0) + self.axes[1] * c(1)
+    }
 }
 
 /// Where line `a0 a1` crosses line `b0 b1`.
