@@ -1,5 +1,29 @@
 //! Circular edge blends and setback vertex blends: one rational S-patch per
 //! polyhedral vertex, G1 to every edge blend and face (Zhou & Qian 2010).
+//!
+//! A [`VertexConfig`] describes the vertex (edges counter-clockwise seen from
+//! outside, faces between them, radii, setbacks, mu, fullness);
+//! [`SetbackVertexBlend::new`] builds the circular [`EdgeBlend`]s and the
+//! S-patch, or says why it cannot; [`SetbackVertexBlend::report`] checks
+//! every seam with exact derivatives; [`GeometryDocument`] is the exact JSON.
+//!
+//! ```
+//! use setback_blend::{catalog, SetbackVertexBlend, ExactModel};
+//!
+//! // The paper's Fig. 1a: three convex edges at right angles.
+//! let config = catalog::example("suitcase").unwrap().config;
+//! let blend = SetbackVertexBlend::new(&config).unwrap();
+//! assert_eq!(blend.patch.sides(), 6); // 3 edge sides + 3 face sides
+//!
+//! let report = blend.report(32, 8);
+//! assert!(report.max_angle() < 1e-12); // G1 to rounding, along every seam
+//! assert!(report.regularity.is_regular());
+//!
+//! // The exact geometry, checked independently after a JSON round trip.
+//! let json = blend.to_document().to_json();
+//! let model = ExactModel::new(&setback_blend::GeometryDocument::from_json(&json).unwrap()).unwrap();
+//! assert!(model.check(32).iter().all(|seam| seam.max_angle < 1e-12));
+//! ```
 
 pub mod catalog;
 pub mod config;
@@ -20,4 +44,4 @@ pub use exact::{
 pub use plan::{FacePart, Side, SidePlan};
 pub use report::{BlendReport, Neighbour, Regularity, SeamReport};
 pub use spec::{SpecError, VertexSpec};
-pub use vertex::{BlendError, BlendOptions, FacePoints, Rule, SetbackVertexBlend};
+pub use vertex::{BlendError, BlendOptions, Rule, SetbackVertexBlend};

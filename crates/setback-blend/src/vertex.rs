@@ -34,25 +34,9 @@ use setback_spatch::{
 };
 use std::f64::consts::PI;
 
-/// How the face-side points that Theorem 1 leaves free are placed.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum FacePoints {
-    /// The paper's rule: eq. 32 (centroid of the corners), projected onto
-    /// the face plane. Folds at irregular many-edge vertices.
-    #[default]
-    Projected,
-    /// An affine map from the domain into the face plane, fitted by least
-    /// squares to the points of `B_s` the edge sides fixed, evaluated where
-    /// linear precision puts each point: the patch continues the plane the
-    /// way its neighbours already do.
-    Fitted,
-}
-
 /// Choices of the construction beyond the vertex configuration.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct BlendOptions {
-    /// Rule for the free points of face sides.
-    pub face_points: FacePoints,
     /// Refuse a patch that folds or has a pole ([`BlendError::NotRegular`]).
     pub check_regularity: bool,
 }
@@ -60,7 +44,6 @@ pub struct BlendOptions {
 impl Default for BlendOptions {
     fn default() -> Self {
         BlendOptions {
-            face_points: FacePoints::default(),
             check_regularity: true,
         }
     }
@@ -178,7 +161,7 @@ impl SetbackVertexBlend {
         let mut shrink = vec![1.0; me];
         for _ in 0..MAX_SHAPE_STEPS {
             let plan = SidePlan::new(&two);
-            let blend = build(config, options, &edge_frames, &face_frames, plan, &shrink)?;
+            let blend = build(config, &edge_frames, &face_frames, plan, &shrink)?;
             let leaving: Vec<usize> = (0..me)
                 .filter(|&k| config.faces[k].sides == FaceSides::Auto && !two[k])
                 .filter(|&k| !blend.spring_curve_inside(k))
@@ -199,7 +182,7 @@ impl SetbackVertexBlend {
             }
         }
         let plan = SidePlan::new(&two);
-        let blend = build(config, options, &edge_frames, &face_frames, plan, &shrink)?;
+        let blend = build(config, &edge_frames, &face_frames, plan, &shrink)?;
         let face = (0..me)
             .find(|&k| !blend.spring_curve_inside(k))
             .unwrap_or(0);
@@ -303,7 +286,6 @@ impl NetBuilder {
 
 fn build(
     config: &VertexConfig,
-    options: &BlendOptions,
     edge_frames: &[EdgeFrame],
     face_frames: &[FaceFrame],
     plan: SidePlan,
@@ -425,22 +407,6 @@ fn build(
             FacePart::FromCrossing => Some((corner_point(s + 1), edge_frames[(face + 1) % me].t)),
         };
         let near = set.near_side(s);
-        // Where the fixed points of B_s sit in the domain (linear precision:
-        // b_i belongs at sum_k i_k p_k / 3), for the fitted rule.
-        let fit = match options.face_points {
-            FacePoints::Projected => None,
-            FacePoints::Fitted => {
-                let fixed: Vec<(DVec2, DVec3)> = near
-                    .iter()
-                    .filter_map(|&r| {
-                        b.net
-                            .get(r)
-                            .map(|h| (domain_position(&domain, set.get(r)), affine(h).0))
-                    })
-                    .collect();
-                Some(AffinePlaneMap::fit(&fixed, v, normal))
-            }
-        };
         for r in near {
             let index = set.get(r);
             if let Some(old) = b.net.get(r) {
@@ -449,10 +415,7 @@ fn build(
                 b.mismatch = b.mismatch.max((p - v).dot(normal).abs());
                 continue;
             }
-            let p = match &fit {
-                Some(map) => map.apply(domain_position(&domain, index)),
-                None => centroid(index),
-            };
+            let p = centroid(index);
             let on_boundary = set.distance_to_side(index, s) == 0;
             match line {
                 Some((origin, dir)) if on_boundary => {
@@ -500,62 +463,6 @@ fn build(
         rules,
         shared_mismatch: b.mismatch,
     })
-}
-
-/// Where control point `index` belongs in the domain: `sum_k i_k p_k / n`.
-fn domain_position(domain: &DomainPolygon, index: &[u8]) -> DVec2 {
-    let n: u32 = index.iter().map(|&e| e as u32).sum();
-    index
-        .iter()
-        .enumerate()
-        .map(|(k, &e)| domain.corner(k) * e as f64)
-        .sum::<DVec2>()
-        / n as f64
-}
-
-/// An affine map from the domain into a face plane, fitted by least squares.
-struct AffinePlaneMap {
-    origin: DVec3,
-    axes: [DVec3; 2],
-    /// Plane coordinates `(a, b)` = `coef[c] . (1, x, y)`.
-    coef: [[f64; 3]; 2],
-}
-
-impl AffinePlaneMap {
-    fn fit(samples: &[(DVec2, DVec3)], origin: DVec3, normal: DVec3) -> Self {
-        let e1 = normal.any_orthonormal_vector();
-        let axes = [e1, normal.cross(e1)];
-        // Normal equations of [1 x y] c = coordinate, for both coordinates.
-        let mut ata = [[0.0; 3]; 3];
-        let mut atb = [[0.0; 3]; 2];
-        for &(p, q) in samples {
-            let row = [1.0, p.x, p.y];
-            for i in 0..3 {
-                for j in 0..3 {
-                    ata[i][j] += row[i] * row[j];
-                }
-                for (c, axis) in axes.iter().enumerate() {
-                    atb[c][i] += row[i] * (q - origin).dot(*axis);
-                }
-            }
-        }
-        let m = glam::DMat3::from_cols_array_2d(&ata).transpose();
-        let inv = m.inverse();
-        let coef = atb.map(|b| (inv * DVec3::from_array(b)).to_array());
-        AffinePlaneMap { origin, axes, coef }
-    }
-
-    fn apply(&self, p: DVec2) -> DVec3 {
-        let row = [1.0, p.x, p.y];
-        let c = |k: usize| {
-            self.coef[k]
-                .iter()
-                .zip(row)
-                .map(|(a, b)| a * b)
-                .sum::<f64>()
-        };
-        self.origin + self.axes[0] * c(0) + self.axes[1] * c(1)
-    }
 }
 
 /// Where line `a0 a1` crosses line `b0 b1`.

@@ -1,0 +1,117 @@
+//! Property tests over random vertex configurations: convex and mixed
+//! pyramid apexes with 3 to 24 edges, concave corners and saddles, random
+//! radii per edge, a random setback per vertex and random runs and mu.
+//! Every blend that is built is G1 along every seam to 1e-10 rad, its gaps
+//! are within 1e-12 of the vertex's size, its normals agree, and it is
+//! regular over the whole domain. Refusing is allowed only as a clear
+//! `NotRegular` at vertices of more than 20 edges (the construction's
+//! conditioning grows with the number of sides: see the README).
+
+use glam::{DVec2, DVec3};
+use proptest::prelude::*;
+use setback_blend::catalog::concave_corner;
+use setback_blend::{BlendError, SetbackVertexBlend, VertexConfig};
+
+/// Per-edge radii, then one setback for the vertex: `factor` times the
+/// largest of the radii and the least feasible setbacks.
+fn finish(
+    mut c: VertexConfig,
+    radii: &[f64],
+    factor: f64,
+    runs: &[f64],
+    mu: f64,
+) -> Option<VertexConfig> {
+    for (k, e) in c.edges.iter_mut().enumerate() {
+        e.radius = radii[k % radii.len()];
+        e.mu = mu;
+    }
+    let least = c.minimum_setbacks().ok()?;
+    let d = factor * least.iter().chain(radii).cloned().fold(0.0, f64::max);
+    for (k, e) in c.edges.iter_mut().enumerate() {
+        e.setback = d;
+        e.run = d * runs[k % runs.len()];
+    }
+    Some(c)
+}
+
+fn apex(n: usize, jitter: &[f64], star: &[f64], height: f64) -> VertexConfig {
+    let dirs: Vec<DVec3> = (0..n)
+        .map(|k| {
+            let a = (k as f64 + 0.5 + 0.35 * jitter[k % jitter.len()]) / n as f64
+                * std::f64::consts::TAU;
+            let p = DVec2::from_angle(a) * star[k % star.len()];
+            DVec3::new(p.x, p.y, -height).normalize()
+        })
+        .collect();
+    let normals = VertexConfig::normals_from_directions(&dirs, &[]);
+    VertexConfig::uniform(DVec3::ZERO, &dirs, &normals, 1.0, 1.0, 1.0 / 3.0)
+}
+
+fn check(c: &VertexConfig) -> Result<(), TestCaseError> {
+    match SetbackVertexBlend::new(c) {
+        Ok(b) => {
+            let r = b.report(32, 12);
+            let size = c.size();
+            prop_assert!(r.max_angle() <= 1e-10, "angle {:e}", r.max_angle());
+            prop_assert!(r.max_gap() <= 1e-12 * size, "gap {:e}", r.max_gap());
+            prop_assert!(r.consistent(), "normals disagree along a seam");
+            prop_assert!(r.regularity.is_regular(), "{:?}", r.regularity);
+            prop_assert!(r.circle_error <= 1e-12);
+            Ok(())
+        }
+        Err(BlendError::NotRegular { .. }) if c.edges.len() > 20 => Ok(()),
+        Err(e) => Err(TestCaseError::fail(format!(
+            "refused {} edges: {e}",
+            c.edges.len()
+        ))),
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
+
+    #[test]
+    fn convex_apexes(n in 3usize..=24, jitter in prop::collection::vec(-1.0f64..1.0, 24),
+                     height in 0.3f64..2.0, radii in prop::collection::vec(0.3f64..1.5, 1..6),
+                     factor in 1.2f64..3.0, runs in prop::collection::vec(0.5f64..2.0, 1..4), mu in 0.2f64..0.5) {
+        let c = finish(apex(n, &jitter, &[1.0], height), &radii, factor, &runs, mu);
+        prop_assume!(c.is_some());
+        check(&c.unwrap())?;
+    }
+
+    #[test]
+    fn mixed_apexes(n in 3usize..=24, jitter in prop::collection::vec(-1.0f64..1.0, 24),
+                    star in prop::collection::vec(0.4f64..1.6, 24), height in 0.3f64..2.0,
+                    radii in prop::collection::vec(0.3f64..1.5, 1..6), factor in 1.2f64..3.0,
+                    runs in prop::collection::vec(0.5f64..2.0, 1..4), mu in 0.2f64..0.5) {
+        let c = finish(apex(n, &jitter, &star, height), &radii, factor, &runs, mu);
+        prop_assume!(c.is_some());
+        check(&c.unwrap())?;
+    }
+
+    #[test]
+    fn concave_corners(angle in 60.0f64..170.0, radii in prop::collection::vec(0.3f64..1.5, 3),
+                       factor in 1.2f64..3.0, runs in prop::collection::vec(0.5f64..2.0, 3), mu in 0.2f64..0.5) {
+        let c = finish(concave_corner(angle), &radii, factor, &runs, mu);
+        prop_assume!(c.is_some());
+        check(&c.unwrap())?;
+    }
+
+    #[test]
+    fn saddles(n in 2usize..=6, lift in prop::collection::vec(0.2f64..1.2, 12),
+               radii in prop::collection::vec(0.3f64..1.5, 1..4), factor in 1.2f64..3.0) {
+        // 2n edges alternating below and above the horizon: n convex, n concave.
+        let dirs: Vec<DVec3> = (0..2 * n)
+            .map(|k| {
+                let p = DVec2::from_angle(k as f64 / (2 * n) as f64 * std::f64::consts::TAU);
+                let z = if k % 2 == 0 { -lift[k] } else { lift[k] };
+                DVec3::new(p.x, p.y, z).normalize()
+            })
+            .collect();
+        let normals = VertexConfig::normals_from_directions(&dirs, &[]);
+        let c = VertexConfig::uniform(DVec3::ZERO, &dirs, &normals, 1.0, 1.0, 1.0 / 3.0);
+        let c = finish(c, &radii, factor, &[1.0], 1.0 / 3.0);
+        prop_assume!(c.is_some());
+        check(&c.unwrap())?;
+    }
+}

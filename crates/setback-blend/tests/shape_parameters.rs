@@ -1,0 +1,71 @@
+//! The shape parameters do what the paper says (Fig. 6): fullness moves the
+//! patch centre monotonically outward; a larger mu on one edge pushes the
+//! spring curves of that edge's two faces towards the contact-line
+//! crossing and leaves the third alone; fairing keeps G1 exactly.
+
+use glam::DVec3;
+use setback_blend::{catalog, SetbackVertexBlend};
+
+fn centre_height(fullness: f64) -> f64 {
+    let mut c = catalog::example("suitcase").unwrap().config;
+    c.fullness = fullness;
+    let b = SetbackVertexBlend::new(&c).unwrap();
+    let nbar = c.faces.iter().map(|f| f.normal).sum::<DVec3>().normalize();
+    (b.patch.point(b.patch.domain().centre()) - c.vertex).dot(nbar)
+}
+
+#[test]
+fn fullness_moves_the_centre_monotonically() {
+    let heights: Vec<f64> = [-0.5, 0.0, 0.5, 1.0, 2.0]
+        .iter()
+        .map(|&f| centre_height(f))
+        .collect();
+    for w in heights.windows(2) {
+        assert!(w[1] > w[0] + 1e-6, "{heights:?}");
+    }
+}
+
+/// Distance from the middle of face k's spring curve to the crossing.
+fn spring_gap(b: &SetbackVertexBlend, face: usize) -> f64 {
+    let s = b
+        .plan
+        .sides
+        .iter()
+        .position(|&s| {
+            s == setback_blend::Side::Face {
+                face,
+                part: setback_blend::FacePart::Whole,
+            }
+        })
+        .unwrap();
+    (b.patch.boundary_curve(s).point(0.5) - b.face_frames[face].crossing).length()
+}
+
+#[test]
+fn mu_moves_the_spring_curves_of_its_edge_only() {
+    let low = SetbackVertexBlend::new(&catalog::example("suitcase-mu13").unwrap().config).unwrap();
+    let high = SetbackVertexBlend::new(&catalog::example("suitcase-mu78").unwrap().config).unwrap();
+    // Edge 0 bounds faces 0 and 2.
+    for face in [0, 2] {
+        assert!(
+            spring_gap(&high, face) < spring_gap(&low, face) - 1e-3,
+            "face {face}"
+        );
+    }
+    assert!((spring_gap(&high, 1) - spring_gap(&low, 1)).abs() < 1e-12);
+}
+
+#[test]
+fn fairing_keeps_every_seam_g1() {
+    for ex in catalog::examples() {
+        let b = SetbackVertexBlend::new(&ex.config).unwrap().faired();
+        let r = b.report(32, 8);
+        assert!(r.max_angle() <= 1e-10, "{}: {:e}", ex.name, r.max_angle());
+        assert!(
+            r.max_gap() <= 1e-12 * ex.config.size(),
+            "{}: {:e}",
+            ex.name,
+            r.max_gap()
+        );
+    }
+}
