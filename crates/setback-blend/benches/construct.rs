@@ -1,0 +1,28 @@
+//! Construction time per vertex: the edge blends and the S-patch, with and
+//! without the regularity check, for m = 6, 12, 24 sides (3, 6, 12 edges).
+//!
+//! `cargo bench -p setback-blend --bench construct`
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use setback_blend::catalog::regular_pyramid;
+use setback_blend::{BlendOptions, SetbackVertexBlend};
+use std::hint::black_box;
+
+fn construct(c: &mut Criterion) {
+    let mut group = c.benchmark_group("construct");
+    for edges in [3, 6, 12] {
+        let config = regular_pyramid(edges);
+        let m = 2 * edges;
+        let unchecked = BlendOptions { check_regularity: false };
+        group.bench_with_input(BenchmarkId::new("unchecked", m), &config, |b, c| {
+            b.iter(|| SetbackVertexBlend::with_options(black_box(c), &unchecked).unwrap())
+        });
+        group.bench_with_input(BenchmarkId::new("checked", m), &config, |b, c| {
+            b.iter(|| SetbackVertexBlend::new(black_box(c)).unwrap())
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, construct);
+criterion_main!(benches);
