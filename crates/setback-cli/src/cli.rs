@@ -18,6 +18,8 @@ Examples:
   setback check blend.json                   # exit 1 if a seam misses its claim
   setback render blend.json -o blend.png --zebra
   setback sheet -e suitcase -e pyramid6 -o sheet.png
+  setback round part.obj --radius 0.5 -o part.stl -o part.json
+  setback round menger:2 --radius 0.1 -o menger.glb -o menger.png
 
 Exit status: 0 ok, 1 a check failed, 2 bad input or usage, 3 infeasible
 geometry, 4 cannot write an output file, 5 internal error (a bug).";
@@ -54,6 +56,10 @@ pub enum Command {
     /// Draw an exact-geometry JSON file or a mesh file (.stl, .obj, .off) as PNG.
     #[command(after_help = RENDER_HELP, allow_negative_numbers = true)]
     Render(RenderArgs),
+    /// Round every edge and vertex of a solid (a mesh file or a built-in
+    /// shape) and write it.
+    #[command(after_help = round_help(), allow_negative_numbers = true)]
+    Round(RoundArgs),
 }
 
 const DEMO_HELP: &str = "\
@@ -130,6 +136,115 @@ Examples:
   setback render blend.json -o blend.png
   setback render blend.json -o blend-zebra.png --zebra --size 1200x900
   setback render part.stl -o part.png";
+
+/// The help text after `setback round --help`'s flags, with the built-in shapes.
+fn round_help() -> String {
+    let mut shapes = String::new();
+    for (name, what) in setback_solid::shapes::NAMES {
+        shapes.push_str(&format!("  {name:<17} {what}\n"));
+    }
+    format!(
+        "\
+MODEL is a mesh file (.obj, .off, .stl: a closed, oriented 2-manifold; several
+shells and cavities are fine) or one of these built-in shapes:
+{shapes}
+Every edge gets a circular blend of radius R, every vertex one rational
+S-patch, meeting the faces and each other with exact tangent-plane (G1)
+continuity. The setback of an edge at a vertex (how far along the edge its
+blend ends) is by default 1.5 times the larger of R and the least feasible
+one (--setback-factor), shrunk where an edge is too short for both ends (a
+note says where); --setback D is used as given or refused.
+
+Output formats, by extension (give -o as often as you like):
+  .json  exact geometry: every S-patch, edge blend, trimmed face and seam
+  .glb .gltf .obj .stl .ply   closed triangle mesh, normals from the surfaces
+  .png   picture (--zebra, --size)
+Everything is computed before the first file is written.
+
+Prints the input's vertex, edge and face counts, the blends built, the
+clamped setbacks, the mesh size, the seam check of the exact geometry (by
+default for models under {CHECK_LIMIT} vertices: the largest gap and normal
+angle over all seams) and the files written. A progress bar shows on stderr
+when it is a terminal (not with --quiet).
+
+Exit status: 0 ok, 1 a seam misses its claim (--check; the files are still
+written), 2 bad input (unreadable or open mesh, bad flag or parameter file),
+3 infeasible geometry (the message names the vertex, edge or face and the
+largest value that fits), 4 cannot write an output file.
+
+Examples:
+  setback round part.obj --radius 1 -o part.stl
+  setback round menger:2 --radius 0.1 -o menger.glb -o menger.json
+  setback round lbracket --radius 0.2 --setback 0.4 -o l.png --zebra
+  setback round part.stl --radius 0.5 --params edges.json -o part.obj --no-check
+  setback check menger.json"
+    )
+}
+
+/// Models with fewer vertices than this are checked by `setback round`
+/// unless `--no-check`.
+pub const CHECK_LIMIT: usize = 2000;
+
+/// `setback round`.
+#[derive(Debug, Args)]
+pub struct RoundArgs {
+    /// A mesh file (.obj, .off, .stl) or a built-in shape (see below).
+    #[arg(value_name = "MODEL")]
+    pub model: String,
+    /// Radius of every edge blend (> 0).
+    #[arg(long, short = 'r', value_name = "R", value_parser = parse_positive)]
+    pub radius: f64,
+    /// Setback of every edge at every vertex (> 0), used as given: an error
+    /// where it is too small for the radius or does not fit its edge.
+    #[arg(long, value_name = "D", value_parser = parse_positive, conflicts_with = "setback_factor")]
+    pub setback: Option<f64>,
+    /// Setbacks K times the larger of R and the least feasible one, shrunk
+    /// where an edge is too short [default: 1.5].
+    #[arg(long, value_name = "K", value_parser = parse_positive)]
+    pub setback_factor: Option<f64>,
+    /// The paper's mu on every edge, in (0, 1) [default: 1/3].
+    #[arg(long, value_name = "MU", value_parser = parse_open_unit)]
+    pub mu: Option<f64>,
+    /// The paper's lambda: S-patch free points at vertex + F * r * mean normal.
+    #[arg(long, value_name = "F", value_parser = parse_finite, default_value_t = 0.0)]
+    pub fullness: f64,
+    /// Least straight run left on every edge, as a fraction of its length, in [0, 1).
+    #[arg(long, value_name = "FRACTION", value_parser = parse_unit_interval, default_value_t = 0.02)]
+    pub min_run: f64,
+    /// Per-edge radii and mu, per-end setbacks (JSON; see the
+    /// setback_solid::round_params docs).
+    #[arg(long, value_name = "FILE.json")]
+    pub params: Option<PathBuf>,
+    /// Chordal tolerance of the mesh, a length [default: 1% of the smallest radius].
+    #[arg(long, value_name = "T", value_parser = parse_positive)]
+    pub tolerance: Option<f64>,
+    /// Mesh segments per S-patch side and across each edge blend (instead of
+    /// deriving them from the tolerance).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=256))]
+    pub segments: Option<u32>,
+    /// Check every S-patch for regularity (no pole, no fold); notes name the
+    /// irregular ones.
+    #[arg(long)]
+    pub check_regularity: bool,
+    /// Check every seam of the exact geometry, whatever the model's size.
+    #[arg(long, conflicts_with = "no_check")]
+    pub check: bool,
+    /// Do not check the seams (the default for models of 2000 vertices or more).
+    #[arg(long)]
+    pub no_check: bool,
+    /// Output file; the extension picks the format (repeat for several).
+    #[arg(short, long = "output", value_name = "FILE", required = true)]
+    pub outputs: Vec<PathBuf>,
+    /// Reflection lines instead of plain shading (.png).
+    #[arg(long)]
+    pub zebra: bool,
+    /// Picture size in pixels (.png).
+    #[arg(long, value_name = "WxH", default_value = "800x640", value_parser = parse_size)]
+    pub size: (u32, u32),
+    /// No progress bar and no summary: only errors are printed.
+    #[arg(long, short = 'q')]
+    pub quiet: bool,
+}
 
 /// `setback demo`.
 #[derive(Debug, Args)]
@@ -324,6 +439,16 @@ pub fn parse_positive(text: &str) -> Result<f64, String> {
     }
 }
 
+/// A number in [0, 1).
+pub fn parse_unit_interval(text: &str) -> Result<f64, String> {
+    let value = parse_number(text)?;
+    if (0.0..1.0).contains(&value) {
+        Ok(value)
+    } else {
+        Err("must be at least 0 and below 1".into())
+    }
+}
+
 /// A number strictly between 0 and 1.
 pub fn parse_open_unit(text: &str) -> Result<f64, String> {
     let value = parse_number(text)?;
@@ -368,6 +493,8 @@ mod tests {
         assert!(parse_positive("one").is_err());
         assert!(parse_open_unit("1").is_err());
         assert_eq!(parse_open_unit("0.25"), Ok(0.25));
+        assert_eq!(parse_unit_interval("0"), Ok(0.0));
+        assert!(parse_unit_interval("1").is_err());
         assert_eq!(parse_finite("-3"), Ok(-3.0));
         assert_eq!(parse_size("360x300"), Ok((360, 300)));
         assert!(parse_size("360").is_err());

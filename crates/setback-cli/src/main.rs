@@ -1,8 +1,15 @@
-//! `setback`: round polyhedral vertices with exact G1 blends.
+//! `setback`: round polyhedral vertices and whole solids with exact G1 blends.
+//!
+//! Subcommands: `demo` (the gallery), `examples` (the built-in vertices),
+//! `vertex` (blend one vertex), `sheet` (pictures side by side), `check`
+//! (the seams of an exact-geometry file), `render` (a picture of a file) and
+//! `round` (round every edge and vertex of a solid: a mesh file or a
+//! built-in shape like `menger:2`).
 //!
 //! The command holds no geometry: it parses the command line, calls the
-//! libraries (`setback-blend` to blend, `setback-output` to mesh, write and
-//! draw, `setback-solid` to read mesh files), writes files and prints.
+//! libraries (`setback-blend` to blend, `setback-solid` to read mesh files
+//! and round solids, `setback-output` to mesh, write and draw), writes files
+//! and prints.
 //!
 //! Output: results (what was written, continuity summaries, check tables)
 //! go to stdout; errors go to stderr as one line, `setback: error: ...`,
@@ -77,6 +84,7 @@ fn run(cli: Cli) -> Outcome {
         Some(Command::Sheet(args)) => cmd::sheet::run(&args),
         Some(Command::Check(args)) => cmd::check::run(&args),
         Some(Command::Render(args)) => cmd::render::run(&args),
+        Some(Command::Round(args)) => cmd::round::run(&args),
     }
 }
 

@@ -16,6 +16,8 @@ pub struct Look {
     pub overlay: Vec<[DVec3; 2]>,
     /// Direction from the object towards the eye.
     pub view: DVec3,
+    /// Draw the seams between patches as dark lines.
+    pub seams: bool,
 }
 
 /// How far [`vertex_view`] turns away from the mean normal.
@@ -53,6 +55,7 @@ pub fn blend_look(blend: &SetbackVertexBlend, picture: &PictureArgs, size: (u32,
             Vec::new()
         },
         view: vertex_view(blend.config.faces.iter().map(|f| f.normal)),
+        seams: false,
     }
 }
 
@@ -72,6 +75,7 @@ pub fn draw(mesh: &Mesh, look: &Look) -> Image {
                 .unwrap_or(DVec3::Z),
         }),
         overlay_lines: look.overlay.clone(),
+        draw_seams: look.seams,
         ..RenderOptions::default()
     };
     render(mesh, &options)

@@ -7,9 +7,11 @@
 //!     [-o OUT.stl|.obj|.ply|.glb|.gltf|.png|.json]... [--quiet] [--summary]
 //! ```
 //!
-//! MODEL is a mesh file (OBJ, OFF, STL) or a built-in shape: `cube`,
-//! `menger:LEVEL`, `box_grid:K`, `pyramid:N`, `l_bracket`, `stepped_block`,
-//! `plus_prism`, `three_beam`, `plate_with_post`. A `.json` output is the
+//! MODEL is a mesh file (OBJ, OFF, STL) or a built-in shape of
+//! `setback_solid::shapes::by_name`: `cube`, `menger:LEVEL`, `box_grid:K`,
+//! `pyramid:N`, `l_bracket`, `stepped_block:N`, `plus_prism`, `three_beam`,
+//! `plate_with_post`, `hollow_cube`. The `setback round` command does the
+//! same with a proper command line. A `.json` output is the
 //! exact geometry (`setback-geometry`); the other extensions are meshes.
 //! `--summary` prints one tab-separated line of counts, times and peak
 //! memory (used by the `round_bench` example).
@@ -19,33 +21,11 @@ use setback_output::{
     mesh_rounded_solid_with_progress, solid_mesh::resolution, write_mesh, OutputFormat,
     RenderOptions, SolidMeshOptions,
 };
-use setback_solid::{
-    read_path, round_with_progress, shapes, Params, PolygonSoup, RoundOptions, Setback, Solid,
-};
+use setback_solid::{read_path, round_with_progress, shapes, Params, RoundOptions, Setback, Solid};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 type Error = Box<dyn std::error::Error>;
-
-/// A built-in shape by name, or `None`.
-pub fn builtin(name: &str) -> Option<PolygonSoup> {
-    let (base, arg) = match name.split_once(':') {
-        Some((b, a)) => (b, a.parse::<usize>().ok()),
-        None => (name, None),
-    };
-    Some(match base {
-        "cube" => shapes::cube(1.0),
-        "menger" => shapes::menger_sponge(arg.unwrap_or(1) as u32),
-        "box_grid" => shapes::box_grid(arg.unwrap_or(3), 1.0, 0.5),
-        "pyramid" => shapes::regular_pyramid(arg.unwrap_or(4), 1.0, 1.5),
-        "l_bracket" => shapes::l_bracket(3.0, 2.0, 0.5, 1.0),
-        "stepped_block" => shapes::stepped_block(4, 1.0, 0.5, 2.0),
-        "plus_prism" => shapes::plus_prism(2.0, 1.0, 0.5),
-        "three_beam" => shapes::three_beam(3.0, 1.0),
-        "plate_with_post" => shapes::plate_with_post(4.0, 1.0, 2.0, 3.0),
-        _ => return None,
-    })
-}
 
 /// Peak resident memory of this process in MiB (Linux), if known.
 fn peak_mib() -> Option<f64> {
@@ -142,7 +122,7 @@ fn main() {
 fn run() -> Result<(), Error> {
     let args = parse()?;
     let start = Instant::now();
-    let soup = match builtin(&args.model) {
+    let soup = match shapes::by_name(&args.model) {
         Some(s) => s,
         None => read_path(Path::new(&args.model)).map_err(|e| format!("{}: {e}", args.model))?,
     };

@@ -161,6 +161,90 @@ pub fn hollow_cube(outer: f64, inner: f64) -> PolygonSoup {
     soup
 }
 
+/// The built-in shapes of [`by_name`]: `(name, what it is)`. A `:N` takes
+/// a whole number, with the default and the accepted range given.
+pub const NAMES: [(&str, &str); 10] = [
+    ("cube", "the unit cube"),
+    (
+        "menger:LEVEL",
+        "Menger sponge of 20^LEVEL unit cubes (default 1, 0 to 4)",
+    ),
+    (
+        "box_grid:K",
+        "K x K separate unit cubes 0.5 apart (default 3, 1 to 32)",
+    ),
+    (
+        "pyramid:N",
+        "regular N-sided pyramid, radius 1, height 1.5 (default 4, 3 to 64)",
+    ),
+    (
+        "l_bracket",
+        "L-bracket 3 x 2, 0.5 thick, 1 deep: one concave edge",
+    ),
+    (
+        "stepped_block:N",
+        "staircase of N steps 1 x 0.5, 2 deep (default 4, 1 to 64)",
+    ),
+    ("plus_prism", "plus sign 4 x 4, arms 1 wide, 0.5 high"),
+    (
+        "three_beam",
+        "corner of three 3 x 1 x 1 bars: three concave edges",
+    ),
+    (
+        "plate_with_post",
+        "4 x 4 plate, 1 thick, with a 2 x 2 x 3 post",
+    ),
+    (
+        "hollow_cube",
+        "cube of side 3 with a cube of side 1 cut out inside",
+    ),
+];
+
+/// A built-in shape by name (see [`NAMES`]), for demos, tests and the
+/// command line: `cube`, `menger:LEVEL`, `box_grid:K`, `pyramid:N`,
+/// `l_bracket`, `stepped_block:N`, `plus_prism`, `three_beam`,
+/// `plate_with_post`, `hollow_cube`. Underscores and hyphens are optional
+/// (`lbracket`, `three-beam`), and so is `:N` (`menger` is `menger:1`).
+/// `None` for an unknown name or a number that is not a whole number in
+/// range.
+///
+/// ```
+/// use setback_solid::shapes::by_name;
+/// assert_eq!(by_name("pyramid:6").unwrap().polygons.len(), 7);
+/// assert_eq!(by_name("lbracket"), by_name("l_bracket:"));
+/// assert!(by_name("menger:9").is_none() && by_name("teapot").is_none());
+/// ```
+pub fn by_name(name: &str) -> Option<PolygonSoup> {
+    let (base, arg) = match name.trim().split_once(':') {
+        Some((base, "")) => (base, None),
+        Some((base, arg)) => (base, Some(arg.trim().parse::<usize>().ok()?)),
+        None => (name.trim(), None),
+    };
+    let base: String = base
+        .chars()
+        .filter(|c| !matches!(c, '_' | '-'))
+        .collect::<String>()
+        .to_ascii_lowercase();
+    let number = |default: usize, range: std::ops::RangeInclusive<usize>| {
+        let n = arg.unwrap_or(default);
+        range.contains(&n).then_some(n)
+    };
+    let plain = arg.is_none();
+    Some(match base.as_str() {
+        "cube" if plain => cube(1.0),
+        "menger" => crate::cells::menger_sponge(number(1, 0..=4)? as u32),
+        "boxgrid" => box_grid(number(3, 1..=32)?, 1.0, 0.5),
+        "pyramid" => regular_pyramid(number(4, 3..=64)?, 1.0, 1.5),
+        "lbracket" if plain => l_bracket(3.0, 2.0, 0.5, 1.0),
+        "steppedblock" => stepped_block(number(4, 1..=64)?, 1.0, 0.5, 2.0),
+        "plusprism" if plain => plus_prism(2.0, 1.0, 0.5),
+        "threebeam" if plain => three_beam(3.0, 1.0),
+        "platewithpost" if plain => plate_with_post(4.0, 1.0, 2.0, 3.0),
+        "hollowcube" if plain => hollow_cube(3.0, 1.0),
+        _ => return None,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -175,6 +259,29 @@ mod tests {
         assert_eq!(stepped_block(3, 1.0, 1.0, 1.0).polygons.len(), 2 + 8);
         assert_eq!(plus_prism(2.0, 1.0, 1.0).polygons.len(), 2 + 12);
         assert_eq!(box_grid(3, 1.0, 0.5).polygons.len(), 54);
+    }
+
+    #[test]
+    fn every_name_builds_a_solid() {
+        for (name, _) in NAMES {
+            let plain = name.split(':').next().unwrap();
+            let soup = by_name(plain).unwrap_or_else(|| panic!("{name}"));
+            crate::Solid::from_soup(&soup).unwrap_or_else(|e| panic!("{name}: {e}"));
+        }
+        assert_eq!(by_name("menger:0"), Some(cube(1.0)));
+        assert_eq!(by_name("three-beam"), by_name("three_beam"));
+        assert_eq!(by_name("Box_Grid:2").unwrap().polygons.len(), 24);
+        for bad in [
+            "menger:5",
+            "menger:x",
+            "pyramid:2",
+            "cube:2",
+            "box_grid:0",
+            "",
+            "sphere",
+        ] {
+            assert!(by_name(bad).is_none(), "{bad}");
+        }
     }
 
     #[test]

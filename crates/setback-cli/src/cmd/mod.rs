@@ -4,5 +4,6 @@ pub mod check;
 pub mod demo;
 pub mod examples;
 pub mod render;
+pub mod round;
 pub mod sheet;
 pub mod vertex;

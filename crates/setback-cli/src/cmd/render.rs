@@ -66,6 +66,7 @@ pub fn run(args: &RenderArgs) -> Outcome {
         zebra: args.zebra,
         overlay,
         view,
+        seams: false,
     };
     let mut bytes = Vec::new();
     draw(&mesh, &look)
@@ -82,7 +83,8 @@ pub fn run(args: &RenderArgs) -> Outcome {
     Ok(())
 }
 
-fn read_failure(path: &Path, e: ReadError) -> Failure {
+/// A mesh file that cannot be read: bad input naming the file (and the line).
+pub fn read_failure(path: &Path, e: ReadError) -> Failure {
     match e {
         // These name the file already.
         ReadError::Io { .. } | ReadError::UnknownFormat { .. } => Failure::input(e),

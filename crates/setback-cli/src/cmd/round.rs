@@ -1,0 +1,335 @@
+//! `setback round`: round every edge and vertex of a solid (a mesh file or
+//! a built-in shape) and write it in every format asked for.
+//!
+//! Everything (rounding, mesh, exact document, check, every file's bytes)
+//! is computed before the first file is written, so a failure leaves no
+//! half-done output behind.
+
+use crate::cli::{RoundArgs, CHECK_LIMIT};
+use crate::cmd::render::read_failure;
+use crate::failure::{Exit, Failure, Outcome};
+use crate::picture::{draw, Look};
+use crate::write::{describe, targets, write_file};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use setback_blend::{ExactModel, Tolerances};
+use setback_output::{
+    mesh_rounded_solid_with_progress, solid_mesh::resolution, write_mesh, Mesh, OutputFormat,
+    RenderOptions, SolidMeshOptions,
+};
+use setback_solid::{
+    read_path, round_with_progress, shapes, Format, Params, PolygonSoup, RoundError, RoundOptions,
+    Setback, Solid,
+};
+use std::io::IsTerminal;
+use std::path::Path;
+
+/// Seams are checked at this many parameters plus one.
+pub const SEAM_SAMPLES: usize = 16;
+
+/// Notes listed in full; the rest are counted.
+const NOTES_SHOWN: usize = 8;
+
+/// Runs the subcommand.
+pub fn run(args: &RoundArgs) -> Outcome {
+    let targets = targets(&args.outputs)?;
+    let options = options(args)?;
+    let soup = model(&args.model)?;
+    let label = args.model.as_str();
+    let solid = Solid::from_soup(&soup).map_err(|e| Failure::input(format!("{label}: {e}")))?;
+    let show = !args.quiet && std::io::stderr().is_terminal();
+    let (nv, nf) = (solid.vertices().len(), solid.faces().len());
+
+    let b = bar(show, nv, "rounding");
+    let rounded = round_with_progress(&solid, &options, &|done, _| b.set_position(done as u64))
+        .map_err(|e| round_failure(label, args, e));
+    b.finish_and_clear();
+    let rounded = rounded?;
+
+    let mesh_options = SolidMeshOptions {
+        tolerance: options.tolerance,
+        segments: args.segments.map(|k| k as usize),
+        ..SolidMeshOptions::default()
+    };
+    let res = resolution(&rounded, &mesh_options);
+    let needs_mesh = targets.iter().any(|t| t.format != OutputFormat::Json);
+    let mesh = if needs_mesh {
+        let b = bar(show, nv + nf, "meshing");
+        let mesh = mesh_rounded_solid_with_progress(&rounded, &mesh_options, &|done, _| {
+            b.set_position(done as u64)
+        });
+        b.finish_and_clear();
+        mesh.map_err(|e| Failure::new(Exit::Infeasible, format!("{label}: {e}")))?
+    } else {
+        Mesh::default()
+    };
+
+    let check = args.check || (!args.no_check && nv < CHECK_LIMIT);
+    let needs_document = check || targets.iter().any(|t| t.format == OutputFormat::Json);
+    let document = needs_document.then(|| rounded.to_document());
+    let seams = match (&document, check) {
+        (Some(doc), true) => {
+            let b = spinner(show, "checking seams");
+            let model = ExactModel::new(doc).map_err(|e| {
+                Failure::new(
+                    Exit::Internal,
+                    format!("{label}: the exact geometry is invalid: {e}"),
+                )
+            })?;
+            let checks = model.check(SEAM_SAMPLES);
+            b.finish_and_clear();
+            let tol = Tolerances::default();
+            Some(SeamSummary {
+                count: checks.len(),
+                failed: checks
+                    .iter()
+                    .filter(|c| !c.meets(&tol, model.size()))
+                    .count(),
+                max_gap: checks.iter().map(|c| c.max_gap).fold(0.0, f64::max),
+                max_angle: checks.iter().map(|c| c.max_angle).fold(0.0, f64::max),
+            })
+        }
+        _ => None,
+    };
+
+    let look = Look {
+        size: args.size,
+        zebra: args.zebra,
+        overlay: Vec::new(),
+        view: RenderOptions::default().view_direction,
+        seams: true,
+    };
+    let mut files = Vec::with_capacity(targets.len());
+    for t in &targets {
+        let bytes = match t.format {
+            OutputFormat::Json => document
+                .as_ref()
+                .expect("made for .json outputs")
+                .to_json()
+                .into_bytes(),
+            OutputFormat::Png => {
+                let mut bytes = Vec::new();
+                draw(&mesh, &look).write_png(&mut bytes).map_err(|e| {
+                    Failure::new(Exit::Internal, format!("PNG encoding failed: {e}"))
+                })?;
+                bytes
+            }
+            format => {
+                let mut bytes = Vec::new();
+                write_mesh(&mesh, format, &mut bytes).map_err(|e| {
+                    Failure::new(Exit::Internal, format!("the mesh is invalid: {e}"))
+                })?;
+                bytes
+            }
+        };
+        files.push(bytes);
+    }
+
+    // The summary, then the files.
+    if !args.quiet {
+        say!(
+            "{label}: {nv} vertices, {} edges, {nf} faces, {} shell{}{}",
+            solid.edges().len(),
+            solid.shell_count(),
+            if solid.shell_count() == 1 { "" } else { "s" },
+            match solid.genus() {
+                0 => String::new(),
+                g => format!(", genus {g}"),
+            }
+        );
+        for w in solid.warnings() {
+            say!("  note: {w}");
+        }
+        let setback = match options.setback {
+            Setback::Absolute(d) => format!("setback {d}"),
+            Setback::Factor(k) => format!("setbacks {k} x max(R, least feasible)"),
+        };
+        let (r_min, r_max) = rounded.radius_range();
+        let radius = if r_min == r_max {
+            format!("radius {r_min}")
+        } else {
+            format!("radii {r_min} to {r_max}")
+        };
+        say!(
+            "rounded: {nv} vertex blends ({}), {} edge blends; {radius}, {setback}",
+            sides(&rounded.vertices),
+            rounded.edges.len()
+        );
+        let clamped = rounded
+            .notes
+            .iter()
+            .filter(|n| matches!(n, setback_solid::RoundNote::SetbackClamped { .. }))
+            .count();
+        let irregular = rounded.notes.len() - clamped;
+        let mut counts = vec![match clamped {
+            0 => "no setback clamped".to_string(),
+            1 => "1 edge's setbacks clamped to fit it".to_string(),
+            n => format!("{n} edges' setbacks clamped to fit them"),
+        }];
+        if args.check_regularity {
+            counts.push(match irregular {
+                0 => "every S-patch regular".to_string(),
+                n => format!("{n} S-patches NOT regular"),
+            });
+        }
+        say!("notes: {}", counts.join(", "));
+        for n in rounded.notes.iter().take(NOTES_SHOWN) {
+            say!("  {n}");
+        }
+        if rounded.notes.len() > NOTES_SHOWN {
+            say!("  ... and {} more", rounded.notes.len() - NOTES_SHOWN);
+        }
+        if needs_mesh {
+            say!(
+                "mesh: {} triangles, {} vertices ({} segments per S-patch side and across each edge blend, tolerance {:.1e})",
+                mesh.triangles.len(),
+                mesh.positions.len(),
+                res.segments,
+                res.tolerance
+            );
+        }
+        match &seams {
+            Some(s) => say!(
+                "check: {} seams at {} parameters each: max gap {:.1e}, max angle {:.1e} rad; {}",
+                s.count,
+                SEAM_SAMPLES + 1,
+                s.max_gap,
+                s.max_angle,
+                if s.failed == 0 {
+                    "all meet their claims".to_string()
+                } else {
+                    format!("{} FAIL their claims", s.failed)
+                }
+            ),
+            None if args.no_check => say!("check: skipped (--no-check)"),
+            None => say!("check: skipped ({nv} vertices; --check to check anyway)"),
+        }
+    }
+    for (t, bytes) in targets.iter().zip(&files) {
+        write_file(&t.path, bytes)?;
+        if !args.quiet {
+            say!(
+                "wrote {} ({})",
+                t.path.display(),
+                describe(t.format, &mesh, &look)
+            );
+        }
+    }
+    match seams {
+        Some(s) if s.failed > 0 => Err(Failure::new(
+            Exit::CheckFailed,
+            format!(
+                "{label}: {} of {} seams do not meet their claims (max gap {:.1e}, max angle {:.1e} rad)",
+                s.failed, s.count, s.max_gap, s.max_angle
+            ),
+        )),
+        _ => Ok(()),
+    }
+}
+
+/// The seam check in numbers.
+struct SeamSummary {
+    count: usize,
+    failed: usize,
+    max_gap: f64,
+    max_angle: f64,
+}
+
+/// The rounding options of the command line, with the parameter file read.
+fn options(args: &RoundArgs) -> Result<RoundOptions, Failure> {
+    let mut options = RoundOptions::new(args.radius);
+    if let Some(d) = args.setback {
+        options.setback = Setback::Absolute(d);
+    } else if let Some(k) = args.setback_factor {
+        options.setback = Setback::Factor(k);
+    }
+    if let Some(mu) = args.mu {
+        options.mu = mu;
+    }
+    options.fullness = args.fullness;
+    options.min_run = args.min_run;
+    options.tolerance = args.tolerance;
+    options.check_regularity = args.check_regularity;
+    if let Some(path) = &args.params {
+        let text = std::fs::read_to_string(path).map_err(|e| Failure::unreadable(path, e))?;
+        options.params = Params::from_json(&text)
+            .map_err(|e| Failure::input(format!("{}: {e}", path.display())))?;
+    }
+    Ok(options)
+}
+
+/// The polygons of MODEL: a mesh file, or else a built-in shape.
+fn model(model: &str) -> Result<PolygonSoup, Failure> {
+    let path = Path::new(model);
+    let mesh_extension = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| Format::from_extension(&e.to_ascii_lowercase()).is_some());
+    if path.is_file() || mesh_extension {
+        return read_path(path).map_err(|e| read_failure(path, e));
+    }
+    shapes::by_name(model).ok_or_else(|| {
+        let names: Vec<&str> = shapes::NAMES.iter().map(|(n, _)| *n).collect();
+        Failure::input(format!(
+            "{model:?} is neither a mesh file (.obj, .off, .stl) nor a built-in shape ({}; see `setback round --help`)",
+            names.join(", ")
+        ))
+    })
+}
+
+/// A rounding error: infeasible geometry (exit 3), except options and
+/// parameter files (bad input, exit 2).
+fn round_failure(label: &str, args: &RoundArgs, e: RoundError) -> Failure {
+    let params = args
+        .params
+        .as_ref()
+        .map_or_else(|| "--params".to_string(), |p| p.display().to_string());
+    match e {
+        RoundError::Options(_) => Failure::input(format!("{label}: {e}")),
+        RoundError::Params(_) | RoundError::SharpEdgesUnsupported { .. } => {
+            Failure::input(format!("{params}: {e}"))
+        }
+        _ => Failure::new(Exit::Infeasible, format!("{label}: {e}")),
+    }
+}
+
+/// `3-sided x8, 6-sided x4`: how many S-patches of each side count.
+fn sides(vertices: &[setback_solid::RoundedVertex]) -> String {
+    let mut counts = std::collections::BTreeMap::new();
+    for v in vertices {
+        *counts.entry(v.blend.plan.len()).or_insert(0usize) += 1;
+    }
+    let parts: Vec<String> = counts
+        .iter()
+        .map(|(n, count)| format!("{count} {n}-sided"))
+        .collect();
+    format!("S-patches: {}", parts.join(", "))
+}
+
+/// A progress bar on stderr, or a hidden one.
+fn bar(show: bool, total: usize, what: &'static str) -> ProgressBar {
+    if !show {
+        return ProgressBar::hidden();
+    }
+    let b = ProgressBar::with_draw_target(Some(total as u64), ProgressDrawTarget::stderr());
+    b.set_style(
+        ProgressStyle::with_template("{msg:>14} [{bar:40}] {pos}/{len} {elapsed}")
+            .expect("a valid template")
+            .progress_chars("=> "),
+    );
+    b.set_message(what);
+    b
+}
+
+/// A spinner on stderr for a stage without counts, or a hidden one.
+fn spinner(show: bool, what: &'static str) -> ProgressBar {
+    if !show {
+        return ProgressBar::hidden();
+    }
+    let b = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr());
+    b.set_style(
+        ProgressStyle::with_template("{msg:>14} {spinner} {elapsed}").expect("a valid template"),
+    );
+    b.set_message(what);
+    b.enable_steady_tick(std::time::Duration::from_millis(120));
+    b
+}
