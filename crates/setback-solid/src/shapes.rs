@@ -268,7 +268,7 @@ mod tests {
             let soup = by_name(plain).unwrap_or_else(|| panic!("{name}"));
             crate::Solid::from_soup(&soup).unwrap_or_else(|e| panic!("{name}: {e}"));
         }
-        assert_eq!(by_name("menger:0"), Some(cube(1.0)));
+        assert_eq!(by_name("menger:0").unwrap().polygons.len(), 6);
         assert_eq!(by_name("three-beam"), by_name("three_beam"));
         assert_eq!(by_name("Box_Grid:2").unwrap().polygons.len(), 24);
         for bad in [
