@@ -171,7 +171,8 @@ pub enum RoundError {
         vertex: u32,
         /// Given.
         setback: f64,
-        /// The largest that fits (with the other end at its own value or least).
+        /// The largest that fits: with the other end at its own value or
+        /// least, or, where both ends ask for the same value, at both ends.
         largest: f64,
     },
     /// The least feasible setbacks at both ends of an edge overlap.
@@ -730,6 +731,9 @@ impl<'a> Planner<'a> {
             [None, Some(y)] if room - y >= floor[0] => done([room - y, y], Some(want)),
             [Some(_), None] => Err(too_large(0, room - floor[1])),
             [None, Some(_)] => Err(too_large(1, room - floor[0])),
+            // The same value at both ends (one setback for every edge): the
+            // largest that fits both; else the largest with the other end kept.
+            [Some(x), Some(y)] if x == y => Err(too_large(0, room / 2.0)),
             [Some(_), Some(y)] => Err(too_large(0, room - y)),
         }
     }

@@ -188,7 +188,8 @@ fn explicit_setbacks_are_refused_not_clamped() {
     let RoundError::SetbackTooLarge { largest, .. } = err else {
         panic!("{err}")
     };
-    assert!((largest - 0.38).abs() < 1e-12);
+    // The same setback at both ends: at most half the room of 0.98.
+    assert!((largest - 0.49).abs() < 1e-12);
     let err = round(&cube(), &with_setback(0.1, Setback::Absolute(0.05))).unwrap_err();
     let RoundError::SetbackTooSmall { minimum, .. } = err else {
         panic!("{err}")
