@@ -31,6 +31,27 @@ pub fn targets(paths: &[PathBuf]) -> Result<Vec<Target>, Failure> {
         .collect()
 }
 
+/// Fails (exit 4) unless every target's folder exists, so that a long
+/// computation does not end in a typo.
+pub fn folders_exist(targets: &[Target]) -> Result<(), Failure> {
+    for t in targets {
+        match t.path.parent() {
+            Some(dir) if !dir.as_os_str().is_empty() && !dir.is_dir() => {
+                return Err(Failure::new(
+                    Exit::WriteFailed,
+                    format!(
+                        "cannot write {}: no folder {}",
+                        t.path.display(),
+                        dir.display()
+                    ),
+                ))
+            }
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
 /// A PNG path, or a usage error.
 pub fn png_target(path: &Path) -> Result<(), Failure> {
     match OutputFormat::from_path(path) {

@@ -105,7 +105,9 @@ fn help_for_every_subcommand_has_examples() {
     let dir = tmp();
     let top = ok(dir.path(), &["--help"]);
     assert!(top.stdout.contains("Exit status"));
-    for sub in ["demo", "examples", "vertex", "sheet", "check", "render"] {
+    for sub in [
+        "demo", "examples", "vertex", "sheet", "check", "render", "round",
+    ] {
         let r = ok(dir.path(), &[sub, "--help"]);
         assert!(top.stdout.contains(sub), "{sub} is listed");
         assert!(r.stdout.contains("Examples:"), "{sub}: {}", r.stdout);

@@ -86,8 +86,9 @@ pub fn run(args: &RenderArgs) -> Outcome {
 /// A mesh file that cannot be read: bad input naming the file (and the line).
 pub fn read_failure(path: &Path, e: ReadError) -> Failure {
     match e {
-        // These name the file already.
-        ReadError::Io { .. } | ReadError::UnknownFormat { .. } => Failure::input(e),
+        ReadError::Io { path, source } => Failure::unreadable(&path, source),
+        // This names the file already.
+        ReadError::UnknownFormat { .. } => Failure::input(e),
         other => Failure::input(format!("{}: {other}", path.display())),
     }
 }

@@ -9,7 +9,7 @@ use crate::cli::{RoundArgs, CHECK_LIMIT};
 use crate::cmd::render::read_failure;
 use crate::failure::{Exit, Failure, Outcome};
 use crate::picture::{draw, Look};
-use crate::write::{describe, targets, write_file};
+use crate::write::{describe, folders_exist, targets, write_file};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use setback_blend::{ExactModel, Tolerances};
 use setback_output::{
@@ -32,6 +32,7 @@ const NOTES_SHOWN: usize = 8;
 /// Runs the subcommand.
 pub fn run(args: &RoundArgs) -> Outcome {
     let targets = targets(&args.outputs)?;
+    folders_exist(&targets)?;
     let options = options(args)?;
     let soup = model(&args.model)?;
     let label = args.model.as_str();

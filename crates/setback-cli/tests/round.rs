@@ -1,0 +1,484 @@
+//! `setback round`, run in temporary folders: a built-in cube and an
+//! L-bracket OBJ file rounded into every format (checked by content: exact
+//! seams, closed meshes, counts), the summary, and the error paths with
+//! their exit statuses and one-line messages.
+
+use setback_blend::{Continuity, ExactModel, GeometryDocument};
+use setback_solid::{read_path, shapes, PolygonSoup, Solid};
+use std::collections::HashMap;
+use std::path::Path;
+use std::process::Command;
+
+/// What a run left: exit status and both streams.
+struct Run {
+    code: i32,
+    stdout: String,
+    stderr: String,
+}
+
+fn setback_in(dir: &Path, args: &[&str]) -> Run {
+    let out = Command::new(env!("CARGO_BIN_EXE_setback"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("the binary runs");
+    Run {
+        code: out.status.code().expect("no signal"),
+        stdout: String::from_utf8(out.stdout).expect("UTF-8 stdout"),
+        stderr: String::from_utf8(out.stderr).expect("UTF-8 stderr"),
+    }
+}
+
+fn tmp() -> tempfile::TempDir {
+    tempfile::tempdir().expect("a temporary folder")
+}
+
+/// Runs and expects success with nothing on stderr (no progress bar off a terminal).
+fn ok(dir: &Path, args: &[&str]) -> Run {
+    let r = setback_in(dir, args);
+    assert_eq!(
+        r.code, 0,
+        "setback {args:?}\nstdout: {}\nstderr: {}",
+        r.stdout, r.stderr
+    );
+    assert!(r.stderr.is_empty(), "{}", r.stderr);
+    r
+}
+
+/// Runs and expects exit `code` with one error line containing every
+/// `needle`, and no file written.
+fn fails(dir: &Path, args: &[&str], code: i32, needles: &[&str]) -> Run {
+    let before = files(dir);
+    let r = setback_in(dir, args);
+    assert_eq!(
+        r.code, code,
+        "setback {args:?}\nstdout: {}\nstderr: {}",
+        r.stdout, r.stderr
+    );
+    let lines: Vec<&str> = r.stderr.lines().collect();
+    assert_eq!(lines.len(), 1, "one line: {:?}", r.stderr);
+    assert!(lines[0].starts_with("setback: error: "), "{}", lines[0]);
+    for needle in needles {
+        assert!(
+            lines[0].contains(needle),
+            "{needle:?} not in {:?}",
+            lines[0]
+        );
+    }
+    assert!(!r.stderr.contains("panicked"));
+    assert_eq!(files(dir), before, "nothing written by {args:?}");
+    r
+}
+
+fn files(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+fn read(path: impl AsRef<Path>) -> Vec<u8> {
+    std::fs::read(path.as_ref()).unwrap_or_else(|e| panic!("{}: {e}", path.as_ref().display()))
+}
+
+fn stl_triangles(bytes: &[u8]) -> usize {
+    assert!(bytes.len() >= 84);
+    let count = u32::from_le_bytes(bytes[80..84].try_into().unwrap()) as usize;
+    assert_eq!(bytes.len(), 84 + 50 * count, "STL length matches its count");
+    count
+}
+
+/// Every seam of an exact-geometry file: gaps below 1e-9 of the model's
+/// size, and G1 seams' normals within 1e-10 rad and on the same side.
+/// Returns the number of seams.
+fn check_exact(path: &Path) -> usize {
+    let doc = GeometryDocument::from_json(&String::from_utf8(read(path)).unwrap()).unwrap();
+    let model = ExactModel::new(&doc).unwrap();
+    let checks = model.check(24);
+    assert!(!checks.is_empty());
+    for c in &checks {
+        assert!(c.max_gap <= 1e-9 * model.size(), "{c:?}");
+        if c.claimed == Continuity::G1 {
+            assert!(c.max_angle <= 1e-10 && c.consistent, "{c:?}");
+        }
+    }
+    checks.len()
+}
+
+/// A mesh read back: every (undirected) edge is used by exactly two
+/// triangles, once in each direction, and it builds a solid of the same
+/// Euler characteristic as the model rounded.
+fn assert_closed(path: &Path, euler: i64) -> PolygonSoup {
+    let soup = read_path(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut half_edges: HashMap<(u32, u32), usize> = HashMap::new();
+    for polygon in &soup.polygons {
+        for k in 0..polygon.len() {
+            let (a, b) = (polygon[k], polygon[(k + 1) % polygon.len()]);
+            *half_edges.entry((a, b)).or_default() += 1;
+        }
+    }
+    for (&(a, b), &n) in &half_edges {
+        let back = half_edges.get(&(b, a)).copied().unwrap_or(0);
+        assert!(
+            n == 1 && back == 1,
+            "{}: edge {a}-{b} used {n} times this way and {back} times back",
+            path.display()
+        );
+    }
+    let solid = Solid::from_soup(&soup).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    assert_eq!(solid.euler_characteristic(), euler, "{}", path.display());
+    soup
+}
+
+/// The number in `line` after `prefix`, e.g. `mesh: 2436 triangles` -> 2436.
+fn number_after(text: &str, prefix: &str) -> usize {
+    let line = text
+        .lines()
+        .find(|l| l.starts_with(prefix))
+        .unwrap_or_else(|| panic!("no line {prefix:?} in {text}"));
+    line[prefix.len()..]
+        .split_whitespace()
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap()
+}
+
+const FORMATS: [&str; 7] = ["json", "glb", "gltf", "obj", "stl", "ply", "png"];
+
+fn every_format(stem: &str) -> Vec<String> {
+    FORMATS.iter().map(|f| format!("{stem}.{f}")).collect()
+}
+
+#[test]
+fn a_built_in_cube_into_every_format() {
+    let dir = tmp();
+    let d = dir.path();
+    let outputs = every_format("c");
+    let mut args = vec!["round", "cube", "--radius", "0.2", "--size", "160x120"];
+    for o in &outputs {
+        args.extend(["-o", o.as_str()]);
+    }
+    let r = ok(d, &args);
+    let s = &r.stdout;
+    assert!(
+        s.starts_with("cube: 8 vertices, 12 edges, 6 faces, 1 shell\n"),
+        "{s}"
+    );
+    assert!(s.contains("rounded: 8 vertex blends (S-patches: 8 6-sided), 12 edge blends; radius 0.2, setbacks 1.5 x"), "{s}");
+    assert!(s.contains("notes: no setback clamped\n"), "{s}");
+    // 6 sides per S-patch, 2 plane seams per edge blend piece, 2 pieces meeting mid-edge.
+    assert!(
+        s.contains("check: 108 seams at 17 parameters each") && s.contains("all meet their claims"),
+        "{s}"
+    );
+    for o in &outputs {
+        assert!(s.contains(&format!("wrote {o} (")), "{o}: {s}");
+    }
+    let triangles = number_after(s, "mesh: ");
+
+    assert_eq!(check_exact(&d.join("c.json")), 8 * 6 + 12 * 2 * 2 + 12);
+    assert_eq!(stl_triangles(&read(d.join("c.stl"))), triangles);
+    assert_closed(&d.join("c.stl"), 2);
+    let obj = assert_closed(&d.join("c.obj"), 2);
+    assert_eq!(obj.polygons.len(), triangles);
+
+    let ply = read(d.join("c.ply"));
+    let header = String::from_utf8_lossy(&ply[..300.min(ply.len())]);
+    assert!(
+        header.contains(&format!("element face {triangles}\n")),
+        "{header}"
+    );
+    let glb = read(d.join("c.glb"));
+    assert_eq!(&glb[..4], b"glTF");
+    assert_eq!(
+        u32::from_le_bytes(glb[8..12].try_into().unwrap()) as usize,
+        glb.len()
+    );
+    let gltf: serde_json::Value = serde_json::from_slice(&read(d.join("c.gltf"))).unwrap();
+    assert_eq!(gltf["asset"]["version"], "2.0");
+    let png = png::Decoder::new(std::io::Cursor::new(read(d.join("c.png"))))
+        .read_info()
+        .unwrap();
+    assert_eq!((png.info().width, png.info().height), (160, 120));
+
+    // `setback check` agrees.
+    let r = ok(d, &["check", "c.json"]);
+    assert!(r.stdout.contains("all meet their claims"), "{}", r.stdout);
+}
+
+#[test]
+fn an_obj_file_of_an_l_bracket() {
+    let dir = tmp();
+    let d = dir.path();
+    let obj = shapes::l_bracket(3.0, 2.0, 0.5, 1.0).to_obj_string();
+    std::fs::write(d.join("bracket.obj"), obj).unwrap();
+    let r = ok(
+        d,
+        &[
+            "round",
+            "bracket.obj",
+            "--radius",
+            "0.1",
+            "-o",
+            "b.stl",
+            "-o",
+            "b.json",
+            "-o",
+            "b.obj",
+        ],
+    );
+    let s = &r.stdout;
+    assert!(
+        s.starts_with("bracket.obj: 12 vertices, 18 edges, 8 faces, 1 shell\n"),
+        "{s}"
+    );
+    // One concave edge: its two ends have 7-sided S-patches.
+    assert!(s.contains("(S-patches: 10 6-sided, 2 7-sided)"), "{s}");
+    assert!(s.contains("all meet their claims"), "{s}");
+    check_exact(&d.join("b.json"));
+    let triangles = number_after(s, "mesh: ");
+    assert_eq!(stl_triangles(&read(d.join("b.stl"))), triangles);
+    assert_closed(&d.join("b.stl"), 2);
+    assert_closed(&d.join("b.obj"), 2);
+
+    // The simplest command line just works: defaults for everything but R.
+    let r = ok(
+        d,
+        &["round", "bracket.obj", "--radius", "0.1", "-o", "out.stl"],
+    );
+    assert!(r.stdout.contains("wrote out.stl"), "{}", r.stdout);
+}
+
+#[test]
+fn notes_flags_and_quiet() {
+    let dir = tmp();
+    let d = dir.path();
+    // R = 0.33 on a unit cube: every edge's setbacks 0.495 + 0.495 are clamped.
+    let r = ok(d, &["round", "cube", "-r", "0.33", "-o", "c.json"]);
+    let s = &r.stdout;
+    assert!(
+        s.contains("notes: 12 edges' setbacks clamped to fit them\n"),
+        "{s}"
+    );
+    let listed = s.lines().filter(|l| l.starts_with("  edge ")).count();
+    assert_eq!(listed, 8, "{s}");
+    assert!(s.contains("  ... and 4 more\n"), "{s}");
+    assert!(!s.contains("mesh: "), "no mesh for .json only: {s}");
+    check_exact(&d.join("c.json"));
+
+    // Explicit setbacks, mu, fullness, tolerance, segments, regularity; no check.
+    let r = ok(
+        d,
+        &[
+            "round",
+            "pyramid:5",
+            "--radius",
+            "0.1",
+            "--setback",
+            "0.25",
+            "--mu",
+            "0.25",
+            "--fullness",
+            "0.2",
+            "--segments",
+            "4",
+            "--check-regularity",
+            "--no-check",
+            "-o",
+            "p.stl",
+        ],
+    );
+    let s = &r.stdout;
+    assert!(s.contains("radius 0.1, setback 0.25"), "{s}");
+    assert!(s.contains("every S-patch regular"), "{s}");
+    assert!(s.contains("(4 segments per S-patch side"), "{s}");
+    assert!(s.contains("check: skipped (--no-check)"), "{s}");
+    assert_closed(&d.join("p.stl"), 2);
+
+    // A parameter file: one edge with its own radius.
+    std::fs::write(
+        d.join("params.json"),
+        r#"{"edges": [{"edge": 0, "radius": 0.05}]}"#,
+    )
+    .unwrap();
+    let r = ok(
+        d,
+        &[
+            "round",
+            "cube",
+            "--radius",
+            "0.1",
+            "--params",
+            "params.json",
+            "-o",
+            "c.json",
+        ],
+    );
+    assert!(r.stdout.contains("radii 0.05 to 0.1"), "{}", r.stdout);
+    check_exact(&d.join("c.json"));
+
+    // --quiet: the files, nothing printed.
+    let r = ok(
+        d,
+        &["round", "lbracket", "--radius", "0.1", "-q", "-o", "q.stl"],
+    );
+    assert!(r.stdout.is_empty(), "{}", r.stdout);
+    stl_triangles(&read(d.join("q.stl")));
+}
+
+#[test]
+fn bad_input_is_exit_2() {
+    let dir = tmp();
+    let d = dir.path();
+    std::fs::write(d.join("bad.obj"), "v 0 0 0\nv 1 0 0\nv zero 1 0\nf 1 2 3\n").unwrap();
+    // A tetrahedron missing a face.
+    std::fs::write(
+        d.join("open.obj"),
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\n",
+    )
+    .unwrap();
+    std::fs::write(
+        d.join("params.json"),
+        r#"{"edges": [{"edge": 0, "radius": 0.05}, {"edge": 99, "radius": 0.1}]}"#,
+    )
+    .unwrap();
+    std::fs::write(d.join("syntax.json"), "{\"edges\": [\n  {\"edg\": 0}]}").unwrap();
+    let round = |model: &str, extra: &[&str]| {
+        let mut args = vec!["round", model];
+        args.extend(extra);
+        args.extend(["-o", "x.stl", "-o", "x.json"]);
+        args.into_iter().map(String::from).collect::<Vec<String>>()
+    };
+    let cases: [(Vec<String>, &[&str]); 14] = [
+        (
+            round("missing.obj", &["--radius", "1"]),
+            &["cannot read missing.obj", "No such file"],
+        ),
+        (
+            round("bad.obj", &["--radius", "1"]),
+            &["bad.obj", "line 3", "zero"],
+        ),
+        (
+            round("open.obj", &["--radius", "0.1"]),
+            &["open.obj", "open"],
+        ),
+        (
+            round("teapot", &["--radius", "1"]),
+            &["teapot", "built-in shape", "menger:LEVEL"],
+        ),
+        (round("menger:9", &["--radius", "1"]), &["menger:9"]),
+        (round("cube", &["--radius", "0"]), &["--radius", "positive"]),
+        (round("cube", &["--radius", "nan"]), &["--radius", "finite"]),
+        (
+            round("cube", &["--radius", "-1"]),
+            &["--radius", "positive"],
+        ),
+        (round("cube", &[]), &["--radius"]),
+        (round("cube", &["-r", "1", "--mu", "1"]), &["--mu"]),
+        (
+            round(
+                "cube",
+                &["-r", "1", "--setback", "1", "--setback-factor", "2"],
+            ),
+            &["--setback"],
+        ),
+        (
+            round("cube", &["-r", "0.1", "--params", "params.json"]),
+            &["params.json", "edges[1]", "99"],
+        ),
+        (
+            round("cube", &["-r", "0.1", "--params", "syntax.json"]),
+            &["syntax.json", "line 2", "edg"],
+        ),
+        (
+            round("cube", &["-r", "0.1", "--params", "nope.json"]),
+            &["cannot read nope.json"],
+        ),
+    ];
+    for (args, needles) in &cases {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        fails(d, &args, 2, needles);
+    }
+    fails(
+        d,
+        &["round", "cube", "-r", "1", "-o", "x.jpg"],
+        2,
+        &["x.jpg"],
+    );
+    fails(d, &["round", "cube", "-r", "0.1"], 2, &["--output"]);
+    fails(
+        d,
+        &["round", "cube", "-r", "0.1", "-o", "no/such/folder/x.stl"],
+        4,
+        &["no/such/folder"],
+    );
+}
+
+#[test]
+fn infeasible_geometry_is_exit_3() {
+    let dir = tmp();
+    let d = dir.path();
+    let both = |extra: &[&'static str]| {
+        let mut args = vec!["round"];
+        args.extend(extra);
+        args.extend(["-o", "x.stl", "-o", "x.json", "-o", "x.png"]);
+        args
+    };
+    // A radius too large for the unit cube's edges: names the edge and the largest radius.
+    let r = fails(
+        d,
+        &both(&["cube", "--radius", "5"]),
+        3,
+        &[
+            "cube: edge 0",
+            "radius 5 is too large",
+            "largest radius that fits is about 0.4",
+        ],
+    );
+    let largest: f64 = r
+        .stderr
+        .trim_end()
+        .rsplit(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    // ...and a little less does fit.
+    let r = format!("{}", 0.9 * largest);
+    ok(d, &["round", "cube", "--radius", &r, "-o", "fits.json"]);
+
+    // Explicit setbacks are refused, not clamped: too large for a 0.5 edge...
+    fails(
+        d,
+        &both(&["lbracket", "--radius", "0.1", "--setback", "0.4"]),
+        3,
+        &[
+            "lbracket: edge",
+            "length 0.500000",
+            "setback 0.4",
+            "the largest that does is 0.245",
+        ],
+    );
+    // ...or below the least feasible one.
+    fails(
+        d,
+        &both(&["lbracket", "--radius", "0.2", "--setback", "0.1"]),
+        3,
+        &["vertex 0, edge 0", "too small", "must exceed 0.2"],
+    );
+    // A per-end setback from the parameter file that collides with the other end.
+    std::fs::write(
+        d.join("p.json"),
+        r#"{"setbacks": [{"vertex": 0, "edge": 0, "setback": 0.95}]}"#,
+    )
+    .unwrap();
+    fails(
+        d,
+        &both(&["cube", "--radius", "0.05", "--params", "p.json"]),
+        3,
+        &["edge 0", "setback 0.95 at vertex 0 does not fit", "largest"],
+    );
+}
