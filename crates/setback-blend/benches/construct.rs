@@ -13,7 +13,9 @@ fn construct(c: &mut Criterion) {
     for edges in [3, 6, 12] {
         let config = regular_pyramid(edges);
         let m = 2 * edges;
-        let unchecked = BlendOptions { check_regularity: false };
+        let unchecked = BlendOptions {
+            check_regularity: false,
+        };
         group.bench_with_input(BenchmarkId::new("unchecked", m), &config, |b, c| {
             b.iter(|| SetbackVertexBlend::with_options(black_box(c), &unchecked).unwrap())
         });

@@ -95,7 +95,7 @@ fn main() {
             }
             Ok(b) => {
                 let b = if std::env::var("FAIR").is_ok() {
-                    b.faired()
+                    b.faired().unwrap_or(b)
                 } else {
                     b
                 };

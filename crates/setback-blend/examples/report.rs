@@ -15,7 +15,13 @@ fn main() {
         match SetbackVertexBlend::new(&ex.config) {
             Ok(b) => {
                 let b = if std::env::var("FAIR").is_ok() {
-                    b.faired()
+                    match b.faired() {
+                        Ok(f) => f,
+                        Err(e) => {
+                            println!("{:<18} faired: {e}", ex.name);
+                            continue;
+                        }
+                    }
                 } else {
                     b
                 };

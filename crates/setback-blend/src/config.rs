@@ -71,6 +71,10 @@ pub enum ConfigError {
     /// Fewer than three edges.
     #[error("a vertex needs at least 3 edges, got {0}")]
     TooFewEdges(usize),
+    /// More edges than [`MAX_EDGES`]: the S-patch's size and cost grow with
+    /// the fourth power of the edge count.
+    #[error("a vertex with {0} edges is too many to blend (at most {MAX_EDGES})")]
+    TooManyEdges(usize),
     /// Faces and edges do not pair up.
     #[error("{edges} edges need {edges} faces, got {faces}")]
     FaceCount {
@@ -160,6 +164,11 @@ pub enum ConfigError {
         minimum_deg: f64,
     },
 }
+
+/// The most edges a vertex may have: its S-patch has up to three sides per
+/// edge and `C(m + 2, 3)` control points for `m` sides (64 edges: 128 to 192
+/// sides, about 17 s to build and check at 128).
+pub const MAX_EDGES: usize = 64;
 
 /// The least opening angle between the faces at an edge, inside the blend.
 pub const MIN_OPENING_DEG: f64 = 10.0;
@@ -299,6 +308,9 @@ impl VertexConfig {
         let me = self.edges.len();
         if me < 3 {
             return Err(ConfigError::TooFewEdges(me));
+        }
+        if me > MAX_EDGES {
+            return Err(ConfigError::TooManyEdges(me));
         }
         if self.faces.len() != me {
             return Err(ConfigError::FaceCount {

@@ -616,14 +616,23 @@ fn exact_patch(g: &PatchGeometry) -> Result<ExactPatch, String> {
             let domain =
                 DomainPolygon::from_corners(domain.iter().map(|c| DVec2::from_array(*c)).collect())
                     .map_err(|e| e.to_string())?;
-            let set = MultiIndexSet::new(*sides, *depth);
-            if control_points.len() != set.len() {
+            // Checked before the index set is built, whose size is then
+            // bounded by the indices the file itself lists.
+            let expected = MultiIndexSet::count(*sides, *depth);
+            if expected != Some(control_points.len()) {
                 return Err(format!(
                     "{} control points, a {sides}-sided depth-{depth} S-patch has {}",
                     control_points.len(),
-                    set.len()
+                    expected.map_or("more than 2^64".into(), |n| n.to_string())
                 ));
             }
+            if let Some(cp) = control_points.iter().find(|cp| cp.index.len() != *sides) {
+                return Err(format!(
+                    "control point index {:?} is not {sides} parts summing to {depth}",
+                    cp.index
+                ));
+            }
+            let set = MultiIndexSet::new(*sides, *depth);
             let mut control = vec![None; set.len()];
             for cp in control_points {
                 let index: Option<Vec<u8>> =
@@ -653,13 +662,16 @@ fn exact_patch(g: &PatchGeometry) -> Result<ExactPatch, String> {
             degree,
             control_points,
         } => {
-            if control_points.len() != degree[0] + 1
-                || control_points.iter().any(|c| c.len() != degree[1] + 1)
+            // `len - 1 == degree`, not `len == degree + 1`: a degree of
+            // usize::MAX must not overflow.
+            let fits = |len: usize, degree: usize| len.checked_sub(1) == Some(degree);
+            if !fits(control_points.len(), degree[0])
+                || control_points.iter().any(|c| !fits(c.len(), degree[1]))
             {
                 return Err(format!(
                     "control points are not {} x {} for degree {degree:?}",
-                    degree[0] + 1,
-                    degree[1] + 1
+                    degree[0] as u128 + 1,
+                    degree[1] as u128 + 1
                 ));
             }
             if control_points

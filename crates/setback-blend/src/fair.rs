@@ -5,21 +5,28 @@
 //! coordinates, and the face-side points of Theorem 1 within their face
 //! plane (so every `B_s` of a face side stays on its plane and G1 holds
 //! exactly). Everything the edge sides, the corners and the contact lines
-//! fix stays put. The weights are those of the construction (all movable
-//! points have weight 1), so for fixed weights the energy
+//! fix stays put. With the weights fixed, the surface is linear in the
+//! control points, `S(p) = sum_i R_i(p) b_i` with the rational basis
+//! `R_i = w_i B_i / sum_j w_j B_j`, so the thin-plate energy of the surface
+//! over the domain, sampled on concentric rings,
 //!
 //! ```text
-//! E = sum_i | mean_{j ~ i} b_j - b_i |^2,   j ~ i  <=>  j = i - e_a + e_{a +- 1}
+//! E = sum_p |S_xx(p)|^2 + 2 |S_xy(p)|^2 + |S_yy(p)|^2
 //! ```
 //!
-//! (the umbrella operator of the control net, a discrete thin-plate energy)
 //! is quadratic in the movable coordinates: a linear least-squares problem,
-//! solved by conjugate gradients on the normal equations.
+//! solved by conjugate gradients on the normal equations (the exact second
+//! derivatives of `R_i` come from [`Jet2`] numbers).
 
 use crate::plan::Side;
-use crate::vertex::{Rule, SetbackVertexBlend};
+use crate::vertex::{BlendError, Rule, SetbackVertexBlend};
 use glam::DVec3;
-use setback_spatch::{homogeneous, RationalSPatch};
+use setback_spatch::{homogeneous, Jet2, RationalSPatch, SPatchBasis, Scalar};
+
+/// Rings of domain samples for the energy.
+const FAIR_RINGS: usize = 8;
+/// Conjugate-gradient iterations at most.
+const MAX_ITERATIONS: usize = 400;
 
 /// One scalar unknown: control point `rank` moves by `value * direction`.
 struct Unknown {
@@ -30,11 +37,11 @@ struct Unknown {
 impl SetbackVertexBlend {
     /// The same blend with its movable control points faired (see the
     /// module docs). G1 along every seam is kept exactly; fullness is not
-    /// used (the energy decides the interior).
-    pub fn faired(&self) -> SetbackVertexBlend {
+    /// used (the energy decides the interior). Refuses (`NotRegular`) when
+    /// the faired patch would fold, which happens at many-sided vertices.
+    pub fn faired(&self) -> Result<SetbackVertexBlend, BlendError> {
         let patch = &self.patch;
         let set = patch.indices();
-        let m = set.sides();
         let count = set.len();
         let mut points: Vec<DVec3> = (0..count).map(|r| patch.point_weight(r).0).collect();
         let weights: Vec<f64> = (0..count).map(|r| patch.point_weight(r).1).collect();
@@ -61,55 +68,52 @@ impl SetbackVertexBlend {
             );
         }
         if unknowns.is_empty() {
-            return self.clone();
+            return Ok(self.clone());
         }
 
-        // Rows of the umbrella operator: (rank, coefficient) lists.
-        let rows: Vec<Vec<(usize, f64)>> = (0..count)
-            .map(|r| {
-                let i = set.get(r);
-                let mut nb = Vec::new();
-                for a in 0..m {
-                    if i[a] == 0 {
-                        continue;
-                    }
-                    for b in [(a + 1) % m, (a + m - 1) % m] {
-                        let mut j = i.to_vec();
-                        j[a] -= 1;
-                        j[b] += 1;
-                        nb.push(set.rank(&j).expect("a valid index"));
-                    }
-                }
-                let c = 1.0 / nb.len() as f64;
-                let mut row: Vec<(usize, f64)> = nb.into_iter().map(|q| (q, c)).collect();
-                row.push((r, -1.0));
-                row
-            })
-            .filter(|row| row.iter().any(|&(q, _)| first_unknown[q] != usize::MAX))
+        // Rows: the second derivatives S_xx, sqrt(2) S_xy, S_yy at every
+        // sample, as dense coefficient vectors over the control points.
+        let basis = SPatchBasis::new(patch.domain().clone(), patch.depth());
+        let mut b = vec![Jet2::default(); count];
+        let mut rows: Vec<Vec<f64>> = Vec::new();
+        for p in self.ring_samples(FAIR_RINGS).into_iter().flatten() {
+            basis.eval_into(Jet2::var_x(p.x), Jet2::var_y(p.y), &mut b);
+            let w = b
+                .iter()
+                .zip(&weights)
+                .fold(Jet2::default(), |acc, (bi, &wi)| acc + bi.scale(wi));
+            let r: Vec<Jet2> = b
+                .iter()
+                .zip(&weights)
+                .map(|(bi, &wi)| bi.scale(wi) / w)
+                .collect();
+            rows.push(r.iter().map(|j| j.xx).collect());
+            rows.push(r.iter().map(|j| j.xy * std::f64::consts::SQRT_2).collect());
+            rows.push(r.iter().map(|j| j.yy).collect());
+        }
+        let movable: Vec<usize> = (0..count)
+            .filter(|&r| first_unknown[r] != usize::MAX)
             .collect();
 
-        // Residual of row k at the current points: sum_j c_j b_j.
         let residual = |points: &[DVec3]| -> Vec<DVec3> {
             rows.iter()
-                .map(|row| row.iter().map(|&(q, c)| points[q] * c).sum())
+                .map(|row| row.iter().zip(points).map(|(&c, &q)| q * c).sum())
                 .collect()
         };
-        // A x: the residual change for unknown values x.
         let apply = |x: &[f64]| -> Vec<DVec3> {
             let mut moved = vec![DVec3::ZERO; count];
             for (u, &v) in unknowns.iter().zip(x) {
                 moved[u.rank] += u.direction * v;
             }
             rows.iter()
-                .map(|row| row.iter().map(|&(q, c)| moved[q] * c).sum())
+                .map(|row| movable.iter().map(|&q| moved[q] * row[q]).sum())
                 .collect()
         };
-        // A^T y.
         let apply_t = |y: &[DVec3]| -> Vec<f64> {
             let mut per_point = vec![DVec3::ZERO; count];
             for (row, &yk) in rows.iter().zip(y) {
-                for &(q, c) in row {
-                    per_point[q] += yk * c;
+                for &q in &movable {
+                    per_point[q] += yk * row[q];
                 }
             }
             unknowns
@@ -125,7 +129,7 @@ impl SetbackVertexBlend {
         let mut p = g.clone();
         let mut gg: f64 = g.iter().map(|v| v * v).sum();
         let start = gg;
-        for _ in 0..(4 * unknowns.len()).min(2000) {
+        for _ in 0..unknowns.len().min(MAX_ITERATIONS) {
             if gg <= start * 1e-28 || gg == 0.0 {
                 break;
             }
@@ -152,14 +156,21 @@ impl SetbackVertexBlend {
         for (u, v) in unknowns.iter().zip(&x) {
             points[u.rank] += u.direction * *v;
         }
-        let control = points
-            .iter()
-            .zip(&weights)
-            .map(|(&p, &w)| homogeneous(p, w))
-            .collect();
+        // Fixed points keep their homogeneous coordinates bit for bit.
+        let mut control = patch.control().to_vec();
+        for u in &unknowns {
+            control[u.rank] = homogeneous(points[u.rank], weights[u.rank]);
+        }
         let mut out = self.clone();
-        out.patch = RationalSPatch::new(patch.domain().clone(), patch.depth(), control)
-            .expect("same net, finite points");
-        out
+        out.patch = RationalSPatch::new(patch.domain().clone(), patch.depth(), control)?;
+        let r = out.regularity_first_order(24);
+        if !r.is_regular() {
+            return Err(BlendError::NotRegular {
+                min_denominator: r.min_denominator,
+                min_jacobian: r.min_jacobian,
+                flips: r.flips,
+            });
+        }
+        Ok(out)
     }
 }

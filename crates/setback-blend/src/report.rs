@@ -174,7 +174,7 @@ impl SetbackVertexBlend {
 
     /// Domain samples on concentric polygons: ring `q` of `rings` is the
     /// polygon scaled by `q / rings` with `q` points per side.
-    fn ring_samples(&self, rings: usize) -> Vec<Vec<DVec2>> {
+    pub(crate) fn ring_samples(&self, rings: usize) -> Vec<Vec<DVec2>> {
         let domain = self.patch.domain();
         let m = domain.sides();
         let centre = domain.centre();

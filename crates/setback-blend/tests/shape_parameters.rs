@@ -4,7 +4,7 @@
 //! crossing and leaves the third alone; fairing keeps G1 exactly.
 
 use glam::DVec3;
-use setback_blend::{catalog, SetbackVertexBlend};
+use setback_blend::{catalog, Rule, SetbackVertexBlend};
 
 fn centre_height(fullness: f64) -> f64 {
     let mut c = catalog::example("suitcase").unwrap().config;
@@ -56,9 +56,15 @@ fn mu_moves_the_spring_curves_of_its_edge_only() {
 }
 
 #[test]
-fn fairing_keeps_every_seam_g1() {
-    for ex in catalog::examples() {
-        let b = SetbackVertexBlend::new(&ex.config).unwrap().faired();
+fn fairing_keeps_every_seam_g1_and_the_patch_regular() {
+    let mut faired = 0;
+    for ex in catalog::examples()
+        .into_iter()
+        .filter(|e| e.config.edges.len() <= 6)
+    {
+        let plain = SetbackVertexBlend::new(&ex.config).unwrap();
+        let Ok(b) = plain.faired() else { continue };
+        faired += 1;
         let r = b.report(32, 8);
         assert!(r.max_angle() <= 1e-10, "{}: {:e}", ex.name, r.max_angle());
         assert!(
@@ -67,5 +73,18 @@ fn fairing_keeps_every_seam_g1() {
             ex.name,
             r.max_gap()
         );
+        assert!(r.regularity.is_regular(), "{}", ex.name);
+        // Only the movable points moved.
+        for (rank, rule) in b.rules.iter().enumerate() {
+            if matches!(rule, Rule::EdgeC1(_) | Rule::EdgeBoundary(_) | Rule::Corner) {
+                assert_eq!(
+                    b.patch.control()[rank],
+                    plain.patch.control()[rank],
+                    "{}",
+                    ex.name
+                );
+            }
+        }
     }
+    assert!(faired >= 12, "only {faired} examples could be faired");
 }
