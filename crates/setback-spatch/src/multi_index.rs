@@ -48,6 +48,23 @@ impl MultiIndexSet {
         }
     }
 
+    /// The size `C(n+m-1, m-1)` of the set for `sides` parts and total
+    /// `depth`, without building it: `None` for `sides == 0` or a size that
+    /// does not fit a `usize`. Lets callers refuse a size before allocating.
+    pub fn count(sides: usize, depth: usize) -> Option<usize> {
+        let n = depth.checked_add(sides.checked_sub(1)?)?;
+        let k = depth.min(sides - 1);
+        // After step j, acc = C(n, j + 1): exact, and increasing for j < k <= n / 2.
+        let mut acc: u128 = 1;
+        for j in 0..k {
+            acc = acc.checked_mul((n - j) as u128)? / (j as u128 + 1);
+            if acc > usize::MAX as u128 {
+                return None;
+            }
+        }
+        usize::try_from(acc).ok()
+    }
+
     /// Number of parts `m`.
     pub fn sides(&self) -> usize {
         self.sides
@@ -232,6 +249,22 @@ mod tests {
         assert_eq!(free, vec![&[1, 0, 1, 0, 1, 0][..], &[0, 1, 0, 1, 0, 1][..]]);
         assert_eq!(set.rank(&[3, 0, 0]), None);
         assert_eq!(set.rank(&[1, 0, 0, 0, 0, 0]), None);
+    }
+
+    #[test]
+    fn count_matches_len_and_refuses_overflow() {
+        for (m, n) in [(3, 3), (6, 3), (5, 4), (12, 3), (1, 2), (4, 0), (48, 3)] {
+            assert_eq!(
+                MultiIndexSet::count(m, n),
+                Some(MultiIndexSet::new(m, n).len())
+            );
+        }
+        assert_eq!(MultiIndexSet::count(0, 3), None);
+        assert_eq!(MultiIndexSet::count(4096, 32), None); // C(4127, 32) > 2^64
+        assert_eq!(MultiIndexSet::count(usize::MAX, 1), Some(usize::MAX));
+        assert_eq!(MultiIndexSet::count(usize::MAX, 2), None);
+        assert_eq!(MultiIndexSet::count(3, usize::MAX), None);
+        assert_eq!(MultiIndexSet::count(40, 12), Some(binomial(51, 12)));
     }
 
     #[test]

@@ -135,15 +135,17 @@ impl RationalSPatch {
                 "{sides} sides, depth {depth}"
             )));
         }
-        let indices = MultiIndexSet::new(sides, depth);
-        if control.len() != indices.len() {
+        // Counted before the set is built: a wrong count allocates nothing.
+        let expected = MultiIndexSet::count(sides, depth);
+        if expected != Some(control.len()) {
             return Err(SPatchError::WrongCount {
                 sides,
                 depth,
-                expected: indices.len(),
+                expected: expected.unwrap_or(usize::MAX),
                 got: control.len(),
             });
         }
+        let indices = MultiIndexSet::new(sides, depth);
         if let Some(r) = control.iter().position(|h| !h.is_finite()) {
             return Err(SPatchError::NotFinite {
                 index: indices.get(r).to_vec(),
