@@ -82,7 +82,7 @@ pub fn edit() -> impl Strategy<Value = Edit> {
     let n = hostile_values().len();
     prop_oneof![
         4 => (any::<usize>(), 0..n).prop_map(|(at, value)| Edit::Replace { at, value }),
-        3 => (any::<usize>(), prop::sample::select(vec![0.0, -1.0, 1.0 + 1e-12, 1e-9, 1e9, 0.5, 2.0]))
+        5 => (any::<usize>(), prop::sample::select(vec![0.0, -1.0, 1.0 + 1e-12, 1e-9, 1e9, 0.5, 2.0]))
             .prop_map(|(at, factor)| Edit::Scale { at, factor }),
         2 => (any::<usize>(), any::<usize>()).prop_map(|(at, slot)| Edit::Remove { at, slot }),
         2 => (any::<usize>(), any::<usize>()).prop_map(|(at, slot)| Edit::Duplicate { at, slot }),
