@@ -37,8 +37,9 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Blend every built-in example and write meshes, exact JSON, pictures,
-    /// parameter-study sheets and a continuity report into a folder.
+    /// Blend every built-in example and round a few solids; write meshes,
+    /// exact JSON, pictures, parameter-study sheets and a continuity report
+    /// into a folder.
     #[command(after_help = DEMO_HELP)]
     Demo(DemoArgs),
     /// List the built-in example vertices, or show one (as a vertex spec with --spec).
@@ -68,8 +69,10 @@ Writes, for every example of `setback examples`:
   exact/NAME.json                       exact geometry (see `setback check`)
   pictures/NAME.png, NAME-zebra.png     shaded and reflection lines
 and sheets/fig1.png, fig1-zebra.png, mu.png, fullness.png, concave.png (the
-paper's Fig. 1 and its parameter studies) and report.txt (the continuity
-report of every blend).
+paper's Fig. 1 and its parameter studies), solids/ (an L-bracket, a level-1
+Menger sponge and a three-beam corner rounded whole, as `setback round`
+does: NAME.glb, .stl, .json, .png, -zebra.png) and report.txt (the
+continuity report of every blend and the seam check of every solid).
 
 Examples:
   setback demo

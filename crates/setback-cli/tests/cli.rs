@@ -692,6 +692,19 @@ fn demo_writes_the_gallery() {
         assert!(report.contains(&format!("{}: ", ex.name)), "{}", ex.name);
     }
     check_exact(&g.join("exact/threebeam.json"));
+    assert_eq!(count("solids"), 5 * 3);
+    for solid in ["lbracket", "menger1", "threebeam"] {
+        check_exact(&g.join(format!("solids/{solid}.json")));
+        stl_triangles(&read(g.join(format!("solids/{solid}.stl"))));
+        assert_eq!(
+            png_size(g.join(format!("solids/{solid}-zebra.png"))),
+            (120, 100)
+        );
+    }
+    assert!(
+        report.contains("menger1: menger:1 with radius 0.15"),
+        "{report}"
+    );
     stl_triangles(&read(g.join("meshes/pyramid12.stl")));
 }
 

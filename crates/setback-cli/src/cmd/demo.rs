@@ -1,8 +1,10 @@
 //! `setback demo` (and `setback` alone): every catalog example blended and
 //! written as meshes, exact JSON and pictures, the paper's Fig. 1 and
-//! parameter-study sheets, and the continuity report of every blend.
+//! parameter-study sheets, a few built-in solids rounded whole (as
+//! `setback round` does), and the continuity report of every blend.
 
 use crate::cli::{DemoArgs, Overrides, PictureArgs};
+use crate::cmd::round::{compute, solid_bytes, solid_look, SeamSummary, Want};
 use crate::cmd::sheet::captioned;
 use crate::failure::{Failure, Outcome};
 use crate::par;
@@ -11,7 +13,8 @@ use crate::report::{full_report, report, RINGS, SAMPLES};
 use crate::source;
 use crate::write::{blend_bytes, blend_mesh, create_dir, write_file};
 use setback_blend::catalog;
-use setback_output::{Image, OutputFormat};
+use setback_output::{Image, OutputFormat, SolidMeshOptions};
+use setback_solid::RoundOptions;
 use std::path::Path;
 use std::time::Instant;
 
@@ -29,6 +32,16 @@ pub const STUDIES: [(&str, &[&str]); 3] = [
         ],
     ),
 ];
+
+/// The whole solids rounded: file name, built-in shape, radius.
+pub const SOLIDS: [(&str, &str, f64); 3] = [
+    ("lbracket", "l_bracket", 0.1),
+    ("menger1", "menger:1", 0.15),
+    ("threebeam", "three_beam", 0.2),
+];
+
+/// The formats every solid is written in (and shaded and zebra pictures).
+const SOLID_FORMATS: [OutputFormat; 3] = [OutputFormat::Glb, OutputFormat::Stl, OutputFormat::Json];
 
 /// The mesh formats every example is written in.
 const MESHES: [OutputFormat; 3] = [OutputFormat::Glb, OutputFormat::Obj, OutputFormat::Stl];
@@ -51,13 +64,16 @@ struct Done {
 pub fn run(args: &DemoArgs) -> Outcome {
     let start = Instant::now();
     let out = &args.out;
-    for sub in ["meshes", "exact", "pictures", "sheets"] {
+    for sub in ["meshes", "exact", "pictures", "sheets", "solids"] {
         create_dir(&out.join(sub))?;
     }
     let examples = catalog::examples();
     let done = par::map(&examples, |ex| one(ex, out, args.size))
         .into_iter()
         .collect::<Result<Vec<Done>, Failure>>()?;
+    let solids = par::map(&SOLIDS, |s| solid(*s, out, args.size))
+        .into_iter()
+        .collect::<Result<Vec<SeamSummary>, Failure>>()?;
 
     let sheet = |file: &str, pictures: Vec<(Image, String)>, columns: u32| -> Outcome {
         let mut bytes = Vec::new();
@@ -95,11 +111,29 @@ pub fn run(args: &DemoArgs) -> Outcome {
         text.push_str(&d.report);
         text.push('\n');
     }
+    text.push_str("Whole solids rounded (`setback round SHAPE --radius R`), every seam:\n");
+    for ((name, shape, radius), s) in SOLIDS.iter().zip(&solids) {
+        text.push_str(&format!(
+            "{name}: {shape} with radius {radius}: {} seams, max gap {:.1e}, max angle {:.1e} rad, {}\n",
+            s.count,
+            s.max_gap,
+            s.max_angle,
+            if s.failed == 0 { "all meet their claims".to_string() } else { format!("{} FAIL", s.failed) }
+        ));
+    }
     write_file(&out.join("report.txt"), text.as_bytes())?;
 
     let n = done.len();
-    let max_gap = done.iter().map(|d| d.max_gap).fold(0.0, f64::max);
-    let max_angle = done.iter().map(|d| d.max_angle).fold(0.0, f64::max);
+    let max_gap = done
+        .iter()
+        .map(|d| d.max_gap)
+        .chain(solids.iter().map(|s| s.max_gap))
+        .fold(0.0, f64::max);
+    let max_angle = done
+        .iter()
+        .map(|d| d.max_angle)
+        .chain(solids.iter().map(|s| s.max_angle))
+        .fold(0.0, f64::max);
     let irregular: Vec<String> = done
         .iter()
         .filter(|d| !d.regular)
@@ -110,7 +144,8 @@ pub fn run(args: &DemoArgs) -> Outcome {
         .collect();
     let dir = out.display();
     say!(
-        "setback demo: {n} catalog blends in {dir}/ ({:.1} s)",
+        "setback demo: {n} catalog blends and {} rounded solids in {dir}/ ({:.1} s)",
+        SOLIDS.len(),
         start.elapsed().as_secs_f64()
     );
     say!(
@@ -123,6 +158,12 @@ pub fn run(args: &DemoArgs) -> Outcome {
         2 * n
     );
     say!("  sheets/     fig1.png, fig1-zebra.png, mu.png, fullness.png, concave.png");
+    let names: Vec<&str> = SOLIDS.iter().map(|s| s.0).collect();
+    say!(
+        "  solids/     {}: whole solids rounded, NAME.glb, .stl, .json, .png, -zebra.png ({} files)",
+        names.join(", "),
+        5 * SOLIDS.len()
+    );
     say!(
         "  report.txt  every seam: max gap {max_gap:.1e}, max angle {max_angle:.1e} rad; {} of {n} S-patches regular{}",
         n - irregular.len(),
@@ -133,6 +174,40 @@ pub fn run(args: &DemoArgs) -> Outcome {
         }
     );
     Ok(())
+}
+
+/// Rounds, writes and draws one built-in solid; its seam check.
+fn solid(
+    (name, shape, radius): (&str, &str, f64),
+    out: &Path,
+    size: (u32, u32),
+) -> Result<SeamSummary, Failure> {
+    let soup = setback_solid::shapes::by_name(shape).expect("a built-in shape");
+    let want = Want {
+        mesh: true,
+        document: true,
+        check_below: usize::MAX,
+        progress: false,
+    };
+    let r = compute(
+        shape,
+        &soup,
+        &RoundOptions::new(radius),
+        &SolidMeshOptions::default(),
+        want,
+        None,
+    )?;
+    let dir = out.join("solids");
+    let look = solid_look(size, false);
+    for format in SOLID_FORMATS {
+        let bytes = solid_bytes(&r, format, &look)?;
+        write_file(&dir.join(format!("{name}.{}", format.extension())), &bytes)?;
+    }
+    for (zebra, suffix) in [(false, ""), (true, "-zebra")] {
+        let bytes = solid_bytes(&r, OutputFormat::Png, &solid_look(size, zebra))?;
+        write_file(&dir.join(format!("{name}{suffix}.png")), &bytes)?;
+    }
+    Ok(r.seams.expect("checked"))
 }
 
 /// Blends, writes and draws one example.

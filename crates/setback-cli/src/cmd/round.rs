@@ -11,14 +11,15 @@ use crate::failure::{Exit, Failure, Outcome};
 use crate::picture::{draw, Look};
 use crate::write::{describe, folders_exist, targets, write_file};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use setback_blend::{ExactModel, Tolerances};
+use setback_blend::{ExactModel, GeometryDocument, Tolerances};
 use setback_output::{
-    mesh_rounded_solid_with_progress, solid_mesh::resolution, write_mesh, Mesh, OutputFormat,
-    RenderOptions, SolidMeshOptions,
+    mesh_rounded_solid_with_progress,
+    solid_mesh::{resolution, SolidMeshResolution},
+    write_mesh, Mesh, OutputFormat, RenderOptions, SolidMeshOptions,
 };
 use setback_solid::{
     read_path, round_with_progress, shapes, Format, Params, PolygonSoup, RoundError, RoundOptions,
-    Setback, Solid,
+    RoundedSolid, Setback, Solid,
 };
 use std::io::IsTerminal;
 use std::path::Path;
@@ -29,33 +30,60 @@ pub const SEAM_SAMPLES: usize = 16;
 /// Notes listed in full; the rest are counted.
 const NOTES_SHOWN: usize = 8;
 
-/// Runs the subcommand.
-pub fn run(args: &RoundArgs) -> Outcome {
-    let targets = targets(&args.outputs)?;
-    folders_exist(&targets)?;
-    let options = options(args)?;
-    let soup = model(&args.model)?;
-    let label = args.model.as_str();
-    let solid = Solid::from_soup(&soup).map_err(|e| Failure::input(format!("{label}: {e}")))?;
-    let show = !args.quiet && std::io::stderr().is_terminal();
+/// What to compute besides the rounding.
+#[derive(Clone, Copy, Debug)]
+pub struct Want {
+    /// The triangle mesh.
+    pub mesh: bool,
+    /// The exact-geometry document.
+    pub document: bool,
+    /// The seam check of the document (implies it), for solids of fewer
+    /// vertices than this (0: never, `usize::MAX`: always).
+    pub check_below: usize,
+    /// Progress bars on stderr.
+    pub progress: bool,
+}
+
+/// A solid rounded, with what [`Want`] asked for.
+pub struct Rounding {
+    /// The solid.
+    pub solid: Solid,
+    /// Its rounding.
+    pub rounded: RoundedSolid,
+    /// Its mesh (empty unless wanted).
+    pub mesh: Mesh,
+    /// The mesh's segments and tolerance.
+    pub resolution: SolidMeshResolution,
+    /// The exact geometry, if wanted.
+    pub document: Option<GeometryDocument>,
+    /// The seam check, if wanted.
+    pub seams: Option<SeamSummary>,
+}
+
+/// Builds, rounds, meshes and checks `soup` (called `label` in messages;
+/// `params` names the parameter file in its errors).
+pub fn compute(
+    label: &str,
+    soup: &PolygonSoup,
+    options: &RoundOptions,
+    mesh_options: &SolidMeshOptions,
+    want: Want,
+    params: Option<&Path>,
+) -> Result<Rounding, Failure> {
+    let solid = Solid::from_soup(soup).map_err(|e| Failure::input(format!("{label}: {e}")))?;
     let (nv, nf) = (solid.vertices().len(), solid.faces().len());
+    let show = want.progress;
 
     let b = bar(show, nv, "rounding");
-    let rounded = round_with_progress(&solid, &options, &|done, _| b.set_position(done as u64))
-        .map_err(|e| round_failure(label, args, e));
+    let rounded = round_with_progress(&solid, options, &|done, _| b.set_position(done as u64))
+        .map_err(|e| round_failure(label, params, e));
     b.finish_and_clear();
     let rounded = rounded?;
 
-    let mesh_options = SolidMeshOptions {
-        tolerance: options.tolerance,
-        segments: args.segments.map(|k| k as usize),
-        ..SolidMeshOptions::default()
-    };
-    let res = resolution(&rounded, &mesh_options);
-    let needs_mesh = targets.iter().any(|t| t.format != OutputFormat::Json);
-    let mesh = if needs_mesh {
+    let resolution = resolution(&rounded, mesh_options);
+    let mesh = if want.mesh {
         let b = bar(show, nv + nf, "meshing");
-        let mesh = mesh_rounded_solid_with_progress(&rounded, &mesh_options, &|done, _| {
+        let mesh = mesh_rounded_solid_with_progress(&rounded, mesh_options, &|done, _| {
             b.set_position(done as u64)
         });
         b.finish_and_clear();
@@ -64,9 +92,8 @@ pub fn run(args: &RoundArgs) -> Outcome {
         Mesh::default()
     };
 
-    let check = args.check || (!args.no_check && nv < CHECK_LIMIT);
-    let needs_document = check || targets.iter().any(|t| t.format == OutputFormat::Json);
-    let document = needs_document.then(|| rounded.to_document());
+    let check = nv < want.check_below;
+    let document = (want.document || check).then(|| rounded.to_document());
     let seams = match (&document, check) {
         (Some(doc), true) => {
             let b = spinner(show, "checking seams");
@@ -78,52 +105,103 @@ pub fn run(args: &RoundArgs) -> Outcome {
             })?;
             let checks = model.check(SEAM_SAMPLES);
             b.finish_and_clear();
-            let tol = Tolerances::default();
+            let (tol, size) = (Tolerances::default(), model.size());
             Some(SeamSummary {
                 count: checks.len(),
-                failed: checks
-                    .iter()
-                    .filter(|c| !c.meets(&tol, model.size()))
-                    .count(),
+                failed: checks.iter().filter(|c| !c.meets(&tol, size)).count(),
                 max_gap: checks.iter().map(|c| c.max_gap).fold(0.0, f64::max),
                 max_angle: checks.iter().map(|c| c.max_angle).fold(0.0, f64::max),
             })
         }
         _ => None,
     };
+    Ok(Rounding {
+        solid,
+        rounded,
+        mesh,
+        resolution,
+        document,
+        seams,
+    })
+}
 
-    let look = Look {
-        size: args.size,
-        zebra: args.zebra,
+/// How pictures of rounded solids look: the default view, seams drawn.
+pub fn solid_look(size: (u32, u32), zebra: bool) -> Look {
+    Look {
+        size,
+        zebra,
         overlay: Vec::new(),
         view: RenderOptions::default().view_direction,
         seams: true,
-    };
-    let mut files = Vec::with_capacity(targets.len());
-    for t in &targets {
-        let bytes = match t.format {
-            OutputFormat::Json => document
+    }
+}
+
+/// The bytes of a file of `format` (the document or mesh must have been wanted).
+pub fn solid_bytes(r: &Rounding, format: OutputFormat, look: &Look) -> Result<Vec<u8>, Failure> {
+    let mut bytes = Vec::new();
+    match format {
+        OutputFormat::Json => {
+            bytes = r
+                .document
                 .as_ref()
                 .expect("made for .json outputs")
                 .to_json()
-                .into_bytes(),
-            OutputFormat::Png => {
-                let mut bytes = Vec::new();
-                draw(&mesh, &look).write_png(&mut bytes).map_err(|e| {
-                    Failure::new(Exit::Internal, format!("PNG encoding failed: {e}"))
-                })?;
-                bytes
-            }
-            format => {
-                let mut bytes = Vec::new();
-                write_mesh(&mesh, format, &mut bytes).map_err(|e| {
-                    Failure::new(Exit::Internal, format!("the mesh is invalid: {e}"))
-                })?;
-                bytes
-            }
-        };
-        files.push(bytes);
+                .into_bytes()
+        }
+        OutputFormat::Png => draw(&r.mesh, look)
+            .write_png(&mut bytes)
+            .map_err(|e| Failure::new(Exit::Internal, format!("PNG encoding failed: {e}")))?,
+        format => write_mesh(&r.mesh, format, &mut bytes)
+            .map_err(|e| Failure::new(Exit::Internal, format!("the mesh is invalid: {e}")))?,
     }
+    Ok(bytes)
+}
+
+/// Runs the subcommand.
+pub fn run(args: &RoundArgs) -> Outcome {
+    let targets = targets(&args.outputs)?;
+    folders_exist(&targets)?;
+    let options = options(args)?;
+    let soup = model(&args.model)?;
+    let label = args.model.as_str();
+    let mesh_options = SolidMeshOptions {
+        tolerance: options.tolerance,
+        segments: args.segments.map(|k| k as usize),
+        ..SolidMeshOptions::default()
+    };
+    let want = Want {
+        mesh: targets.iter().any(|t| t.format != OutputFormat::Json),
+        document: targets.iter().any(|t| t.format == OutputFormat::Json),
+        check_below: match (args.check, args.no_check) {
+            (true, _) => usize::MAX,
+            (_, true) => 0,
+            _ => CHECK_LIMIT,
+        },
+        progress: !args.quiet && std::io::stderr().is_terminal(),
+    };
+    let r = compute(
+        label,
+        &soup,
+        &options,
+        &mesh_options,
+        want,
+        args.params.as_deref(),
+    )?;
+    let look = solid_look(args.size, args.zebra);
+    let files = targets
+        .iter()
+        .map(|t| solid_bytes(&r, t.format, &look))
+        .collect::<Result<Vec<_>, _>>()?;
+    let Rounding {
+        solid,
+        rounded,
+        mesh,
+        resolution: res,
+        seams,
+        ..
+    } = &r;
+    let (nv, nf) = (solid.vertices().len(), solid.faces().len());
+    let needs_mesh = want.mesh;
 
     // The summary, then the files.
     if !args.quiet {
@@ -211,7 +289,7 @@ pub fn run(args: &RoundArgs) -> Outcome {
             say!(
                 "wrote {} ({})",
                 t.path.display(),
-                describe(t.format, &mesh, &look)
+                describe(t.format, mesh, &look)
             );
         }
     }
@@ -228,11 +306,16 @@ pub fn run(args: &RoundArgs) -> Outcome {
 }
 
 /// The seam check in numbers.
-struct SeamSummary {
-    count: usize,
-    failed: usize,
-    max_gap: f64,
-    max_angle: f64,
+#[derive(Clone, Copy, Debug)]
+pub struct SeamSummary {
+    /// Seams checked.
+    pub count: usize,
+    /// Seams that miss their claim.
+    pub failed: usize,
+    /// The largest gap.
+    pub max_gap: f64,
+    /// The largest normal angle of a G1 seam.
+    pub max_angle: f64,
 }
 
 /// The rounding options of the command line, with the parameter file read.
@@ -279,11 +362,8 @@ fn model(model: &str) -> Result<PolygonSoup, Failure> {
 
 /// A rounding error: infeasible geometry (exit 3), except options and
 /// parameter files (bad input, exit 2).
-fn round_failure(label: &str, args: &RoundArgs, e: RoundError) -> Failure {
-    let params = args
-        .params
-        .as_ref()
-        .map_or_else(|| "--params".to_string(), |p| p.display().to_string());
+fn round_failure(label: &str, params: Option<&Path>, e: RoundError) -> Failure {
+    let params = params.map_or_else(|| "--params".to_string(), |p| p.display().to_string());
     match e {
         RoundError::Options(_) => Failure::input(format!("{label}: {e}")),
         RoundError::Params(_) | RoundError::SharpEdgesUnsupported { .. } => {
