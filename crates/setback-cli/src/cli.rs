@@ -164,21 +164,27 @@ Output formats, by extension (give -o as often as you like):
   .png   picture (--zebra, --size)
 Everything is computed before the first file is written.
 
-Prints the input's vertex, edge and face counts, the blends built, the
-clamped setbacks, the mesh size, the seam check of the exact geometry (by
-default for models under {CHECK_LIMIT} vertices: the largest gap and normal
-angle over all seams) and the files written. A progress bar shows on stderr
-when it is a terminal (not with --quiet).
+--params FILE.json sets single edges' radius and mu and single setbacks
+(used as given); an edge is its id (as messages print them) or its ends'
+positions, a vertex its id or position:
+  {{\"edges\": [{{\"edge\": 12, \"radius\": 0.25}}, {{\"edge\": [[0, 0, 0], [1, 0, 0]], \"mu\": 0.25}}],
+   \"setbacks\": [{{\"vertex\": 3, \"edge\": 12, \"setback\": 0.4}}]}}
 
-Exit status: 0 ok, 1 a seam misses its claim (--check; the files are still
-written), 2 bad input (unreadable or open mesh, bad flag or parameter file),
-3 infeasible geometry (the message names the vertex, edge or face and the
-largest value that fits), 4 cannot write an output file.
+Prints the input's vertex, edge and face counts, the blends built, the
+clamped setbacks, the mesh size, the seam check of the exact geometry (the
+largest gap and normal angle over all seams; by default only for models
+under {CHECK_LIMIT} vertices) and the files written. A progress bar shows on
+stderr when it is a terminal (not with --quiet).
+
+Exit status: 0 ok, 1 a seam misses its claim (when checked; the files are
+still written), 2 bad input (unreadable or open mesh, bad flag or parameter
+file), 3 infeasible geometry (the message names the vertex, edge or face and
+the largest value that fits), 4 cannot write an output file.
 
 Examples:
   setback round part.obj --radius 1 -o part.stl
   setback round menger:2 --radius 0.1 -o menger.glb -o menger.json
-  setback round lbracket --radius 0.2 --setback 0.4 -o l.png --zebra
+  setback round lbracket --radius 0.1 --setback 0.2 --mu 0.25 -o l.png --zebra
   setback round part.stl --radius 0.5 --params edges.json -o part.obj --no-check
   setback check menger.json"
     )
@@ -214,8 +220,7 @@ pub struct RoundArgs {
     /// Least straight run left on every edge, as a fraction of its length, in [0, 1).
     #[arg(long, value_name = "FRACTION", value_parser = parse_unit_interval, default_value_t = 0.02)]
     pub min_run: f64,
-    /// Per-edge radii and mu, per-end setbacks (JSON; see the
-    /// setback_solid::round_params docs).
+    /// Per-edge radii and mu, per-end setbacks (JSON, see below).
     #[arg(long, value_name = "FILE.json")]
     pub params: Option<PathBuf>,
     /// Chordal tolerance of the mesh, a length [default: 1% of the smallest radius].
