@@ -170,6 +170,13 @@ pub enum ConfigError {
 /// sides, about 17 s to build and check at 128).
 pub const MAX_EDGES: usize = 64;
 
+/// The least mu a user may give (specs, options, parameter files). The
+/// S-patch copies the edge blend's cross-boundary tangent, `mu * setback`
+/// long; below this the tangent is so short against the coordinates that
+/// rounding shows in the seam normals (about `1e-14 / mu` radians: at
+/// `mu = 1e-6`, 7e-9, above the `1e-9` that `setback check` allows).
+pub const MIN_MU: f64 = 1e-3;
+
 /// The least opening angle between the faces at an edge, inside the blend.
 pub const MIN_OPENING_DEG: f64 = 10.0;
 

@@ -60,7 +60,7 @@
 //! | `direction` | required | from the vertex along the edge (any non-zero length) |
 //! | `radius` | top-level `radius`, else 1 | radius of the circular edge blend (> 0) |
 //! | `setback` | from `setback_factor` | distance from the vertex along the edge where the edge blend ends |
-//! | `mu` | top-level `mu` | in (0, 1): where the edge blend's second row sits |
+//! | `mu` | top-level `mu` | in [0.001, 1): where the edge blend's second row sits |
 //! | `run` | the setback | length of edge blend drawn beyond the setback (> 0) |
 //!
 //! Each face:
@@ -196,12 +196,15 @@ fn positive(name: &str, value: f64) -> Result<f64, SpecError> {
 }
 
 fn open_unit(name: &str, value: f64) -> Result<f64, SpecError> {
-    if value > 0.0 && value < 1.0 {
+    if (crate::config::MIN_MU..1.0).contains(&value) {
         Ok(value)
     } else {
         Err(field(
             name,
-            format!("must be between 0 and 1 (exclusive), got {value}"),
+            format!(
+                "must be at least {} and below 1, got {value}",
+                crate::config::MIN_MU
+            ),
         ))
     }
 }
@@ -454,7 +457,10 @@ mod tests {
         let e = err(
             r#"{"edges": [{"direction":[-1,0,0]},{"direction":[0,-1,0]},{"direction":[0,0,-1],"mu":1.5}]}"#,
         );
-        assert!(e.starts_with("edges[2].mu: must be between 0 and 1"), "{e}");
+        assert!(
+            e.starts_with("edges[2].mu: must be at least 0.001 and below 1"),
+            "{e}"
+        );
         let e = err(
             r#"{"edges": [{"direction":[-1,0,0]},{"direction":[0,-1,0]},{"direction":[0,0,-1]}], "faces": [{}]}"#,
         );

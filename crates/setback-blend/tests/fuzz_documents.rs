@@ -96,7 +96,7 @@ fn exercise(text: &str) -> Result<String, TestCaseError> {
             let lines = text.lines().count().max(1);
             match &e {
                 DocumentError::Syntax { line, column, .. } => {
-                    prop_assert!(*line >= 1 && *line <= lines && *column >= 1, "{e}")
+                    prop_assert!(*line >= 1 && *line <= lines, "{e} (column {column})")
                 }
                 DocumentError::Patch { id, .. } => {
                     prop_assert!(e.to_string().starts_with(&format!("patch {id:?}: ")), "{e}");

@@ -273,3 +273,23 @@ fn too_many_edges_are_refused_before_building() {
     let blend = SetbackVertexBlend::new(&apex).expect("24 edges blend");
     assert_eq!(blend.plan.len(), 48);
 }
+
+/// Found by the parameter-file fuzzer (`setback-solid/tests/fuzz_params.rs`):
+/// a tiny mu was accepted and gave seams off by up to 1e-8 rad. A spec
+/// refuses it, naming the field.
+#[test]
+fn tiny_mu_is_refused_naming_the_field() {
+    let t = r#"{"edges": [{"direction": [-1, 0, 0], "mu": 1e-9}, {"direction": [0, -1, 0]}, {"direction": [0, 0, -1]}]}"#;
+    let e = VertexSpec::from_json(t).unwrap().to_config().unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "edges[0].mu: must be at least 0.001 and below 1, got 0.000000001"
+    );
+    let at_floor = t.replace("1e-9", "0.001");
+    let config = VertexSpec::from_json(&at_floor)
+        .unwrap()
+        .to_config()
+        .unwrap();
+    let r = SetbackVertexBlend::new(&config).unwrap().report(32, 8);
+    assert!(r.max_angle() < 1e-10, "{:e}", r.max_angle());
+}

@@ -35,6 +35,7 @@ use crate::round_params::{Params, ParamsError, ResolvedParams};
 use crate::Solid;
 use glam::{DVec2, DVec3};
 use rayon::prelude::*;
+use setback_blend::config::MIN_MU;
 use setback_blend::exact::{PatchGeometry, PatchRecord};
 use setback_blend::{
     BlendError, ConfigError, Continuity, EdgeBlend, EdgeSpec, FaceSides, FaceSpec,
@@ -70,7 +71,7 @@ pub struct RoundOptions {
     pub radius: f64,
     /// How setbacks are chosen.
     pub setback: Setback,
-    /// The paper's mu for every edge without an override, in (0, 1): the
+    /// The paper's mu for every edge without an override, in [0.001, 1): the
     /// edge blend's cross-boundary tangent at the setback is `mu * setback`
     /// long (the edge blend's middle control row sits that far beyond the
     /// setback, as with the paper's run = setback), scaled down for
@@ -520,9 +521,9 @@ impl<'a> Planner<'a> {
             }
             _ => {}
         }
-        if !(o.mu > 0.0 && o.mu < 1.0) {
+        if !(MIN_MU..1.0).contains(&o.mu) {
             return Err(RoundError::Options(format!(
-                "mu {} must be in (0, 1)",
+                "mu {} must be in [{MIN_MU}, 1)",
                 o.mu
             )));
         }

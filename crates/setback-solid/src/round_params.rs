@@ -25,7 +25,7 @@
 //! bounding-box diagonal; anything else is an error naming the entry.
 //!
 //! - `edges[].radius` (> 0) replaces the default radius of that edge;
-//!   `edges[].mu` (in (0, 1)) its shape parameter (the paper's mu). Either
+//!   `edges[].mu` (in [0.001, 1)) its shape parameter (the paper's mu). Either
 //!   may be left out.
 //! - `setbacks[].setback` (> 0) is the setback of that edge at that vertex
 //!   (which must be one of the edge's ends): an explicit value, used as given
@@ -40,6 +40,7 @@
 use crate::Solid;
 use glam::DVec3;
 use serde::Deserialize;
+use setback_blend::config::MIN_MU;
 use std::collections::HashMap;
 
 /// An edge, by id or by the positions of its ends.
@@ -182,8 +183,8 @@ impl Params {
                 out.radius.insert(id, r);
             }
             if let Some(mu) = e.mu {
-                if !(mu > 0.0 && mu < 1.0) {
-                    return Err(bad(&entry, format!("mu {mu} must be in (0, 1)")));
+                if !(MIN_MU..1.0).contains(&mu) {
+                    return Err(bad(&entry, format!("mu {mu} must be in [{MIN_MU}, 1)")));
                 }
                 out.mu.insert(id, mu);
             }
