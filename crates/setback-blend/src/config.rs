@@ -299,13 +299,22 @@ impl VertexConfig {
         Ok(minimum_setbacks(&faces).into_iter().map(|m| m.0).collect())
     }
 
-    /// Sets every setback (and run) to `factor` times the larger of its
-    /// minimum and its radius: a default with room to spare.
+    /// Sets every setback (and run) to `factor` times the largest radius and
+    /// least feasible setback of the vertex: one setback for the whole
+    /// vertex, with room to spare. (Setbacks that differ between
+    /// neighbouring edges make many-sided S-patches fold; see the README.)
     pub fn with_setback_factor(mut self, factor: f64) -> Result<Self, ConfigError> {
         let minimum = self.minimum_setbacks()?;
-        for (e, m) in self.edges.iter_mut().zip(minimum) {
-            e.setback = factor * m.max(e.radius);
-            e.run = e.setback;
+        let d = factor
+            * self
+                .edges
+                .iter()
+                .zip(&minimum)
+                .map(|(e, &m)| m.max(e.radius))
+                .fold(0.0, f64::max);
+        for e in &mut self.edges {
+            e.setback = d;
+            e.run = d;
         }
         Ok(self)
     }

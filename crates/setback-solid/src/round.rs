@@ -472,6 +472,18 @@ struct Prep {
     minimum: Vec<f64>,
 }
 
+impl Prep {
+    /// The largest radius and least feasible setback of the vertex's edges.
+    fn vertex_setback(&self) -> f64 {
+        self.config
+            .edges
+            .iter()
+            .zip(&self.minimum)
+            .map(|(e, &m)| e.radius.max(m))
+            .fold(0.0, f64::max)
+    }
+}
+
 /// An edge's setbacks and run.
 struct Settled {
     length: f64,
@@ -682,7 +694,11 @@ impl<'a> Planner<'a> {
                 }
             }
         }
-        let want = [0, 1].map(|i| explicit[i].unwrap_or(factor * radius.max(minimum[i])));
+        // One default setback per vertex end: the factor times the largest
+        // radius and least setback around the vertex. Setbacks that differ
+        // between neighbouring edges make many-sided S-patches fold.
+        let want = [0, 1]
+            .map(|i| explicit[i].unwrap_or(factor * prep_of(ends[i]).vertex_setback().max(radius)));
         let done = |setbacks: [f64; 2], requested: Option<[f64; 2]>| {
             Ok(Settled {
                 length,
