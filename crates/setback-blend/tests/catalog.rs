@@ -97,8 +97,11 @@ fn every_control_point_is_set_by_one_rule_of_the_construction() {
 
 #[test]
 fn exact_json_round_trips_and_checks_independently() {
-    for name in ["suitcase", "threebeam", "lbracket", "pyramid12"] {
-        let b = blend(&catalog::example(name).unwrap());
+    // Every seam of every example: S-patch to edge blends and faces, and the
+    // edge blends' contact lines to both faces (tangent to both planes).
+    for ex in catalog::examples() {
+        let name = ex.name;
+        let b = blend(&ex);
         let doc = b.to_document();
         let text = doc.to_json();
         let back = GeometryDocument::from_json(&text).unwrap();
