@@ -2,7 +2,8 @@
 //! ([`BuildOptions`]), what can be wrong ([`SolidError`]), what was repaired
 //! ([`BuildWarning`]), and the steps in order:
 //!
-//! 1. indices in range, at least 3 corners per polygon, finite coordinates;
+//! 1. indices in range, at least 3 corners per polygon, finite coordinates,
+//!    a size the arithmetic can take ([`MIN_MODEL_SIZE`], [`MAX_COORDINATE`]);
 //! 2. exactly coincident vertices welded (a warning says how many);
 //! 3. each polygon: no zero-length edge, no repeated corner, non-zero area,
 //!    planar, outline not self-intersecting;
@@ -92,6 +93,18 @@ pub enum SolidError {
         vertex: u32,
         /// Its position.
         position: DVec3,
+    },
+    /// The model is too large or too small for double precision: areas,
+    /// volumes and tolerances (up to fourth powers of lengths) would
+    /// overflow or underflow, and every later check would say something
+    /// wrong (a cube of side 1e80 "intersects itself", one of 1e-100 "has
+    /// zero area").
+    #[error("the model is {size:e} across and its coordinates reach {extent:e}: supported are models at least {MIN_MODEL_SIZE:e} across with coordinates up to {MAX_COORDINATE:e}; scale the model")]
+    SizeOutOfRange {
+        /// The bounding box's longest side.
+        size: f64,
+        /// The largest coordinate magnitude.
+        extent: f64,
     },
     /// Two consecutive corners of a polygon coincide (within tolerance).
     #[error("polygon {polygon}: the edge from vertex {a} to vertex {b} has length {length:e}, at most the tolerance")]
@@ -210,6 +223,11 @@ pub enum SolidError {
     },
 }
 
+/// The least model size (bounding box's longest side) [`Solid::from_soup`] accepts.
+pub const MIN_MODEL_SIZE: f64 = 1e-50;
+/// The largest coordinate magnitude [`Solid::from_soup`] accepts.
+pub const MAX_COORDINATE: f64 = 1e50;
+
 /// Something the builder repaired.
 #[derive(Clone, Debug, PartialEq)]
 pub enum BuildWarning {
@@ -281,6 +299,14 @@ impl Solid {
             .flatten()
             .map(|&v| vertices[v as usize]);
         let bounds = BoundingBox::from_points(referenced).ok_or(SolidError::Empty)?;
+        // Sides and magnitudes, not the diagonal: no squares to under- or
+        // overflow. (A model of size 0 is a point: its edges have length
+        // 0, said below.)
+        let size = (bounds.max - bounds.min).max_element();
+        let extent = bounds.min.abs().max(bounds.max.abs()).max_element();
+        if !(size >= MIN_MODEL_SIZE || size == 0.0) || !(extent <= MAX_COORDINATE) {
+            return Err(SolidError::SizeOutOfRange { size, extent });
+        }
         let tol = options.linear_tolerance * bounds.diagonal();
 
         // 2. Exactly coincident vertices become one.
@@ -695,7 +721,10 @@ mod tests {
         for v in &mut huge.vertices {
             *v = (*v - DVec3::splat(0.5)) * 3e307;
         }
-        let _ = build(&huge);
+        assert!(matches!(
+            build(&huge).unwrap_err(),
+            SolidError::SizeOutOfRange { extent, .. } if extent == 0.5 * 3e307
+        ));
         let mut point = cube();
         point.vertices.iter_mut().for_each(|v| *v = DVec3::ONE);
         assert!(matches!(
@@ -708,11 +737,17 @@ mod tests {
             ..tiny.clone()
         };
         assert_eq!(build(&tiny).unwrap().faces().len(), 6);
-        // Squared areas underflow below about 1e-75: an error, not a panic.
+        // Squared areas underflow below about 1e-75: refused by size.
         let tinier = PolygonSoup {
             vertices: tiny.vertices.iter().map(|&v| v * 1e-250).collect(),
             ..tiny
         };
-        assert!(build(&tinier).is_err());
+        let e = build(&tinier).unwrap_err();
+        assert!(matches!(e, SolidError::SizeOutOfRange { .. }), "{e}");
+        assert!(
+            e.to_string()
+                .contains("supported are models at least 1e-50 across"),
+            "{e}"
+        );
     }
 }

@@ -924,6 +924,10 @@ fn describe_config_error(c: &ConfigError, edges: &[u32], faces: &[u32]) -> Strin
             "edge {}: the faces meet at {angle_deg:.3} degrees, too sharp to blend (the least is {minimum_deg} degrees)",
             e(edge)
         ),
+        ConfigError::TooManyEdges(n) => format!(
+            "{n} edges meet here, too many to blend (at most {})",
+            setback_blend::config::MAX_EDGES
+        ),
         other => format!("{other} (star edges {edges:?}, faces {faces:?})"),
     }
 }
