@@ -1,0 +1,87 @@
+//! The table of hostile inputs (`setback-solid/tests/support/hostile_cases.rs`,
+//! also driven through the library by `setback-solid/tests/hostile.rs`)
+//! through `setback round FILE -r R [--setback D] [--params P.json]`: every
+//! refusal exits with its row's status (2 bad input, 3 infeasible) and one
+//! line `setback: error: ...` with the row's fragments (the place), and
+//! writes nothing; every repaired input exits 0 with its warning as a note.
+
+#[path = "../../setback-solid/tests/support/hostile_cases.rs"]
+mod hostile_cases;
+
+use std::process::Command;
+
+#[test]
+fn every_hostile_input_through_setback_round() {
+    let mut failures = Vec::new();
+    for case in hostile_cases::cases() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join(case.file), &case.bytes).unwrap();
+        let mut args: Vec<String> = vec![
+            "round".into(),
+            case.file.into(),
+            format!("--radius={}", case.radius),
+            "-o".into(),
+            "out.json".into(),
+            "-o".into(),
+            "out.stl".into(),
+        ];
+        if let Some(d) = case.setback {
+            args.push(format!("--setback={d}"));
+        }
+        if let Some(p) = case.params {
+            std::fs::write(dir.path().join("params.json"), p).unwrap();
+            args.extend(["--params".into(), "params.json".into()]);
+        }
+        let out = Command::new(env!("CARGO_BIN_EXE_setback"))
+            .args(&args)
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        let code = out.status.code().expect("no signal");
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        let written = dir.path().join("out.json").exists() || dir.path().join("out.stl").exists();
+        let mut wrong = Vec::new();
+        if code != case.exit {
+            wrong.push(format!("exit {code}, not {}", case.exit));
+        }
+        if let Some(flag) = case.flag {
+            // Clap's own usage error, naming the flag.
+            if !stderr.contains(flag) {
+                wrong.push(format!("stderr does not name {flag}"));
+            }
+        } else if case.exit == 0 {
+            // Repaired: each warning is a note; both files written.
+            for s in case.says {
+                if !stdout.contains(s) {
+                    wrong.push(format!("stdout lacks {s:?}"));
+                }
+            }
+            if !written {
+                wrong.push("no output written".into());
+            }
+        } else {
+            let lines: Vec<&str> = stderr.lines().collect();
+            if lines.len() != 1 || !lines[0].starts_with("setback: error: ") {
+                wrong.push("not one `setback: error:` line".into());
+            }
+            for s in case.says {
+                if !stderr.contains(s) {
+                    wrong.push(format!("stderr lacks {s:?}"));
+                }
+            }
+            if written {
+                wrong.push("wrote output although it failed".into());
+            }
+        }
+        if !wrong.is_empty() {
+            failures.push(format!(
+                "{} (setback {}): {}\n    stdout: {stdout:?}\n    stderr: {stderr:?}",
+                case.name,
+                args.join(" "),
+                wrong.join("; ")
+            ));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
