@@ -177,6 +177,14 @@ pub const MAX_EDGES: usize = 64;
 /// `mu = 1e-6`, 7e-9, above the `1e-9` that `setback check` allows).
 pub const MIN_MU: f64 = 1e-3;
 
+/// The least bend of an edge (the angle between its faces' normals, in
+/// radians) that is blended; flatter edges are refused as coplanar faces.
+/// The edge blend's section is then an arc of `radius * bend`, an S-patch
+/// side that short, and the C1 rule extrapolating from it loses about
+/// `1.2e-14 / bend` rad in the seam normals (a unit block, radius 0.05:
+/// 1.2e-10 at this limit, 7e-9 at 1.7e-6; below 1e-6 the patch folds).
+pub const MIN_BEND: f64 = 1e-4;
+
 /// The least opening angle between the faces at an edge, inside the blend.
 pub const MIN_OPENING_DEG: f64 = 10.0;
 
@@ -405,12 +413,13 @@ impl VertexConfig {
             let q_before = t[k].cross(n[before]).normalize();
             let alpha = q_after.dot(q_before).clamp(-1.0, 1.0).acos();
             let opening_deg = alpha.to_degrees();
-            if (PI - alpha).abs() < 1e-9 || n[k].cross(n[before]).length() < 1e-9 {
+            let bend = PI - alpha;
+            if bend.abs() < MIN_BEND || n[k].cross(n[before]).length() < MIN_BEND {
                 return Err(ConfigError::CoplanarFaces {
                     edge: k,
                     before,
                     after: k,
-                    angle_deg: 180.0,
+                    angle_deg: 180.0 - bend.to_degrees(),
                 });
             }
             if opening_deg < MIN_OPENING_DEG {

@@ -6,8 +6,9 @@
 //! Property: `round` with default options and a radius of 0.1 of the
 //! shortest edge either succeeds, and then the mesh is closed, 2-manifold,
 //! consistently oriented, of the input's Euler characteristic and positive
-//! volume, and every seam of the exact document is G1 to 1e-10 rad (gaps
-//! 1e-10 of the model size); or it refuses with an error that names a
+//! volume, and every seam of the exact document is G1 to 1e-10 rad, or to
+//! `ANGLE_FACTOR` times the rounding floor where that is larger (gaps 1e-10
+//! of the model size; see `angle_floor`); or it refuses with an error that names a
 //! vertex, edge or face of the solid. Never a panic, never an invalid
 //! output. Successes and refusals are counted per family (printed with
 //! `--nocapture`); a family that refuses more than half its cases fails.
@@ -164,26 +165,36 @@ enum Family {
     },
 }
 
+/// Seam angles may exceed 1e-10 rad only up to this many times
+/// [`angle_floor`] (600 random solids: at most 24 times).
+const ANGLE_FACTOR: f64 = 100.0;
+
+/// The rounding floor of the seam normals: coordinates of magnitude
+/// `extent` carry `eps * extent`, seen over the blend (`radius`) and
+/// amplified by the flattest edge (an S-patch side of `radius * bend`):
+/// `eps * extent / (radius * min(bend, 1))`. (A unit ridge of 179.99
+/// degrees, radius 0.05: 7.6e-11 rad measured, 1.5 times this floor.)
+fn angle_floor(s: &Solid, radius: f64) -> f64 {
+    let extent = s
+        .vertices()
+        .iter()
+        .map(|p| p.abs().max_element())
+        .fold(0.0, f64::max);
+    let bend = s
+        .edges()
+        .iter()
+        .map(|e| (std::f64::consts::PI - e.dihedral).abs())
+        .fold(1.0, f64::min);
+    f64::EPSILON * extent / (radius * bend)
+}
+
 thread_local! {
-    /// The largest seam angle seen by this thread's family, over the
-    /// floating-point floor `eps * extent / radius`.
+    /// The largest seam angle seen by this thread's family, over
+    /// [`angle_floor`].
     static WORST: Cell<f64> = const { Cell::new(0.0) };
 }
 
 impl Family {
-    /// The seam angle allowed, for blends `ratio` times smaller than the
-    /// largest coordinate. 1e-10 rad, except at the many-sided vertices of
-    /// random hulls, whose near-flat edges (normals a few degrees apart)
-    /// amplify the rounding of the coordinates (`eps * extent`, moved by
-    /// the blend's own size) up to about 1e4 times (80 hulls: median 130,
-    /// 90 % 1700, largest 1.4e4): there 3e4 times that floor, when larger.
-    fn angle_tolerance(&self, ratio: f64) -> f64 {
-        match self {
-            Family::Polytope { .. } => 1e-10f64.max(3e4 * f64::EPSILON * ratio),
-            _ => 1e-10,
-        }
-    }
-
     fn soup(&self) -> PolygonSoup {
         match self {
             Family::Polytope { n, seed } => shapes::random_convex_polytope(*n, *seed),
@@ -290,18 +301,13 @@ fn exercise(family: &Family) -> Result<String, TestCaseError> {
     let model = ExactModel::new(&rounded.to_document())
         .map_err(|e| TestCaseError::fail(format!("invalid exact document: {e}")))?;
     let size = model.size();
-    let extent = solid
-        .vertices()
-        .iter()
-        .map(|p| p.abs().max_element())
-        .fold(0.0, f64::max);
+    let floor = angle_floor(&solid, radius);
     let tol = Tolerances {
         gap: 1e-10,
-        angle: family.angle_tolerance(extent / radius),
+        angle: 1e-10f64.max(ANGLE_FACTOR * floor),
     };
     for c in model.check(16) {
         prop_assert!(c.meets(&tol, size), "{c:?} (tolerance {:e} rad)", tol.angle);
-        let floor = f64::EPSILON * extent / radius;
         WORST.with(|w| w.set(w.get().max(c.max_angle / floor)));
     }
     Ok("rounded".into())
@@ -319,7 +325,7 @@ fn family(name: &str, strategy: impl Strategy<Value = Family>) {
         .copied()
         .unwrap_or(0);
     eprintln!(
-        "{name}: {rounded} of {total} rounded, {limited} with collinear edges; worst seam angle {:.0} x eps * extent / radius",
+        "{name}: {rounded} of {total} rounded, {limited} with collinear edges; worst seam angle {:.0} x the floor",
         WORST.with(Cell::get)
     );
     assert!(
