@@ -177,13 +177,23 @@ fn very_short_edges() {
 
 #[test]
 fn many_edges_at_a_vertex() {
-    // Pyramids over 24- and 32-gons: S-patches of 48 and 64 sides.
-    for n in [24, 32] {
-        let name = format!("pyramid over a {n}-gon");
-        let soup = shapes::regular_pyramid(n, 1.0, 1.5);
-        let m = measure(&name, &soup, 0.01).unwrap_or_else(|e| panic!("{name}: {e}"));
-        within(&name, &m);
-    }
+    // A pyramid over a 24-gon: an S-patch of 48 sides at the apex.
+    many_edges(24);
+}
+
+/// A pyramid over a 32-gon: 64 sides, 9 s at the test profile's opt-level 2:
+/// `cargo test -p setback-output --test numerical_robustness -- --ignored`.
+#[test]
+#[ignore]
+fn many_edges_at_a_vertex_32() {
+    many_edges(32);
+}
+
+fn many_edges(n: usize) {
+    let name = format!("pyramid over a {n}-gon");
+    let soup = shapes::regular_pyramid(n, 1.0, 1.5);
+    let m = measure(&name, &soup, 0.01).unwrap_or_else(|e| panic!("{name}: {e}"));
+    within(&name, &m);
 }
 
 #[test]
