@@ -86,15 +86,32 @@ fn exercise(text: &str) -> Result<String, TestCaseError> {
     };
     match SetbackVertexBlend::new(&config) {
         Ok(blend) => {
-            // Accepted means exact: G1 on every seam, relative gaps tiny.
+            // Accepted means exact: G1 on every seam, up to the rounding of
+            // the coordinates (`eps * extent`, seen over the smallest
+            // radius and the flattest edge; see `setback-output/tests/
+            // numerical_robustness.rs`). A vertex at 1e9 (found here) has
+            // seams good to 2e-6 rad only: 9 times that floor.
             let r = blend.report(8, 4);
-            let size = config.size();
-            prop_assert!(r.max_angle() <= 1e-9, "angle {:e}", r.max_angle());
+            let extent = config.vertex.abs().max_element() + config.size();
+            let radius = config
+                .edges
+                .iter()
+                .map(|e| e.radius)
+                .fold(f64::INFINITY, f64::min);
+            let bend = blend
+                .edge_frames
+                .iter()
+                .map(|f| (std::f64::consts::PI - f.alpha).abs())
+                .fold(1.0, f64::min);
+            let floor = f64::EPSILON * extent / (radius * bend);
+            let angle = 1e-10f64.max(100.0 * floor);
             prop_assert!(
-                r.max_gap() <= 1e-9 * size,
-                "gap {:e} of {size:e}",
-                r.max_gap()
+                r.max_angle() <= angle,
+                "angle {:e} > {angle:e}",
+                r.max_angle()
             );
+            let gap = 1e-12 * config.size() + 16.0 * f64::EPSILON * extent;
+            prop_assert!(r.max_gap() <= gap, "gap {:e} > {gap:e}", r.max_gap());
             prop_assert!(r.consistent(), "normals disagree");
             Ok("blended".into())
         }
@@ -292,4 +309,21 @@ fn tiny_mu_is_refused_naming_the_field() {
         .unwrap();
     let r = SetbackVertexBlend::new(&config).unwrap().report(32, 8);
     assert!(r.max_angle() < 1e-10, "{:e}", r.max_angle());
+}
+
+/// Found by `mutated_specs` at 2000 cases: the star5 vertex moved to
+/// x = 1e9 blends with seams off by 2e-6 rad. Not a construction error but
+/// the rounding of coordinates 1e9 large (1e-7) seen over blends of radius
+/// 1: the same vertex at the origin is good to 1e-15.
+#[test]
+fn a_vertex_far_from_the_origin_keeps_the_rounding_floor() {
+    let config = catalog::example("star5").unwrap().config;
+    let mut spec = VertexSpec::from_config(&config);
+    let near = SetbackVertexBlend::new(&spec.to_config().unwrap()).unwrap();
+    spec.vertex = [1e9, 0.0, 0.0];
+    let far = SetbackVertexBlend::new(&spec.to_config().unwrap()).unwrap();
+    let (near, far) = (near.report(8, 4).max_angle(), far.report(8, 4).max_angle());
+    assert!(near < 1e-13, "{near:e}");
+    let floor = f64::EPSILON * 1e9;
+    assert!(far > floor && far < 100.0 * floor, "{far:e}");
 }
