@@ -85,3 +85,38 @@ fn every_hostile_input_through_setback_round() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// The exact-geometry corpus (`setback-blend/tests/corpus/geometry`, the
+/// crashes the document fuzzer found among them) through `setback check`:
+/// `ok-*` files pass (exit 0), `err-*` files are refused with exit 2 and
+/// one line naming the file.
+#[test]
+fn the_geometry_corpus_through_setback_check() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../setback-blend/tests/corpus/geometry");
+    let mut seen = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        let name = path.file_name().unwrap().to_str().unwrap().to_string();
+        let out = Command::new(env!("CARGO_BIN_EXE_setback"))
+            .arg("check")
+            .arg(&path)
+            .output()
+            .unwrap();
+        let code = out.status.code().expect("no signal");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        if name.starts_with("ok-") {
+            assert_eq!(code, 0, "{name}: {stderr}");
+        } else {
+            assert_eq!(code, 2, "{name}: {stderr}");
+            let lines: Vec<&str> = stderr.lines().collect();
+            assert_eq!(lines.len(), 1, "{name}: {stderr:?}");
+            assert!(
+                lines[0].starts_with("setback: error: ") && lines[0].contains(&name),
+                "{name}: {stderr}"
+            );
+        }
+        seen += 1;
+    }
+    assert!(seen >= 10, "{seen} files");
+}
