@@ -304,7 +304,10 @@ impl Solid {
         // 0, said below.)
         let size = (bounds.max - bounds.min).max_element();
         let extent = bounds.min.abs().max(bounds.max.abs()).max_element();
-        if !(size >= MIN_MODEL_SIZE || size == 0.0) || !(extent <= MAX_COORDINATE) {
+        // Written so that NaN fails too.
+        let size_ok = size >= MIN_MODEL_SIZE || size == 0.0;
+        let extent_ok = extent <= MAX_COORDINATE;
+        if !size_ok || !extent_ok {
             return Err(SolidError::SizeOutOfRange { size, extent });
         }
         let tol = options.linear_tolerance * bounds.diagonal();
