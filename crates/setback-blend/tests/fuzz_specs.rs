@@ -120,7 +120,7 @@ fn exercise(text: &str) -> Result<String, TestCaseError> {
             let me = config.edges.len();
             let (edge, face) = config_place(&c);
             prop_assert!(
-                edge.map_or(true, |k| k < me) && face.map_or(true, |k| k < me),
+                edge.is_none_or(|k| k < me) && face.is_none_or(|k| k < me),
                 "{c}"
             );
             Ok(format!("refused: Config {}", fuzz::variant(&c)))

@@ -224,7 +224,7 @@ fn apply_binary(bytes: &mut Vec<u8>, e: &BinaryEdit) {
             }
         }
         BinaryEdit::Truncate(n) => bytes.truncate(n % (bytes.len() + 1)),
-        BinaryEdit::Append(n) => bytes.extend(std::iter::repeat(0x20).take(n)),
+        BinaryEdit::Append(n) => bytes.extend(std::iter::repeat_n(0x20, n)),
         BinaryEdit::SolidHeader if bytes.len() >= 5 => bytes[..5].copy_from_slice(b"solid"),
         _ => {}
     }
