@@ -89,6 +89,16 @@ pub enum ConfigError {
         /// Which value.
         what: String,
     },
+    /// A coordinate or length outside [`MIN_LENGTH`, `MAX_LENGTH`], where
+    /// the construction's products (fourth powers of lengths in the
+    /// regularity check) overflow or underflow.
+    #[error("{what} is {value:e}: lengths and coordinates from {MIN_LENGTH:e} to {MAX_LENGTH:e} are supported")]
+    OutOfRange {
+        /// Which value.
+        what: String,
+        /// The value.
+        value: f64,
+    },
     /// A zero direction or normal.
     #[error("{what} has zero length")]
     ZeroVector {
@@ -169,6 +179,15 @@ pub enum ConfigError {
 /// edge and `C(m + 2, 3)` control points for `m` sides (64 edges: 128 to 192
 /// sides, about 17 s to build and check at 128).
 pub const MAX_EDGES: usize = 64;
+
+/// The least radius, setback and run of an edge (as for solids, whose
+/// size must be at least `1e-50`).
+pub const MIN_LENGTH: f64 = 1e-50;
+/// The largest coordinate of the vertex and the largest radius, setback,
+/// run and fullness (as for solids, whose coordinates must be at most
+/// `1e50`). Beyond, the construction overflows: a vertex at 1.8e308 failed
+/// with "S-patch construction failed", radii of 1e100 or 1e-100 "would fold".
+pub const MAX_LENGTH: f64 = 1e50;
 
 /// The least mu a user may give (specs, options, parameter files). The
 /// S-patch copies the edge blend's cross-boundary tangent, `mu * setback`
@@ -371,6 +390,26 @@ impl VertexConfig {
                 return Err(ConfigError::BadParameter {
                     edge: k,
                     what: format!("run {} must be positive", e.run),
+                });
+            }
+            // (A setback of 0 or less is too small: `validate` says so.)
+            for (name, v) in [("radius", e.radius), ("setback", e.setback), ("run", e.run)] {
+                if v > 0.0 && !(MIN_LENGTH..=MAX_LENGTH).contains(&v) {
+                    return Err(ConfigError::OutOfRange {
+                        what: format!("edge {k} {name}"),
+                        value: v,
+                    });
+                }
+            }
+        }
+        for (what, v) in [
+            ("the vertex", self.vertex.abs().max_element()),
+            ("fullness", self.fullness.abs()),
+        ] {
+            if v > MAX_LENGTH {
+                return Err(ConfigError::OutOfRange {
+                    what: what.into(),
+                    value: v,
                 });
             }
         }

@@ -104,13 +104,24 @@ fn exercise(text: &str) -> Result<String, TestCaseError> {
                 .map(|f| (std::f64::consts::PI - f.alpha).abs())
                 .fold(1.0, f64::min);
             let floor = f64::EPSILON * extent / (radius * bend);
-            let angle = 1e-10f64.max(100.0 * floor);
+            // A face normal may be off its edges by up to 1e-9 rad (the
+            // NotPlanar tolerance): the seams on that face inherit about 3
+            // times the tilt (found: a normal [6.4e-8, -6e-17, 0], 9.6e-10
+            // off, gave 2.9e-9 rad).
+            let tilt = (0..config.faces.len())
+                .flat_map(|k| {
+                    let n = config.faces[k].normal.normalize();
+                    let next = (k + 1) % config.faces.len();
+                    [k, next].map(|e| n.dot(config.edges[e].direction).asin().abs())
+                })
+                .fold(0.0, f64::max);
+            let angle = 1e-10f64.max(100.0 * floor).max(10.0 * tilt);
             prop_assert!(
                 r.max_angle() <= angle,
                 "angle {:e} > {angle:e}",
                 r.max_angle()
             );
-            let gap = 1e-12 * config.size() + 16.0 * f64::EPSILON * extent;
+            let gap = (1e-12 + 2.0 * tilt) * config.size() + 16.0 * f64::EPSILON * extent;
             prop_assert!(r.max_gap() <= gap, "gap {:e} > {gap:e}", r.max_gap());
             prop_assert!(r.consistent(), "normals disagree");
             Ok("blended".into())
@@ -326,4 +337,45 @@ fn a_vertex_far_from_the_origin_keeps_the_rounding_floor() {
     assert!(near < 1e-13, "{near:e}");
     let floor = f64::EPSILON * 1e9;
     assert!(far > floor && far < 100.0 * floor, "{far:e}");
+}
+
+/// Found by `mutated_specs` at 10000 cases: a vertex at 1.8e308 failed
+/// inside the construction ("S-patch construction failed", the command
+/// line's exit 5 for a bug), and radii of 1e100 or 1e-100 were refused as
+/// "would fold" with NaN Jacobians. Magnitudes outside 1e-50 to 1e50 are
+/// now refused by name; within, the blends are exact.
+#[test]
+fn extreme_magnitudes_are_refused_by_range() {
+    let spec = |vertex: f64, radius: f64| {
+        let t = format!(
+            r#"{{"vertex": [{vertex:e}, 0, 0], "radius": {radius:e}, "edges": [{{"direction": [-1, 0, 0]}}, {{"direction": [0, -1, 0]}}, {{"direction": [0, 0, -1]}}]}}"#
+        );
+        VertexSpec::from_json(&t).unwrap()
+    };
+    for (vertex, radius, message) in [
+        (f64::MAX, 1.0, "the vertex is 1.7976931348623157e308"),
+        (1e60, 1.0, "the vertex is 1e60"),
+        (0.0, 1e-100, "edge 0 radius is 1e-100"),
+        (0.0, 1e100, "edge 0 radius is 1e100"),
+    ] {
+        let e = spec(vertex, radius).to_config().unwrap_err();
+        assert!(
+            matches!(e, SpecError::Config(ConfigError::OutOfRange { .. })),
+            "{e:?}"
+        );
+        assert!(
+            e.to_string().starts_with(message)
+                && e.to_string().ends_with("from 1e-50 to 1e50 are supported"),
+            "{e}"
+        );
+    }
+    for radius in [1e-40, 1e40] {
+        let config = spec(0.0, radius).to_config().unwrap();
+        let r = SetbackVertexBlend::new(&config).unwrap().report(8, 4);
+        assert!(
+            r.max_angle() < 1e-13,
+            "radius {radius:e}: {:e}",
+            r.max_angle()
+        );
+    }
 }

@@ -8,8 +8,8 @@
 //! consistently oriented, of the input's Euler characteristic and positive
 //! volume, and every seam of the exact document is G1 to 1e-10 rad, or to
 //! `ANGLE_FACTOR` times the rounding floor where that is larger (gaps 1e-10
-//! of the model size; see `angle_floor`); or it refuses with an error that names a
-//! vertex, edge or face of the solid. Never a panic, never an invalid
+//! of the model size; see `angle_floor`); or it refuses with an error that
+//! names a vertex, edge or face of the solid. Never a panic, never an invalid
 //! output. Successes and refusals are counted per family (printed with
 //! `--nocapture`); a family that refuses more than half its cases fails.
 //!
@@ -108,9 +108,8 @@ fn critical_fill(cells: &Cells) -> Option<[i32; 3]> {
                 if empty.len() == 2 && opposite(empty[0], empty[1]) {
                     return Some(empty[0]);
                 }
-                // Edge contact: in each of the block's six 2 x 2 faces... it
-                // suffices to look at the three faces through the low corner
-                // and the three through the high one.
+                // Edge contact: one of the block's six 2 x 2 squares (the
+                // four cells around a grid edge) filled on a diagonal only.
                 for axis in 0..3 {
                     for side in 0..2 {
                         let square: Vec<[i32; 3]> = block
