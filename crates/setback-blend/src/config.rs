@@ -92,10 +92,12 @@ pub enum ConfigError {
     /// A coordinate or length outside [`MIN_LENGTH`, `MAX_LENGTH`], where
     /// the construction's products (fourth powers of lengths in the
     /// regularity check) overflow or underflow.
-    #[error("{what} is {value:e}: lengths and coordinates from {MIN_LENGTH:e} to {MAX_LENGTH:e} are supported")]
+    #[error("{}{what} is {value:e}: lengths and coordinates from {MIN_LENGTH:e} to {MAX_LENGTH:e} are supported", edge.map_or(String::new(), |k| format!("edge {k} ")))]
     OutOfRange {
+        /// The edge whose value it is, if any.
+        edge: Option<usize>,
         /// Which value.
-        what: String,
+        what: &'static str,
         /// The value.
         value: f64,
     },
@@ -396,7 +398,8 @@ impl VertexConfig {
             for (name, v) in [("radius", e.radius), ("setback", e.setback), ("run", e.run)] {
                 if v > 0.0 && !(MIN_LENGTH..=MAX_LENGTH).contains(&v) {
                     return Err(ConfigError::OutOfRange {
-                        what: format!("edge {k} {name}"),
+                        edge: Some(k),
+                        what: name,
                         value: v,
                     });
                 }
@@ -408,7 +411,8 @@ impl VertexConfig {
         ] {
             if v > MAX_LENGTH {
                 return Err(ConfigError::OutOfRange {
-                    what: what.into(),
+                    edge: None,
+                    what,
                     value: v,
                 });
             }

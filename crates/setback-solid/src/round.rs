@@ -924,6 +924,16 @@ fn describe_config_error(c: &ConfigError, edges: &[u32], faces: &[u32]) -> Strin
             "edge {}: the faces meet at {angle_deg:.3} degrees, too sharp to blend (the least is {minimum_deg} degrees)",
             e(edge)
         ),
+        ConfigError::OutOfRange {
+            edge: Some(k),
+            what,
+            value,
+        } => format!(
+            "edge {} {what} is {value:e}: lengths and coordinates from {:e} to {:e} are supported",
+            e(k),
+            setback_blend::config::MIN_LENGTH,
+            setback_blend::config::MAX_LENGTH
+        ),
         ConfigError::TooManyEdges(n) => format!(
             "{n} edges meet here, too many to blend (at most {})",
             setback_blend::config::MAX_EDGES

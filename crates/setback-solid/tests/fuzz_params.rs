@@ -213,7 +213,10 @@ fn corpus() {
             "err-huge-setback.json",
             "setback 1000000000 at vertex 0 does not fit",
         ),
-        ("err-huge-radius.json", "is too large"),
+        (
+            "err-huge-radius.json",
+            "edge 0 radius is 1e300: lengths and coordinates from 1e-50 to 1e50",
+        ),
     ];
     let solid = bracket();
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/corpus/params");
