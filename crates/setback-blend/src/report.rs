@@ -131,7 +131,7 @@ impl SetbackVertexBlend {
         }
     }
 
-    fn seam_report(&self, s: usize, samples: usize) -> SeamReport {
+    pub(crate) fn seam_report(&self, s: usize, samples: usize) -> SeamReport {
         let domain = self.patch.domain();
         let mut rep = SeamReport {
             side: s,

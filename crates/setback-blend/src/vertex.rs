@@ -103,7 +103,8 @@ pub enum BlendError {
         min_denominator: f64,
         /// Smallest relative Jacobian.
         min_jacobian: f64,
-        /// Jacobian flips between neighbouring samples.
+        /// Jacobian flips between neighbouring samples, plus the sides
+        /// along which the normal turns against the neighbour's.
         flips: usize,
     },
 }
@@ -190,16 +191,23 @@ impl SetbackVertexBlend {
     }
 
     /// Refuses a patch with a pole or a fold: the denominator and the
-    /// Jacobian on 8 rings of samples (batched exact first derivatives).
+    /// Jacobian on 8 rings of samples (batched exact first derivatives),
+    /// and the normal along every side, which must face the way its face's
+    /// or edge blend's does (a patch can fold over at a side between the
+    /// ring samples: found on a random convex polytope, G1 to 1e-13 rad but
+    /// turned over along a face side).
     fn check_regular(&self) -> Result<(), BlendError> {
         let r = self.regularity_first_order(8);
-        if r.is_regular() {
+        let turned = (0..self.plan.len())
+            .filter(|&s| !self.seam_report(s, 16).consistent)
+            .count();
+        if r.is_regular() && turned == 0 {
             Ok(())
         } else {
             Err(BlendError::NotRegular {
                 min_denominator: r.min_denominator,
                 min_jacobian: r.min_jacobian,
-                flips: r.flips,
+                flips: r.flips + turned,
             })
         }
     }
