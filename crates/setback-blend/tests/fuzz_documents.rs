@@ -119,7 +119,7 @@ fn mutated_documents() {
     let n = docs.len();
     let tally = fuzz::fuzz(
         "mutated_documents",
-        200,
+        1000,
         (0..n, prop::collection::vec(edit(), 1..5)),
         |(d, edits)| {
             let mut doc = docs[d].clone();
@@ -141,7 +141,7 @@ fn damaged_document_text() {
     let n = docs.len();
     fuzz::fuzz(
         "damaged_document_text",
-        100,
+        500,
         (0..n, prop::collection::vec(text_edit(), 1..4)),
         |(d, edits)| {
             let mut t = docs[d].clone();
@@ -168,7 +168,7 @@ fn control_point_order_does_not_matter() {
         .len();
     fuzz::fuzz(
         "control_point_order",
-        24,
+        100,
         Just((0..count).collect::<Vec<usize>>()).prop_shuffle(),
         |order| {
             let mut d = doc.clone();

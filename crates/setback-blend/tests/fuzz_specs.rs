@@ -166,7 +166,7 @@ fn mutated_specs() {
     let n = specs.len();
     let tally = fuzz::fuzz(
         "mutated_specs",
-        150,
+        1000,
         (0..n, prop::collection::vec(edit(), 1..4)),
         |(s, edits)| {
             let mut spec = specs[s].clone();
@@ -187,7 +187,7 @@ fn damaged_spec_text() {
     let n = specs.len();
     fuzz::fuzz(
         "damaged_spec_text",
-        100,
+        500,
         (0..n, prop::collection::vec(text_edit(), 1..3)),
         |(s, edits)| {
             let mut t = specs[s].clone();
@@ -261,7 +261,7 @@ fn random_spec() -> impl Strategy<Value = Value> {
 
 #[test]
 fn random_specs() {
-    let tally = fuzz::fuzz("random_specs", 150, random_spec(), |spec| {
+    let tally = fuzz::fuzz("random_specs", 500, random_spec(), |spec| {
         exercise(&text(&spec))
     });
     assert!(tally.contains_key("blended"), "{tally:?}");

@@ -58,7 +58,7 @@ fn mutated_documents_mesh_and_render() {
     let n = docs.len();
     let tally = fuzz::fuzz(
         "mesh_document",
-        150,
+        1000,
         (0..n, prop::collection::vec(edit(), 0..4)),
         |(d, edits)| {
             let mut doc = docs[d].clone();

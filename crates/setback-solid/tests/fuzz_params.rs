@@ -150,7 +150,7 @@ fn mutated_params_on_a_bracket() {
     let n = files.len();
     let tally = fuzz::fuzz(
         "mutated_params",
-        120,
+        500,
         (0..n, prop::collection::vec(edit(), 1..4)),
         |(i, edits)| {
             let mut f = files[i].clone();
@@ -172,7 +172,7 @@ fn damaged_params_text() {
     let n = files.len();
     fuzz::fuzz(
         "damaged_params_text",
-        60,
+        200,
         (0..n, prop::collection::vec(text_edit(), 1..3)),
         |(i, edits)| {
             let mut t = files[i].clone();

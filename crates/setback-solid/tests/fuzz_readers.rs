@@ -302,7 +302,7 @@ fn text_files_with_format_aware_edits() {
     let n = files.len();
     let tally = fuzz::fuzz(
         "text_files_with_format_aware_edits",
-        150,
+        2000,
         (0..n, prop::collection::vec(text_edit(), 1..4)),
         |(i, edits)| {
             let (format, mut text) = files[i].clone();
@@ -331,7 +331,7 @@ fn binary_stl_with_lying_headers() {
     let n = files.len();
     let tally = fuzz::fuzz(
         "binary_stl_with_lying_headers",
-        150,
+        2000,
         (0..n, prop::collection::vec(binary_edit(), 1..4)),
         |(i, edits)| {
             let mut bytes = files[i].clone();
