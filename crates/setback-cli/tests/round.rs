@@ -482,3 +482,37 @@ fn infeasible_geometry_is_exit_3() {
         &["edge 0", "setback 0.95 at vertex 0 does not fit", "largest"],
     );
 }
+
+#[test]
+fn render_draws_the_faces_of_a_rounded_solid() {
+    // `round` writes face boundaries as line and S-patch-side pieces.
+    let dir = tmp();
+    ok(
+        dir.path(),
+        &[
+            "round",
+            "lbracket",
+            "--radius",
+            "0.1",
+            "-o",
+            "l.json",
+            "--no-check",
+        ],
+    );
+    ok(
+        dir.path(),
+        &["render", "l.json", "-o", "l.png", "--size", "160x120"],
+    );
+    let doc =
+        GeometryDocument::from_json(&std::fs::read_to_string(dir.path().join("l.json")).unwrap())
+            .unwrap();
+    let model = ExactModel::new(&doc).unwrap();
+    let mesh = setback_output::mesh_document(&doc, &model, 4).unwrap();
+    let faces = mesh
+        .triangle_kinds()
+        .iter()
+        .filter(|k| **k == setback_output::PatchKind::Face)
+        .count();
+    assert!(faces > 0, "the planes were drawn");
+    assert!(dir.path().join("l.png").exists());
+}

@@ -59,6 +59,17 @@ pub fn mesh_exact(model: &ExactModel, segments: usize) -> Mesh {
 
 /// Meshes the planes of `doc` that carry a `"boundary"` (see the module docs).
 pub fn mesh_plane_boundaries(doc: &GeometryDocument) -> Result<Mesh, BoundaryError> {
+    plane_boundaries(doc, None, 8)
+}
+
+/// As [`mesh_plane_boundaries`], also reading boundaries given as pieces
+/// (`{"line": [p, q]}` and `{"patch": id, "side": s, "reversed": b}`, as
+/// `setback round` writes them), whose S-patch sides are sampled from `model`.
+fn plane_boundaries(
+    doc: &GeometryDocument,
+    model: Option<&ExactModel>,
+    segments: usize,
+) -> Result<Mesh, BoundaryError> {
     let mut mesh = Mesh::default();
     for rec in &doc.patches {
         let PatchGeometry::Plane {
@@ -78,7 +89,13 @@ pub fn mesh_plane_boundaries(doc: &GeometryDocument) -> Result<Mesh, BoundaryErr
         if !normal.is_finite() || !origin.is_finite() {
             return Err(err("belongs to a plane without a finite normal".into()));
         }
-        let loops = boundary_loops(boundary).map_err(err)?;
+        let loops = match (boundary_loops(boundary), model) {
+            (Ok(loops), _) => loops,
+            (Err(e), None) => return Err(err(e)),
+            (Err(e), Some(model)) => {
+                piece_loops(boundary, model, segments).map_err(|p| err(format!("{e}, or {p}")))?
+            }
+        };
         let mut piece = Mesh::default();
         let mut ids = Vec::with_capacity(loops.len());
         for lp in &loops {
@@ -116,7 +133,7 @@ pub fn mesh_document(
     segments: usize,
 ) -> Result<Mesh, BoundaryError> {
     let mut mesh = mesh_exact(model, segments);
-    mesh.append(&mesh_plane_boundaries(doc)?);
+    mesh.append(&plane_boundaries(doc, Some(model), segments)?);
     Ok(mesh)
 }
 
@@ -220,6 +237,70 @@ fn append_group(mesh: &mut Mesh, mut piece: Mesh, name: &str, kind: PatchKind) {
 }
 
 /// The loops of a `"boundary"` value: one loop of points or a list of loops.
+/// One piece of a boundary loop given by pieces.
+#[derive(serde::Deserialize)]
+#[serde(untagged)]
+enum Piece {
+    /// A straight segment from its first point.
+    Line { line: [[f64; 3]; 2] },
+    /// A side of an S-patch (1-based), walked from `t = 1` to `t = 0` if reversed.
+    Side {
+        patch: String,
+        side: usize,
+        #[serde(default)]
+        reversed: bool,
+    },
+}
+
+/// Loops given as lists of pieces, with S-patch sides sampled from `model`.
+fn piece_loops(
+    value: &serde_json::Value,
+    model: &ExactModel,
+    segments: usize,
+) -> Result<Vec<Vec<DVec3>>, String> {
+    let loops: Vec<Vec<Piece>> = serde_json::from_value(value.clone()).map_err(|_| {
+        "a list of loops of {\"line\": [p, q]} or {\"patch\", \"side\", \"reversed\"} pieces"
+            .to_string()
+    })?;
+    let segments = segments.max(1);
+    loops
+        .into_iter()
+        .map(|pieces| {
+            let mut points: Vec<DVec3> = Vec::new();
+            for piece in pieces {
+                match piece {
+                    Piece::Line { line } => points.push(DVec3::from_array(line[0])),
+                    Piece::Side {
+                        patch,
+                        side,
+                        reversed,
+                    } => {
+                        let Some(ExactPatch::SPatch(p)) = model.patch(&patch) else {
+                            return Err(format!("piece names {patch:?}, which is not an S-patch"));
+                        };
+                        if side == 0 || side > p.sides() {
+                            return Err(format!(
+                                "piece names side {side} of {patch:?}, which has {}",
+                                p.sides()
+                            ));
+                        }
+                        let curve = p.boundary_curve(side - 1);
+                        for j in 0..segments {
+                            let t = j as f64 / segments as f64;
+                            points.push(curve.point(if reversed { 1.0 - t } else { t }));
+                        }
+                    }
+                }
+            }
+            points.dedup();
+            if points.len() < 3 {
+                return Err("a loop has fewer than 3 points".into());
+            }
+            Ok(points)
+        })
+        .collect()
+}
+
 fn boundary_loops(value: &serde_json::Value) -> Result<Vec<Vec<DVec3>>, String> {
     type Points = Vec<[f64; 3]>;
     let loops: Vec<Points> = if let Ok(one) = serde_json::from_value::<Points>(value.clone()) {
