@@ -15,7 +15,9 @@ use crate::domain::DomainPolygon;
 use crate::fast::{self, TermLayout};
 use crate::jet::{Dual2, Jet2, Scalar};
 use crate::multi_index::{multinomial, MultiIndexSet};
-use crate::surface::{Surface, SurfaceJet, SurfaceJet2};
+use crate::surface::{
+    jet2_from_homogeneous, jet_from_homogeneous, Surface, SurfaceJet, SurfaceJet2,
+};
 use glam::{DVec2, DVec3, DVec4};
 use smallvec::SmallVec;
 
@@ -300,14 +302,7 @@ impl RationalSPatch {
 
     /// Point and exact partials in the domain coordinates `x`, `y`.
     pub fn jet(&self, p: DVec2) -> SurfaceJet {
-        let h = self.homogeneous(Dual2::var_x(p.x), Dual2::var_y(p.y));
-        let w = h[3];
-        let q = [h[0] / w, h[1] / w, h[2] / w];
-        SurfaceJet {
-            point: DVec3::new(q[0].v, q[1].v, q[2].v),
-            du: DVec3::new(q[0].x, q[1].x, q[2].x),
-            dv: DVec3::new(q[0].y, q[1].y, q[2].y),
-        }
+        jet_from_homogeneous(self.homogeneous(Dual2::var_x(p.x), Dual2::var_y(p.y)))
     }
 
     /// Points and exact first partials at many domain points:
@@ -334,20 +329,7 @@ impl RationalSPatch {
 
     /// Point with exact first and second partials.
     pub fn jet2(&self, p: DVec2) -> SurfaceJet2 {
-        let h = self.homogeneous(Jet2::var_x(p.x), Jet2::var_y(p.y));
-        let w = h[3];
-        let q = [h[0] / w, h[1] / w, h[2] / w];
-        let v = |f: fn(&Jet2) -> f64| DVec3::new(f(&q[0]), f(&q[1]), f(&q[2]));
-        SurfaceJet2 {
-            first: SurfaceJet {
-                point: v(|j| j.v),
-                du: v(|j| j.x),
-                dv: v(|j| j.y),
-            },
-            duu: v(|j| j.xx),
-            duv: v(|j| j.xy),
-            dvv: v(|j| j.yy),
-        }
+        jet2_from_homogeneous(self.homogeneous(Jet2::var_x(p.x), Jet2::var_y(p.y)))
     }
 
     /// Boundary `k` (0-based: from corner k to k+1) as a rational Bezier
