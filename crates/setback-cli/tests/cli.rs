@@ -4,43 +4,9 @@
 
 use setback_blend::{catalog, ExactModel, GeometryDocument, Tolerances};
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
-/// What a run left: exit status and both streams.
-struct Run {
-    code: i32,
-    stdout: String,
-    stderr: String,
-}
-
-fn setback_in(dir: &Path, args: &[&str]) -> Run {
-    let out = Command::new(env!("CARGO_BIN_EXE_setback"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("the binary runs");
-    Run {
-        code: out.status.code().expect("no signal"),
-        stdout: String::from_utf8(out.stdout).expect("UTF-8 stdout"),
-        stderr: String::from_utf8(out.stderr).expect("UTF-8 stderr"),
-    }
-}
-
-fn tmp() -> tempfile::TempDir {
-    tempfile::tempdir().expect("a temporary folder")
-}
-
-/// Runs and expects success.
-fn ok(dir: &Path, args: &[&str]) -> Run {
-    let r = setback_in(dir, args);
-    assert_eq!(
-        r.code, 0,
-        "setback {args:?}\nstdout: {}\nstderr: {}",
-        r.stdout, r.stderr
-    );
-    assert!(r.stderr.is_empty(), "{}", r.stderr);
-    r
-}
+mod common;
+use common::{ok, setback_in, tmp, Run};
 
 /// Runs and expects exit `code` with one error line containing every `needle`.
 fn fails(dir: &Path, args: &[&str], code: i32, needles: &[&str]) -> Run {
