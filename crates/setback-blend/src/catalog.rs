@@ -34,6 +34,25 @@ fn vertex(directions: &[DVec3], reflex: &[usize]) -> VertexConfig {
         .expect("catalog vertices are valid")
 }
 
+/// A vertex from directions and outward face normals given outright (for
+/// flat face corners, where `t_k x t_{k+1}` is zero).
+fn vertex_with_normals(directions: &[DVec3], normals: &[DVec3]) -> VertexConfig {
+    VertexConfig::uniform(DVec3::ZERO, directions, normals, 1.0, 1.0, 1.0 / 3.0)
+        .with_setback_factor(SETBACK_FACTOR)
+        .expect("catalog vertices are valid")
+}
+
+/// The inner corner of a unit cube standing on an L of three unit cubes,
+/// flush with the L's inner corner: the post's vertical edge (convex) runs
+/// straight on down as a concave edge, and an edge of the top face runs on
+/// from concave to convex. Faces 0 and 2 have flat (180 degree) corners.
+pub fn straight_through() -> VertexConfig {
+    vertex_with_normals(
+        &[DVec3::Z, -DVec3::Z, DVec3::Y, -DVec3::Y],
+        &[DVec3::Y, DVec3::X, DVec3::Z, -DVec3::X],
+    )
+}
+
 /// The apex of a pyramid over `base` (counter-clockwise, around the origin) at height 1.
 pub fn pyramid_apex(base: &[DVec2]) -> VertexConfig {
     let dirs: Vec<DVec3> = base.iter().map(|p| DVec3::new(p.x, p.y, -1.0)).collect();
@@ -126,6 +145,16 @@ pub fn examples() -> Vec<Example> {
         }
         c
     };
+    let straight = straight_through();
+    let straight_unequal = {
+        // Unequal radii across each flat corner: its two contact lines are
+        // parallel but apart, and the spring curve steps between them.
+        let mut c = straight.clone();
+        for (e, r) in c.edges.iter_mut().zip([1.0, 0.5, 0.7, 1.0]) {
+            e.radius = r;
+        }
+        c
+    };
     let ex = |name, summary, config, expect_regular| Example {
         name,
         summary,
@@ -197,6 +226,18 @@ pub fn examples() -> Vec<Example> {
             "threebeam",
             "three orthogonal bars: 3 convex + 3 concave edges (Fig. 1h)",
             threebeam,
+            true,
+        ),
+        ex(
+            "straight4",
+            "4 edges in two straight lines: a post on an L-shaped base, two flat face corners",
+            straight,
+            true,
+        ),
+        ex(
+            "straight4-unequal",
+            "study: the straight-through vertex with radii 1, 0.5, 0.7, 1",
+            straight_unequal,
             true,
         ),
         ex(

@@ -107,7 +107,7 @@ pub enum ConfigError {
         /// Which vector.
         what: String,
     },
-    /// Two edges in the same direction, or opposite edges of one face.
+    /// Two edges in the same direction.
     #[error("edges {a} and {b} are parallel")]
     ParallelEdges {
         /// First edge.
@@ -229,14 +229,24 @@ pub struct EdgeFrame {
 /// Derived geometry of one face at the vertex.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FaceFrame {
-    /// Corner angle at the vertex in (0, 2 pi).
+    /// Corner angle at the vertex in (0, 2 pi); exactly pi for a flat
+    /// corner (its two edges run on in one line through the vertex).
     pub angle: f64,
-    /// Where the contact lines of its two edges cross.
-    pub crossing: DVec3,
-    /// Distance along edge `k` (before the face) to the foot of the crossing.
+    /// Where the contact lines of its two edges cross; `None` for a flat
+    /// corner, whose contact lines are parallel.
+    pub crossing: Option<DVec3>,
+    /// Distance along edge `k` (before the face) to the foot of the
+    /// crossing (0 for a flat corner: no crossing to clear).
     pub along_before: f64,
     /// Distance along edge `k+1` (after the face) to the foot of the crossing.
     pub along_after: f64,
+}
+
+impl FaceFrame {
+    /// Whether the corner is flat: its edges run on in one line.
+    pub fn is_flat(&self) -> bool {
+        self.crossing.is_none()
+    }
 }
 
 impl VertexConfig {
@@ -429,10 +439,10 @@ impl VertexConfig {
         let n: Vec<DVec3> = self.faces.iter().map(|f| f.normal.normalize()).collect();
         for a in 0..me {
             for b in a + 1..me {
-                // Opposite edges are fine (the three-beam corner has three
-                // pairs) unless they bound one face, whose corner is then flat.
-                let adjacent = b == a + 1 || (a == 0 && b == me - 1);
-                if t[a].cross(t[b]).length() < 1e-9 && (t[a].dot(t[b]) > 0.0 || adjacent) {
+                // Opposite edges are fine: the three-beam corner has three
+                // pairs, and an edge running straight on through the vertex
+                // (a step meeting a wall) leaves a face with a flat corner.
+                if t[a].cross(t[b]).length() < 1e-9 && t[a].dot(t[b]) > 0.0 {
                     return Err(ConfigError::ParallelEdges { a, b });
                 }
             }
@@ -486,6 +496,16 @@ impl VertexConfig {
         for k in 0..me {
             let next = (k + 1) % me;
             let (ta, tb) = (t[k], t[next]);
+            if ta.cross(tb).length() < 1e-9 {
+                // Antiparallel (parallel ones were refused): a flat corner.
+                faces.push(FaceFrame {
+                    angle: PI,
+                    crossing: None,
+                    along_before: 0.0,
+                    along_after: 0.0,
+                });
+                continue;
+            }
             let mut angle = ta.cross(tb).dot(n[k]).atan2(ta.dot(tb));
             if angle <= 0.0 {
                 angle += TAU;
@@ -502,7 +522,7 @@ impl VertexConfig {
             let u = (a11 * b2 - a12 * b1) / det;
             faces.push(FaceFrame {
                 angle,
-                crossing: self.vertex + ta * s + qa * ca,
+                crossing: Some(self.vertex + ta * s + qa * ca),
                 along_before: s,
                 along_after: u,
             });

@@ -43,7 +43,11 @@ pub struct Regularity {
     pub min_jacobian: f64,
     /// Neighbouring samples whose Jacobians point apart (a fold).
     pub flips: usize,
-    /// Samples whose normal points into the solid's side (against the faces).
+    /// Samples whose normal points against the faces: its dot product with
+    /// their normals' sum is negative. Counted only where every face normal
+    /// is strictly on that sum's side (at a vertex whose faces face every
+    /// way, like a saddle's or one with flat face corners, the sum says
+    /// nothing; there the fold and seam checks cover the orientation).
     pub inward: usize,
 }
 
@@ -200,6 +204,12 @@ impl SetbackVertexBlend {
         let radius = self.config.edges.iter().map(|e| e.radius).sum::<f64>()
             / self.config.edges.len() as f64;
         let nbar = self.config.faces.iter().map(|f| f.normal).sum::<DVec3>();
+        let meaningful = nbar.length() > 1e-9
+            && self
+                .config
+                .faces
+                .iter()
+                .all(|f| f.normal.dot(nbar) > 1e-9 * nbar.length());
         let samples = self.ring_samples(rings);
         let (mut kmin, mut kmax, mut hmin, mut hmax) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
         let mut inward = 0;
@@ -212,7 +222,7 @@ impl SetbackVertexBlend {
                         dens.push(self.patch.denominator(p));
                         let j2 = self.patch.jet2(p);
                         let c = j2.first.cross();
-                        if c.dot(nbar) < 0.0 && nbar.length() > 1e-9 {
+                        if meaningful && c.dot(nbar) < 0.0 {
                             inward += 1;
                         }
                         let (k, h) = j2.curvatures();

@@ -145,7 +145,8 @@ impl SetbackVertexBlend {
         let (edge_frames, face_frames) = config.validate()?;
         let me = config.faces.len();
         for (k, f) in config.faces.iter().enumerate() {
-            if f.sides == FaceSides::Two && face_frames[k].angle < PI {
+            if f.sides == FaceSides::Two && (face_frames[k].angle < PI || face_frames[k].is_flat())
+            {
                 return Err(BlendError::TwoSidesOnConvexFace {
                     face: k,
                     angle_deg: face_frames[k].angle.to_degrees(),
@@ -221,7 +222,8 @@ impl SetbackVertexBlend {
     /// of the face beside the edge blends: inside the face's corner, out of
     /// both edge blends' strips beyond the setbacks, and for a convex corner
     /// beyond both contact lines (inside the triangle of the setback points
-    /// and the crossing). `true` for two-sided faces.
+    /// and the crossing), for a flat corner beyond the nearer of its two
+    /// parallel contact lines. `true` for two-sided faces.
     pub fn spring_curve_inside(&self, k: usize) -> bool {
         let Some(s) = self.plan.sides.iter().position(|&s| {
             s == Side::Face {
@@ -241,6 +243,7 @@ impl SetbackVertexBlend {
         );
         let normal = self.config.faces[k].normal.normalize();
         let corner = self.face_frames[k].angle;
+        let flat = self.face_frames[k].is_flat();
         let tol = 1e-9 * self.config.size();
         let curve = self.patch.boundary_curve(s);
         (1..64).all(|j| {
@@ -253,8 +256,12 @@ impl SetbackVertexBlend {
             let (ha, hb) = (p.dot(a.q_after) - a.contact, p.dot(b.q_before) - b.contact);
             let in_strip_a = p.dot(a.t) > da + tol && ha < -tol;
             let in_strip_b = p.dot(b.t) > db + tol && hb < -tol;
-            let beyond_both = ha >= -tol && hb >= -tol;
-            in_corner && !in_strip_a && !in_strip_b && (corner > PI || beyond_both)
+            let beyond = if flat {
+                ha.max(hb) >= -tol
+            } else {
+                ha >= -tol && hb >= -tol
+            };
+            in_corner && !in_strip_a && !in_strip_b && (corner > PI || beyond)
         })
     }
 }
@@ -348,7 +355,12 @@ fn build(
             Side::Face {
                 face,
                 part: FacePart::FromCrossing,
-            } => homogeneous(face_frames[face].crossing, 1.0),
+            } => homogeneous(
+                face_frames[face]
+                    .crossing
+                    .expect("two-sided faces are reflex, so their contact lines cross"),
+                1.0,
+            ),
         };
         b.set(rank(&[(c, 3)]), corner, Rule::Corner);
     }

@@ -1,6 +1,7 @@
 //! Property tests over random vertex configurations: convex and mixed
 //! pyramid apexes with 3 to 24 edges, concave corners and saddles, random
-//! radii per edge, a random setback per vertex and random runs and mu.
+//! radii per edge, a random setback per vertex and random runs and mu;
+//! vertices where an edge runs straight on through (a flat face corner).
 //! Every blend that is built is G1 along every seam to 1e-10 rad, its gaps
 //! are within 1e-12 of the vertex's size, its normals agree, and it is
 //! regular over the whole domain. Refusing is allowed only as a clear
@@ -68,7 +69,7 @@ fn check(c: &VertexConfig) -> Result<(), TestCaseError> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 32, max_global_rejects: 100_000, ..ProptestConfig::default() })]
 
     #[test]
     fn convex_apexes(n in 3usize..=24, jitter in prop::collection::vec(-1.0f64..1.0, 24),
@@ -113,5 +114,39 @@ proptest! {
         let c = finish(c, &radii, factor, &[1.0], 1.0 / 3.0);
         prop_assume!(c.is_some());
         check(&c.unwrap())?;
+    }
+
+    #[test]
+    fn straight_through_edges(gaps in prop::collection::vec(0.3f64..1.0, 2..6),
+                              lift in prop::collection::vec(-0.8f64..0.8, 7),
+                              radii in prop::collection::vec(0.3f64..1.5, 1..5),
+                              factor in 1.2f64..3.0, runs in prop::collection::vec(0.5f64..2.0, 1..4),
+                              mu in 0.2f64..0.5) {
+        // Edges +z and -z in one line with the half-plane x > 0 of y = 0
+        // between them (a face with a flat corner), then a fan of edges
+        // around the other side at random azimuths and heights.
+        let total: f64 = gaps.iter().sum();
+        // Each face of the fan turns less than half a turn (else it would
+        // sweep through the flat face).
+        prop_assume!(gaps.iter().all(|g| g / total < 0.45));
+        let mut azimuth = 0.0;
+        let mut dirs = vec![DVec3::Z, -DVec3::Z];
+        for (k, g) in gaps[..gaps.len() - 1].iter().enumerate() {
+            azimuth += g / total * std::f64::consts::TAU;
+            let p = DVec2::from_angle(azimuth);
+            dirs.push(DVec3::new(p.x, p.y, lift[k]).normalize());
+        }
+        let mut normals = VertexConfig::normals_from_directions(&dirs, &[]);
+        normals[0] = DVec3::Y;
+        let c = VertexConfig::uniform(DVec3::ZERO, &dirs, &normals, 1.0, 1.0, 1.0 / 3.0);
+        // Real edges: bent by more than 10 degrees, open by more than 20
+        // (near-flat edges are another test's business).
+        let Ok((edges, _)) = c.frames() else { return Err(TestCaseError::reject("invalid")) };
+        prop_assume!(edges.iter().all(|e| (0.35..2.8).contains(&e.alpha)));
+        let c = finish(c, &radii, factor, &runs, mu);
+        prop_assume!(c.is_some());
+        let c = c.unwrap();
+        prop_assert!(c.frames().unwrap().1[0].is_flat());
+        check(&c)?;
     }
 }

@@ -38,7 +38,11 @@ fn spring_gap(b: &SetbackVertexBlend, face: usize) -> f64 {
             }
         })
         .unwrap();
-    (b.patch.boundary_curve(s).point(0.5) - b.face_frames[face].crossing).length()
+    (b.patch.boundary_curve(s).point(0.5)
+        - b.face_frames[face]
+            .crossing
+            .expect("the suitcase's faces cross"))
+    .length()
 }
 
 #[test]

@@ -236,25 +236,18 @@ fn names_a_place(message: &str, s: &Solid) -> bool {
     named > 0
 }
 
-/// Whether `e` is the method's known limit: a vertex where an edge runs
-/// straight on through it (two opposite edges, the faces between them at
-/// 180 degrees: a convex edge continuing as a concave one, as where a step
-/// meets a wall). One S-patch per vertex cannot blend that star; the
-/// configuration says "edges a and b are parallel".
-fn collinear_edges_at(e: &RoundError, s: &Solid) -> bool {
-    let RoundError::Vertex {
-        vertex, message, ..
-    } = e
-    else {
-        return false;
-    };
-    let star = s.vertex_star(*vertex);
-    let straight = star.edges.iter().enumerate().any(|(i, a)| {
-        star.edges[i + 1..]
-            .iter()
-            .any(|b| a.direction.dot(b.direction) < -1.0 + 1e-12)
-    });
-    straight && message.contains("are parallel")
+/// Whether some vertex of `s` has two opposite edges: an edge running
+/// straight on through it (a convex edge continuing as a concave one, as
+/// where a step meets a wall), so that a face has a flat corner there.
+fn has_straight_through(s: &Solid) -> bool {
+    (0..s.vertices().len() as u32).any(|v| {
+        let star = s.vertex_star(v);
+        star.edges.iter().enumerate().any(|(i, a)| {
+            star.edges[i + 1..]
+                .iter()
+                .any(|b| a.direction.dot(b.direction) < -1.0 + 1e-12)
+        })
+    })
 }
 
 /// Builds, rounds, meshes and checks one solid; the outcome's label.
@@ -270,9 +263,6 @@ fn exercise(family: &Family) -> Result<String, TestCaseError> {
         Ok(r) => r,
         Err(e) => {
             let message = e.to_string();
-            if collinear_edges_at(&e, &solid) {
-                return Ok("refused: collinear edges at a vertex (unsupported)".into());
-            }
             prop_assert!(
                 !matches!(e, RoundError::Options(_) | RoundError::Params(_)),
                 "{message}"
@@ -309,33 +299,35 @@ fn exercise(family: &Family) -> Result<String, TestCaseError> {
         prop_assert!(c.meets(&tol, size), "{c:?} (tolerance {:e} rad)", tol.angle);
         WORST.with(|w| w.set(w.get().max(c.max_angle / floor)));
     }
-    Ok("rounded".into())
+    Ok(if has_straight_through(&solid) {
+        "rounded, with a straight-through edge".into()
+    } else {
+        "rounded".into()
+    })
 }
 
-/// Runs a family and fails if it refuses more than half of its cases
-/// (not counting the known limit of `collinear_edges_at`, counted apart).
-fn family(name: &str, strategy: impl Strategy<Value = Family>) {
+/// Runs a family and fails if it refuses more than half of its cases;
+/// `(rounded, rounded with a straight-through edge, total)`.
+fn family(name: &str, strategy: impl Strategy<Value = Family>) -> (usize, usize, usize) {
     WORST.with(|w| w.set(0.0));
     let tally: BTreeMap<String, usize> = fuzz::fuzz(name, 24, strategy, |f| exercise(&f));
     let total: usize = tally.values().sum();
-    let rounded = tally.get("rounded").copied().unwrap_or(0);
-    let limited = tally
-        .get("refused: collinear edges at a vertex (unsupported)")
+    let straight = tally
+        .get("rounded, with a straight-through edge")
         .copied()
         .unwrap_or(0);
+    let rounded = tally.get("rounded").copied().unwrap_or(0) + straight;
     eprintln!(
-        "{name}: {rounded} of {total} rounded, {limited} with collinear edges; worst seam angle {:.0} x the floor",
+        "{name}: {rounded} of {total} rounded ({straight} with an edge running straight on through a vertex); worst seam angle {:.0} x the floor",
         WORST.with(Cell::get)
     );
-    assert!(
-        2 * rounded >= total - limited,
-        "{name} refuses too often: {tally:?}"
-    );
+    assert!(2 * rounded >= total, "{name} refuses too often: {tally:?}");
+    (rounded, straight, total)
 }
 
 #[test]
 fn random_convex_polytopes() {
-    family(
+    let _ = family(
         "convex polytopes",
         (6usize..24, any::<u64>()).prop_map(|(n, seed)| Family::Polytope { n, seed }),
     );
@@ -343,16 +335,20 @@ fn random_convex_polytopes() {
 
 #[test]
 fn random_polycubes() {
-    family(
+    let (rounded, straight, total) = family(
         "polycubes",
         prop::collection::vec(any::<usize>(), 1..14)
             .prop_map(|choices| Family::Polycube { choices }),
     );
+    // Orthogonal solids have no reason to be refused, and about half of
+    // them have a vertex where an edge runs straight on through it.
+    assert_eq!(rounded, total, "every polycube rounds");
+    assert!(straight > 0, "no polycube had a straight-through edge");
 }
 
 #[test]
 fn random_star_pyramids() {
-    family(
+    let _ = family(
         "star pyramids",
         (
             prop::collection::vec((0.3..1.0f64, 0.4..1.5f64), 5..14),

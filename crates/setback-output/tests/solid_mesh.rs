@@ -72,6 +72,13 @@ fn suite() -> Vec<(String, Solid, f64, bool)> {
             false,
         ),
         (
+            // Edges running straight on through a vertex (flat face corners).
+            "corner_post".into(),
+            solid(&shapes::corner_post()),
+            0.15,
+            false,
+        ),
+        (
             "plate_with_post".into(),
             solid(&shapes::plate_with_post(4.0, 1.0, 2.0, 3.0)),
             0.1,

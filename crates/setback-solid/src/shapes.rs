@@ -161,9 +161,18 @@ pub fn hollow_cube(outer: f64, inner: f64) -> PolygonSoup {
     soup
 }
 
+/// A unit cube standing on an L-shaped base of three unit cubes, flush
+/// with the L's inner corner. At that corner, `(1, 1, 1)`, the post's
+/// vertical edge (convex) runs straight on down as a concave edge and an
+/// edge of the base's top runs straight on from concave to convex: two
+/// faces have flat corners there (where a step meets a wall, the same).
+pub fn corner_post() -> PolygonSoup {
+    crate::cells::polycube(&[[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 0, 1]])
+}
+
 /// The built-in shapes of [`by_name`]: `(name, what it is)`. A `:N` takes
 /// a whole number, with the default and the accepted range given.
-pub const NAMES: [(&str, &str); 10] = [
+pub const NAMES: [(&str, &str); 11] = [
     ("cube", "the unit cube"),
     (
         "menger:LEVEL",
@@ -198,12 +207,16 @@ pub const NAMES: [(&str, &str); 10] = [
         "hollow_cube",
         "cube of side 3 with a cube of side 1 cut out inside",
     ),
+    (
+        "corner_post",
+        "unit cube on an L of three: edges run straight on through a vertex",
+    ),
 ];
 
 /// A built-in shape by name (see [`NAMES`]), for demos, tests and the
 /// command line: `cube`, `menger:LEVEL`, `box_grid:K`, `pyramid:N`,
 /// `l_bracket`, `stepped_block:N`, `plus_prism`, `three_beam`,
-/// `plate_with_post`, `hollow_cube`. Underscores and hyphens are optional
+/// `plate_with_post`, `hollow_cube`, `corner_post`. Underscores and hyphens are optional
 /// (`lbracket`, `three-beam`), and so is `:N` (`menger` is `menger:1`).
 /// `None` for an unknown name or a number that is not a whole number in
 /// range.
@@ -241,6 +254,7 @@ pub fn by_name(name: &str) -> Option<PolygonSoup> {
         "threebeam" if plain => three_beam(3.0, 1.0),
         "platewithpost" if plain => plate_with_post(4.0, 1.0, 2.0, 3.0),
         "hollowcube" if plain => hollow_cube(3.0, 1.0),
+        "cornerpost" if plain => corner_post(),
         _ => return None,
     })
 }
