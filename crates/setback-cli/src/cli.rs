@@ -4,6 +4,8 @@
 //! value is a usage error (exit 2) naming the flag.
 
 use clap::{Args, Parser, Subcommand};
+use glam::DVec3;
+use setback_blend::config::MIN_MU;
 use std::path::PathBuf;
 
 const MAIN_HELP: &str = "\
@@ -89,7 +91,9 @@ const VERTEX_HELP: &str = "\
 Output formats, by extension (give -o as often as you like):
   .json  exact geometry: S-patch, edge blends, face planes and seams
   .glb .gltf .obj .stl .ply   triangle mesh, normals from the exact surfaces
-  .png   picture (--zebra, --net, --size)
+  .png   picture (--zebra, --net, --size, --view)
+The files are written all or none (an existing file keeps its contents on
+failure).
 
 Overrides apply to every edge. --setback D sets every setback and run to D
 (an error if too small for the radii). --radius R without --setback also
@@ -161,8 +165,9 @@ note says where); --setback D is used as given or refused.
 Output formats, by extension (give -o as often as you like):
   .json  exact geometry: every S-patch, edge blend, trimmed face and seam
   .glb .gltf .obj .stl .ply   closed triangle mesh, normals from the surfaces
-  .png   picture (--zebra, --size)
-Everything is computed before the first file is written.
+  .png   picture (--zebra, --size, --view)
+Everything is computed before the first file is written, and the files are
+written all or none (an existing file keeps its contents on failure).
 
 --params FILE.json sets single edges' radius and mu and single setbacks
 (used as given); an edge is its id (as messages print them) or its ends'
@@ -172,8 +177,10 @@ positions, a vertex its id or position:
 
 Prints the input's vertex, edge and face counts, the blends built, the
 clamped setbacks, the mesh size, the seam check of the exact geometry (the
-largest gap and normal angle over all seams; by default only for models
-under {CHECK_LIMIT} vertices) and the files written. A progress bar shows on
+largest gap and normal angle over all seams, and the angle allowed: 1e-9
+rad, or for models far from the origin 100 times the rounding floor
+eps * extent / (smallest radius * min(flattest bend, 1)); by default only for
+models under {CHECK_LIMIT} vertices) and the files written. A progress bar shows on
 stderr when it is a terminal (not with --quiet).
 
 Exit status: 0 ok, 1 a seam misses its claim (when checked; the files are
@@ -211,8 +218,8 @@ pub struct RoundArgs {
     /// where an edge is too short [default: 1.5].
     #[arg(long, value_name = "K", value_parser = parse_positive)]
     pub setback_factor: Option<f64>,
-    /// The paper's mu on every edge, in (0, 1) [default: 1/3].
-    #[arg(long, value_name = "MU", value_parser = parse_open_unit)]
+    /// The paper's mu on every edge, in [0.001, 1) [default: 1/3].
+    #[arg(long, value_name = "MU", value_parser = parse_mu, help = mu_help("[default: 1/3]"))]
     pub mu: Option<f64>,
     /// The paper's lambda: S-patch free points at vertex + F * r * mean normal.
     #[arg(long, value_name = "F", value_parser = parse_finite, default_value_t = 0.0)]
@@ -246,6 +253,10 @@ pub struct RoundArgs {
     /// Reflection lines instead of plain shading (.png).
     #[arg(long)]
     pub zebra: bool,
+    /// Direction from the object towards the eye (.png), e.g. 1,-1,0.5
+    /// (need not be unit) [default: 1,-1.3,0.9].
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_view, allow_hyphen_values = true)]
+    pub view: Option<DVec3>,
     /// Picture size in pixels (.png).
     #[arg(long, value_name = "WxH", default_value = "800x640", value_parser = parse_size)]
     pub size: (u32, u32),
@@ -305,8 +316,8 @@ pub struct Overrides {
     /// Setback (and run) of every edge (> 0), used as given.
     #[arg(long, value_name = "D", value_parser = parse_positive)]
     pub setback: Option<f64>,
-    /// The paper's mu on every edge, in (0, 1).
-    #[arg(long, value_name = "MU", value_parser = parse_open_unit)]
+    /// The paper's mu on every edge, in [0.001, 1).
+    #[arg(long, value_name = "MU", value_parser = parse_mu, help = mu_help(""))]
     pub mu: Option<f64>,
     /// The paper's lambda: free control points at vertex + F * mean normal.
     #[arg(long, value_name = "F", value_parser = parse_finite)]
@@ -322,6 +333,11 @@ pub struct PictureArgs {
     /// Draw the S-patch control net over the surface.
     #[arg(long)]
     pub net: bool,
+    /// Direction from the object towards the eye, e.g. 1,-1,0.5 (need not
+    /// be unit) [default: along the vertex's mean face normal, tilted 30
+    /// degrees].
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_view, allow_hyphen_values = true)]
+    pub view: Option<DVec3>,
 }
 
 /// `setback vertex`.
@@ -409,6 +425,11 @@ pub struct RenderArgs {
     /// Draw the control nets of the curved patches (exact geometry only).
     #[arg(long)]
     pub net: bool,
+    /// Direction from the object towards the eye, e.g. 1,-1,0.5 (need not
+    /// be unit) [default: from outside the file's planes for exact
+    /// geometry, 1,-1.3,0.9 for meshes].
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_view, allow_hyphen_values = true)]
+    pub view: Option<DVec3>,
     /// Picture size in pixels.
     #[arg(long, value_name = "WxH", default_value = "800x640", value_parser = parse_size)]
     pub size: (u32, u32),
@@ -457,13 +478,47 @@ pub fn parse_unit_interval(text: &str) -> Result<f64, String> {
     }
 }
 
-/// A number strictly between 0 and 1.
-pub fn parse_open_unit(text: &str) -> Result<f64, String> {
+/// The help of a `--mu` flag, with the range the library accepts.
+fn mu_help(default: &str) -> String {
+    let text = format!("The paper's mu on every edge, in [{MIN_MU}, 1)");
+    if default.is_empty() {
+        text
+    } else {
+        format!("{text} {default}")
+    }
+}
+
+/// A mu the library accepts: in [`MIN_MU`], 1).
+pub fn parse_mu(text: &str) -> Result<f64, String> {
     let value = parse_number(text)?;
-    if value > 0.0 && value < 1.0 {
+    if (MIN_MU..1.0).contains(&value) {
         Ok(value)
     } else {
-        Err("must be between 0 and 1 (exclusive)".into())
+        Err(format!("must be in [{MIN_MU}, 1)"))
+    }
+}
+
+/// A direction `X,Y,Z`: three finite numbers, not all zero; returned as a
+/// unit vector.
+pub fn parse_view(text: &str) -> Result<DVec3, String> {
+    let bad = || format!("{text:?} is not a direction like 1,-1,0.5");
+    let parts: Vec<&str> = text.split(',').collect();
+    let [x, y, z] = parts[..] else {
+        return Err(bad());
+    };
+    let mut v = [0.0; 3];
+    for (value, part) in v.iter_mut().zip([x, y, z]) {
+        *value = part.trim().parse().map_err(|_| bad())?;
+    }
+    let v = DVec3::from_array(v);
+    if !v.is_finite() {
+        return Err("the direction must be three finite numbers".into());
+    }
+    // Scaled first, so that 1e-300,0,0 and 1e300,1e300,0 work too.
+    let largest = v.abs().max_element();
+    match (v / largest).try_normalize() {
+        Some(unit) if largest > 0.0 => Ok(unit),
+        _ => Err("the direction must not be zero".into()),
     }
 }
 
@@ -499,8 +554,21 @@ mod tests {
         assert_eq!(parse_positive("nan"), Err("not a finite number".into()));
         assert!(parse_positive("inf").is_err());
         assert!(parse_positive("one").is_err());
-        assert!(parse_open_unit("1").is_err());
-        assert_eq!(parse_open_unit("0.25"), Ok(0.25));
+        assert!(parse_mu("1").is_err());
+        assert_eq!(parse_mu("0.25"), Ok(0.25));
+        assert_eq!(parse_mu("0.001"), Ok(MIN_MU));
+        assert_eq!(parse_mu("0.0009"), Err("must be in [0.001, 1)".into()));
+        assert!(parse_mu("0").is_err());
+        assert_eq!(parse_view("0,0,2"), Ok(DVec3::Z));
+        assert_eq!(parse_view(" -3, 0 ,0"), Ok(-DVec3::X));
+        assert_eq!(parse_view("1e-300,0,0"), Ok(DVec3::X));
+        assert!((parse_view("1e300,1e300,0").unwrap().length() - 1.0).abs() < 1e-15);
+        assert!(parse_view("0,0,0").unwrap_err().contains("zero"));
+        assert!(parse_view("nan,0,1").unwrap_err().contains("finite"));
+        assert!(parse_view("inf,0,1").is_err());
+        assert!(parse_view("1,0").is_err());
+        assert!(parse_view("1,0,0,0").is_err());
+        assert!(parse_view("x,0,0").is_err());
         assert_eq!(parse_unit_interval("0"), Ok(0.0));
         assert!(parse_unit_interval("1").is_err());
         assert_eq!(parse_finite("-3"), Ok(-3.0));

@@ -43,8 +43,8 @@ pub fn vertex_view(normals: impl IntoIterator<Item = DVec3>) -> DVec3 {
     n * angle.cos() + aside * angle.sin()
 }
 
-/// The look of a blend's picture: seen by [`vertex_view`], with its
-/// control net if asked for.
+/// The look of a blend's picture: seen from `--view`, by default by
+/// [`vertex_view`], with its control net if asked for.
 pub fn blend_look(blend: &SetbackVertexBlend, picture: &PictureArgs, size: (u32, u32)) -> Look {
     Look {
         size,
@@ -54,7 +54,9 @@ pub fn blend_look(blend: &SetbackVertexBlend, picture: &PictureArgs, size: (u32,
         } else {
             Vec::new()
         },
-        view: vertex_view(blend.config.faces.iter().map(|f| f.normal)),
+        view: picture
+            .view
+            .unwrap_or_else(|| vertex_view(blend.config.faces.iter().map(|f| f.normal))),
         seams: false,
     }
 }

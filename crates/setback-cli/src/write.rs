@@ -102,9 +102,114 @@ pub fn blend_bytes(
     Ok(bytes)
 }
 
-/// Writes `bytes` to `path`.
+/// Writes `bytes` to `path`, all or nothing (see [`write_all`]).
 pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
-    std::fs::write(path, bytes).map_err(|e| Failure::unwritable(path, e))
+    write_all(&[(path, bytes)])
+}
+
+/// Writes every `(path, bytes)`, all or nothing: each goes to a temporary
+/// file next to its destination (`.NAME.tmp-PID`), and only when every one
+/// is written are they renamed into place. On failure the temporaries are
+/// removed and every destination is left as it was (not created, or with
+/// its old contents); only a rename failing after others succeeded (the
+/// folder was writable a moment before) leaves those others replaced. A
+/// destination that is a symbolic link is written through (the file it
+/// points to is replaced); a replaced file keeps its permissions, and a
+/// read-only one is refused, as writing it in place would be.
+pub fn write_all(files: &[(&Path, &[u8])]) -> Result<(), Failure> {
+    let mut staged = Staged(Vec::with_capacity(files.len()));
+    for &(path, bytes) in files {
+        let destination = destination(path);
+        let temporary = stage(&destination, bytes).map_err(|e| Failure::unwritable(path, e))?;
+        staged.0.push((temporary, destination, path));
+    }
+    // Every file is written: now move them into place.
+    while !staged.0.is_empty() {
+        let (temporary, destination, path) = staged.0.remove(0);
+        if let Err(e) = std::fs::rename(&temporary, &destination) {
+            let _ = std::fs::remove_file(&temporary);
+            return Err(Failure::unwritable(path, e));
+        }
+    }
+    Ok(())
+}
+
+/// Temporaries written but not yet renamed; removed when dropped (on
+/// failure).
+struct Staged<'a>(Vec<(PathBuf, PathBuf, &'a Path)>);
+
+impl Drop for Staged<'_> {
+    fn drop(&mut self) {
+        for (temporary, _, _) in &self.0 {
+            let _ = std::fs::remove_file(temporary);
+        }
+    }
+}
+
+/// Where `path` is really written: the file a symbolic link points to.
+fn destination(path: &Path) -> PathBuf {
+    let is_link = std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_symlink());
+    match is_link.then(|| std::fs::canonicalize(path)) {
+        Some(Ok(target)) => target,
+        _ => path.to_path_buf(),
+    }
+}
+
+/// Writes `bytes` to a new temporary file next to `destination` and
+/// returns its path. A destination that is a folder is refused here, so
+/// that no rename fails later.
+fn stage(destination: &Path, bytes: &[u8]) -> std::io::Result<PathBuf> {
+    use std::io::{Error, ErrorKind, Write};
+    let old = std::fs::metadata(destination).ok();
+    match &old {
+        Some(m) if m.is_dir() => return Err(Error::other("it is a folder")),
+        Some(m) if m.permissions().readonly() => {
+            return Err(Error::new(ErrorKind::PermissionDenied, "it is read-only"))
+        }
+        _ => {}
+    }
+    let name = destination
+        .file_name()
+        .ok_or_else(|| Error::new(ErrorKind::InvalidInput, "not a file name"))?;
+    let dir = match destination.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() => dir,
+        _ => Path::new("."),
+    };
+    let mut base = std::ffi::OsString::from(".");
+    base.push(name);
+    base.push(format!(".tmp-{}", std::process::id()));
+    let mut temporary = dir.join(&base);
+    let mut attempt = 0;
+    let mut file = loop {
+        match std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&temporary)
+        {
+            Ok(file) => break file,
+            // Left by an earlier run with the same id (or another -o of
+            // the same name): try the next name.
+            Err(e) if e.kind() == ErrorKind::AlreadyExists && attempt < 100 => {
+                attempt += 1;
+                let mut next = base.clone();
+                next.push(format!("-{attempt}"));
+                temporary = dir.join(next);
+            }
+            Err(e) => return Err(e),
+        }
+    };
+    let written = file.write_all(bytes).and_then(|()| match &old {
+        Some(m) => std::fs::set_permissions(&temporary, m.permissions()),
+        None => Ok(()),
+    });
+    drop(file);
+    match written {
+        Ok(()) => Ok(temporary),
+        Err(e) => {
+            let _ = std::fs::remove_file(&temporary);
+            Err(e)
+        }
+    }
 }
 
 /// Creates folder `dir` and its parents.

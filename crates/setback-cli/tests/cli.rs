@@ -682,3 +682,171 @@ fn no_arguments_runs_the_demo_here() {
     assert!(dir.path().join("setback-demo/report.txt").exists());
     assert!(dir.path().join("setback-demo/sheets/fig1.png").exists());
 }
+
+#[test]
+fn mu_is_accepted_from_the_librarys_least_to_below_1() {
+    let dir = tmp();
+    let d = dir.path();
+    let least = setback_blend::config::MIN_MU.to_string();
+    let r = ok(
+        d,
+        &["vertex", "-e", "suitcase", "--mu", &least, "-o", "m.json"],
+    );
+    assert!(r.stdout.contains("regular yes"), "{}", r.stdout);
+    check_exact(&d.join("m.json"));
+    for mu in ["0.0009", "1e-6", "0", "-0.5", "1"] {
+        fails(
+            d,
+            &["vertex", "-e", "suitcase", "--mu", mu, "-o", "x.json"],
+            2,
+            &["--mu", &format!("[{least}, 1)")],
+        );
+        fails(
+            d,
+            &["sheet", "-e", "suitcase", "--mu", mu, "-o", "x.png"],
+            2,
+            &["--mu", &format!("[{least}, 1)")],
+        );
+    }
+    assert!(!d.join("x.json").exists() && !d.join("x.png").exists());
+    // The help says the same range.
+    for sub in ["vertex", "sheet", "round"] {
+        let help = ok(d, &[sub, "--help"]).stdout;
+        assert!(help.contains(&format!("in [{least}, 1)")), "{sub}: {help}");
+        assert!(!help.contains("(0, 1)"), "{sub}: {help}");
+    }
+}
+
+#[test]
+fn several_outputs_are_written_all_or_none() {
+    let dir = tmp();
+    let d = dir.path();
+    let args = ["vertex", "-e", "suitcase", "-o", "a.stl", "-o", "no/b.json"];
+    fails(d, &args, 4, &["no/b.json"]);
+    assert!(
+        !d.join("a.stl").exists(),
+        "a.stl written though b.json failed"
+    );
+    // A file there before keeps its contents; no temporary is left over.
+    write(d, "a.stl", "old");
+    fails(d, &args, 4, &["no/b.json"]);
+    assert_eq!(read(d.join("a.stl")), b"old");
+    // The last output a folder: refused before anything is renamed.
+    std::fs::create_dir(d.join("c.png")).unwrap();
+    fails(
+        d,
+        &["vertex", "-e", "suitcase", "-o", "a.stl", "-o", "c.png"],
+        4,
+        &["c.png", "folder"],
+    );
+    assert_eq!(read(d.join("a.stl")), b"old");
+    let mut names: Vec<String> = std::fs::read_dir(d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["a.stl", "c.png"], "no temporaries left");
+    // And when everything can be written, it is.
+    ok(
+        d,
+        &["vertex", "-e", "suitcase", "-o", "a.stl", "-o", "b.json"],
+    );
+    stl_triangles(&read(d.join("a.stl")));
+    check_exact(&d.join("b.json"));
+}
+
+#[cfg(unix)]
+#[test]
+fn a_replaced_output_keeps_its_permissions_and_links() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = tmp();
+    let d = dir.path();
+    write(d, "a.json", "old");
+    std::fs::set_permissions(d.join("a.json"), std::fs::Permissions::from_mode(0o640)).unwrap();
+    std::os::unix::fs::symlink("a.json", d.join("link.json")).unwrap();
+    ok(d, &["vertex", "-e", "suitcase", "-o", "link.json"]);
+    check_exact(&d.join("a.json"));
+    let link = std::fs::symlink_metadata(d.join("link.json")).unwrap();
+    assert!(link.file_type().is_symlink(), "the link is still a link");
+    let mode = std::fs::metadata(d.join("a.json"))
+        .unwrap()
+        .permissions()
+        .mode();
+    assert_eq!(mode & 0o777, 0o640);
+    // A read-only output is refused, as writing it in place would be.
+    std::fs::set_permissions(d.join("a.json"), std::fs::Permissions::from_mode(0o444)).unwrap();
+    let before = read(d.join("a.json"));
+    fails(
+        d,
+        &["vertex", "-e", "suitcase", "-o", "b.stl", "-o", "a.json"],
+        4,
+        &["a.json", "read-only"],
+    );
+    assert_eq!(read(d.join("a.json")), before);
+    assert!(!d.join("b.stl").exists());
+}
+
+#[test]
+fn view_turns_the_camera() {
+    let dir = tmp();
+    let d = dir.path();
+    let small = ["--size", "64x48"];
+    let vertex = |out: &str, view: &[&str]| {
+        let mut args = vec!["vertex", "-e", "suitcase", "-o", out];
+        args.extend(small);
+        args.extend(view);
+        ok(d, &args);
+        read(d.join(out))
+    };
+    let auto = vertex("auto.png", &[]);
+    let x = vertex("x.png", &["--view", "1,0,0"]);
+    let y = vertex("y.png", &["--view", "0,-3,0"]);
+    let negative = vertex("negative.png", &["--view", "-1,0,0"]);
+    assert_ne!(x, y);
+    assert_ne!(x, negative);
+    assert_ne!(auto, x);
+    // Not unit: the same picture.
+    assert_eq!(vertex("x2.png", &["--view=2,0,0"]), x);
+    // render, of exact geometry and of a mesh.
+    ok(
+        d,
+        &["vertex", "-e", "suitcase", "-o", "s.json", "-o", "s.stl"],
+    );
+    for input in ["s.json", "s.stl"] {
+        let mut pictures = Vec::new();
+        for view in ["1,1,1", "0,1,0.2"] {
+            let mut args = vec!["render", input, "-o", "r.png", "--view", view];
+            args.extend(small);
+            ok(d, &args);
+            pictures.push(read(d.join("r.png")));
+        }
+        assert_ne!(pictures[0], pictures[1], "{input}");
+    }
+    // sheet.
+    let mut sheets = Vec::new();
+    for view in ["1,1,1", "1,-1,0.3"] {
+        let mut args = vec!["sheet", "-e", "suitcase", "-o", "sh.png", "--view", view];
+        args.extend(small);
+        ok(d, &args);
+        sheets.push(read(d.join("sh.png")));
+    }
+    assert_ne!(sheets[0], sheets[1]);
+    // Zero, non-finite or malformed: a usage error naming the flag.
+    for (view, says) in [
+        ("0,0,0", "zero"),
+        ("-0,0,0", "zero"),
+        ("nan,0,1", "finite"),
+        ("inf,0,1", "finite"),
+        ("1,0", "direction like"),
+        ("a,b,c", "direction like"),
+    ] {
+        for args in [
+            vec!["vertex", "-e", "suitcase", "-o", "bad.png", "--view", view],
+            vec!["render", "s.json", "-o", "bad.png", "--view", view],
+            vec!["sheet", "-e", "suitcase", "-o", "bad.png", "--view", view],
+        ] {
+            fails(d, &args, 2, &["--view", says]);
+        }
+    }
+    assert!(!d.join("bad.png").exists());
+}

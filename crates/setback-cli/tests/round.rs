@@ -482,3 +482,143 @@ fn render_draws_the_faces_of_a_rounded_solid() {
     assert!(faces > 0, "the planes were drawn");
     assert!(dir.path().join("l.png").exists());
 }
+
+#[test]
+fn mu_from_the_librarys_least() {
+    let dir = tmp();
+    let least = setback_blend::config::MIN_MU.to_string();
+    ok(
+        dir.path(),
+        &["round", "cube", "-r", "0.1", "--mu", &least, "-o", "c.json"],
+    );
+    check_exact(&dir.path().join("c.json"));
+    std::fs::remove_file(dir.path().join("c.json")).unwrap();
+    fails(
+        dir.path(),
+        &[
+            "round", "cube", "-r", "0.1", "--mu", "0.0005", "-o", "c.json",
+        ],
+        2,
+        &["--mu", &format!("[{least}, 1)")],
+    );
+}
+
+#[test]
+fn outputs_are_written_all_or_none() {
+    let dir = tmp();
+    let d = dir.path();
+    // A missing folder is found before anything is computed.
+    fails(
+        d,
+        &[
+            "round",
+            "cube",
+            "-r",
+            "0.1",
+            "-o",
+            "a.stl",
+            "-o",
+            "no/b.json",
+        ],
+        4,
+        &["no/b.json"],
+    );
+    // A folder in the way of the last output: found when writing, and the
+    // first output is not written either.
+    std::fs::create_dir(d.join("b.json")).unwrap();
+    let args = ["round", "cube", "-r", "0.1", "-o", "a.stl", "-o", "b.json"];
+    fails(d, &args, 4, &["b.json"]);
+    assert!(!d.join("a.stl").exists());
+    std::fs::write(d.join("a.stl"), "old").unwrap();
+    fails(d, &args, 4, &["b.json"]);
+    assert_eq!(read(d.join("a.stl")), b"old");
+    assert_eq!(files(d), ["a.stl", "b.json"], "no temporaries left");
+}
+
+/// A unit cube with its corner at `(at, at, at)`, as OBJ.
+fn cube_obj(at: f64) -> String {
+    let mut text = String::new();
+    for k in 0..8 {
+        let c = |bit: usize| at + ((k >> bit) & 1) as f64;
+        text.push_str(&format!("v {:?} {:?} {:?}\n", c(2), c(1), c(0)));
+    }
+    // Vertex k + 1 is at x = bit 2, y = bit 1, z = bit 0; outward loops.
+    for f in [
+        [1, 2, 4, 3],
+        [5, 7, 8, 6],
+        [1, 5, 6, 2],
+        [3, 4, 8, 7],
+        [1, 3, 7, 5],
+        [2, 6, 8, 4],
+    ] {
+        text.push_str(&format!("f {} {} {} {}\n", f[0], f[1], f[2], f[3]));
+    }
+    text
+}
+
+#[test]
+fn the_check_allows_for_coordinates_far_from_the_origin() {
+    let dir = tmp();
+    std::fs::write(dir.path().join("near.obj"), cube_obj(0.0)).unwrap();
+    std::fs::write(dir.path().join("far.obj"), cube_obj(1e6)).unwrap();
+    let near = ok(
+        dir.path(),
+        &["round", "near.obj", "-r", "0.1", "-o", "near.json"],
+    );
+    assert!(
+        near.stdout
+            .contains("(allowed 1.0e-9); all meet their claims"),
+        "{}",
+        near.stdout
+    );
+    // At 1e6 the seams are at 1e-8 rad, the rounding floor.
+    let far = ok(
+        dir.path(),
+        &["round", "far.obj", "-r", "0.1", "-o", "far.json"],
+    );
+    let line = far
+        .stdout
+        .lines()
+        .find(|l| l.starts_with("check: 108 seams at 17 parameters each"))
+        .unwrap_or_else(|| panic!("{}", far.stdout));
+    assert!(line.ends_with("all meet their claims"), "{line}");
+    // 100 eps 1e6 / (0.1 * 1) = 2.2e-7.
+    assert!(line.contains("(allowed 2.2e-7)"), "{line}");
+    let max_angle: f64 = line
+        .split("max angle ")
+        .nth(1)
+        .and_then(|s| s.split(' ').next())
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(max_angle > 1e-9, "above the default tolerance: {line}");
+}
+
+#[test]
+fn view_turns_the_camera() {
+    let dir = tmp();
+    let d = dir.path();
+    let picture = |out: &str, view: &[&str]| {
+        let mut args = vec![
+            "round", "lbracket", "-r", "0.1", "-o", out, "--size", "64x48",
+        ];
+        args.extend(view);
+        args.push("--no-check");
+        ok(d, &args);
+        read(d.join(out))
+    };
+    let auto = picture("auto.png", &[]);
+    let front = picture("front.png", &["--view", "0,-1,0"]);
+    let back = picture("back.png", &["--view", "0,1,0.5"]);
+    assert_ne!(front, back);
+    assert_ne!(auto, front);
+    assert_eq!(picture("default.png", &["--view", "1,-1.3,0.9"]), auto);
+    fails(
+        d,
+        &[
+            "round", "cube", "-r", "0.1", "-o", "x.png", "--view", "0,0,0",
+        ],
+        2,
+        &["--view", "zero"],
+    );
+}

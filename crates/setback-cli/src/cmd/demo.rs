@@ -198,13 +198,13 @@ fn solid(
         None,
     )?;
     let dir = out.join("solids");
-    let look = solid_look(size, false);
+    let look = solid_look(size, false, None);
     for format in SOLID_FORMATS {
         let bytes = solid_bytes(&r, format, &look)?;
         write_file(&dir.join(format!("{name}.{}", format.extension())), &bytes)?;
     }
     for (zebra, suffix) in [(false, ""), (true, "-zebra")] {
-        let bytes = solid_bytes(&r, OutputFormat::Png, &solid_look(size, zebra))?;
+        let bytes = solid_bytes(&r, OutputFormat::Png, &solid_look(size, zebra, None))?;
         write_file(&dir.join(format!("{name}{suffix}.png")), &bytes)?;
     }
     Ok(r.seams.expect("checked"))
@@ -218,10 +218,12 @@ fn one(ex: &catalog::Example, out: &Path, size: (u32, u32)) -> Result<Done, Fail
     let plain = PictureArgs {
         zebra: false,
         net: false,
+        view: None,
     };
     let zebra = PictureArgs {
         zebra: true,
         net: false,
+        view: None,
     };
     let shaded = captioned(&named, &mesh, &plain, size);
     let striped = captioned(&named, &mesh, &zebra, size);

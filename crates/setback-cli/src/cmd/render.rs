@@ -65,7 +65,7 @@ pub fn run(args: &RenderArgs) -> Outcome {
         size: args.size,
         zebra: args.zebra,
         overlay,
-        view,
+        view: args.view.unwrap_or(view),
         seams: false,
     };
     let mut bytes = Vec::new();

@@ -2,14 +2,16 @@
 //! a built-in shape) and write it in every format asked for.
 //!
 //! Everything (rounding, mesh, exact document, check, every file's bytes)
-//! is computed before the first file is written, so a failure leaves no
-//! half-done output behind.
+//! is computed before the first file is written, and the files are written
+//! all or none ([`write_all`]), so a failure leaves no half-done output
+//! behind.
 
 use crate::cli::{RoundArgs, CHECK_LIMIT};
 use crate::cmd::render::read_failure;
 use crate::failure::{Exit, Failure, Outcome};
 use crate::picture::{draw, Look};
-use crate::write::{describe, folders_exist, targets, write_file};
+use crate::write::{describe, folders_exist, targets, write_all};
+use glam::DVec3;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use setback_blend::{ExactModel, GeometryDocument, Tolerances};
 use setback_output::{
@@ -105,8 +107,13 @@ pub fn compute(
             })?;
             let checks = model.check(SEAM_SAMPLES);
             b.finish_and_clear();
-            let (tol, size) = (Tolerances::default(), model.size());
+            let tol = Tolerances {
+                angle: angle_tolerance(&solid, &rounded),
+                ..Tolerances::default()
+            };
+            let size = model.size();
             Some(SeamSummary {
+                angle_tol: tol.angle,
                 count: checks.len(),
                 failed: checks.iter().filter(|c| !c.meets(&tol, size)).count(),
                 max_gap: checks.iter().map(|c| c.max_gap).fold(0.0, f64::max),
@@ -125,13 +132,42 @@ pub fn compute(
     })
 }
 
-/// How pictures of rounded solids look: the default view, seams drawn.
-pub fn solid_look(size: (u32, u32), zebra: bool) -> Look {
+/// The least normal angle (radians) a G1 seam of `rounded` is held to:
+/// the default 1e-9, or 100 times the rounding floor of the seam normals
+/// if that is larger. Coordinates of magnitude `extent` carry `eps *
+/// extent`, seen over the smallest blend radius and amplified by the
+/// flattest rounded edge (an S-patch side of `radius * bend`, `bend` the
+/// angle between its faces' normals): `eps * extent / (radius * min(bend,
+/// 1))`. A unit cube translated to 1e6 has seams at 1e-8 to 7e-7 rad.
+pub fn angle_tolerance(solid: &Solid, rounded: &RoundedSolid) -> f64 {
+    let extent = solid
+        .vertices()
+        .iter()
+        .map(|p| p.abs().max_element())
+        .fold(0.0, f64::max);
+    let bend = solid
+        .edges()
+        .iter()
+        .map(|e| (std::f64::consts::PI - e.dihedral).abs())
+        .fold(1.0, f64::min);
+    let radius = rounded.radius_range().0;
+    let floor = f64::EPSILON * extent / (radius * bend);
+    let default = Tolerances::default().angle;
+    if floor.is_finite() {
+        default.max(100.0 * floor)
+    } else {
+        default
+    }
+}
+
+/// How pictures of rounded solids look: seams drawn, seen from `view`
+/// (default: the renderer's).
+pub fn solid_look(size: (u32, u32), zebra: bool, view: Option<DVec3>) -> Look {
     Look {
         size,
         zebra,
         overlay: Vec::new(),
-        view: RenderOptions::default().view_direction,
+        view: view.unwrap_or(RenderOptions::default().view_direction),
         seams: true,
     }
 }
@@ -187,7 +223,7 @@ pub fn run(args: &RoundArgs) -> Outcome {
         want,
         args.params.as_deref(),
     )?;
-    let look = solid_look(args.size, args.zebra);
+    let look = solid_look(args.size, args.zebra, args.view);
     let files = targets
         .iter()
         .map(|t| solid_bytes(&r, t.format, &look))
@@ -268,11 +304,12 @@ pub fn run(args: &RoundArgs) -> Outcome {
         }
         match &seams {
             Some(s) => say!(
-                "check: {} seams at {} parameters each: max gap {:.1e}, max angle {:.1e} rad; {}",
+                "check: {} seams at {} parameters each: max gap {:.1e}, max angle {:.1e} rad (allowed {:.1e}); {}",
                 s.count,
                 SEAM_SAMPLES + 1,
                 s.max_gap,
                 s.max_angle,
+                s.angle_tol,
                 if s.failed == 0 {
                     "all meet their claims".to_string()
                 } else {
@@ -283,8 +320,13 @@ pub fn run(args: &RoundArgs) -> Outcome {
             None => say!("check: skipped ({nv} vertices; --check to check anyway)"),
         }
     }
-    for (t, bytes) in targets.iter().zip(&files) {
-        write_file(&t.path, bytes)?;
+    let writes: Vec<(&Path, &[u8])> = targets
+        .iter()
+        .zip(&files)
+        .map(|(t, bytes)| (t.path.as_path(), bytes.as_slice()))
+        .collect();
+    write_all(&writes)?;
+    for t in &targets {
         if !args.quiet {
             say!(
                 "wrote {} ({})",
@@ -297,8 +339,8 @@ pub fn run(args: &RoundArgs) -> Outcome {
         Some(s) if s.failed > 0 => Err(Failure::new(
             Exit::CheckFailed,
             format!(
-                "{label}: {} of {} seams do not meet their claims (max gap {:.1e}, max angle {:.1e} rad)",
-                s.failed, s.count, s.max_gap, s.max_angle
+                "{label}: {} of {} seams do not meet their claims (max gap {:.1e}, max angle {:.1e} rad, allowed {:.1e})",
+                s.failed, s.count, s.max_gap, s.max_angle, s.angle_tol
             ),
         )),
         _ => Ok(()),
@@ -308,6 +350,8 @@ pub fn run(args: &RoundArgs) -> Outcome {
 /// The seam check in numbers.
 #[derive(Clone, Copy, Debug)]
 pub struct SeamSummary {
+    /// The largest normal angle allowed ([`angle_tolerance`]).
+    pub angle_tol: f64,
     /// Seams checked.
     pub count: usize,
     /// Seams that miss their claim.

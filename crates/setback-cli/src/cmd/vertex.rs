@@ -5,7 +5,7 @@ use crate::failure::{Failure, Outcome};
 use crate::picture::blend_look;
 use crate::report::{full_report, report, summary_line};
 use crate::source;
-use crate::write::{blend_bytes, blend_mesh, describe, targets, write_file, Target};
+use crate::write::{blend_bytes, blend_mesh, describe, targets, write_all, Target};
 use setback_output::{Mesh, OutputFormat};
 use std::path::Path;
 
@@ -23,9 +23,18 @@ pub fn run(args: &VertexArgs) -> Outcome {
         Mesh::default()
     };
     let look = blend_look(blend, &args.picture, args.size);
+    // Every file's bytes, then all files or none.
+    let files = targets
+        .iter()
+        .map(|t| blend_bytes(blend, &mesh, t.format, &look))
+        .collect::<Result<Vec<_>, _>>()?;
+    let writes: Vec<(&Path, &[u8])> = targets
+        .iter()
+        .zip(&files)
+        .map(|(t, bytes)| (t.path.as_path(), bytes.as_slice()))
+        .collect();
+    write_all(&writes)?;
     for t in &targets {
-        let bytes = blend_bytes(blend, &mesh, t.format, &look)?;
-        write_file(&t.path, &bytes)?;
         say!(
             "wrote {} ({})",
             t.path.display(),
