@@ -386,6 +386,34 @@ impl Default for Tolerances {
     }
 }
 
+impl Tolerances {
+    /// How many rounding floors a seam may be off (see [`Tolerances::floored`]).
+    pub const FLOOR_FACTOR: f64 = 1000.0;
+
+    /// These tolerances, raised to [`Self::FLOOR_FACTOR`] times the rounding
+    /// floor of `model` where that is larger. Coordinates of magnitude
+    /// `extent` carry `eps * extent` of rounding, so gaps cannot be below
+    /// `eps * extent` (relative: over the model's size) nor normal angles
+    /// below `eps * extent` over the smallest curved patch. A unit cube at
+    /// 1e6 from the origin, radius 0.1, has seams at 1e-8 rad; 1e-9 would
+    /// fail it though the geometry is right.
+    pub fn floored(self, model: &ExactModel) -> Tolerances {
+        let (extent, size, feature) = (model.extent(), model.size(), model.smallest_patch());
+        let floor = |over: f64| {
+            let f = Self::FLOOR_FACTOR * f64::EPSILON * extent / over;
+            if f.is_finite() {
+                f
+            } else {
+                0.0
+            }
+        };
+        Tolerances {
+            gap: self.gap.max(floor(size)),
+            angle: self.angle.max(floor(feature)),
+        }
+    }
+}
+
 impl SeamCheck {
     /// Whether the seam meets its claim within `tol` (`size` scales the gap).
     pub fn meets(&self, tol: &Tolerances, size: f64) -> bool {
@@ -466,27 +494,56 @@ impl ExactModel {
         self.by_id.get(id).map(|&i| &self.patches[i].1)
     }
 
-    /// A size for relative tolerances: the diagonal of the control points' box.
-    pub fn size(&self) -> f64 {
-        let mut lo = DVec3::splat(f64::MAX);
-        let mut hi = DVec3::splat(f64::MIN);
-        let mut add = |p: DVec3| {
-            lo = lo.min(p);
-            hi = hi.max(p);
-        };
-        for (_, p) in &self.patches {
+    /// The largest absolute coordinate of any control point or plane origin.
+    pub fn extent(&self) -> f64 {
+        let mut e: f64 = 0.0;
+        self.each_point(&mut |_, p| e = e.max(p.abs().max_element()));
+        e
+    }
+
+    /// The smallest diagonal of a curved patch's control-point box (the
+    /// model's size if it has no curved patch).
+    pub fn smallest_patch(&self) -> f64 {
+        let mut boxes: HashMap<usize, (DVec3, DVec3)> = HashMap::new();
+        self.each_point(&mut |i, p| {
+            if !matches!(self.patches[i].1, ExactPatch::Plane { .. }) {
+                let b = boxes.entry(i).or_insert((p, p));
+                *b = (b.0.min(p), b.1.max(p));
+            }
+        });
+        boxes
+            .values()
+            .map(|(lo, hi)| (*hi - *lo).length())
+            .filter(|d| *d > 0.0)
+            .fold(None, |m: Option<f64>, d| Some(m.map_or(d, |m| m.min(d))))
+            .unwrap_or_else(|| self.size())
+    }
+
+    /// Calls `f(patch, point)` for every affine control point and plane origin.
+    fn each_point(&self, f: &mut dyn FnMut(usize, DVec3)) {
+        for (i, (_, p)) in self.patches.iter().enumerate() {
             match p {
                 ExactPatch::SPatch(s) => {
-                    (0..s.control().len()).for_each(|r| add(s.point_weight(r).0))
+                    (0..s.control().len()).for_each(|r| f(i, s.point_weight(r).0))
                 }
                 ExactPatch::Rect(r) => r
                     .control()
                     .iter()
                     .flatten()
-                    .for_each(|h| add(h.truncate() / h.w)),
-                ExactPatch::Plane { origin, .. } => add(*origin),
+                    .for_each(|h| f(i, h.truncate() / h.w)),
+                ExactPatch::Plane { origin, .. } => f(i, *origin),
             }
         }
+    }
+
+    /// A size for relative tolerances: the diagonal of the control points' box.
+    pub fn size(&self) -> f64 {
+        let mut lo = DVec3::splat(f64::MAX);
+        let mut hi = DVec3::splat(f64::MIN);
+        self.each_point(&mut |_, p| {
+            lo = lo.min(p);
+            hi = hi.max(p);
+        });
         if lo.x > hi.x {
             1.0
         } else {

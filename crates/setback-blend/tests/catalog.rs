@@ -147,3 +147,46 @@ fn the_checker_catches_a_broken_seam() {
         .count();
     assert!(bad >= 1);
 }
+
+/// Far from the origin the seams are at the rounding floor: the floored
+/// tolerances accept them, and still catch a seam broken by far less than
+/// the blend's size.
+#[test]
+fn tolerances_floored_for_coordinates_far_from_the_origin() {
+    let mut config = catalog::example("pyramid6").unwrap().config;
+    config.vertex = glam::DVec3::new(3e6, -2e6, 1e6);
+    let b = SetbackVertexBlend::new(&config).unwrap();
+    let mut doc = b.to_document();
+    let model = ExactModel::new(&doc).unwrap();
+    let (size, checks) = (model.size(), model.check(50));
+    let strict = Tolerances::default();
+    let floored = strict.floored(&model);
+    assert!(
+        floored.angle > strict.angle && floored.angle < 1e-5,
+        "{floored:?}"
+    );
+    assert!(
+        checks.iter().any(|c| !c.meets(&strict, size)),
+        "the strict tolerance should be below the rounding here"
+    );
+    assert!(checks.iter().all(|c| c.meets(&floored, size)));
+    // Near the origin the floor is below the defaults: nothing changes.
+    let near =
+        ExactModel::new(&blend(&catalog::example("pyramid6").unwrap()).to_document()).unwrap();
+    assert_eq!(strict.floored(&near), strict);
+    // A control point next to a face side moved by 1e-4 of the size still fails.
+    if let setback_blend::exact::PatchGeometry::Spatch { control_points, .. } =
+        &mut doc.patches[0].geometry
+    {
+        let n = config.faces[0].normal;
+        let cp = control_points
+            .iter_mut()
+            .find(|c| c.index == [1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0])
+            .unwrap();
+        for (x, d) in cp.point.iter_mut().zip(n.to_array()) {
+            *x += 1e-4 * size * d;
+        }
+    }
+    let broken = ExactModel::new(&doc).unwrap();
+    assert!(broken.check(50).iter().any(|c| !c.meets(&floored, size)));
+}

@@ -402,12 +402,14 @@ pub struct CheckArgs {
     /// Samples per seam (the seam is checked at N+1 parameters).
     #[arg(long, value_name = "N", default_value_t = 64, value_parser = clap::value_parser!(u32).range(1..=100_000))]
     pub samples: u32,
-    /// Largest normal angle of a G1 seam, radians.
-    #[arg(long, value_name = "RAD", default_value_t = 1e-9, value_parser = parse_positive)]
-    pub angle_tol: f64,
-    /// Largest gap, relative to the model's size.
-    #[arg(long, value_name = "REL", default_value_t = 1e-9, value_parser = parse_positive)]
-    pub gap_tol: f64,
+    /// Largest normal angle of a G1 seam, radians [default: 1e-9, or 1000
+    /// rounding floors for a model far from the origin].
+    #[arg(long, value_name = "RAD", value_parser = parse_positive)]
+    pub angle_tol: Option<f64>,
+    /// Largest gap, relative to the model's size [default: 1e-9, or 1000
+    /// rounding floors for a model far from the origin].
+    #[arg(long, value_name = "REL", value_parser = parse_positive)]
+    pub gap_tol: Option<f64>,
 }
 
 /// `setback render`.

@@ -582,8 +582,15 @@ fn the_check_allows_for_coordinates_far_from_the_origin() {
         .find(|l| l.starts_with("check: 108 seams at 17 parameters each"))
         .unwrap_or_else(|| panic!("{}", far.stdout));
     assert!(line.ends_with("all meet their claims"), "{line}");
-    // 100 eps 1e6 / (0.1 * 1) = 2.2e-7.
-    assert!(line.contains("(allowed 2.2e-7)"), "{line}");
+    // 1000 eps 1e6 over the smallest patch (a few tenths): about 1e-6.
+    let allowed: f64 = line
+        .split("(allowed ")
+        .nth(1)
+        .and_then(|s| s.split(')').next())
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!((1e-7..1e-5).contains(&allowed), "{line}");
     let max_angle: f64 = line
         .split("max angle ")
         .nth(1)
@@ -592,6 +599,15 @@ fn the_check_allows_for_coordinates_far_from_the_origin() {
         .parse()
         .unwrap();
     assert!(max_angle > 1e-9, "above the default tolerance: {line}");
+    // `setback check` of the same file agrees, unless told otherwise.
+    let check = ok(dir.path(), &["check", "far.json"]);
+    assert!(
+        check.stdout.contains("all meet their claims"),
+        "{}",
+        check.stdout
+    );
+    let strict = setback_in(dir.path(), &["check", "far.json", "--angle-tol", "1e-9"]);
+    assert_eq!(strict.code, 1, "{}", strict.stdout);
 }
 
 #[test]

@@ -20,9 +20,12 @@ pub fn read_model(path: &Path) -> Result<(GeometryDocument, ExactModel), Failure
 /// Runs the subcommand.
 pub fn run(args: &CheckArgs) -> Outcome {
     let (_, model) = read_model(&args.file)?;
+    // Given tolerances as given; the defaults allow for the rounding of
+    // coordinates far from the origin.
+    let floored = Tolerances::default().floored(&model);
     let tol = Tolerances {
-        gap: args.gap_tol,
-        angle: args.angle_tol,
+        gap: args.gap_tol.unwrap_or(floored.gap),
+        angle: args.angle_tol.unwrap_or(floored.angle),
     };
     let size = model.size();
     let checks = model.check(args.samples as usize);

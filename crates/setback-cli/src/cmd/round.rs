@@ -107,10 +107,7 @@ pub fn compute(
             })?;
             let checks = model.check(SEAM_SAMPLES);
             b.finish_and_clear();
-            let tol = Tolerances {
-                angle: angle_tolerance(&solid, &rounded),
-                ..Tolerances::default()
-            };
+            let tol = Tolerances::default().floored(&model);
             let size = model.size();
             Some(SeamSummary {
                 angle_tol: tol.angle,
@@ -130,34 +127,6 @@ pub fn compute(
         document,
         seams,
     })
-}
-
-/// The least normal angle (radians) a G1 seam of `rounded` is held to:
-/// the default 1e-9, or 100 times the rounding floor of the seam normals
-/// if that is larger. Coordinates of magnitude `extent` carry `eps *
-/// extent`, seen over the smallest blend radius and amplified by the
-/// flattest rounded edge (an S-patch side of `radius * bend`, `bend` the
-/// angle between its faces' normals): `eps * extent / (radius * min(bend,
-/// 1))`. A unit cube translated to 1e6 has seams at 1e-8 to 7e-7 rad.
-pub fn angle_tolerance(solid: &Solid, rounded: &RoundedSolid) -> f64 {
-    let extent = solid
-        .vertices()
-        .iter()
-        .map(|p| p.abs().max_element())
-        .fold(0.0, f64::max);
-    let bend = solid
-        .edges()
-        .iter()
-        .map(|e| (std::f64::consts::PI - e.dihedral).abs())
-        .fold(1.0, f64::min);
-    let radius = rounded.radius_range().0;
-    let floor = f64::EPSILON * extent / (radius * bend);
-    let default = Tolerances::default().angle;
-    if floor.is_finite() {
-        default.max(100.0 * floor)
-    } else {
-        default
-    }
 }
 
 /// How pictures of rounded solids look: seams drawn, seen from `view`
@@ -350,7 +319,7 @@ pub fn run(args: &RoundArgs) -> Outcome {
 /// The seam check in numbers.
 #[derive(Clone, Copy, Debug)]
 pub struct SeamSummary {
-    /// The largest normal angle allowed ([`angle_tolerance`]).
+    /// The largest normal angle allowed ([`Tolerances::floored`]).
     pub angle_tol: f64,
     /// Seams checked.
     pub count: usize,
