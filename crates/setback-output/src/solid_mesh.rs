@@ -42,7 +42,13 @@ pub struct SolidMeshOptions {
     /// Largest segments per side when derived from the tolerance (default 64).
     pub max_segments: usize,
     /// Longest side of an edge blend triangle along the edge relative to
-    /// its side across (default 4).
+    /// its side across (default 32). An edge blend is a circular cylinder,
+    /// straight along the edge: cutting it along the edge changes neither
+    /// the chordal error nor the facet normals (the angle between a facet's
+    /// normal and its vertices' exact normals is half the step across), so
+    /// this bounds only the triangles' shape (32: smallest angle about 1.8
+    /// degrees, where the default of 4 cut a 20-point hull rounded at 0.1
+    /// of its shortest edge into 1.66 million triangles).
     pub max_aspect: f64,
     /// Add interior points to the faces (triangles no larger than those of
     /// the edge blends' ends); `false` keeps only their boundary vertices.
@@ -56,7 +62,7 @@ impl Default for SolidMeshOptions {
             segments: None,
             min_segments: 2,
             max_segments: 64,
-            max_aspect: 4.0,
+            max_aspect: 32.0,
             refine_faces: true,
         }
     }
@@ -134,6 +140,17 @@ pub fn mesh_rounded_solid_with_progress(
     options: &SolidMeshOptions,
     progress: Progress,
 ) -> Result<Mesh, SolidMeshError> {
+    build(rounded, options, progress, false).map(|(mesh, _)| mesh)
+}
+
+/// The mesh, and if `domain` the domain point of every S-patch sample
+/// (ids `0..len`, the S-patches' vertices come first).
+fn build(
+    rounded: &RoundedSolid,
+    options: &SolidMeshOptions,
+    progress: Progress,
+    domain: bool,
+) -> Result<(Mesh, Vec<DVec2>), SolidMeshError> {
     let solid = rounded.solid();
     let res = resolution(rounded, options);
     let k = res.segments;
@@ -348,7 +365,131 @@ pub fn mesh_rounded_solid_with_progress(
             &mut tris.iter().map(|t| t.map(shift)),
         );
     }
-    Ok(mesh)
+    let domain_points = if domain {
+        (0..nv)
+            .flat_map(|v| sampling(v).points().iter().copied())
+            .collect()
+    } else {
+        Vec::new()
+    };
+    Ok((mesh, domain_points))
+}
+
+/// How far a mesh is from the exact surfaces it approximates.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct MeshDeviation {
+    /// Triangles of the S-patches, the edge blends and the faces.
+    pub triangles: [usize; 3],
+    /// Largest distance from the S-patches of the midpoints of their
+    /// triangles' edges and of their centroids (closest points by Newton
+    /// iteration from the domain points of the triangle's vertices).
+    pub vertex_blends: f64,
+    /// Largest distance from the edge blends' cylinders of the same points
+    /// (exact: the distance from the axis minus the radius).
+    pub edge_blends: f64,
+}
+
+impl MeshDeviation {
+    /// The larger of the two deviations (faces are planar: 0).
+    pub fn max(&self) -> f64 {
+        self.vertex_blends.max(self.edge_blends)
+    }
+}
+
+/// Meshes `rounded` and measures the chordal deviation of the result:
+/// at the midpoint of every curved triangle's edges and at its centroid,
+/// the distance to the exact patch the triangle belongs to.
+pub fn mesh_deviation(
+    rounded: &RoundedSolid,
+    options: &SolidMeshOptions,
+) -> Result<MeshDeviation, SolidMeshError> {
+    let (mesh, domain) = build(rounded, options, &|_, _| {}, true)?;
+    let solid = rounded.solid();
+    let samples = |t: &[u32; 3]| -> [(DVec3, [f64; 3]); 4] {
+        let p = t.map(|i| mesh.positions[i as usize]);
+        let w = |a: f64, b: f64, c: f64| (a * p[0] + b * p[1] + c * p[2], [a, b, c]);
+        [
+            w(0.5, 0.5, 0.0),
+            w(0.0, 0.5, 0.5),
+            w(0.5, 0.0, 0.5),
+            w(1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0),
+        ]
+    };
+    let mut out = MeshDeviation::default();
+    let per_group: Vec<(usize, f64)> = mesh
+        .groups
+        .par_iter()
+        .map(|g| {
+            let tris = &mesh.triangles[g.triangles.clone()];
+            let id: usize = g.name[1..]
+                .trim_end_matches(['a', 'b'])
+                .parse()
+                .expect("a group name of the solid mesher");
+            let worst = match g.kind {
+                PatchKind::Face => 0.0,
+                PatchKind::EdgeBlend => {
+                    let edge = solid.edges()[id];
+                    let v = if g.name.ends_with('a') {
+                        edge.a
+                    } else {
+                        edge.b
+                    };
+                    let piece = rounded.edge_piece(id as u32, v);
+                    tris.iter()
+                        .flat_map(samples)
+                        .map(|(q, _)| (piece.axis_distance(q) - piece.radius).abs())
+                        .fold(0.0, f64::max)
+                }
+                PatchKind::VertexBlend => {
+                    let patch = &rounded.vertices[id].blend.patch;
+                    let mut worst = 0.0f64;
+                    for t in tris {
+                        let d = t.map(|i| domain[i as usize]);
+                        for (q, w) in samples(t) {
+                            let mut x = w[0] * d[0] + w[1] * d[1] + w[2] * d[2];
+                            let mut dist = f64::INFINITY;
+                            for _ in 0..8 {
+                                let jet = patch.jet(x);
+                                let r = jet.point - q;
+                                dist = dist.min(r.length());
+                                // Gauss-Newton on |S(x) - q|^2.
+                                let (a, b, c) =
+                                    (jet.du.dot(jet.du), jet.du.dot(jet.dv), jet.dv.dot(jet.dv));
+                                let (g0, g1) = (jet.du.dot(r), jet.dv.dot(r));
+                                let det = a * c - b * b;
+                                if det.abs() < 1e-300 {
+                                    break;
+                                }
+                                let step = DVec2::new(c * g0 - b * g1, a * g1 - b * g0) / det;
+                                x -= step;
+                                if step.length() < 1e-15 {
+                                    break;
+                                }
+                            }
+                            dist = dist.min((patch.point(x) - q).length());
+                            worst = worst.max(dist);
+                        }
+                    }
+                    worst
+                }
+            };
+            (g.kind as usize, worst)
+        })
+        .collect();
+    for (g, (kind, worst)) in mesh.groups.iter().zip(per_group) {
+        let slot = match g.kind {
+            PatchKind::VertexBlend => 0,
+            PatchKind::EdgeBlend => 1,
+            PatchKind::Face => 2,
+        };
+        out.triangles[slot] += g.triangles.len();
+        if kind == PatchKind::VertexBlend as usize {
+            out.vertex_blends = out.vertex_blends.max(worst);
+        } else if kind == PatchKind::EdgeBlend as usize {
+            out.edge_blends = out.edge_blends.max(worst);
+        }
+    }
+    Ok(out)
 }
 
 /// The vertex ids of the edge pieces' grids.

@@ -272,8 +272,8 @@ fn exercise(family: &Family) -> Result<String, TestCaseError> {
         }
     };
     // Coarse: the topology is the point. (The default options make about
-    // 1.6 million triangles for a 20-point hull whose radius is 0.1 of
-    // its shortest edge: long thin edge blends are cut to aspect 4.)
+    // 200,000 triangles for a 20-point hull whose radius is 0.1 of its
+    // shortest edge.)
     let coarse = SolidMeshOptions {
         segments: Some(8),
         max_aspect: 1e3,

@@ -1,0 +1,76 @@
+//! Triangle counts per patch kind, chordal deviation and meshing time of
+//! one rounded solid, with the default mesh options.
+//!
+//! ```text
+//! cargo run --release -p setback-output --example mesh_stats -- MODEL RADIUS [TOLERANCE] [MAX_ASPECT]
+//! ```
+//!
+//! `MODEL` is `cube`, `menger:N`, `box_grid:N`, `pyramid:N` or `hull:N:SEED`
+//! (the convex hull of N random points, `shapes::random_convex_polytope`);
+//! for `hull` the radius is relative to the shortest edge. The tolerance
+//! defaults to the rounded solid's (1 % of the smallest radius).
+
+use setback_output::solid_mesh::{mesh_deviation, resolution};
+use setback_output::{mesh_rounded_solid, SolidMeshOptions};
+use setback_solid::{round, shapes, PolygonSoup, RoundOptions, Solid};
+use std::time::Instant;
+
+fn model(name: &str) -> PolygonSoup {
+    let parts: Vec<&str> = name.split(':').collect();
+    let n = |i: usize| -> u64 { parts.get(i).map_or(1, |s| s.parse().expect("a number")) };
+    match parts[0] {
+        "cube" => shapes::cube(1.0),
+        "menger" => shapes::menger_sponge(n(1) as u32),
+        "box_grid" => shapes::box_grid(n(1) as usize, 1.0, 0.5),
+        "pyramid" => shapes::regular_pyramid(n(1) as usize, 1.0, 1.5),
+        "hull" => shapes::random_convex_polytope(n(1) as usize, n(2)),
+        _ => panic!("unknown model {name}"),
+    }
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let name = args.get(1).map_or("cube", String::as_str);
+    let mut radius: f64 = args.get(2).map_or(0.1, |s| s.parse().expect("a radius"));
+    let solid = Solid::from_soup(&model(name)).expect("a valid solid");
+    if name.starts_with("hull") {
+        let p = solid.vertices();
+        let shortest = solid
+            .edges()
+            .iter()
+            .map(|e| p[e.a as usize].distance(p[e.b as usize]))
+            .fold(f64::INFINITY, f64::min);
+        radius *= shortest;
+    }
+    let options = RoundOptions {
+        tolerance: args
+            .get(3)
+            .filter(|s| s.as_str() != "-")
+            .map(|s| s.parse().expect("a tolerance")),
+        ..RoundOptions::new(radius)
+    };
+    let rounded = round(&solid, &options).expect("roundable");
+    let mut mesh_options = SolidMeshOptions::default();
+    if let Some(a) = args.get(4) {
+        mesh_options.max_aspect = a.parse().expect("an aspect");
+    }
+    let t = Instant::now();
+    let mesh = mesh_rounded_solid(&rounded, &mesh_options).expect("meshable");
+    let t_mesh = t.elapsed().as_secs_f64();
+    let closed = mesh.manifold_report().is_closed_manifold()
+        && mesh.euler_characteristic() == solid.euler_characteristic();
+    let dev = mesh_deviation(&rounded, &mesh_options).expect("meshable");
+    let res = resolution(&rounded, &mesh_options);
+    println!(
+        "{name} r={radius:.4e} tol={:.3e} k={} tris={} (vertex {} edge {} face {}) dev: vertex {:.3e} edge {:.3e} ({:.2} x tol) mesh {t_mesh:.3}s closed={closed}",
+        res.tolerance,
+        res.segments,
+        mesh.triangles.len(),
+        dev.triangles[0],
+        dev.triangles[1],
+        dev.triangles[2],
+        dev.vertex_blends,
+        dev.edge_blends,
+        dev.max() / res.tolerance,
+    );
+}
