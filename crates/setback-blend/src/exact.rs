@@ -703,6 +703,23 @@ fn exact_patch(g: &PatchGeometry) -> Result<ExactPatch, String> {
                 if !finite3(cp.point) || !cp.weight.is_finite() {
                     return Err(format!("control point {:?} is not finite", cp.index));
                 }
+                // A corner is a point of the surface: its weight is the
+                // denominator there. Elsewhere a weight may be negative
+                // (sharp edges give such interior points) but not 0, which
+                // would leave the affine point meaningless.
+                let corner = cp.index.iter().any(|&e| e as usize == *depth);
+                if cp.weight == 0.0 || (corner && cp.weight < 0.0) {
+                    return Err(format!(
+                        "control point {:?} has weight {}: {}",
+                        cp.index,
+                        cp.weight,
+                        if corner {
+                            "a corner's weight must be positive"
+                        } else {
+                            "weights must not be 0"
+                        }
+                    ));
+                }
                 if control[r]
                     .replace(homogeneous(DVec3::from_array(cp.point), cp.weight))
                     .is_some()
@@ -737,6 +754,23 @@ fn exact_patch(g: &PatchGeometry) -> Result<ExactPatch, String> {
                 .any(|p| !finite3(p.point) || !p.weight.is_finite())
             {
                 return Err("a control point is not finite".into());
+            }
+            let (nu, nv) = (degree[0], degree[1]);
+            for (i, column) in control_points.iter().enumerate() {
+                for (j, p) in column.iter().enumerate() {
+                    let corner = (i == 0 || i == nu) && (j == 0 || j == nv);
+                    if p.weight == 0.0 || (corner && p.weight < 0.0) {
+                        return Err(format!(
+                            "control point [{i}][{j}] has weight {}: {}",
+                            p.weight,
+                            if corner {
+                                "a corner's weight must be positive"
+                            } else {
+                                "weights must not be 0"
+                            }
+                        ));
+                    }
+                }
             }
             let control = control_points
                 .iter()

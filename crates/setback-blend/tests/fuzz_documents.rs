@@ -340,6 +340,14 @@ fn corpus() {
         ),
         ("err-nan-weight.json", "line 1, column"),
         (
+            "err-zero-weight.json",
+            "patch \"v\": control point [1, 1, 1] has weight 0: weights must not be 0",
+        ),
+        (
+            "err-negative-corner-weight.json",
+            "patch \"v\": control point [3, 0, 0] has weight -1: a corner's weight must be positive",
+        ),
+        (
             "err-zero-normal.json",
             "patch \"p\": plane origin and normal must be finite, the normal non-zero",
         ),

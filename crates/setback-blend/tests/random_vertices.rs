@@ -8,6 +8,9 @@
 //! `NotRegular` at vertices of more than 20 edges (the construction's
 //! conditioning grows with the number of sides: see the README).
 
+#[path = "../../setback-solid/tests/support/fuzz.rs"]
+mod fuzz;
+
 use glam::{DVec2, DVec3};
 use proptest::prelude::*;
 use setback_blend::catalog::concave_corner;
@@ -69,7 +72,8 @@ fn check(c: &VertexConfig) -> Result<(), TestCaseError> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 32, max_global_rejects: 100_000, ..ProptestConfig::default() })]
+    // A fixed seed and 32 cases, unless PROPTEST_RNG_SEED / PROPTEST_CASES say otherwise.
+    #![proptest_config(ProptestConfig { max_global_rejects: 100_000, ..fuzz::config(32) })]
 
     #[test]
     fn convex_apexes(n in 3usize..=24, jitter in prop::collection::vec(-1.0f64..1.0, 24),
