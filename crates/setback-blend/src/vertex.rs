@@ -96,6 +96,21 @@ pub enum BlendError {
         /// The face.
         face: usize,
     },
+    /// The S-patch would fold, and the setbacks of two neighbouring edges
+    /// differ by more than [`setback_spread_limit`] allows.
+    #[error("the vertex blend would fold: the setbacks of edges {a} and {b} differ by {spread_percent:.1}%, and at a vertex of {edges} edges neighbouring setbacks may differ by about {limit_percent:.1}% (the spring curve between them hooks); make them closer or equal")]
+    UnequalSetbacks {
+        /// One edge.
+        a: usize,
+        /// Its neighbour.
+        b: usize,
+        /// How much the larger setback exceeds the smaller, in percent.
+        spread_percent: f64,
+        /// [`setback_spread_limit`] for this many edges, in percent.
+        limit_percent: f64,
+        /// Edges at the vertex.
+        edges: usize,
+    },
     /// The S-patch would fold or have a pole.
     #[error("the vertex blend would fold or have a pole (min denominator {min_denominator:.2e}, min Jacobian {min_jacobian:.2e}, {flips} flips); try setbacks that are larger and alike on neighbouring edges")]
     NotRegular {
@@ -203,13 +218,31 @@ impl SetbackVertexBlend {
             .filter(|&s| !self.seam_report(s, 16).consistent)
             .count();
         if r.is_regular() && turned == 0 {
-            Ok(())
-        } else {
-            Err(BlendError::NotRegular {
+            return Ok(());
+        }
+        let me = self.config.edges.len();
+        let limit = setback_spread_limit(me);
+        let spread = |k: usize| {
+            let (x, y) = (
+                self.config.edges[k].setback,
+                self.config.edges[(k + 1) % me].setback,
+            );
+            x.max(y) / x.min(y) - 1.0
+        };
+        let worst = (0..me).max_by(|&i, &j| spread(i).total_cmp(&spread(j)));
+        match worst {
+            Some(k) if spread(k) > limit => Err(BlendError::UnequalSetbacks {
+                a: k,
+                b: (k + 1) % me,
+                spread_percent: 100.0 * spread(k),
+                limit_percent: 100.0 * limit,
+                edges: me,
+            }),
+            _ => Err(BlendError::NotRegular {
                 min_denominator: r.min_denominator,
                 min_jacobian: r.min_jacobian,
                 flips: r.flips + turned,
-            })
+            }),
         }
     }
 
@@ -264,6 +297,20 @@ impl SetbackVertexBlend {
             in_corner && !in_strip_a && !in_strip_b && (corner > PI || beyond)
         })
     }
+}
+
+/// About how much the setbacks of neighbouring edges may differ (as a
+/// fraction of the smaller) at a vertex of `edges` edges before the blend
+/// folds: `8.5 / edges^2`. The spring curve between two setbacks leaves one
+/// contact line towards the crossing and must arrive at the other from the
+/// crossing's side; with the short cross-boundary tangents that many sides
+/// need (see [`tangent_scale`]) it hooks where the ends are staggered.
+/// Measured on regular pyramid apexes with one edge's setback shortened
+/// (`cargo run --release -p setback-blend --example stagger`): 24% at 6
+/// edges, 16% at 8, 7.9% at 12, 4.6% at 16, 2.1% at 24; the rule is at or
+/// below these from 6 edges on.
+pub fn setback_spread_limit(edges: usize) -> f64 {
+    8.5 / (edges * edges) as f64
 }
 
 /// The scale for the cross-boundary tangent on an m-sided domain:

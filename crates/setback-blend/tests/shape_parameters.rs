@@ -4,7 +4,7 @@
 //! crossing and leaves the third alone; fairing keeps G1 exactly.
 
 use glam::DVec3;
-use setback_blend::{catalog, Rule, SetbackVertexBlend};
+use setback_blend::{catalog, BlendError, Rule, SetbackVertexBlend};
 
 fn centre_height(fullness: f64) -> f64 {
     let mut c = catalog::example("suitcase").unwrap().config;
@@ -91,4 +91,34 @@ fn fairing_keeps_every_seam_g1_and_the_patch_regular() {
         }
     }
     assert!(faired >= 12, "only {faired} examples could be faired");
+}
+
+/// Setbacks that differ between neighbouring edges by more than
+/// `setback_spread_limit` make a many-sided patch fold; the refusal says
+/// which edges and by how much. Within the limit the blend is regular.
+#[test]
+fn unequal_neighbouring_setbacks_are_refused_with_the_limit() {
+    use setback_blend::vertex::setback_spread_limit;
+    let base = catalog::regular_pyramid(12);
+    let limit = setback_spread_limit(12);
+    let with = |f: f64| {
+        let mut c = base.clone();
+        c.edges[5].setback *= f;
+        SetbackVertexBlend::new(&c)
+    };
+    assert!(with(1.0 + 0.5 * limit).is_ok());
+    match with(1.25) {
+        Err(BlendError::UnequalSetbacks {
+            a,
+            b,
+            spread_percent,
+            edges,
+            ..
+        }) => {
+            assert!((a, b) == (4, 5) || (a, b) == (5, 6), "edges {a}, {b}");
+            assert!((spread_percent - 25.0).abs() < 1e-9);
+            assert_eq!(edges, 12);
+        }
+        other => panic!("expected UnequalSetbacks, got {other:?}"),
+    }
 }

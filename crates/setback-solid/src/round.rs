@@ -613,6 +613,15 @@ impl<'a> Planner<'a> {
         let (edges, faces) = (&ring.edges, &ring.faces);
         let message = match &source {
             BlendError::Config(c) => describe_config_error(c, edges, faces),
+            // Local edge numbers to the solid's.
+            BlendError::UnequalSetbacks { a, b, .. } => {
+                let id = |k: &usize| edges.get(*k).copied().unwrap_or(u32::MAX);
+                source.to_string().replacen(
+                    &format!("edges {a} and {b}"),
+                    &format!("edges {} and {}", id(a), id(b)),
+                    1,
+                )
+            }
             other => other.to_string(),
         };
         RoundError::Vertex {
