@@ -2,21 +2,23 @@
 //! construction (every seam vertex is computed once and shared, nothing is
 //! welded by distance), oriented outward.
 //!
-//! With one global `k` (segments per S-patch side and across every edge
-//! blend):
+//! Each edge gets its own segment count across, `k_e`, the least its
+//! arc needs for the tolerance ([`edge_segments`]):
 //!
-//! - each vertex's S-patch is sampled with `k` segments per side (one
-//!   [`BasisTable`] product per side count `m`);
-//! - each edge blend piece is a `(k + 1) x (along + 1)` grid whose `v = 0`
+//! - each vertex's S-patch is sampled with `K` segments per side in the
+//!   interior, `K` the most of its edges' counts; an edge side has exactly
+//!   its edge's `k_e` points (a strip joins it to the next ring in, see
+//!   `Sampling`), a face side `K`;
+//! - each edge blend piece is a `(k_e + 1) x (along + 1)` grid whose `v = 0`
 //!   row is the S-patch side's vertices reversed (`u = 1 - t`), and whose
 //!   `v = 1` row (the middle of the edge) is the other piece's, reversed;
 //! - each face is the planar region bounded by its loops of contact-line
 //!   columns (`u0`/`u1` of the pieces) and S-patch face sides, triangulated
 //!   by [`triangulate_region`] with interior points only.
 //!
-//! `k` comes from the tolerance: enough segments that every edge blend's
-//! arc is within the tolerance of its chords. `along` keeps the edge blend
-//! triangles at most `max_aspect` times longer than wide.
+//! `along` keeps the edge blend triangles at most `max_aspect` times longer
+//! than wide. [`mesh_deviation`] measures the result against the exact
+//! patches.
 
 use crate::mesh::{Mesh, MeshGroup, PatchKind};
 use crate::planar::{triangulate_region, PlanarError, PlanarRegion};
@@ -24,7 +26,7 @@ use crate::MeshOptions;
 use glam::{DVec2, DVec3};
 use rayon::prelude::*;
 use setback_solid::{BoundaryPiece, Progress, RoundedSolid};
-use setback_spatch::{BasisTable, DomainSampling};
+use setback_spatch::{BasisTable, DomainSampling, RationalSPatch};
 use std::collections::HashMap;
 use std::f64::consts::PI;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -35,7 +37,7 @@ pub struct SolidMeshOptions {
     /// Chordal tolerance (a length); `None` takes [`RoundedSolid::tolerance`].
     pub tolerance: Option<f64>,
     /// Segments per S-patch side and across every edge blend; `None`
-    /// derives them from the tolerance.
+    /// derives them per edge from the tolerance.
     pub segments: Option<usize>,
     /// Least segments per side when derived from the tolerance (default 2).
     pub min_segments: usize,
@@ -86,14 +88,15 @@ pub enum SolidMeshError {
 /// The segment counts a mesh uses.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SolidMeshResolution {
-    /// Segments per S-patch side and across every edge blend.
+    /// The most segments across any edge blend.
     pub segments: usize,
     /// The chordal tolerance.
     pub tolerance: f64,
 }
 
-/// The global `k`: the most segments any edge blend's arc needs for the
-/// tolerance, clamped to `[min_segments, max_segments]`, unless given.
+/// The most segments any edge blend's arc needs for the tolerance, clamped
+/// to `[min_segments, max_segments]`, unless given (each edge uses its own,
+/// [`edge_segments`]).
 pub fn resolution(rounded: &RoundedSolid, options: &SolidMeshOptions) -> SolidMeshResolution {
     let tolerance = options.tolerance.unwrap_or_else(|| rounded.tolerance());
     let segments = options.segments.unwrap_or_else(|| {
@@ -108,6 +111,129 @@ pub fn resolution(rounded: &RoundedSolid, options: &SolidMeshOptions) -> SolidMe
     SolidMeshResolution {
         segments: segments.max(1),
         tolerance,
+    }
+}
+
+/// Segments across each edge blend: as many as its own arc needs for the
+/// tolerance, clamped to `[min_segments, max_segments]`, or the given
+/// `segments` for all.
+pub fn edge_segments(rounded: &RoundedSolid, options: &SolidMeshOptions) -> Vec<usize> {
+    let tolerance = options.tolerance.unwrap_or_else(|| rounded.tolerance());
+    let (lo, hi) = (options.min_segments.max(1), options.max_segments.max(1));
+    rounded
+        .solid()
+        .edges()
+        .iter()
+        .enumerate()
+        .map(|(e, edge)| match options.segments {
+            Some(k) => k.max(1),
+            None => {
+                let re = &rounded.edges[e];
+                let alpha = rounded.vertices[edge.a as usize].blend.edge_frames[re.local[0]].alpha;
+                MeshOptions::segments_for(re.radius, PI - alpha, tolerance).clamp(lo, hi.max(lo))
+            }
+        })
+        .collect()
+}
+
+/// How one S-patch is sampled: the ring sampling with `inner` segments per
+/// side ([`DomainSampling`]), whose outermost ring is replaced, where a
+/// side has another count `n`, by that side's `n + 1` points at `t = j / n`
+/// joined to the next ring in by a strip (each step advancing on the ring
+/// or on the side, whichever's next midpoint comes first).
+struct Sampling {
+    points: Vec<DVec2>,
+    triangles: Vec<[u32; 3]>,
+    /// Per side, the ids at `t = j / n`, `j = 0..=n`.
+    boundary: Vec<Vec<u32>>,
+    /// The basis at the samples, for batches of patches (uniform counts only).
+    table: Option<BasisTable>,
+}
+
+impl Sampling {
+    fn new(patch: &RationalSPatch, inner: usize, sides: &[usize], batch: bool) -> Self {
+        let domain = patch.domain();
+        let m = domain.sides();
+        let k = inner.max(1);
+        let ring = DomainSampling::new(domain, k);
+        if sides.iter().all(|&n| n == k) {
+            let table = batch.then(|| BasisTable::new(&ring, m, patch.depth()));
+            return Sampling {
+                points: ring.points().to_vec(),
+                triangles: ring.triangles().to_vec(),
+                boundary: ring.boundary().to_vec(),
+                table,
+            };
+        }
+        // Rings 0..k-1 as they are (ring q starts at 1 + m q (q-1) / 2).
+        let start = |q: usize| 1 + m * q * q.saturating_sub(1) / 2;
+        let kept = start(k);
+        let mut points = ring.points()[..kept].to_vec();
+        let mut triangles: Vec<[u32; 3]> = ring
+            .triangles()
+            .iter()
+            .filter(|t| t.iter().all(|&i| (i as usize) < kept))
+            .copied()
+            .collect();
+        // Ring k - 1, per side: its k points from corner s to corner s + 1.
+        let q = k - 1;
+        let inner_side = |s: usize| -> Vec<u32> {
+            if q == 0 {
+                return vec![0];
+            }
+            (0..=q)
+                .map(|j| {
+                    if j == q {
+                        (start(q) + ((s + 1) % m) * q) as u32
+                    } else {
+                        (start(q) + s * q + j) as u32
+                    }
+                })
+                .collect()
+        };
+        // The new boundary: corner s, then side s's points.
+        let mut first = Vec::with_capacity(m);
+        for (s, &n) in sides.iter().enumerate() {
+            first.push(points.len() as u32);
+            for j in 0..n.max(1) {
+                points.push(domain.side_point(s, j as f64 / n.max(1) as f64));
+            }
+        }
+        let boundary: Vec<Vec<u32>> = (0..m)
+            .map(|s| {
+                let n = sides[s].max(1);
+                let mut ids: Vec<u32> = (0..n as u32).map(|j| first[s] + j).collect();
+                ids.push(first[(s + 1) % m]);
+                ids
+            })
+            .collect();
+        for (s, outer) in boundary.iter().enumerate() {
+            let inn = inner_side(s);
+            let (n, l) = (outer.len() - 1, inn.len() - 1);
+            let (mut i, mut j) = (0, 0);
+            while i < n || j < l {
+                let advance_outer = if j >= l {
+                    true
+                } else if i >= n {
+                    false
+                } else {
+                    (i as f64 + 0.5) / n as f64 <= (j as f64 + 0.5) / l as f64
+                };
+                if advance_outer {
+                    triangles.push([outer[i], outer[i + 1], inn[j]]);
+                    i += 1;
+                } else {
+                    triangles.push([inn[j], outer[i], inn[j + 1]]);
+                    j += 1;
+                }
+            }
+        }
+        Sampling {
+            points,
+            triangles,
+            boundary,
+            table: None,
+        }
     }
 }
 
@@ -163,17 +289,59 @@ fn build(
     let done = AtomicUsize::new(0);
     let tick = |n: usize| progress(done.fetch_add(n, Ordering::Relaxed) + n, total_work);
 
-    // One sampling per side count.
-    let mut samplings: HashMap<usize, (DomainSampling, BasisTable)> = HashMap::new();
-    for rv in &rounded.vertices {
-        let patch = &rv.blend.patch;
-        samplings.entry(patch.sides()).or_insert_with(|| {
-            let s = DomainSampling::new(patch.domain(), k);
-            let t = BasisTable::new(&s, patch.sides(), patch.depth());
-            (s, t)
-        });
+    // Segments across each edge blend, and per vertex the S-patch's
+    // interior count and its sides' counts (an edge side has its edge's).
+    let arcs = edge_segments(rounded, options);
+    let side_counts = |v: usize, counts: &[usize]| -> Vec<usize> {
+        let rv = &rounded.vertices[v];
+        let mut sides = vec![0usize; rv.blend.patch.sides()];
+        for &e in &rv.edges {
+            let edge = solid.edges()[e as usize];
+            let end = usize::from(edge.a != v as u32);
+            sides[rv.blend.edge_side(rounded.edges[e as usize].local[end])] = counts[e as usize];
+        }
+        sides
+    };
+    let counts = arcs;
+    let keys: Vec<(usize, usize, Vec<usize>)> = (0..nv)
+        .map(|v| {
+            let mut sides = side_counts(v, &counts);
+            let inner = sides
+                .iter()
+                .copied()
+                .max()
+                .unwrap_or(k)
+                .max(options.min_segments.max(1));
+            for n in &mut sides {
+                if *n == 0 {
+                    *n = inner;
+                }
+            }
+            (sides.len(), inner, sides)
+        })
+        .collect();
+    // One sampling per distinct key (sides, interior count, side counts).
+    let mut key_index: HashMap<&(usize, usize, Vec<usize>), usize> = HashMap::new();
+    let mut members: Vec<Vec<usize>> = Vec::new();
+    let mut vertex_sampling = Vec::with_capacity(nv);
+    for (v, key) in keys.iter().enumerate() {
+        let next = key_index.len();
+        let i = *key_index.entry(key).or_insert(next);
+        if i == members.len() {
+            members.push(Vec::new());
+        }
+        members[i].push(v);
+        vertex_sampling.push(i);
     }
-    let sampling = |v: usize| &samplings[&rounded.vertices[v].blend.patch.sides()].0;
+    let samplings: Vec<Sampling> = members
+        .par_iter()
+        .map(|vs| {
+            let (_, inner, sides) = &keys[vs[0]];
+            let patch = &rounded.vertices[vs[0]].blend.patch;
+            Sampling::new(patch, *inner, sides, vs.len() >= 4)
+        })
+        .collect();
+    let sampling = |v: usize| &samplings[vertex_sampling[v]];
 
     // Along counts: the arc's segment length times the aspect.
     let along: Vec<usize> = (0..ne)
@@ -181,7 +349,7 @@ fn build(
             let re = &rounded.edges[e];
             let a = solid.edges()[e].a as usize;
             let alpha = rounded.vertices[a].blend.edge_frames[re.local[0]].alpha;
-            let across = re.radius * (PI - alpha) / k as f64;
+            let across = re.radius * (PI - alpha) / counts[e] as f64;
             let n = (re.run / (options.max_aspect.max(0.1) * across)).ceil();
             (n as usize).clamp(1, 4096)
         })
@@ -196,39 +364,47 @@ fn build(
     let mut next = 0usize;
     for v in 0..nv {
         layout.spatch.push(next as u32);
-        next += sampling(v).len();
+        next += sampling(v).points.len();
     }
-    for e in 0..ne {
+    for (&c, &along) in counts.iter().zip(&layout.along) {
         layout.edge.push(next as u32);
-        next += (k + 1) * (2 * layout.along[e] - 1);
+        next += (c + 1) * (2 * along - 1);
     }
     assert!(next < u32::MAX as usize / 2, "too many mesh vertices");
     layout.total = next as u32;
 
-    // S-patches: per side count, batched products over chunks of patches.
+    // S-patches: batched products over chunks of patches sharing a uniform
+    // sampling, one patch at a time otherwise.
     let mut positions = vec![DVec3::ZERO; next];
     let mut normals = vec![DVec3::ZERO; next];
     {
-        let mut by_sides: HashMap<usize, Vec<usize>> = HashMap::new();
-        for v in 0..nv {
-            by_sides
-                .entry(rounded.vertices[v].blend.patch.sides())
-                .or_default()
-                .push(v);
-        }
-        let chunks: Vec<&[usize]> = by_sides.values().flat_map(|vs| vs.chunks(64)).collect();
+        let chunks: Vec<(usize, &[usize])> = members
+            .iter()
+            .enumerate()
+            .flat_map(|(i, vs)| vs.chunks(64).map(move |c| (i, c)))
+            .collect();
         let results: Vec<(Vec<usize>, Vec<DVec3>, Vec<DVec3>)> = chunks
             .par_iter()
-            .map(|vs| {
-                let m = rounded.vertices[vs[0]].blend.patch.sides();
-                let (s, table) = &samplings[&m];
-                let patches: Vec<_> = vs
-                    .iter()
-                    .map(|&v| &rounded.vertices[v].blend.patch)
-                    .collect();
-                let mut p = vec![DVec3::ZERO; s.len() * vs.len()];
-                let mut n = vec![DVec3::ZERO; s.len() * vs.len()];
-                table.evaluate_into(&patches, &mut p, &mut n);
+            .map(|&(i, vs)| {
+                let s = &samplings[i];
+                let len = s.points.len();
+                let mut p = vec![DVec3::ZERO; len * vs.len()];
+                let mut n = vec![DVec3::ZERO; len * vs.len()];
+                if let Some(table) = &s.table {
+                    let patches: Vec<_> = vs
+                        .iter()
+                        .map(|&v| &rounded.vertices[v].blend.patch)
+                        .collect();
+                    table.evaluate_into(&patches, &mut p, &mut n);
+                } else {
+                    for (c, &v) in vs.iter().enumerate() {
+                        let jets = rounded.vertices[v].blend.patch.jets(&s.points);
+                        for (r, jet) in jets.iter().enumerate() {
+                            p[c * len + r] = jet.point;
+                            n[c * len + r] = jet.normal();
+                        }
+                    }
+                }
                 tick(vs.len());
                 (vs.to_vec(), p, n)
             })
@@ -249,6 +425,7 @@ fn build(
         .map(|e| {
             let edge = solid.edges()[e];
             let along = layout.along[e];
+            let k = counts[e];
             let mut p = Vec::with_capacity((k + 1) * (2 * along - 1));
             let mut n = Vec::with_capacity(p.capacity());
             for (v, rows) in [(edge.a, 1..=along), (edge.b, 1..=along - 1)] {
@@ -274,8 +451,8 @@ fn build(
     let grids = Grids {
         rounded,
         layout: &layout,
-        k,
-        boundary: &|v: usize| sampling(v).boundary(),
+        counts: &counts,
+        boundary: &|v: usize| &sampling(v).boundary,
     };
 
     // Faces: loops of existing ids, triangulated in parallel.
@@ -320,10 +497,10 @@ fn build(
             &mut mesh,
             format!("v{v}"),
             PatchKind::VertexBlend,
-            &mut sampling(v).triangles().iter().map(|t| t.map(|i| i + base)),
+            &mut sampling(v).triangles.iter().map(|t| t.map(|i| i + base)),
         );
     }
-    for e in 0..ne {
+    for (e, &k) in counts.iter().enumerate() {
         let edge = solid.edges()[e];
         for (end, v) in [("a", edge.a), ("b", edge.b)] {
             let g = grids.grid(e as u32, v);
@@ -367,7 +544,7 @@ fn build(
     }
     let domain_points = if domain {
         (0..nv)
-            .flat_map(|v| sampling(v).points().iter().copied())
+            .flat_map(|v| sampling(v).points.iter().copied())
             .collect()
     } else {
         Vec::new()
@@ -496,7 +673,7 @@ pub fn mesh_deviation(
 struct Grids<'a> {
     rounded: &'a RoundedSolid,
     layout: &'a Layout,
-    k: usize,
+    counts: &'a [usize],
     boundary: &'a (dyn Fn(usize) -> &'a [Vec<u32>] + Sync),
 }
 
@@ -505,7 +682,7 @@ impl Grids<'_> {
     /// face after the edge at `v`), `j` along (0 at the S-patch, `along` at
     /// the middle of the edge).
     fn grid(&self, e: u32, v: u32) -> Vec<Vec<u32>> {
-        let k = self.k;
+        let k = self.counts[e as usize];
         let edge = self.rounded.solid().edges()[e as usize];
         let along = self.layout.along[e as usize];
         let base = self.layout.edge[e as usize];
@@ -515,6 +692,7 @@ impl Grids<'_> {
                 .blend
                 .edge_side(self.rounded.edges[e as usize].local[end]);
             let ids = &(self.boundary)(v as usize)[side];
+            assert_eq!(ids.len(), k + 1, "the side's count is its edge's");
             let b = self.layout.spatch[v as usize];
             // The section runs backwards along the S-patch side: u = 1 - t.
             (0..=k).map(|i| ids[k - i] + b).collect()
@@ -549,7 +727,6 @@ impl Grids<'_> {
 
     /// The ids of face `f`'s boundary loops, in loop order.
     fn face_loops(&self, f: u32) -> Vec<Vec<u32>> {
-        let k = self.k;
         self.rounded
             .face_boundary(f)
             .iter()
@@ -561,7 +738,7 @@ impl Grids<'_> {
                             let g_from = self.grid(*edge, *from);
                             let g_to = self.grid(*edge, *to);
                             lp.extend(g_from[0].iter());
-                            lp.extend(g_to[k].iter().rev());
+                            lp.extend(g_to[self.counts[*edge as usize]].iter().rev());
                         }
                         BoundaryPiece::Spring { vertex, sides } => {
                             let ids = (self.boundary)(*vertex as usize);

@@ -242,3 +242,33 @@ fn a_face_through_a_vertex_twice() {
     );
     assert_eq!(m.euler_characteristic(), s.euler_characteristic());
 }
+
+/// Per-edge segment counts and aspect-32 edge blends: a 20-point hull
+/// rounded at 0.1 of its shortest edge (default tolerance, 1 % of the
+/// radius) is closed, its edge blends are within the tolerance (1 % over:
+/// the rational arc's parameter steps are not quite equal in angle), and
+/// it has fewer than 100,000 triangles (62,302 when written; 1.66 million
+/// with one global count and aspect 4).
+#[test]
+fn small_radius_hull_is_coarse_and_within_tolerance() {
+    let s = solid(&shapes::random_convex_polytope(20, 4));
+    let p = s.vertices();
+    let shortest = s
+        .edges()
+        .iter()
+        .map(|e| p[e.a as usize].distance(p[e.b as usize]))
+        .fold(f64::INFINITY, f64::min);
+    let r = rounded("hull20", &s, 0.1 * shortest);
+    let options = SolidMeshOptions::default();
+    let m = mesh_rounded_solid(&r, &options).unwrap();
+    assert!(m.manifold_report().is_closed_manifold());
+    assert_eq!(m.euler_characteristic(), s.euler_characteristic());
+    assert!(
+        m.triangles.len() < 100_000,
+        "{} triangles",
+        m.triangles.len()
+    );
+    let dev = setback_output::solid_mesh::mesh_deviation(&r, &options).unwrap();
+    let tol = r.tolerance();
+    assert!(dev.edge_blends <= 1.01 * tol, "{dev:?} vs {tol:e}");
+}
