@@ -107,6 +107,16 @@ pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
     write_all(&[(path, bytes)])
 }
 
+/// Writes `files[k]` to `targets[k]`, all or none ([`write_all`]).
+pub fn write_targets(targets: &[Target], files: &[Vec<u8>]) -> Result<(), Failure> {
+    let writes: Vec<(&Path, &[u8])> = targets
+        .iter()
+        .zip(files)
+        .map(|(t, bytes)| (t.path.as_path(), bytes.as_slice()))
+        .collect();
+    write_all(&writes)
+}
+
 /// Writes every `(path, bytes)`, all or nothing: each goes to a temporary
 /// file next to its destination (`.NAME.tmp-PID`), and only when every one
 /// is written are they renamed into place. On failure the temporaries are

@@ -3,14 +3,14 @@
 //!
 //! Everything (rounding, mesh, exact document, check, every file's bytes)
 //! is computed before the first file is written, and the files are written
-//! all or none ([`write_all`]), so a failure leaves no half-done output
+//! all or none ([`write_targets`]), so a failure leaves no half-done output
 //! behind.
 
 use crate::cli::{RoundArgs, CHECK_LIMIT};
 use crate::cmd::render::read_failure;
 use crate::failure::{Exit, Failure, Outcome};
 use crate::picture::{draw, Look};
-use crate::write::{describe, folders_exist, targets, write_all};
+use crate::write::{describe, folders_exist, targets, write_targets};
 use glam::DVec3;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use setback_blend::{ExactModel, GeometryDocument, Tolerances};
@@ -289,12 +289,7 @@ pub fn run(args: &RoundArgs) -> Outcome {
             None => say!("check: skipped ({nv} vertices; --check to check anyway)"),
         }
     }
-    let writes: Vec<(&Path, &[u8])> = targets
-        .iter()
-        .zip(&files)
-        .map(|(t, bytes)| (t.path.as_path(), bytes.as_slice()))
-        .collect();
-    write_all(&writes)?;
+    write_targets(&targets, &files)?;
     for t in &targets {
         if !args.quiet {
             say!(

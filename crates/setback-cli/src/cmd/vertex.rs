@@ -5,7 +5,7 @@ use crate::failure::{Failure, Outcome};
 use crate::picture::blend_look;
 use crate::report::{full_report, report, summary_line};
 use crate::source;
-use crate::write::{blend_bytes, blend_mesh, describe, targets, write_all, Target};
+use crate::write::{blend_bytes, blend_mesh, describe, targets, write_targets, Target};
 use setback_output::{Mesh, OutputFormat};
 use std::path::Path;
 
@@ -28,12 +28,7 @@ pub fn run(args: &VertexArgs) -> Outcome {
         .iter()
         .map(|t| blend_bytes(blend, &mesh, t.format, &look))
         .collect::<Result<Vec<_>, _>>()?;
-    let writes: Vec<(&Path, &[u8])> = targets
-        .iter()
-        .zip(&files)
-        .map(|(t, bytes)| (t.path.as_path(), bytes.as_slice()))
-        .collect();
-    write_all(&writes)?;
+    write_targets(&targets, &files)?;
     for t in &targets {
         say!(
             "wrote {} ({})",
