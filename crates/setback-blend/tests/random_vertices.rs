@@ -6,7 +6,10 @@
 //! are within 1e-12 of the vertex's size, its normals agree, and it is
 //! regular over the whole domain. Refusing is allowed only as a clear
 //! `NotRegular` at vertices of more than 20 edges (the construction's
-//! conditioning grows with the number of sides: see the README).
+//! conditioning grows with the number of sides: see the README). That holds
+//! for the fixed seed CI runs; other seeds have found a refused 17-edge
+//! mixed apex and (1 in about 1800) a refused 4-edge straight-through vertex
+//! with radii 0.3 and 1.3 side by side (`PROPTEST_RNG_SEED=11`).
 
 #[path = "../../setback-solid/tests/support/fuzz.rs"]
 mod fuzz;
