@@ -5,16 +5,17 @@
 //! line `setback: error: ...` with the row's fragments (the place), and
 //! writes nothing; every repaired input exits 0 with its warning as a note.
 
+mod common;
 #[path = "../../setback-solid/tests/support/hostile_cases.rs"]
 mod hostile_cases;
 
-use std::process::Command;
+use common::{setback_in, tmp};
 
 #[test]
 fn every_hostile_input_through_setback_round() {
     let mut failures = Vec::new();
     for case in hostile_cases::cases() {
-        let dir = tempfile::tempdir().unwrap();
+        let dir = tmp();
         std::fs::write(dir.path().join(case.file), &case.bytes).unwrap();
         let mut args: Vec<String> = vec![
             "round".into(),
@@ -32,14 +33,9 @@ fn every_hostile_input_through_setback_round() {
             std::fs::write(dir.path().join("params.json"), p).unwrap();
             args.extend(["--params".into(), "params.json".into()]);
         }
-        let out = Command::new(env!("CARGO_BIN_EXE_setback"))
-            .args(&args)
-            .current_dir(dir.path())
-            .output()
-            .unwrap();
-        let code = out.status.code().expect("no signal");
-        let stdout = String::from_utf8_lossy(&out.stdout);
-        let stderr = String::from_utf8_lossy(&out.stderr);
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let run = setback_in(dir.path(), &args);
+        let (code, stdout, stderr) = (run.code, run.stdout, run.stderr);
         let written = dir.path().join("out.json").exists() || dir.path().join("out.stl").exists();
         let mut wrong = Vec::new();
         if code != case.exit {
@@ -98,13 +94,8 @@ fn the_geometry_corpus_through_setback_check() {
     for entry in std::fs::read_dir(&dir).unwrap() {
         let path = entry.unwrap().path();
         let name = path.file_name().unwrap().to_str().unwrap().to_string();
-        let out = Command::new(env!("CARGO_BIN_EXE_setback"))
-            .arg("check")
-            .arg(&path)
-            .output()
-            .unwrap();
-        let code = out.status.code().expect("no signal");
-        let stderr = String::from_utf8_lossy(&out.stderr);
+        let run = setback_in(&dir, &["check", path.to_str().unwrap()]);
+        let (code, stderr) = (run.code, run.stderr);
         if name.starts_with("ok-") {
             assert_eq!(code, 0, "{name}: {stderr}");
         } else {

@@ -19,8 +19,9 @@ pub fn setback_in(dir: &Path, args: &[&str]) -> Run {
         .expect("the binary runs");
     Run {
         code: out.status.code().expect("no signal"),
-        stdout: String::from_utf8(out.stdout).expect("UTF-8 stdout"),
-        stderr: String::from_utf8(out.stderr).expect("UTF-8 stderr"),
+        // Lossy: messages may quote bytes of a hostile input.
+        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
     }
 }
 
