@@ -6,29 +6,7 @@ use setback_blend::{catalog, ExactModel, GeometryDocument, Tolerances};
 use std::path::{Path, PathBuf};
 
 mod common;
-use common::{ok, setback_in, tmp, Run};
-
-/// Runs and expects exit `code` with one error line containing every `needle`.
-fn fails(dir: &Path, args: &[&str], code: i32, needles: &[&str]) -> Run {
-    let r = setback_in(dir, args);
-    assert_eq!(
-        r.code, code,
-        "setback {args:?}\nstdout: {}\nstderr: {}",
-        r.stdout, r.stderr
-    );
-    let lines: Vec<&str> = r.stderr.lines().collect();
-    assert_eq!(lines.len(), 1, "one line: {:?}", r.stderr);
-    assert!(lines[0].starts_with("setback: error: "), "{}", lines[0]);
-    for needle in needles {
-        assert!(
-            lines[0].contains(needle),
-            "{needle:?} not in {:?}",
-            lines[0]
-        );
-    }
-    assert!(!r.stderr.contains("panicked") && !r.stderr.contains("backtrace"));
-    r
-}
+use common::{fails, ok, setback_in, tmp};
 
 fn read(path: impl AsRef<Path>) -> Vec<u8> {
     std::fs::read(path.as_ref()).unwrap_or_else(|e| panic!("{}: {e}", path.as_ref().display()))

@@ -40,3 +40,37 @@ pub fn ok(dir: &Path, args: &[&str]) -> Run {
     assert!(r.stderr.is_empty(), "{}", r.stderr);
     r
 }
+
+/// Runs and expects exit `code` with one error line containing every
+/// `needle`, and no file written.
+pub fn fails(dir: &Path, args: &[&str], code: i32, needles: &[&str]) -> Run {
+    let before = files(dir);
+    let r = setback_in(dir, args);
+    assert_eq!(
+        r.code, code,
+        "setback {args:?}\nstdout: {}\nstderr: {}",
+        r.stdout, r.stderr
+    );
+    let lines: Vec<&str> = r.stderr.lines().collect();
+    assert_eq!(lines.len(), 1, "one line: {:?}", r.stderr);
+    assert!(lines[0].starts_with("setback: error: "), "{}", lines[0]);
+    for needle in needles {
+        assert!(
+            lines[0].contains(needle),
+            "{needle:?} not in {:?}",
+            lines[0]
+        );
+    }
+    assert!(!r.stderr.contains("panicked") && !r.stderr.contains("backtrace"));
+    assert_eq!(files(dir), before, "nothing written by {args:?}");
+    r
+}
+
+pub fn files(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
