@@ -21,10 +21,77 @@ pub struct SPatchBasis {
     domain: DomainPolygon,
     indices: MultiIndexSet,
     multinomials: Vec<f64>,
+    monomials: Monomials,
+}
+
+/// The monomials `l^i = prod_k l_k^(i_k)` of an index set, kept sparse: an
+/// index of depth `n` has at most `n` non-zero exponents of its `m`, so a
+/// monomial costs at most `n - 1` products from a table of powers.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Monomials {
+    depth: usize,
     /// Non-zero exponents `(part, exponent)` of every index, flattened.
     exponents: Vec<(u32, u8)>,
     /// Start of each index's run in `exponents` (len = count + 1).
     starts: Vec<u32>,
+}
+
+impl Monomials {
+    pub(crate) fn new(indices: &MultiIndexSet) -> Self {
+        let mut exponents = Vec::new();
+        let mut starts = vec![0u32];
+        for i in indices.iter() {
+            exponents.extend(
+                i.iter()
+                    .enumerate()
+                    .filter(|(_, &e)| e > 0)
+                    .map(|(k, &e)| (k as u32, e)),
+            );
+            starts.push(exponents.len() as u32);
+        }
+        Monomials {
+            depth: indices.depth(),
+            exponents,
+            starts,
+        }
+    }
+
+    /// The non-zero exponents `(part, exponent)` of index `r`.
+    pub(crate) fn exponents(&self, r: usize) -> &[(u32, u8)] {
+        &self.exponents[self.starts[r] as usize..self.starts[r + 1] as usize]
+    }
+
+    /// `powers[k * n + e - 1] = l_k^e` for `e = 1..=n`, with `l` the
+    /// embedding of `(x, y)` in `domain`.
+    pub(crate) fn powers<T: Scalar>(
+        &self,
+        domain: &DomainPolygon,
+        x: T,
+        y: T,
+    ) -> SmallVec<[T; 64]> {
+        let (m, n) = (domain.sides(), self.depth);
+        let zero = T::constant(0.0);
+        let mut l: SmallVec<[T; 24]> = SmallVec::from_elem(zero, m);
+        domain.embed_into(x, y, &mut l);
+        let mut powers: SmallVec<[T; 64]> = SmallVec::from_elem(zero, m * n);
+        for (k, &lk) in l.iter().enumerate() {
+            let mut p = lk;
+            powers[k * n] = p;
+            for e in 1..n {
+                p = p * lk;
+                powers[k * n + e] = p;
+            }
+        }
+        powers
+    }
+
+    /// The monomial of index `r` from a table of [`Self::powers`].
+    pub(crate) fn term<T: Scalar>(&self, r: usize, powers: &[T]) -> T {
+        let n = self.depth;
+        let run = self.exponents(r);
+        let at = |(k, e): (u32, u8)| powers[k as usize * n + e as usize - 1];
+        run[1..].iter().fold(at(run[0]), |t, &ke| t * at(ke))
+    }
 }
 
 impl SPatchBasis {
@@ -35,25 +102,13 @@ impl SPatchBasis {
     pub fn new(domain: DomainPolygon, depth: usize) -> Self {
         assert!(depth >= 1, "depth 0 has no basis to speak of");
         let indices = MultiIndexSet::new(domain.sides(), depth);
-        let mut exponents = Vec::new();
-        let mut starts = vec![0u32];
-        let mut multinomials = Vec::with_capacity(indices.len());
-        for i in indices.iter() {
-            exponents.extend(
-                i.iter()
-                    .enumerate()
-                    .filter(|(_, &e)| e > 0)
-                    .map(|(k, &e)| (k as u32, e)),
-            );
-            starts.push(exponents.len() as u32);
-            multinomials.push(multinomial(i));
-        }
+        let multinomials = indices.iter().map(multinomial).collect();
+        let monomials = Monomials::new(&indices);
         SPatchBasis {
             domain,
             indices,
             multinomials,
-            exponents,
-            starts,
+            monomials,
         }
     }
 
@@ -84,27 +139,9 @@ impl SPatchBasis {
     /// If `out.len() != self.len()`.
     pub fn eval_into<T: Scalar>(&self, x: T, y: T, out: &mut [T]) {
         assert_eq!(out.len(), self.len(), "one output per basis function");
-        let m = self.domain.sides();
-        let n = self.indices.depth();
-        let zero = T::constant(0.0);
-        let mut l: SmallVec<[T; 24]> = SmallVec::from_elem(zero, m);
-        self.domain.embed_into(x, y, &mut l);
-        let mut powers: SmallVec<[T; 64]> = SmallVec::from_elem(zero, m * n);
-        for (k, &lk) in l.iter().enumerate() {
-            let mut p = lk;
-            powers[k * n] = p;
-            for e in 1..n {
-                p = p * lk;
-                powers[k * n + e] = p;
-            }
-        }
+        let powers = self.monomials.powers(&self.domain, x, y);
         for (r, o) in out.iter_mut().enumerate() {
-            let run = &self.exponents[self.starts[r] as usize..self.starts[r + 1] as usize];
-            let mut term = powers[run[0].0 as usize * n + run[0].1 as usize - 1];
-            for &(k, e) in &run[1..] {
-                term = term * powers[k as usize * n + e as usize - 1];
-            }
-            *o = term.scale(self.multinomials[r]);
+            *o = self.monomials.term(r, &powers).scale(self.multinomials[r]);
         }
     }
 

@@ -10,6 +10,7 @@
 //! exponents, so a term costs `n - 1` products of a power table plus four
 //! multiply-adds, and the division waits until the end.
 
+use crate::basis::Monomials;
 use crate::curve::{affine, homogeneous, RationalBezierCurve};
 use crate::domain::DomainPolygon;
 use crate::fast::{self, TermLayout};
@@ -19,7 +20,6 @@ use crate::surface::{
     jet2_from_homogeneous, jet_from_homogeneous, Surface, SurfaceJet, SurfaceJet2,
 };
 use glam::{DVec2, DVec3, DVec4};
-use smallvec::SmallVec;
 
 /// Why a control net does not make an S-patch.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -62,10 +62,8 @@ pub struct RationalSPatch {
     control: Vec<DVec4>,
     /// `multinomial(i) * control[i]`: the coefficients the evaluator sums.
     scaled: Vec<DVec4>,
-    /// Non-zero exponents of every index, `(part, exponent)`, flattened.
-    exponents: Vec<(u16, u8)>,
-    /// Start of each index's run in `exponents` (len = count + 1).
-    starts: Vec<u32>,
+    /// The monomials `l^i`, sparse.
+    monomials: Monomials,
     /// The terms regrouped for the `f64` fast path.
     layout: TermLayout,
     /// `scaled` in the order of `layout`.
@@ -153,19 +151,12 @@ impl RationalSPatch {
                 index: indices.get(r).to_vec(),
             });
         }
-        let mut exponents = Vec::new();
-        let mut starts = vec![0u32];
-        let mut scaled = Vec::with_capacity(control.len());
-        for (i, h) in indices.iter().zip(&control) {
-            exponents.extend(
-                i.iter()
-                    .enumerate()
-                    .filter(|(_, &e)| e > 0)
-                    .map(|(k, &e)| (k as u16, e)),
-            );
-            starts.push(exponents.len() as u32);
-            scaled.push(*h * multinomial(i));
-        }
+        let scaled = indices
+            .iter()
+            .zip(&control)
+            .map(|(i, h)| *h * multinomial(i))
+            .collect();
+        let monomials = Monomials::new(&indices);
         let layout = TermLayout::new(&indices);
         let coeffs = layout.coefficients(&indices, &control);
         Ok(RationalSPatch {
@@ -173,8 +164,7 @@ impl RationalSPatch {
             indices,
             control,
             scaled,
-            exponents,
-            starts,
+            monomials,
             layout,
             coeffs,
         })
@@ -228,29 +218,11 @@ impl RationalSPatch {
     /// The homogeneous surface point `sum_i C(n,i) [w_i b_i, w_i] l(p)^i` for any
     /// scalar type (f64, dual numbers, complex step).
     pub fn homogeneous<T: Scalar>(&self, x: T, y: T) -> [T; 4] {
-        let m = self.sides();
-        let n = self.depth();
+        let powers = self.monomials.powers(&self.domain, x, y);
         let zero = T::constant(0.0);
-        let mut l: SmallVec<[T; 24]> = SmallVec::from_elem(zero, m);
-        self.domain.embed_into(x, y, &mut l);
-        // powers[k * n + e - 1] = l_k^e, e = 1..=n.
-        let mut powers: SmallVec<[T; 64]> = SmallVec::from_elem(zero, m * n);
-        for (k, &lk) in l.iter().enumerate() {
-            let mut p = lk;
-            powers[k * n] = p;
-            for e in 1..n {
-                p = p * lk;
-                powers[k * n + e] = p;
-            }
-        }
         let mut acc = [zero; 4];
         for (r, c) in self.scaled.iter().enumerate() {
-            let run = &self.exponents[self.starts[r] as usize..self.starts[r + 1] as usize];
-            let (k0, e0) = run[0];
-            let mut term = powers[k0 as usize * n + e0 as usize - 1];
-            for &(k, e) in &run[1..] {
-                term = term * powers[k as usize * n + e as usize - 1];
-            }
+            let term = self.monomials.term(r, &powers);
             acc[0] = acc[0] + term.scale(c.x);
             acc[1] = acc[1] + term.scale(c.y);
             acc[2] = acc[2] + term.scale(c.z);
@@ -350,8 +322,9 @@ impl RationalSPatch {
     pub fn weighted_basis_into(&self, p: DVec2, out: &mut [f64]) {
         let l = self.domain.embed(p);
         for (r, o) in out.iter_mut().enumerate().take(self.control.len()) {
-            let run = &self.exponents[self.starts[r] as usize..self.starts[r + 1] as usize];
-            let term: f64 = run
+            let term: f64 = self
+                .monomials
+                .exponents(r)
                 .iter()
                 .map(|&(k, e)| l[k as usize].powi(e as i32))
                 .product();
