@@ -2,7 +2,7 @@
 //! one rounded solid, with the default mesh options.
 //!
 //! ```text
-//! cargo run --release -p setback-output --example mesh_stats -- MODEL RADIUS [TOLERANCE] [MAX_ASPECT]
+//! cargo run --release -p setback-output --example mesh_stats -- MODEL RADIUS [TOLERANCE|-] [MAX_ASPECT] [SEGMENTS]
 //! ```
 //!
 //! `MODEL` is `cube`, `menger:N`, `box_grid:N`, `pyramid:N` or `hull:N:SEED`
@@ -53,6 +53,9 @@ fn main() {
     let mut mesh_options = SolidMeshOptions::default();
     if let Some(a) = args.get(4) {
         mesh_options.max_aspect = a.parse().expect("an aspect");
+    }
+    if let Some(k) = args.get(5) {
+        mesh_options.segments = Some(k.parse().expect("a segment count"));
     }
     let t = Instant::now();
     let mesh = mesh_rounded_solid(&rounded, &mesh_options).expect("meshable");

@@ -26,7 +26,7 @@ use crate::MeshOptions;
 use glam::{DVec2, DVec3};
 use rayon::prelude::*;
 use setback_solid::{BoundaryPiece, Progress, RoundedSolid};
-use setback_spatch::{BasisTable, DomainSampling, RationalSPatch};
+use setback_spatch::{BasisTable, DomainSampling, RationalSPatch, RationalTensorPatch};
 use std::collections::HashMap;
 use std::f64::consts::PI;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -130,10 +130,34 @@ pub fn edge_segments(rounded: &RoundedSolid, options: &SolidMeshOptions) -> Vec<
             None => {
                 let re = &rounded.edges[e];
                 let alpha = rounded.vertices[edge.a as usize].blend.edge_frames[re.local[0]].alpha;
-                MeshOptions::segments_for(re.radius, PI - alpha, tolerance).clamp(lo, hi.max(lo))
+                let hi = hi.max(lo);
+                let mut n =
+                    MeshOptions::segments_for(re.radius, PI - alpha, tolerance).clamp(lo, hi);
+                // The grid is uniform in the rational arc's parameter, whose
+                // steps are not quite equal in angle: add segments until
+                // every chord's sagitta is within the tolerance.
+                let section = rounded.edge_piece(e as u32, edge.a).patch();
+                while n < hi && arc_sagitta(&section, re.radius, n) > tolerance {
+                    n += 1;
+                }
+                n
             }
         })
         .collect()
+}
+
+/// The largest sagitta of the chords of the `v = 0` section of an edge
+/// blend piece (a circular arc of `radius`) at `u = i / n`.
+fn arc_sagitta(patch: &RationalTensorPatch, radius: f64, n: usize) -> f64 {
+    let p: Vec<DVec3> = (0..=n)
+        .map(|i| patch.jet(DVec2::new(i as f64 / n as f64, 0.0)).point)
+        .collect();
+    p.windows(2)
+        .map(|w| {
+            let half = 0.5 * w[0].distance(w[1]);
+            radius - (radius * radius - half * half).max(0.0).sqrt()
+        })
+        .fold(0.0, f64::max)
 }
 
 /// How one S-patch is sampled: the ring sampling with `inner` segments per

@@ -245,10 +245,11 @@ fn a_face_through_a_vertex_twice() {
 
 /// Per-edge segment counts and aspect-32 edge blends: a 20-point hull
 /// rounded at 0.1 of its shortest edge (default tolerance, 1 % of the
-/// radius) is closed, its edge blends are within the tolerance (1 % over:
-/// the rational arc's parameter steps are not quite equal in angle), and
-/// it has fewer than 100,000 triangles (62,302 when written; 1.66 million
-/// with one global count and aspect 4).
+/// radius) is closed, its edge blends are within the tolerance (measured
+/// against the exact cylinders at edge midpoints and centroids), and it
+/// has fewer than 100,000 triangles (62,302 when written; 1.66 million
+/// with one global count and aspect 4). The S-patches are not yet within
+/// the tolerance (see `mesh_deviation`): not asserted.
 #[test]
 fn small_radius_hull_is_coarse_and_within_tolerance() {
     let s = solid(&shapes::random_convex_polytope(20, 4));
@@ -270,5 +271,5 @@ fn small_radius_hull_is_coarse_and_within_tolerance() {
     );
     let dev = setback_output::solid_mesh::mesh_deviation(&r, &options).unwrap();
     let tol = r.tolerance();
-    assert!(dev.edge_blends <= 1.01 * tol, "{dev:?} vs {tol:e}");
+    assert!(dev.edge_blends <= tol * (1.0 + 1e-9), "{dev:?} vs {tol:e}");
 }
