@@ -63,6 +63,28 @@ fn main() {
     let closed = mesh.manifold_report().is_closed_manifold()
         && mesh.euler_characteristic() == solid.euler_characteristic();
     let dev = mesh_deviation(&rounded, &mesh_options).expect("meshable");
+    // Triangle quality per kind: the smallest angle, and the largest angle
+    // between a triangle's facet normal and its vertices' exact normals
+    // (what smooth shading shows).
+    for kind in setback_output::PatchKind::ALL {
+        let (mut min_angle, mut normal_angle) = (180f64, 0f64);
+        for g in mesh.groups.iter().filter(|g| g.kind == kind) {
+            for t in g.triangles.clone() {
+                let p = mesh.triangles[t].map(|i| mesh.positions[i as usize]);
+                for c in 0..3 {
+                    let (a, b) = (p[(c + 1) % 3] - p[c], p[(c + 2) % 3] - p[c]);
+                    min_angle = min_angle.min(a.angle_between(b).to_degrees());
+                }
+                if let Some(f) = mesh.triangle_normal(t) {
+                    for &i in &mesh.triangles[t] {
+                        let n = mesh.normals[i as usize];
+                        normal_angle = normal_angle.max(f.angle_between(n).to_degrees());
+                    }
+                }
+            }
+        }
+        println!("  {kind}: smallest angle {min_angle:.2} deg, facet vs vertex normals up to {normal_angle:.2} deg");
+    }
     let res = resolution(&rounded, &mesh_options);
     println!(
         "{name} r={radius:.4e} tol={:.3e} k={} tris={} (vertex {} edge {} face {}) dev: vertex {:.3e} edge {:.3e} ({:.2} x tol) mesh {t_mesh:.3}s closed={closed}",
