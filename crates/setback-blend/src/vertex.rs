@@ -12,6 +12,9 @@
 //!    edge blend's second row, on the triangle `(p_s, p_{s+1}, o_s)` with
 //!    `o_s` where the lines `p_{s-1} p_s` and `p_{s+1} p_{s+2}` cross (the
 //!    Loop-DeRose C1 condition).
+//!    Then, beyond the paper, the end tangents of each convex face's spring
+//!    curve are lengthened along the edges (which keeps G1 exactly), so
+//!    that unequal setbacks do not make the spring curve hook.
 //! 3. **Face sides** (Theorem 1, eq. 29-33): the points of `B_s` not fixed
 //!    by the edge sides take eq. 32 and are projected onto the face plane
 //!    (onto the contact line for the inner boundary points of a two-sided face).
@@ -63,6 +66,9 @@ pub enum Rule {
     EdgeBoundary(usize),
     /// Loop-DeRose C1 condition of an edge side (eq. 28).
     EdgeC1(usize),
+    /// An edge side's C1 point moved along its edge to lengthen the spring
+    /// curve of face side `s` (see `reach_spring_tangents`; beyond the paper).
+    SpringTangent(usize),
     /// Face side: eq. 32 projected onto the face plane.
     FacePlane(usize),
     /// Two-sided face: eq. 32 projected onto a contact line.
@@ -98,7 +104,7 @@ pub enum BlendError {
     },
     /// The S-patch would fold, and the setbacks of two neighbouring edges
     /// differ by more than [`setback_spread_limit`] allows.
-    #[error("the vertex blend would fold: the setbacks of edges {a} and {b} differ by {spread_percent:.1}%, and at a vertex of {edges} edges neighbouring setbacks may differ by about {limit_percent:.1}% (the spring curve between them hooks); make them closer or equal")]
+    #[error("the vertex blend would fold: the setbacks of edges {a} and {b} differ by {spread_percent:.1}%, and at a vertex of {edges} edges neighbouring setbacks may differ by about {limit_percent:.1}%; make them closer or equal")]
     UnequalSetbacks {
         /// One edge.
         a: usize,
@@ -301,16 +307,16 @@ impl SetbackVertexBlend {
 
 /// About how much the setbacks of neighbouring edges may differ (as a
 /// fraction of the smaller) at a vertex of `edges` edges before the blend
-/// folds: `8.5 / edges^2`. The spring curve between two setbacks leaves one
-/// contact line towards the crossing and must arrive at the other from the
-/// crossing's side; with the short cross-boundary tangents that many sides
-/// need (see [`tangent_scale`]) it hooks where the ends are staggered.
-/// Measured on regular pyramid apexes with one edge's setback shortened
-/// (`cargo run --release -p setback-blend --example stagger`): 24% at 6
-/// edges, 16% at 8, 7.9% at 12, 4.6% at 16, 2.1% at 24; the rule is at or
-/// below these from 6 edges on.
+/// folds: `0.19 + 4 / edges^2`. Measured on regular pyramid apexes with
+/// one edge's setback changed (`cargo run --release -p setback-blend
+/// --example stagger`): a shorter edge between two longer ones is the hard
+/// case, 32% at 6 edges, 26% at 8, 23% at 12, 21% at 24 (a longer one may
+/// exceed its neighbours by 72% at 24 edges, 132% at 6); the rule is below
+/// these from 6 edges on. (Before the spring-curve tangents were
+/// lengthened, see `reach_spring_tangents`, it was about `9 / edges^2`:
+/// 2% at 24 edges.)
 pub fn setback_spread_limit(edges: usize) -> f64 {
-    8.5 / (edges * edges) as f64
+    0.19 + 4.0 / (edges * edges) as f64
 }
 
 /// The scale for the cross-boundary tangent on an m-sided domain:
@@ -449,6 +455,27 @@ fn build(
         }
     }
 
+    // 2b. Spring-curve tangents on convex one-sided faces.
+    for (s, side) in plan.sides.iter().enumerate() {
+        if let Side::Face {
+            face,
+            part: FacePart::Whole,
+        } = *side
+        {
+            let next = (face + 1) % me;
+            // Only where the edge blends' own cross-boundary tangents are
+            // well above the rounding of the coordinates: the C1 rule's copy
+            // of a tangent that short agrees with the edge blend's rounding,
+            // a moved point would not (a run of 1e-9 gave 2.8e-7 rad).
+            let scale = config.size().max(v.abs().max_element());
+            let sound = |k: usize| effective_mu[k] * config.edges[k].run > 1e-6 * scale;
+            if sound(face) && sound(next) {
+                let along = [edge_frames[face].t, edge_frames[next].t];
+                reach_spring_tangents(&mut b, &set, &face_frames[face], along, s);
+            }
+        }
+    }
+
     let corners: Vec<DVec3> = (0..m).map(|c| affine(b.get(rank(&[(c, 3)]))).0).collect();
     let corner_point = |c: usize| corners[c % m];
     // Eq. 32 with every corner weight 1 (contact points and crossings).
@@ -530,6 +557,83 @@ fn build(
         rules,
         shared_mismatch: b.mismatch,
     })
+}
+
+/// How far a convex face's spring curve leaves each corner at least: this
+/// fraction of the way to the contact-line crossing.
+const SPRING_REACH: f64 = 0.4;
+/// How much further the corner's twist point moves, in units of the
+/// tangent point's move.
+const TWIST_FOLLOW: f64 = 3.0;
+
+/// Lengthens the end tangents of the spring curve of one-sided face side
+/// `s` (convex corner) to [`SPRING_REACH`] of the way from each corner to
+/// the contact-line crossing, moving each corner's twist point
+/// (`e_{s-1} + e_s + e_{s+1}`, resp. `e_s + e_{s+1} + e_{s+2}`)
+/// [`TWIST_FOLLOW`] times as far.
+///
+/// Why it is exact: both points lie within distance 1 of the neighbouring
+/// edge side and move along that edge's direction, which lies in every
+/// tangent plane of the edge blend (a cylinder about a parallel axis) and
+/// in both face planes; the S-patch's derivatives across the edge side
+/// change only along that direction, so G1 with the edge blend and the
+/// faces holds as before (Theorem 1's sets stay on their planes).
+///
+/// Why: the C1 rule makes these tangents `|w| * mu * run` long, and the
+/// tangent scale that keeps many-sided patches from folding makes that
+/// tiny (2% of the spring curve at 12 edges). With unequal setbacks the
+/// spring curve must dip towards the crossing to arrive at the nearer end,
+/// and with tiny tangents it hooks there: 62 of 100 random apexes of up to
+/// 24 edges with setbacks 20% apart folded; with this rule none, and none
+/// of 100 with setbacks 50% apart (`random_sweep`; see the README). Moving
+/// the tangent point alone folds more; the twist must follow, by 2.5 to 3
+/// times (measured).
+fn reach_spring_tangents(
+    b: &mut NetBuilder,
+    set: &MultiIndexSet,
+    face: &FaceFrame,
+    along: [DVec3; 2],
+    s: usize,
+) {
+    let Some(crossing) = face.crossing else {
+        return;
+    };
+    if face.angle >= PI {
+        return;
+    }
+    let m = set.sides();
+    let rank = |parts: &[(usize, usize)]| set.rank_of(parts).expect("depth-3 index");
+    let ends = [
+        (
+            along[0],
+            s,
+            rank(&[(s, 2), (s + 1, 1)]),
+            rank(&[(s + m - 1, 1), (s, 1), (s + 1, 1)]),
+        ),
+        (
+            along[1],
+            s + 1,
+            rank(&[(s, 1), (s + 1, 2)]),
+            rank(&[(s, 1), (s + 1, 1), (s + 2, 1)]),
+        ),
+    ];
+    for (t, corner, tangent, twist) in ends {
+        let c = affine(b.get(rank(&[(corner, 3)]))).0;
+        let (p, w) = affine(b.get(tangent));
+        let (reach, now) = ((crossing - c).dot(t) * SPRING_REACH, (p - c).dot(t));
+        // Both measured along the edge, away from the corner towards the
+        // crossing (negative along t: the crossing is nearer the vertex).
+        if reach.abs() > now.abs() && reach * now >= 0.0 {
+            // Exactly along the edge, whatever the rounding of the crossing.
+            let shift = t * (reach - now);
+            let target = p + shift;
+            b.net.set(tangent, homogeneous(target, w));
+            let (q, wq) = affine(b.get(twist));
+            b.net.set(twist, homogeneous(q + shift * TWIST_FOLLOW, wq));
+            b.rules[tangent] = Some(Rule::SpringTangent(s));
+            b.rules[twist] = Some(Rule::SpringTangent(s));
+        }
+    }
 }
 
 /// Where line `a0 a1` crosses line `b0 b1`.

@@ -106,8 +106,9 @@ fn unequal_neighbouring_setbacks_are_refused_with_the_limit() {
         c.edges[5].setback *= f;
         SetbackVertexBlend::new(&c)
     };
-    assert!(with(1.0 + 0.5 * limit).is_ok());
-    match with(1.25) {
+    assert!(with(1.0 - 0.5 * limit).is_ok());
+    // Shortened by 30%: its neighbours' setbacks exceed it by 42.9%.
+    match with(0.7) {
         Err(BlendError::UnequalSetbacks {
             a,
             b,
@@ -116,7 +117,7 @@ fn unequal_neighbouring_setbacks_are_refused_with_the_limit() {
             ..
         }) => {
             assert!((a, b) == (4, 5) || (a, b) == (5, 6), "edges {a}, {b}");
-            assert!((spread_percent - 25.0).abs() < 1e-9);
+            assert!((spread_percent - 100.0 * (1.0 / 0.7 - 1.0)).abs() < 1e-9);
             assert_eq!(edges, 12);
         }
         other => panic!("expected UnequalSetbacks, got {other:?}"),

@@ -30,13 +30,18 @@ fn apex_case(spread: f64) -> (Solid, u32, Vec<u32>, Result<(), RoundError>) {
 
 #[test]
 fn setbacks_alike_enough_round() {
-    // 8.5 / 16^2 = 3.3% is the guide; 1% is well within it.
-    assert!(apex_case(0.01).3.is_ok());
+    // 0.19 + 4 / 16^2 = 20.6% is the guide, conservative here: one edge
+    // at 0.3 or 1.0 among setbacks of 0.5 (its neighbours 67% above it, or
+    // it 100% above them) rounds.
+    for spread in [-0.4, -0.1, 0.1, 1.0] {
+        assert!(apex_case(spread).3.is_ok(), "{spread}");
+    }
 }
 
 #[test]
 fn setbacks_too_unequal_are_refused_naming_the_edges() {
-    let (_, apex, edges, result) = apex_case(0.2);
+    // Edge 3 at 0.25 between neighbours at 0.5: they exceed it by 100%.
+    let (_, apex, edges, result) = apex_case(-0.5);
     let Err(RoundError::Vertex {
         vertex, message, ..
     }) = result
@@ -48,9 +53,9 @@ fn setbacks_too_unequal_are_refused_naming_the_edges() {
     let pair = |a: usize, b: usize| format!("edges {} and {}", edges[a], edges[b]);
     let named = message.contains(&pair(2, 3)) || message.contains(&pair(3, 4));
     assert!(named, "{message}");
-    assert!(message.contains("differ by 20.0%"), "{message}");
+    assert!(message.contains("differ by 100.0%"), "{message}");
     assert!(
-        message.contains("16 edges") && message.contains("about 3.3%"),
+        message.contains("16 edges") && message.contains("about 20.6%"),
         "{message}"
     );
 }
