@@ -385,12 +385,15 @@ fn polycubes_are_made_manifold() {
 /// Found by `random_convex_polytopes` at 500 cases: this hull's vertex 0
 /// (an 8-degree sliver face beside a 175-degree edge) was accepted with its
 /// S-patch turned over along a face side (G1 to 1e-13 rad, normals
-/// opposite: a fold at the boundary, between the regularity samples). It
-/// is refused now, naming the vertex.
+/// opposite: a fold at the boundary, between the regularity samples), then
+/// refused by the side-orientation check. With the spring-curve tangents
+/// reaching towards the crossing it is regular: it rounds and passes every
+/// check of `exercise` (closed, oriented, Euler characteristic, G1 seams).
 #[test]
-fn a_patch_turned_over_at_a_side_is_refused() {
-    let s = Solid::from_soup(&shapes::random_convex_polytope(8, 15436516614707499636)).unwrap();
-    let e = round(&s, &RoundOptions::new(0.1 * shortest_edge(&s))).unwrap_err();
-    assert!(matches!(e, RoundError::Vertex { vertex: 0, .. }), "{e}");
-    assert!(e.to_string().contains("would fold"), "{e}");
+fn a_patch_once_turned_over_at_a_side_now_rounds() {
+    let family = Family::Polytope {
+        n: 8,
+        seed: 15436516614707499636,
+    };
+    assert_eq!(exercise(&family).unwrap(), "rounded");
 }
