@@ -469,9 +469,13 @@ fn build(
             // a moved point would not (a run of 1e-9 gave 2.8e-7 rad).
             let scale = config.size().max(v.abs().max_element());
             let sound = |k: usize| effective_mu[k] * config.edges[k].run > 1e-6 * scale;
-            if sound(face) && sound(next) {
+            // Only as far as the setbacks differ: equal ones keep the
+            // paper's tangents (they do not hook, and the patch is fairer).
+            let (da, db) = (config.edges[face].setback, config.edges[next].setback);
+            let stagger = ((da - db).abs() / da.min(db) / FULL_STAGGER).min(1.0);
+            if sound(face) && sound(next) && stagger > 0.0 {
                 let along = [edge_frames[face].t, edge_frames[next].t];
-                reach_spring_tangents(&mut b, &set, &face_frames[face], along, s);
+                reach_spring_tangents(&mut b, &set, &face_frames[face], along, stagger, s);
             }
         }
     }
@@ -565,12 +569,16 @@ const SPRING_REACH: f64 = 0.4;
 /// How much further the corner's twist point moves, in units of the
 /// tangent point's move.
 const TWIST_FOLLOW: f64 = 3.0;
+/// The relative difference of a face's two setbacks at which its spring
+/// tangents reach [`SPRING_REACH`]; below, in proportion.
+const FULL_STAGGER: f64 = 0.05;
 
 /// Lengthens the end tangents of the spring curve of one-sided face side
-/// `s` (convex corner) to [`SPRING_REACH`] of the way from each corner to
-/// the contact-line crossing, moving each corner's twist point
-/// (`e_{s-1} + e_s + e_{s+1}`, resp. `e_s + e_{s+1} + e_{s+2}`)
-/// [`TWIST_FOLLOW`] times as far.
+/// `s` (convex corner) towards [`SPRING_REACH`] of the way from each corner
+/// to the contact-line crossing, by the fraction `stagger` (the face's two
+/// setbacks' relative difference over [`FULL_STAGGER`], at most 1), moving
+/// each corner's twist point (`e_{s-1} + e_s + e_{s+1}`, resp.
+/// `e_s + e_{s+1} + e_{s+2}`) [`TWIST_FOLLOW`] times as far.
 ///
 /// Why it is exact: both points lie within distance 1 of the neighbouring
 /// edge side and move along that edge's direction, which lies in every
@@ -587,12 +595,15 @@ const TWIST_FOLLOW: f64 = 3.0;
 /// 24 edges with setbacks 20% apart folded; with this rule none, and none
 /// of 100 with setbacks 50% apart (`random_sweep`; see the README). Moving
 /// the tangent point alone folds more; the twist must follow, by 2.5 to 3
-/// times (measured).
+/// times (measured). With equal setbacks the paper's tangents are kept:
+/// lengthened there, they made a convex hull's vertex blend dent (mean
+/// curvature -0.4 / r) and its mesh 30 times further off the surface.
 fn reach_spring_tangents(
     b: &mut NetBuilder,
     set: &MultiIndexSet,
     face: &FaceFrame,
     along: [DVec3; 2],
+    stagger: f64,
     s: usize,
 ) {
     let Some(crossing) = face.crossing else {
@@ -620,7 +631,9 @@ fn reach_spring_tangents(
     for (t, corner, tangent, twist) in ends {
         let c = affine(b.get(rank(&[(corner, 3)]))).0;
         let (p, w) = affine(b.get(tangent));
-        let (reach, now) = ((crossing - c).dot(t) * SPRING_REACH, (p - c).dot(t));
+        let now = (p - c).dot(t);
+        let full = (crossing - c).dot(t) * SPRING_REACH;
+        let reach = now + (full - now) * stagger;
         // Both measured along the edge, away from the corner towards the
         // crossing (negative along t: the crossing is nearer the vertex).
         if reach.abs() > now.abs() && reach * now >= 0.0 {

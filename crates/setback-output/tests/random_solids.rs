@@ -386,9 +386,9 @@ fn polycubes_are_made_manifold() {
 /// (an 8-degree sliver face beside a 175-degree edge) was accepted with its
 /// S-patch turned over along a face side (G1 to 1e-13 rad, normals
 /// opposite: a fold at the boundary, between the regularity samples), then
-/// refused by the side-orientation check. With the spring-curve tangents
-/// reaching towards the crossing it is regular: it rounds and passes every
-/// check of `exercise` (closed, oriented, Euler characteristic, G1 seams).
+/// refused by the side-orientation check. Since this session's changes to
+/// the construction it is regular: it rounds and passes every check of
+/// `exercise` (closed, oriented, Euler characteristic, G1 seams).
 #[test]
 fn a_patch_once_turned_over_at_a_side_now_rounds() {
     let family = Family::Polytope {
