@@ -57,23 +57,28 @@ impl Monomials {
     }
 
     /// The non-zero exponents `(part, exponent)` of index `r`.
+    #[inline]
     pub(crate) fn exponents(&self, r: usize) -> &[(u32, u8)] {
         &self.exponents[self.starts[r] as usize..self.starts[r + 1] as usize]
     }
 
-    /// `powers[k * n + e - 1] = l_k^e` for `e = 1..=n`, with `l` the
-    /// embedding of `(x, y)` in `domain`.
-    pub(crate) fn powers<T: Scalar>(
+    /// Fills `powers[k * n + e - 1] = l_k^e` for `e = 1..=n`, with `l` the
+    /// embedding of `(x, y)` in `domain` (filled in place: a returned table
+    /// of jets would be copied, 15% of `round`'s time).
+    #[inline]
+    pub(crate) fn powers_into<T: Scalar>(
         &self,
         domain: &DomainPolygon,
         x: T,
         y: T,
-    ) -> SmallVec<[T; 64]> {
+        powers: &mut SmallVec<[T; 64]>,
+    ) {
         let (m, n) = (domain.sides(), self.depth);
         let zero = T::constant(0.0);
         let mut l: SmallVec<[T; 24]> = SmallVec::from_elem(zero, m);
         domain.embed_into(x, y, &mut l);
-        let mut powers: SmallVec<[T; 64]> = SmallVec::from_elem(zero, m * n);
+        powers.clear();
+        powers.resize(m * n, zero);
         for (k, &lk) in l.iter().enumerate() {
             let mut p = lk;
             powers[k * n] = p;
@@ -82,10 +87,10 @@ impl Monomials {
                 powers[k * n + e] = p;
             }
         }
-        powers
     }
 
-    /// The monomial of index `r` from a table of [`Self::powers`].
+    /// The monomial of index `r` from a table of [`Self::powers_into`].
+    #[inline]
     pub(crate) fn term<T: Scalar>(&self, r: usize, powers: &[T]) -> T {
         let n = self.depth;
         let run = self.exponents(r);
@@ -139,7 +144,8 @@ impl SPatchBasis {
     /// If `out.len() != self.len()`.
     pub fn eval_into<T: Scalar>(&self, x: T, y: T, out: &mut [T]) {
         assert_eq!(out.len(), self.len(), "one output per basis function");
-        let powers = self.monomials.powers(&self.domain, x, y);
+        let mut powers = SmallVec::new();
+        self.monomials.powers_into(&self.domain, x, y, &mut powers);
         for (r, o) in out.iter_mut().enumerate() {
             *o = self.monomials.term(r, &powers).scale(self.multinomials[r]);
         }

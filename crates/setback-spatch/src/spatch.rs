@@ -218,7 +218,8 @@ impl RationalSPatch {
     /// The homogeneous surface point `sum_i C(n,i) [w_i b_i, w_i] l(p)^i` for any
     /// scalar type (f64, dual numbers, complex step).
     pub fn homogeneous<T: Scalar>(&self, x: T, y: T) -> [T; 4] {
-        let powers = self.monomials.powers(&self.domain, x, y);
+        let mut powers = smallvec::SmallVec::new();
+        self.monomials.powers_into(&self.domain, x, y, &mut powers);
         let zero = T::constant(0.0);
         let mut acc = [zero; 4];
         for (r, c) in self.scaled.iter().enumerate() {
