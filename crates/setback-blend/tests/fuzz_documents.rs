@@ -115,19 +115,14 @@ fn exercise(text: &str) -> Result<String, TestCaseError> {
 
 #[test]
 fn mutated_documents() {
-    let docs = valid_documents();
-    let n = docs.len();
-    let tally = fuzz::fuzz(
+    let tally = fuzz::fuzz_edits(
         "mutated_documents",
         1000,
-        (0..n, prop::collection::vec(edit(), 1..5)),
-        |(d, edits)| {
-            let mut doc = docs[d].clone();
-            for e in &edits {
-                apply(&mut doc, e);
-            }
-            exercise(&text(&doc))
-        },
+        &valid_documents(),
+        edit(),
+        1..5,
+        apply,
+        |doc| exercise(&text(doc)),
     );
     // The budget reaches every stage: some documents pass, some fail each check.
     for label in ["accepted", "refused: Syntax", "refused: Patch"] {
@@ -138,18 +133,14 @@ fn mutated_documents() {
 #[test]
 fn damaged_document_text() {
     let docs: Vec<String> = valid_documents().iter().map(text).collect();
-    let n = docs.len();
-    fuzz::fuzz(
+    fuzz::fuzz_edits(
         "damaged_document_text",
         500,
-        (0..n, prop::collection::vec(text_edit(), 1..4)),
-        |(d, edits)| {
-            let mut t = docs[d].clone();
-            for e in &edits {
-                apply_text(&mut t, e);
-            }
-            exercise(&t)
-        },
+        &docs,
+        text_edit(),
+        1..4,
+        apply_text,
+        |t| exercise(t),
     );
 }
 

@@ -162,19 +162,14 @@ fn config_place(c: &ConfigError) -> (Option<usize>, Option<usize>) {
 
 #[test]
 fn mutated_specs() {
-    let specs = valid_specs();
-    let n = specs.len();
-    let tally = fuzz::fuzz(
+    let tally = fuzz::fuzz_edits(
         "mutated_specs",
         1000,
-        (0..n, prop::collection::vec(edit(), 1..4)),
-        |(s, edits)| {
-            let mut spec = specs[s].clone();
-            for e in &edits {
-                apply(&mut spec, e);
-            }
-            exercise(&text(&spec))
-        },
+        &valid_specs(),
+        edit(),
+        1..4,
+        apply,
+        |spec| exercise(&text(spec)),
     );
     for label in ["blended", "refused: Syntax", "refused: Field"] {
         assert!(tally.contains_key(label), "no {label:?} in {tally:?}");
@@ -184,18 +179,14 @@ fn mutated_specs() {
 #[test]
 fn damaged_spec_text() {
     let specs: Vec<String> = valid_specs().iter().map(text).collect();
-    let n = specs.len();
-    fuzz::fuzz(
+    fuzz::fuzz_edits(
         "damaged_spec_text",
         500,
-        (0..n, prop::collection::vec(text_edit(), 1..3)),
-        |(s, edits)| {
-            let mut t = specs[s].clone();
-            for e in &edits {
-                apply_text(&mut t, e);
-            }
-            exercise(&t)
-        },
+        &specs,
+        text_edit(),
+        1..3,
+        apply_text,
+        |t| exercise(t),
     );
 }
 

@@ -54,18 +54,15 @@ fn documents() -> Vec<Value> {
 
 #[test]
 fn mutated_documents_mesh_and_render() {
-    let docs = documents();
-    let n = docs.len();
-    let tally = fuzz::fuzz(
+    let tally = fuzz::fuzz_edits(
         "mesh_document",
         1000,
-        (0..n, prop::collection::vec(edit(), 0..4)),
-        |(d, edits)| {
-            let mut doc = docs[d].clone();
-            for e in &edits {
-                apply(&mut doc, e);
-            }
-            let Ok(doc) = GeometryDocument::from_json(&text(&doc)) else {
+        &documents(),
+        edit(),
+        0..4,
+        apply,
+        |doc| {
+            let Ok(doc) = GeometryDocument::from_json(&text(doc)) else {
                 return Ok("refused: document".into());
             };
             let Ok(model) = ExactModel::new(&doc) else {

@@ -147,19 +147,9 @@ fn mutated_params_on_a_bracket() {
             "refused: SharpEdgesUnsupported"
         ]
     );
-    let n = files.len();
-    let tally = fuzz::fuzz(
-        "mutated_params",
-        500,
-        (0..n, prop::collection::vec(edit(), 1..4)),
-        |(i, edits)| {
-            let mut f = files[i].clone();
-            for e in &edits {
-                apply(&mut f, e);
-            }
-            exercise(&solid, &text(&f))
-        },
-    );
+    let tally = fuzz::fuzz_edits("mutated_params", 500, &files, edit(), 1..4, apply, |f| {
+        exercise(&solid, &text(f))
+    });
     for label in ["rounded", "refused: Syntax", "refused: Params"] {
         assert!(tally.contains_key(label), "no {label:?} in {tally:?}");
     }
@@ -169,18 +159,14 @@ fn mutated_params_on_a_bracket() {
 fn damaged_params_text() {
     let solid = bracket();
     let files: Vec<String> = valid_params(&solid).iter().map(text).collect();
-    let n = files.len();
-    fuzz::fuzz(
+    fuzz::fuzz_edits(
         "damaged_params_text",
         200,
-        (0..n, prop::collection::vec(text_edit(), 1..3)),
-        |(i, edits)| {
-            let mut t = files[i].clone();
-            for e in &edits {
-                apply_text(&mut t, e);
-            }
-            exercise(&solid, &t)
-        },
+        &files,
+        text_edit(),
+        1..3,
+        apply_text,
+        |t| exercise(&solid, t),
     );
 }
 

@@ -299,18 +299,14 @@ fn text_files_with_format_aware_edits() {
         .filter(|(f, b)| *f != Format::Stl || !stl::is_binary(b))
         .map(|(f, b)| (f, String::from_utf8(b).unwrap()))
         .collect();
-    let n = files.len();
-    let tally = fuzz::fuzz(
+    let tally = fuzz::fuzz_edits(
         "text_files_with_format_aware_edits",
         2000,
-        (0..n, prop::collection::vec(text_edit(), 1..4)),
-        |(i, edits)| {
-            let (format, mut text) = files[i].clone();
-            for e in &edits {
-                text = apply_text(&text, e);
-            }
-            exercise(text.as_bytes(), format)
-        },
+        &files,
+        text_edit(),
+        1..4,
+        |(_, text), e| *text = apply_text(text, e),
+        |(format, text)| exercise(text.as_bytes(), *format),
     );
     for label in [
         "solid",
@@ -328,18 +324,14 @@ fn binary_stl_with_lying_headers() {
         .filter(|(f, b)| *f == Format::Stl && stl::is_binary(b))
         .map(|(_, b)| b)
         .collect();
-    let n = files.len();
-    let tally = fuzz::fuzz(
+    let tally = fuzz::fuzz_edits(
         "binary_stl_with_lying_headers",
         2000,
-        (0..n, prop::collection::vec(binary_edit(), 1..4)),
-        |(i, edits)| {
-            let mut bytes = files[i].clone();
-            for e in &edits {
-                apply_binary(&mut bytes, e);
-            }
-            exercise(&bytes, Format::Stl)
-        },
+        &files,
+        binary_edit(),
+        1..4,
+        apply_binary,
+        |bytes| exercise(bytes, Format::Stl),
     );
     for label in [
         "solid",

@@ -12,6 +12,7 @@ use proptest::test_runner::{Config, RngSeed, TestCaseError, TestRunner};
 use std::cell::RefCell;
 use std::collections::BTreeMap;
 use std::fmt::Debug;
+use std::ops::Range;
 use std::time::{Duration, Instant};
 
 /// The seed used unless `PROPTEST_RNG_SEED` is set.
@@ -83,6 +84,32 @@ where
         panic!("{name}: {e}");
     }
     tally
+}
+
+/// [`fuzz`] over damaged seed inputs: each case takes one of `seeds`,
+/// applies a run of `edits` (as many as the range allows) from `edit` in
+/// order with `apply`, and hands the result to `test`.
+pub fn fuzz_edits<T, E>(
+    name: &str,
+    ci_cases: u32,
+    seeds: &[T],
+    edit: impl Strategy<Value = E>,
+    edits: Range<usize>,
+    apply: impl Fn(&mut T, &E),
+    test: impl Fn(&T) -> Result<String, TestCaseError>,
+) -> BTreeMap<String, usize>
+where
+    T: Clone,
+    E: Debug,
+{
+    let strategy = (0..seeds.len(), proptest::collection::vec(edit, edits));
+    fuzz(name, ci_cases, strategy, |(i, run)| {
+        let mut input = seeds[i].clone();
+        for e in &run {
+            apply(&mut input, e);
+        }
+        test(&input)
+    })
 }
 
 /// A short label for an error: its `Debug` variant name.
