@@ -104,19 +104,6 @@ fn house(bend_deg: f64) -> PolygonSoup {
     )
 }
 
-/// A wedge whose edge along z has a dihedral angle of `deg` degrees.
-fn wedge(deg: f64) -> PolygonSoup {
-    let a = deg.to_radians();
-    shapes::prism(
-        &[
-            DVec2::ZERO,
-            DVec2::new(3.0, 0.0),
-            DVec2::new(3.0 * a.cos(), 3.0 * a.sin()),
-        ],
-        1.0,
-    )
-}
-
 #[test]
 fn nearly_flat_edges() {
     // Ridges of 179.9 and 179.99 degrees round; the seam normals lose
@@ -144,7 +131,7 @@ fn nearly_flat_edges() {
 
 #[test]
 fn sharp_edges_are_refused_below_ten_degrees() {
-    let e = measure("5 degree wedge", &wedge(5.0), 0.05).unwrap_err();
+    let e = measure("5 degree wedge", &shapes::wedge(5.0), 0.05).unwrap_err();
     let message = e.to_string();
     assert!(
         matches!(e, RoundError::Vertex { .. }) && message.contains("too sharp to blend"),
@@ -155,7 +142,7 @@ fn sharp_edges_are_refused_below_ten_degrees() {
         "{message}"
     );
     // Just above the limit: rounded, within the floor.
-    let m = measure("12 degree wedge", &wedge(12.0), 0.02).unwrap();
+    let m = measure("12 degree wedge", &shapes::wedge(12.0), 0.02).unwrap();
     within("12 degree wedge", &m);
 }
 

@@ -161,6 +161,20 @@ pub fn hollow_cube(outer: f64, inner: f64) -> PolygonSoup {
     soup
 }
 
+/// A triangular prism 1 high whose edge along z, at the origin, has a
+/// dihedral angle of `angle_deg` degrees between faces 3 long.
+pub fn wedge(angle_deg: f64) -> PolygonSoup {
+    let a = angle_deg.to_radians();
+    prism(
+        &[
+            DVec2::ZERO,
+            DVec2::new(3.0, 0.0),
+            DVec2::new(3.0 * a.cos(), 3.0 * a.sin()),
+        ],
+        1.0,
+    )
+}
+
 /// A unit cube standing on an L-shaped base of three unit cubes, flush
 /// with the L's inner corner. At that corner, `(1, 1, 1)`, the post's
 /// vertical edge (convex) runs straight on down as a concave edge and an

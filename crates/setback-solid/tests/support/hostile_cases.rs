@@ -129,19 +129,6 @@ fn cube() -> PolygonSoup {
     shapes::cube(1.0)
 }
 
-/// A wedge whose edge along z has a dihedral angle of `deg` degrees.
-fn wedge(deg: f64) -> PolygonSoup {
-    let a = deg.to_radians();
-    shapes::prism(
-        &[
-            DVec2::ZERO,
-            DVec2::new(3.0, 0.0),
-            DVec2::new(3.0 * a.cos(), 3.0 * a.sin()),
-        ],
-        1.0,
-    )
-}
-
 /// Two 2 x 2 squares joined by a neck 0.2 wide and 1 long, 1 high.
 fn dumbbell() -> PolygonSoup {
     let p = |x: f64, y: f64| DVec2::new(x, y);
@@ -627,7 +614,7 @@ pub fn cases() -> Vec<Case> {
         case(
             "5 degree wedge",
             "wedge.obj",
-            obj(&wedge(5.0)),
+            obj(&shapes::wedge(5.0)),
             |o| matches!(o, Outcome::Round(RoundError::Vertex { .. })),
             &[
                 "vertex",
