@@ -6,24 +6,13 @@ use setback_blend::{catalog, ExactModel, GeometryDocument, Tolerances};
 use std::path::{Path, PathBuf};
 
 mod common;
-use common::{fails, ok, setback_in, tmp};
-
-fn read(path: impl AsRef<Path>) -> Vec<u8> {
-    std::fs::read(path.as_ref()).unwrap_or_else(|e| panic!("{}: {e}", path.as_ref().display()))
-}
+use common::{fails, ok, read, setback_in, stl_triangles, tmp};
 
 fn png_size(path: impl AsRef<Path>) -> (u32, u32) {
     let decoder = png::Decoder::new(std::io::Cursor::new(read(path)));
     let reader = decoder.read_info().expect("a PNG");
     let info = reader.info();
     (info.width, info.height)
-}
-
-fn stl_triangles(bytes: &[u8]) -> usize {
-    assert!(bytes.len() >= 84);
-    let count = u32::from_le_bytes(bytes[80..84].try_into().unwrap()) as usize;
-    assert_eq!(bytes.len(), 84 + 50 * count, "STL length matches its count");
-    count
 }
 
 /// Parses an exact-geometry file and checks every seam at the default tolerances.

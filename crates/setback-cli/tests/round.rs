@@ -9,18 +9,7 @@ use std::collections::HashMap;
 use std::path::Path;
 
 mod common;
-use common::{fails, files, ok, setback_in, tmp};
-
-fn read(path: impl AsRef<Path>) -> Vec<u8> {
-    std::fs::read(path.as_ref()).unwrap_or_else(|e| panic!("{}: {e}", path.as_ref().display()))
-}
-
-fn stl_triangles(bytes: &[u8]) -> usize {
-    assert!(bytes.len() >= 84);
-    let count = u32::from_le_bytes(bytes[80..84].try_into().unwrap()) as usize;
-    assert_eq!(bytes.len(), 84 + 50 * count, "STL length matches its count");
-    count
-}
+use common::{fails, files, ok, read, setback_in, stl_triangles, tmp};
 
 /// Every seam of an exact-geometry file: gaps below 1e-9 of the model's
 /// size, and G1 seams' normals within 1e-10 rad and on the same side.

@@ -74,3 +74,16 @@ pub fn files(dir: &Path) -> Vec<String> {
     names.sort();
     names
 }
+
+/// A file's bytes, or a panic naming it.
+pub fn read(path: impl AsRef<Path>) -> Vec<u8> {
+    std::fs::read(path.as_ref()).unwrap_or_else(|e| panic!("{}: {e}", path.as_ref().display()))
+}
+
+/// The triangle count of a binary STL, checked against its length.
+pub fn stl_triangles(bytes: &[u8]) -> usize {
+    assert!(bytes.len() >= 84);
+    let count = u32::from_le_bytes(bytes[80..84].try_into().unwrap()) as usize;
+    assert_eq!(bytes.len(), 84 + 50 * count, "STL length matches its count");
+    count
+}
