@@ -455,7 +455,13 @@ fn build(
         }
     }
 
-    // 2b. Spring-curve tangents on convex one-sided faces.
+    // 2b. Spring-curve tangents on convex one-sided faces, only where the
+    // edge blends' own cross-boundary tangents are well above the rounding
+    // of the coordinates: the C1 rule's copy of a tangent that short agrees
+    // with the edge blend's rounding, a moved point would not (a run of
+    // 1e-9 gave 2.8e-7 rad).
+    let scale = config.size().max(v.abs().max_element());
+    let sound = |k: usize| effective_mu[k] * config.edges[k].run > 1e-6 * scale;
     for (s, side) in plan.sides.iter().enumerate() {
         if let Side::Face {
             face,
@@ -463,12 +469,6 @@ fn build(
         } = *side
         {
             let next = (face + 1) % me;
-            // Only where the edge blends' own cross-boundary tangents are
-            // well above the rounding of the coordinates: the C1 rule's copy
-            // of a tangent that short agrees with the edge blend's rounding,
-            // a moved point would not (a run of 1e-9 gave 2.8e-7 rad).
-            let scale = config.size().max(v.abs().max_element());
-            let sound = |k: usize| effective_mu[k] * config.edges[k].run > 1e-6 * scale;
             // Only as far as the setbacks differ: equal ones keep the
             // paper's tangents (they do not hook, and the patch is fairer).
             let (da, db) = (config.edges[face].setback, config.edges[next].setback);
