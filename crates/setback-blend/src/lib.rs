@@ -33,6 +33,7 @@ pub mod fair;
 pub mod plan;
 pub mod report;
 pub mod spec;
+mod unfold;
 pub mod vertex;
 
 pub use config::{ConfigError, EdgeFrame, EdgeSpec, FaceFrame, FaceSides, FaceSpec, VertexConfig};
@@ -44,4 +45,4 @@ pub use exact::{
 pub use plan::{FacePart, Side, SidePlan};
 pub use report::{BlendReport, Neighbour, Regularity, SeamReport};
 pub use spec::{SpecError, VertexSpec};
-pub use vertex::{BlendError, BlendOptions, Rule, SetbackVertexBlend};
+pub use vertex::{BlendError, BlendOptions, Freedom, Rule, SetbackVertexBlend};

@@ -20,6 +20,11 @@
 //!    (onto the contact line for the inner boundary points of a two-sided face).
 //! 4. **Free points** (no `B_s`): the fullness rule, eq. 34 for `m = 6`.
 //! 5. **The rest**: eq. 32-33.
+//! 6. **Unfolding**, only when the regularity check refuses the patch
+//!    (beyond the paper): points not on the boundary move within the
+//!    freedom G1 leaves them (along an edge, within a face plane, or
+//!    anywhere for free points) until the check passes; see `crate::unfold`.
+//!    A patch the check accepts keeps the points of rules 1-5 bit for bit.
 //!
 //! Shape: the C1 rule extrapolates the edge blend's second row by the
 //! barycentric coordinates of far domain corners, which grow with `m`; the
@@ -77,6 +82,21 @@ pub enum Rule {
     Fullness,
     /// Everything else: eq. 32-33.
     Centroid,
+    /// Moved from where its rule put it, within the freedom G1 leaves it,
+    /// because the patch failed the regularity check (see `crate::unfold`;
+    /// beyond the paper).
+    Unfold(Freedom),
+}
+
+/// How a control point may move without losing G1 (see `crate::unfold`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Freedom {
+    /// Within distance 1 of edge `k`'s side: along the edge's direction.
+    AlongEdge(usize),
+    /// In a face side's `B_s` only: within face `k`'s plane (Theorem 1).
+    InFace(usize),
+    /// In no `B_s` (a free point, eq. 34): anywhere.
+    Free,
 }
 
 /// Why a vertex cannot be blended.
@@ -102,7 +122,7 @@ pub enum BlendError {
         /// The face.
         face: usize,
     },
-    /// The S-patch would fold, and the setbacks of two neighbouring edges
+    /// The S-patch would fold (even after unfolding), and the setbacks of two neighbouring edges
     /// differ by more than [`setback_spread_limit`] allows.
     #[error("the vertex blend would fold: the setbacks of edges {a} and {b} differ by {spread_percent:.1}%, and at a vertex of {edges} edges neighbouring setbacks may differ by about {limit_percent:.1}%; make them closer or equal")]
     UnequalSetbacks {
@@ -117,7 +137,7 @@ pub enum BlendError {
         /// Edges at the vertex.
         edges: usize,
     },
-    /// The S-patch would fold or have a pole.
+    /// The S-patch would fold or have a pole, even after unfolding.
     #[error("the vertex blend would fold or have a pole (min denominator {min_denominator:.2e}, min Jacobian {min_jacobian:.2e}, {flips} flips); try setbacks that are larger and alike on neighbouring edges")]
     NotRegular {
         /// Smallest relative denominator.
@@ -191,7 +211,11 @@ impl SetbackVertexBlend {
                 .collect();
             if leaving.is_empty() {
                 if options.check_regularity {
-                    blend.check_regular()?;
+                    if let Err(refusal) = blend.check_regular() {
+                        // Only a refused patch is changed: a regular one
+                        // keeps the fixed rules' points bit for bit.
+                        return blend.unfolded().ok_or(refusal);
+                    }
                 }
                 return Ok(blend);
             }
@@ -218,7 +242,7 @@ impl SetbackVertexBlend {
     /// or edge blend's does (a patch can fold over at a side between the
     /// ring samples: found on a random convex polytope, G1 to 1e-13 rad but
     /// turned over along a face side).
-    fn check_regular(&self) -> Result<(), BlendError> {
+    pub(crate) fn check_regular(&self) -> Result<(), BlendError> {
         let r = self.regularity_first_order(8);
         let turned = (0..self.plan.len())
             .filter(|&s| !self.seam_report(s, 16).consistent)

@@ -2,13 +2,14 @@
 //! pyramid apexes with 3 to 24 edges, concave corners and saddles, random
 //! radii per edge, random setbacks per edge (neighbours up to 20% apart),
 //! random runs and mu; vertices where an edge runs straight on through (a
-//! flat face corner). Every blend that is built is G1 along every seam to
-//! 1e-10 rad, its gaps are within 1e-12 of the vertex's size, its normals
-//! agree, and it is regular over the whole domain. Refusing is allowed only
-//! as a clear `NotRegular` at vertices of more than 16 edges: 300 cases per
-//! family found one, a 19-edge mixed apex (other seeds: a 17-edge one, and
-//! 1 in about 1800 straight-through vertices with radii 0.3 and 1.3 side
-//! by side, `PROPTEST_RNG_SEED=11`). More:
+//! flat face corner). Every vertex must be blended (no refusal), and every
+//! blend is G1 along every seam to 1e-10 rad, its gaps are within 1e-12 of
+//! the vertex's size, its normals agree, and it is regular over the whole
+//! domain. Before the unfolding (`Rule::Unfold`), 300 cases per family
+//! refused one vertex as `NotRegular`, a 19-edge mixed apex (now
+//! `refused_mixed_apex_unfolds`); other seeds found a 17-edge one, and 1
+//! in about 1800 straight-through vertices with radii 0.3 and 1.3 side by
+//! side (`PROPTEST_RNG_SEED=11`, now blended too). More:
 //! `PROPTEST_CASES=300 cargo test --release -p setback-blend --test random_vertices`.
 
 #[path = "../../setback-solid/tests/support/fuzz.rs"]
@@ -17,7 +18,7 @@ mod fuzz;
 use glam::{DVec2, DVec3};
 use proptest::prelude::*;
 use setback_blend::catalog::concave_corner;
-use setback_blend::{BlendError, SetbackVertexBlend, VertexConfig};
+use setback_blend::{BlendOptions, Rule, SetbackVertexBlend, VertexConfig};
 
 /// Per-edge radii, then per-edge setbacks: `factor` times the largest of
 /// the radii and the least feasible setbacks, times the edge's `spread`
@@ -69,7 +70,6 @@ fn check(c: &VertexConfig) -> Result<(), TestCaseError> {
             prop_assert!(r.circle_error <= 1e-12);
             Ok(())
         }
-        Err(BlendError::NotRegular { .. }) if c.edges.len() > 16 => Ok(()),
         Err(e) => Err(TestCaseError::fail(format!(
             "refused {} edges: {e}",
             c.edges.len()
@@ -159,4 +159,42 @@ proptest! {
         prop_assert!(c.frames().unwrap().1[0].is_flat());
         check(&c)?;
     }
+}
+
+/// The 19-edge mixed apex that the property tests refused before the
+/// unfolding (`mixed_apexes` at 300 cases, shrunk by proptest): the fixed
+/// rules make a patch that the regularity check refuses (the normal turns by
+/// more than 90 degrees between the boundary samples of face 14's side and
+/// the ring inside); unfolding must make it regular, with every seam G1.
+#[test]
+fn refused_mixed_apex_unfolds() {
+    let mut jitter = [0.0; 24];
+    jitter[14] = 0.4887322074937842;
+    jitter[15] = -0.3030274402231999;
+    let mut star = [0.4; 24];
+    star[14] = 1.253633800872768;
+    star[16] = 1.5667419044094557;
+    let spread = [1.0, 1.0702502587494374];
+    let c = finish(
+        apex(19, &jitter, &star, 1.5021329615643382),
+        &[0.3],
+        1.2,
+        &spread,
+        &[0.5],
+        0.2,
+    )
+    .expect("feasible setbacks");
+    // What the fixed rules give is refused...
+    let fixed = SetbackVertexBlend::with_options(
+        &c,
+        &BlendOptions {
+            check_regularity: false,
+        },
+    )
+    .unwrap();
+    assert!(!fixed.regularity_first_order(8).is_regular());
+    // ... and the blend is built from it by moving points within G1's freedom.
+    let b = SetbackVertexBlend::new(&c).unwrap();
+    assert!(b.rules.iter().any(|r| matches!(r, Rule::Unfold(_))));
+    check(&c).unwrap();
 }
