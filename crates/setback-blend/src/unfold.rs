@@ -25,11 +25,25 @@
 //! the Jacobians of neighbouring samples (along and across the rings, at the
 //! densities of the construction's check and of the reports) must reach
 //! [`TARGET`], and the Jacobian on every side must point the neighbour's
-//! way. Violated conditions are pushed up by Levenberg-Marquardt steps of
-//! least norm; the moving points are chosen where the violated conditions'
-//! gradients are largest, a few hundred more each round. The result must
-//! pass the construction's own regularity check (unchanged) and a seam
-//! check from exact derivatives, else the vertex is refused as before.
+//! way. Levenberg-Marquardt steps minimise the squared shortfalls plus a
+//! small cost of the moves ([`MOVE_COST`]: without it a few points of
+//! little influence went 0.8 of the vertex's size; with it 0.12 at most in
+//! the cases measured); the moving points are chosen where the gradient of
+//! the shortfall is largest, a few hundred more each round. The result
+//! must pass the construction's own regularity check (unchanged) and a
+//! seam check from exact derivatives, else the vertex is refused as before.
+//!
+//! Where the fixed rules fail (measured on the refused vertices of
+//! `random_sweep` and of the property tests, 19 to 24 edges, with
+//! `examples/fold_probe.rs`): next to a face side, or at the corner of a
+//! face side and an edge side, the normal turns by more than 90 degrees
+//! between the boundary samples and the ring of samples inside, where the
+//! patch is stretched (the Jacobian 2 to 36 times the median): the face
+//! sides' middle rows (eq. 32 projected) and the edge sides' C1 points
+//! (eq. 28) near that corner. The free points matter little there
+//! (fullness -3, -1, 1 or 3 instead of 0 made one of four regular), and
+//! least-squares fairing of the whole patch (`fair`) folded it in many more
+//! places (1125 flips instead of 1).
 
 use crate::plan::Side;
 use crate::vertex::{Freedom, Rule, SetbackVertexBlend};
@@ -55,6 +69,9 @@ const SEAM_TARGET: f64 = 0.02;
 /// Jacobian on the boundary is the cross-boundary tangent, and the shorter
 /// it gets, the more the rounding of the moves tilts the normal there.
 const SEAM_KEEP: f64 = 0.5;
+/// A round ends the search when every condition reaches this fraction of
+/// its target (the move cost keeps the steps from reaching all targets).
+const GOOD_ENOUGH: f64 = 0.5;
 /// How far below its target a condition may end (the steps aim at the
 /// targets exactly).
 const SLACK: f64 = 1e-6;
@@ -70,6 +87,8 @@ const TRIALS: usize = 12;
 const REACH: f64 = 0.02;
 /// The longest move of one point in one step, relative to the vertex's size.
 const MAX_REACH: f64 = 0.25;
+/// What moving points costs, next to the shortfalls (see `Problem::solve`).
+const MOVE_COST: f64 = 0.1;
 /// A round that leaves more than this fraction of the shortfall ends the
 /// search.
 const STALL: f64 = 0.5;
@@ -135,7 +154,7 @@ impl SetbackVertexBlend {
             let (sx, sy) = problem.partials(&rx, &ry, &moves);
             let values = problem.values(&sx, &sy);
             let violated: Vec<usize> = (0..values.len())
-                .filter(|&k| values[k] < problem.target(k) - SLACK)
+                .filter(|&k| values[k] < GOOD_ENOUGH * problem.target(k))
                 .collect();
             // Done, or the last round's points did not help enough.
             let loss = problem.loss(&values);
@@ -472,7 +491,10 @@ impl Problem {
         let moves = slot_moves(slot_rank, unknowns, x);
         let (mut sx, mut sy) = self.partials(rx, ry, &moves);
         let mut values = self.values(&sx, &sy);
-        let mut loss = self.loss(&values);
+        // The cost of moving: a move of the vertex's size costs as much as
+        // a shortfall of MOVE_COST in one condition.
+        let mu = (MOVE_COST / self.size).powi(2);
+        let mut loss = self.loss(&values) + mu * dot(x, x);
         for _ in 0..STEPS {
             let active: Vec<usize> = (0..values.len())
                 .filter(|&k| values[k] < self.target(k))
@@ -506,14 +528,37 @@ impl Problem {
                 .map(|a| rows.iter().map(|b| dot(a, b)).collect())
                 .collect();
             let trace = (0..gram.len()).map(|i| gram[i][i]).sum::<f64>() / gram.len() as f64;
+            // The descent direction of the shortfall plus the move cost:
+            // v = G^T residual - mu x.
+            let v: Vec<f64> = (0..unknowns.len())
+                .map(|u| {
+                    rows.iter()
+                        .zip(&residual)
+                        .map(|(row, r)| row[u] * r)
+                        .sum::<f64>()
+                        - mu * x[u]
+                })
+                .collect();
+            let gv: Vec<f64> = rows.iter().map(|row| dot(row, &v)).collect();
             let mut accepted = false;
             for _ in 0..TRIALS {
-                let Some(y) = solve_spd(&gram, lambda * trace.max(1e-300), &residual) else {
+                // (G^T G + c I) step = v by Woodbury: step = (v - G^T z) / c
+                // with (G G^T + c I) z = G v; c = mu + the damping.
+                let c = mu + lambda * trace.max(1e-300);
+                let Some(z) = solve_spd(&gram, c, &gv) else {
                     lambda *= 10.0;
                     continue;
                 };
                 let mut step: Vec<f64> = (0..unknowns.len())
-                    .map(|u| rows.iter().zip(&y).map(|(row, yi)| row[u] * yi).sum())
+                    .map(|u| {
+                        (v[u]
+                            - rows
+                                .iter()
+                                .zip(&z)
+                                .map(|(row, zi)| row[u] * zi)
+                                .sum::<f64>())
+                            / c
+                    })
                     .collect();
                 // No point moves further than `reach` in one step: the
                 // conditions are far from linear over long moves.
@@ -525,7 +570,7 @@ impl Problem {
                 let moves = slot_moves(slot_rank, unknowns, &trial);
                 let (tx, ty) = self.partials(rx, ry, &moves);
                 let tv = self.values(&tx, &ty);
-                let tl = self.loss(&tv);
+                let tl = self.loss(&tv) + mu * dot(&trial, &trial);
                 if tl < loss {
                     let slow = tl > (1.0 - 1e-4) * loss;
                     x.copy_from_slice(&trial);
