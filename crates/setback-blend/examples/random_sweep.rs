@@ -92,6 +92,12 @@ fn main() {
             Err(e) => {
                 refused += 1;
                 println!("case {case} n={n} refused: {e}");
+                // DUMP=dir writes each refused vertex as a spec (for `fold_probe`).
+                if let Ok(dir) = std::env::var("DUMP") {
+                    let spec = setback_blend::VertexSpec::from_config(&c).to_json();
+                    std::fs::write(format!("{dir}/case{case}.json"), spec)
+                        .expect("DUMP is writable");
+                }
             }
             Ok(b) => {
                 let b = if std::env::var("FAIR").is_ok() {
