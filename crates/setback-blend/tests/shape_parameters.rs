@@ -94,13 +94,15 @@ fn fairing_keeps_every_seam_g1_and_the_patch_regular() {
 }
 
 /// Setbacks that differ between neighbouring edges by more than
-/// `setback_spread_limit` make a many-sided patch fold; the refusal says
-/// which edges and by how much. Within the limit the blend is regular.
+/// `setback_spread_limit` can make the patch fold beyond what unfolding
+/// repairs; the refusal says which edges and by how much. Within the limit
+/// the blend is regular. (At 12 edges unfolding now rescues every feasible
+/// shortening of one edge, so the refusal is tested at 6.)
 #[test]
 fn unequal_neighbouring_setbacks_are_refused_with_the_limit() {
     use setback_blend::vertex::setback_spread_limit;
-    let base = catalog::regular_pyramid(12);
-    let limit = setback_spread_limit(12);
+    let base = catalog::regular_pyramid(6);
+    let limit = setback_spread_limit(6);
     let with = |f: f64| {
         let mut c = base.clone();
         c.edges[5].setback *= f;
@@ -116,9 +118,9 @@ fn unequal_neighbouring_setbacks_are_refused_with_the_limit() {
             edges,
             ..
         }) => {
-            assert!((a, b) == (4, 5) || (a, b) == (5, 6), "edges {a}, {b}");
+            assert!((a, b) == (4, 5) || (a, b) == (5, 0), "edges {a}, {b}");
             assert!((spread_percent - 100.0 * (1.0 / 0.7 - 1.0)).abs() < 1e-9);
-            assert_eq!(edges, 12);
+            assert_eq!(edges, 6);
         }
         other => panic!("expected UnequalSetbacks, got {other:?}"),
     }
