@@ -338,7 +338,11 @@ impl SetbackVertexBlend {
 /// exceed its neighbours by 72% at 24 edges, 132% at 6); the rule is below
 /// these from 6 edges on. (Before the spring-curve tangents were
 /// lengthened, see `reach_spring_tangents`, it was about `9 / edges^2`:
-/// 2% at 24 edges.)
+/// 2% at 24 edges.) These figures are the fixed rules'; unfolding
+/// (`crate::unfold`) rescues more, so the guide is now conservative: the
+/// same measurement gives 41% at 6 edges, 43% at 8, 35% at 24 for the
+/// shorter edge (25% at 12, where success is not monotonic in the
+/// setback) and 124% to 200% for the longer one.
 pub fn setback_spread_limit(edges: usize) -> f64 {
     0.19 + 4.0 / (edges * edges) as f64
 }
