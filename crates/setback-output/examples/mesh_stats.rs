@@ -1,5 +1,6 @@
 //! Triangle counts per patch kind, chordal deviation and meshing time of
-//! one rounded solid, with the default mesh options.
+//! one rounded solid, with the default mesh options, and with the S-patches'
+//! ring sampling alone (the baseline of their refinement, in the same run).
 //!
 //! ```text
 //! cargo run --release -p setback-output --example mesh_stats -- MODEL RADIUS [TOLERANCE|-] [MAX_ASPECT] [SEGMENTS]
@@ -12,7 +13,7 @@
 
 use setback_output::solid_mesh::{mesh_deviation, resolution};
 use setback_output::{mesh_rounded_solid, SolidMeshOptions};
-use setback_solid::{round, shapes, PolygonSoup, RoundOptions, Solid};
+use setback_solid::{round, shapes, PolygonSoup, RoundOptions, RoundedSolid, Solid};
 use std::time::Instant;
 
 fn model(name: &str) -> PolygonSoup {
@@ -57,12 +58,35 @@ fn main() {
     if let Some(k) = args.get(5) {
         mesh_options.segments = Some(k.parse().expect("a segment count"));
     }
+    // The ring sampling alone first: the baseline of the refinement.
+    let ring = SolidMeshOptions {
+        refine_vertex_blends: false,
+        ..mesh_options
+    };
+    let base = report(name, "ring sampling", &solid, &rounded, &ring);
+    let refined = report(name, "refined S-patches", &solid, &rounded, &mesh_options);
+    println!(
+        "refined / ring: {:.2}x the meshing time, {:.2}x the triangles",
+        refined.0 / base.0,
+        refined.1 as f64 / base.1 as f64
+    );
+}
+
+/// Meshes, prints the statistics; returns the meshing time and triangles.
+fn report(
+    name: &str,
+    label: &str,
+    solid: &Solid,
+    rounded: &RoundedSolid,
+    mesh_options: &SolidMeshOptions,
+) -> (f64, usize) {
+    println!("{label}:");
     let t = Instant::now();
-    let mesh = mesh_rounded_solid(&rounded, &mesh_options).expect("meshable");
+    let mesh = mesh_rounded_solid(rounded, mesh_options).expect("meshable");
     let t_mesh = t.elapsed().as_secs_f64();
     let closed = mesh.manifold_report().is_closed_manifold()
         && mesh.euler_characteristic() == solid.euler_characteristic();
-    let dev = mesh_deviation(&rounded, &mesh_options).expect("meshable");
+    let dev = mesh_deviation(rounded, mesh_options).expect("meshable");
     // Triangle quality per kind: the smallest angle, and the largest angle
     // between a triangle's facet normal and its vertices' exact normals
     // (what smooth shading shows).
@@ -85,9 +109,10 @@ fn main() {
         }
         println!("  {kind}: smallest angle {min_angle:.2} deg, facet vs vertex normals up to {normal_angle:.2} deg");
     }
-    let res = resolution(&rounded, &mesh_options);
+    let res = resolution(rounded, mesh_options);
     println!(
-        "{name} r={radius:.4e} tol={:.3e} k={} tris={} (vertex {} edge {} face {}) dev: vertex {:.3e} edge {:.3e} ({:.2} x tol) mesh {t_mesh:.3}s closed={closed}",
+        "{name} r={:.4e} tol={:.3e} k={} tris={} (vertex {} edge {} face {}) dev: vertex {:.3e} edge {:.3e} ({:.2} x tol) mesh {t_mesh:.3}s closed={closed}",
+        rounded.radius_range().0,
         res.tolerance,
         res.segments,
         mesh.triangles.len(),
@@ -98,4 +123,5 @@ fn main() {
         dev.edge_blends,
         dev.max() / res.tolerance,
     );
+    (t_mesh, mesh.triangles.len())
 }

@@ -7,8 +7,13 @@
 //!
 //! - each vertex's S-patch is sampled with `K` segments per side in the
 //!   interior, `K` the most of its edges' counts; an edge side has exactly
-//!   its edge's `k_e` points (a strip joins it to the next ring in, see
-//!   `Sampling`), a face side `K`;
+//!   its edge's `k_e` points (a strip joins it to the next ring in,
+//!   [`DomainSampling::with_side_counts`]), a face side `K`; then its
+//!   triangles are split until each is within the tolerance
+//!   ([`setback_spatch::refine`]: an S-patch's parametrisation is far from
+//!   uniform near the sides of many-sided domains, where rings alone
+//!   converge only like `1/K`), keeping the edge sides' points and adding
+//!   points to the face sides where their chords need them;
 //! - each edge blend piece is a `(k_e + 1) x (along + 1)` grid whose `v = 0`
 //!   row is the S-patch side's vertices reversed (`u = 1 - t`), and whose
 //!   `v = 1` row (the middle of the edge) is the other piece's, reversed;
@@ -26,7 +31,10 @@ use crate::MeshOptions;
 use glam::{DVec2, DVec3};
 use rayon::prelude::*;
 use setback_solid::{BoundaryPiece, Progress, RoundedSolid};
-use setback_spatch::{BasisTable, DomainSampling, RationalSPatch, RationalTensorPatch};
+use setback_spatch::{
+    tessellate_with, BasisTable, DomainSampling, PatchTessellation, RationalSPatch,
+    RationalTensorPatch, RefineOptions,
+};
 use std::collections::HashMap;
 use std::f64::consts::PI;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -36,8 +44,9 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 pub struct SolidMeshOptions {
     /// Chordal tolerance (a length); `None` takes [`RoundedSolid::tolerance`].
     pub tolerance: Option<f64>,
-    /// Segments per S-patch side and across every edge blend; `None`
-    /// derives them per edge from the tolerance.
+    /// Segments per S-patch side and across every edge blend, exactly (the
+    /// S-patches are then not refined); `None` derives them per edge from
+    /// the tolerance.
     pub segments: Option<usize>,
     /// Least segments per side when derived from the tolerance (default 2).
     pub min_segments: usize,
@@ -55,6 +64,11 @@ pub struct SolidMeshOptions {
     /// Add interior points to the faces (triangles no larger than those of
     /// the edge blends' ends); `false` keeps only their boundary vertices.
     pub refine_faces: bool,
+    /// Refine each S-patch's triangles, and the chords of its face sides,
+    /// until they are within the tolerance (the test of
+    /// [`setback_spatch::refine`]) when the segments are derived from it;
+    /// `false` keeps the ring sampling.
+    pub refine_vertex_blends: bool,
 }
 
 impl Default for SolidMeshOptions {
@@ -66,6 +80,7 @@ impl Default for SolidMeshOptions {
             max_segments: 64,
             max_aspect: 32.0,
             refine_faces: true,
+            refine_vertex_blends: true,
         }
     }
 }
@@ -160,106 +175,20 @@ fn arc_sagitta(patch: &RationalTensorPatch, radius: f64, n: usize) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// How one S-patch is sampled: the ring sampling with `inner` segments per
-/// side ([`DomainSampling`]), whose outermost ring is replaced, where a
-/// side has another count `n`, by that side's `n + 1` points at `t = j / n`
-/// joined to the next ring in by a strip (each step advancing on the ring
-/// or on the side, whichever's next midpoint comes first).
+/// How the S-patches of one key are first sampled (rings with `K` segments,
+/// each side with its own count, [`DomainSampling::with_side_counts`]), and
+/// the basis there for batches of patches (uniform counts only).
 struct Sampling {
-    points: Vec<DVec2>,
-    triangles: Vec<[u32; 3]>,
-    /// Per side, the ids at `t = j / n`, `j = 0..=n`.
-    boundary: Vec<Vec<u32>>,
-    /// The basis at the samples, for batches of patches (uniform counts only).
+    ring: DomainSampling,
     table: Option<BasisTable>,
 }
 
-impl Sampling {
-    fn new(patch: &RationalSPatch, inner: usize, sides: &[usize], batch: bool) -> Self {
-        let domain = patch.domain();
-        let m = domain.sides();
-        let k = inner.max(1);
-        let ring = DomainSampling::new(domain, k);
-        if sides.iter().all(|&n| n == k) {
-            let table = batch.then(|| BasisTable::new(&ring, m, patch.depth()));
-            return Sampling {
-                points: ring.points().to_vec(),
-                triangles: ring.triangles().to_vec(),
-                boundary: ring.boundary().to_vec(),
-                table,
-            };
-        }
-        // Rings 0..k-1 as they are (ring q starts at 1 + m q (q-1) / 2).
-        let start = |q: usize| 1 + m * q * q.saturating_sub(1) / 2;
-        let kept = start(k);
-        let mut points = ring.points()[..kept].to_vec();
-        let mut triangles: Vec<[u32; 3]> = ring
-            .triangles()
-            .iter()
-            .filter(|t| t.iter().all(|&i| (i as usize) < kept))
-            .copied()
-            .collect();
-        // Ring k - 1, per side: its k points from corner s to corner s + 1.
-        let q = k - 1;
-        let inner_side = |s: usize| -> Vec<u32> {
-            if q == 0 {
-                return vec![0];
-            }
-            (0..=q)
-                .map(|j| {
-                    if j == q {
-                        (start(q) + ((s + 1) % m) * q) as u32
-                    } else {
-                        (start(q) + s * q + j) as u32
-                    }
-                })
-                .collect()
-        };
-        // The new boundary: corner s, then side s's points.
-        let mut first = Vec::with_capacity(m);
-        for (s, &n) in sides.iter().enumerate() {
-            first.push(points.len() as u32);
-            for j in 0..n.max(1) {
-                points.push(domain.side_point(s, j as f64 / n.max(1) as f64));
-            }
-        }
-        let boundary: Vec<Vec<u32>> = (0..m)
-            .map(|s| {
-                let n = sides[s].max(1);
-                let mut ids: Vec<u32> = (0..n as u32).map(|j| first[s] + j).collect();
-                ids.push(first[(s + 1) % m]);
-                ids
-            })
-            .collect();
-        for (s, outer) in boundary.iter().enumerate() {
-            let inn = inner_side(s);
-            let (n, l) = (outer.len() - 1, inn.len() - 1);
-            let (mut i, mut j) = (0, 0);
-            while i < n || j < l {
-                let advance_outer = if j >= l {
-                    true
-                } else if i >= n {
-                    false
-                } else {
-                    (i as f64 + 0.5) / n as f64 <= (j as f64 + 0.5) / l as f64
-                };
-                if advance_outer {
-                    triangles.push([outer[i], outer[i + 1], inn[j]]);
-                    i += 1;
-                } else {
-                    triangles.push([inn[j], outer[i], inn[j + 1]]);
-                    j += 1;
-                }
-            }
-        }
-        Sampling {
-            points,
-            triangles,
-            boundary,
-            table: None,
-        }
-    }
-}
+/// Most points one S-patch's refinement may add up to.
+const MAX_SPATCH_POINTS: usize = 1 << 18;
+
+/// Largest angle between an S-patch facet's normal and the exact normals at
+/// its vertices that the refinement accepts (45 degrees, in radians).
+const MAX_NORMAL_ANGLE: f64 = std::f64::consts::FRAC_PI_4;
 
 /// Meshes a rounded solid: groups `v{i}` (S-patches), `e{j}a`/`e{j}b`
 /// (edge blend pieces) and `f{k}` (faces), as in
@@ -327,7 +256,27 @@ fn build(
         sides
     };
     let counts = arcs;
+    // Edge sides are fixed (the edge blend's grid has the same points);
+    // face sides are free.
+    let edge_sides = |v: usize| -> Vec<bool> {
+        let rv = &rounded.vertices[v];
+        let mut fixed = vec![false; rv.blend.patch.sides()];
+        for &e in &rv.edges {
+            let edge = solid.edges()[e as usize];
+            let end = usize::from(edge.a != v as u32);
+            fixed[rv.blend.edge_side(rounded.edges[e as usize].local[end])] = true;
+        }
+        fixed
+    };
+    let refining = options.refine_vertex_blends && options.segments.is_none();
+    let refine = RefineOptions {
+        tolerance: res.tolerance,
+        max_normal_angle: MAX_NORMAL_ANGLE,
+        min_edge: res.tolerance,
+        max_points: MAX_SPATCH_POINTS,
+    };
     let keys: Vec<(usize, usize, Vec<usize>)> = (0..nv)
+        .into_par_iter()
         .map(|v| {
             let mut sides = side_counts(v, &counts);
             let inner = sides
@@ -336,6 +285,8 @@ fn build(
                 .max()
                 .unwrap_or(k)
                 .max(options.min_segments.max(1));
+            // Face sides start at the interior's count; the refinement below
+            // splits their chords where they need it.
             for n in &mut sides {
                 if *n == 0 {
                     *n = inner;
@@ -347,7 +298,6 @@ fn build(
     // One sampling per distinct key (sides, interior count, side counts).
     let mut key_index: HashMap<&(usize, usize, Vec<usize>), usize> = HashMap::new();
     let mut members: Vec<Vec<usize>> = Vec::new();
-    let mut vertex_sampling = Vec::with_capacity(nv);
     for (v, key) in keys.iter().enumerate() {
         let next = key_index.len();
         let i = *key_index.entry(key).or_insert(next);
@@ -355,17 +305,62 @@ fn build(
             members.push(Vec::new());
         }
         members[i].push(v);
-        vertex_sampling.push(i);
     }
     let samplings: Vec<Sampling> = members
         .par_iter()
         .map(|vs| {
             let (_, inner, sides) = &keys[vs[0]];
             let patch = &rounded.vertices[vs[0]].blend.patch;
-            Sampling::new(patch, *inner, sides, vs.len() >= 4)
+            let ring = DomainSampling::with_side_counts(patch.domain(), *inner, sides);
+            let uniform = sides.iter().all(|n| n == inner);
+            let table = (uniform && vs.len() >= 4)
+                .then(|| BasisTable::new(&ring, ring.sides(), patch.depth()));
+            Sampling { ring, table }
         })
         .collect();
-    let sampling = |v: usize| &samplings[vertex_sampling[v]];
+
+    // S-patches: batched products over chunks of patches sharing a uniform
+    // sampling, one patch at a time otherwise; then each refined until its
+    // triangles are within the tolerance (boundary samples kept).
+    let chunks: Vec<(usize, &[usize])> = members
+        .iter()
+        .enumerate()
+        .flat_map(|(i, vs)| vs.chunks(64).map(move |c| (i, c)))
+        .collect();
+    let mut spatches: Vec<Option<PatchTessellation>> = vec![None; nv];
+    let results: Vec<(&[usize], Vec<PatchTessellation>)> = chunks
+        .par_iter()
+        .map(|&(i, vs)| {
+            let s = &samplings[i];
+            let patches: Vec<&RationalSPatch> = vs
+                .iter()
+                .map(|&v| &rounded.vertices[v].blend.patch)
+                .collect();
+            let mut tess = match &s.table {
+                Some(table) => table.evaluate(&patches),
+                None => patches
+                    .iter()
+                    .map(|p| tessellate_with(p, &s.ring))
+                    .collect(),
+            };
+            if refining {
+                for ((t, patch), &v) in tess.iter_mut().zip(&patches).zip(vs) {
+                    t.refine_to_tolerance(patch, &refine, &edge_sides(v));
+                }
+            }
+            tick(vs.len());
+            (vs, tess)
+        })
+        .collect();
+    for (vs, tess) in results {
+        for (&v, t) in vs.iter().zip(tess) {
+            spatches[v] = Some(t);
+        }
+    }
+    let spatches: Vec<PatchTessellation> = spatches
+        .into_iter()
+        .map(|t| t.expect("every vertex is in one chunk"))
+        .collect();
 
     // Along counts: the arc's segment length times the aspect.
     let along: Vec<usize> = (0..ne)
@@ -386,9 +381,9 @@ fn build(
         total: 0,
     };
     let mut next = 0usize;
-    for v in 0..nv {
+    for t in &spatches {
         layout.spatch.push(next as u32);
-        next += sampling(v).points.len();
+        next += t.positions.len();
     }
     for (&c, &along) in counts.iter().zip(&layout.along) {
         layout.edge.push(next as u32);
@@ -397,50 +392,12 @@ fn build(
     assert!(next < u32::MAX as usize / 2, "too many mesh vertices");
     layout.total = next as u32;
 
-    // S-patches: batched products over chunks of patches sharing a uniform
-    // sampling, one patch at a time otherwise.
     let mut positions = vec![DVec3::ZERO; next];
     let mut normals = vec![DVec3::ZERO; next];
-    {
-        let chunks: Vec<(usize, &[usize])> = members
-            .iter()
-            .enumerate()
-            .flat_map(|(i, vs)| vs.chunks(64).map(move |c| (i, c)))
-            .collect();
-        let results: Vec<(Vec<usize>, Vec<DVec3>, Vec<DVec3>)> = chunks
-            .par_iter()
-            .map(|&(i, vs)| {
-                let s = &samplings[i];
-                let len = s.points.len();
-                let mut p = vec![DVec3::ZERO; len * vs.len()];
-                let mut n = vec![DVec3::ZERO; len * vs.len()];
-                if let Some(table) = &s.table {
-                    let patches: Vec<_> = vs
-                        .iter()
-                        .map(|&v| &rounded.vertices[v].blend.patch)
-                        .collect();
-                    table.evaluate_into(&patches, &mut p, &mut n);
-                } else {
-                    for (c, &v) in vs.iter().enumerate() {
-                        let jets = rounded.vertices[v].blend.patch.jets(&s.points);
-                        for (r, jet) in jets.iter().enumerate() {
-                            p[c * len + r] = jet.point;
-                            n[c * len + r] = jet.normal();
-                        }
-                    }
-                }
-                tick(vs.len());
-                (vs.to_vec(), p, n)
-            })
-            .collect();
-        for (vs, p, n) in results {
-            let len = p.len() / vs.len();
-            for (i, &v) in vs.iter().enumerate() {
-                let base = layout.spatch[v] as usize;
-                positions[base..base + len].copy_from_slice(&p[i * len..(i + 1) * len]);
-                normals[base..base + len].copy_from_slice(&n[i * len..(i + 1) * len]);
-            }
-        }
+    for (t, &base) in spatches.iter().zip(&layout.spatch) {
+        let base = base as usize;
+        positions[base..base + t.positions.len()].copy_from_slice(&t.positions);
+        normals[base..base + t.normals.len()].copy_from_slice(&t.normals);
     }
 
     // Edge pieces: inner rows (j >= 1) of piece a, then of piece b without the shared middle row.
@@ -476,7 +433,7 @@ fn build(
         rounded,
         layout: &layout,
         counts: &counts,
-        boundary: &|v: usize| &sampling(v).boundary,
+        boundary: &|v: usize| &spatches[v].boundary,
     };
 
     // Faces: loops of existing ids, triangulated in parallel.
@@ -521,7 +478,7 @@ fn build(
             &mut mesh,
             format!("v{v}"),
             PatchKind::VertexBlend,
-            &mut sampling(v).triangles.iter().map(|t| t.map(|i| i + base)),
+            &mut spatches[v].triangles.iter().map(|t| t.map(|i| i + base)),
         );
     }
     for (e, &k) in counts.iter().enumerate() {
@@ -568,7 +525,7 @@ fn build(
     }
     let domain_points = if domain {
         (0..nv)
-            .flat_map(|v| sampling(v).points.iter().copied())
+            .flat_map(|v| spatches[v].domain_points.iter().copied())
             .collect()
     } else {
         Vec::new()

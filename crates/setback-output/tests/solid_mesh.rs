@@ -2,7 +2,7 @@
 //! solid's topology, converging in volume as the tolerance shrinks.
 
 use glam::{DVec2, DVec3};
-use setback_output::{mesh_rounded_solid, Mesh, SolidMeshOptions};
+use setback_output::{mesh_rounded_solid, Mesh, PatchKind, SolidMeshOptions};
 use setback_solid::{round, shapes, PolygonSoup, RoundOptions, RoundedSolid, Solid};
 
 fn solid(soup: &PolygonSoup) -> Solid {
@@ -152,6 +152,14 @@ fn suite_meshes_are_closed_oriented_manifolds() {
         }
         // Close to the solid's: blends change the volume by O(r^2) per edge length.
         assert!((v - v0).abs() < 0.05 * v0, "{name}: volume {v} vs {v0}");
+        // Within the chordal tolerance, measured against the exact patches.
+        let options = SolidMeshOptions {
+            tolerance: Some(radius / 50.0),
+            ..SolidMeshOptions::default()
+        };
+        let dev = setback_output::solid_mesh::mesh_deviation(&r, &options).unwrap();
+        let tol = radius / 50.0 * (1.0 + 1e-9);
+        assert!(dev.max() <= tol, "{name}: {dev:?} vs {tol:e}");
     }
 }
 
@@ -243,13 +251,14 @@ fn a_face_through_a_vertex_twice() {
     assert_eq!(m.euler_characteristic(), s.euler_characteristic());
 }
 
-/// Per-edge segment counts and aspect-32 edge blends: a 20-point hull
-/// rounded at 0.1 of its shortest edge (default tolerance, 1 % of the
-/// radius) is closed, its edge blends are within the tolerance (measured
-/// against the exact cylinders at edge midpoints and centroids), and it
-/// has fewer than 100,000 triangles (62,302 when written; 1.66 million
-/// with one global count and aspect 4). The S-patches are not yet within
-/// the tolerance (see `mesh_deviation`): not asserted.
+/// Per-edge segment counts, aspect-32 edge blends and refined S-patches: a
+/// 20-point hull rounded at 0.1 of its shortest edge (default tolerance,
+/// 1 % of the radius) is closed, every patch is within the tolerance
+/// (measured against the exact surfaces at edge midpoints and centroids),
+/// no S-patch facet leans more than 60 degrees from its vertices' normals,
+/// and it has fewer than 100,000 triangles (72,218 when written: the
+/// S-patches have 10,727 where their ring sampling alone had 4,226 at 4.4
+/// times the tolerance; 1.66 million with one global count and aspect 4).
 #[test]
 fn small_radius_hull_is_coarse_and_within_tolerance() {
     let s = solid(&shapes::random_convex_polytope(20, 4));
@@ -269,7 +278,20 @@ fn small_radius_hull_is_coarse_and_within_tolerance() {
         "{} triangles",
         m.triangles.len()
     );
+    for g in m.groups.iter().filter(|g| g.kind == PatchKind::VertexBlend) {
+        for t in g.triangles.clone() {
+            let facet = m.triangle_normal(t).unwrap();
+            for &i in &m.triangles[t] {
+                let angle = facet.angle_between(m.normals[i as usize]).to_degrees();
+                assert!(
+                    angle < 60.0,
+                    "{}: triangle {t} leans {angle} degrees",
+                    g.name
+                );
+            }
+        }
+    }
     let dev = setback_output::solid_mesh::mesh_deviation(&r, &options).unwrap();
     let tol = r.tolerance();
-    assert!(dev.edge_blends <= tol * (1.0 + 1e-9), "{dev:?} vs {tol:e}");
+    assert!(dev.max() <= tol * (1.0 + 1e-9), "{dev:?} vs {tol:e}");
 }

@@ -99,6 +99,98 @@ impl DomainSampling {
         }
     }
 
+    /// The ring sampling with `inner` segments per side, whose boundary
+    /// ring is replaced by `sides[s] + 1` points at `t = j / sides[s]` on
+    /// each side `s`, joined to the next ring in by a strip (each step
+    /// advancing on the ring or on the side, whichever's next midpoint comes
+    /// first). With every count equal to `inner` this is [`Self::new`].
+    ///
+    /// # Panics
+    /// If `inner == 0`, a side count is 0, or `sides.len()` is not the
+    /// number of sides.
+    pub fn with_side_counts(domain: &DomainPolygon, inner: usize, sides: &[usize]) -> Self {
+        let m = domain.sides();
+        assert_eq!(sides.len(), m, "one count per side");
+        assert!(
+            sides.iter().all(|&n| n >= 1),
+            "at least one segment per side"
+        );
+        let k = inner;
+        let ring = DomainSampling::new(domain, k);
+        if sides.iter().all(|&n| n == k) {
+            return ring;
+        }
+        // Rings 0..k-1 as they are (ring q starts at 1 + m q (q-1) / 2).
+        let start = |q: usize| 1 + m * q * q.saturating_sub(1) / 2;
+        let kept = start(k);
+        let mut points = ring.points[..kept].to_vec();
+        let mut triangles: Vec<[u32; 3]> = ring
+            .triangles
+            .iter()
+            .filter(|t| t.iter().all(|&i| (i as usize) < kept))
+            .copied()
+            .collect();
+        // Ring k - 1, per side: its points from corner s to corner s + 1.
+        let q = k - 1;
+        let inner_side = |s: usize| -> Vec<u32> {
+            if q == 0 {
+                return vec![0];
+            }
+            (0..=q)
+                .map(|j| {
+                    if j == q {
+                        (start(q) + ((s + 1) % m) * q) as u32
+                    } else {
+                        (start(q) + s * q + j) as u32
+                    }
+                })
+                .collect()
+        };
+        // The new boundary: corner s, then side s's points.
+        let mut first = Vec::with_capacity(m);
+        for (s, &n) in sides.iter().enumerate() {
+            first.push(points.len() as u32);
+            for j in 0..n {
+                points.push(domain.side_point(s, j as f64 / n as f64));
+            }
+        }
+        let boundary: Vec<Vec<u32>> = (0..m)
+            .map(|s| {
+                let mut ids: Vec<u32> = (0..sides[s] as u32).map(|j| first[s] + j).collect();
+                ids.push(first[(s + 1) % m]);
+                ids
+            })
+            .collect();
+        for (s, outer) in boundary.iter().enumerate() {
+            let inn = inner_side(s);
+            let (n, l) = (outer.len() - 1, inn.len() - 1);
+            let (mut i, mut j) = (0, 0);
+            while i < n || j < l {
+                let advance_outer = if j >= l {
+                    true
+                } else if i >= n {
+                    false
+                } else {
+                    (i as f64 + 0.5) / n as f64 <= (j as f64 + 0.5) / l as f64
+                };
+                if advance_outer {
+                    triangles.push([outer[i], outer[i + 1], inn[j]]);
+                    i += 1;
+                } else {
+                    triangles.push([inn[j], outer[i], inn[j + 1]]);
+                    j += 1;
+                }
+            }
+        }
+        DomainSampling {
+            domain: domain.clone(),
+            segments: k,
+            points,
+            triangles,
+            boundary,
+        }
+    }
+
     /// The domain polygon.
     pub fn domain(&self) -> &DomainPolygon {
         &self.domain
@@ -109,12 +201,12 @@ impl DomainSampling {
         self.domain.sides()
     }
 
-    /// Segments per side `k`.
+    /// Segments per side `k` (of the interior rings, see [`Self::with_side_counts`]).
     pub fn segments(&self) -> usize {
         self.segments
     }
 
-    /// Number of sample points, `1 + m k (k+1) / 2`.
+    /// Number of sample points, `1 + m k (k+1) / 2` for [`Self::new`].
     pub fn len(&self) -> usize {
         self.points.len()
     }
@@ -129,12 +221,13 @@ impl DomainSampling {
         &self.points
     }
 
-    /// The triangles, counter-clockwise in the domain, `m k^2` of them.
+    /// The triangles, counter-clockwise in the domain, `m k^2` of them for [`Self::new`].
     pub fn triangles(&self) -> &[[u32; 3]] {
         &self.triangles
     }
 
-    /// Per side `s`, the ids of the vertices at `t = j / k`, `j = 0..=k`.
+    /// Per side `s`, the ids of the vertices at `t = j / n`, `j = 0..=n`
+    /// (`n = k` for [`Self::new`], the side's count for [`Self::with_side_counts`]).
     pub fn boundary(&self) -> &[Vec<u32>] {
         &self.boundary
     }
