@@ -472,13 +472,12 @@ fn build(
             triangles: start..end,
         });
     };
-    for v in 0..nv {
-        let base = layout.spatch[v];
+    for (v, (t, &base)) in spatches.iter().zip(&layout.spatch).enumerate() {
         group(
             &mut mesh,
             format!("v{v}"),
             PatchKind::VertexBlend,
-            &mut spatches[v].triangles.iter().map(|t| t.map(|i| i + base)),
+            &mut t.triangles.iter().map(|t| t.map(|i| i + base)),
         );
     }
     for (e, &k) in counts.iter().enumerate() {

@@ -367,7 +367,7 @@ fn probe_distances(
         .collect();
     // The step only where the domain point alone fails.
     let far: Vec<usize> = (0..at.len())
-        .filter(|&j| !(distance[j] <= tolerance))
+        .filter(|&j| distance[j] > tolerance || distance[j].is_nan())
         .collect();
     if far.is_empty() {
         return distance;
@@ -500,7 +500,7 @@ mod tests {
                 c * j.du.dot(r) - b * j.dv.dot(r),
                 a * j.dv.dot(r) - b * j.du.dot(r),
             ) / det;
-            if !(det > 0.0) || !patch.domain().contains(x - step, 0.0) {
+            if det <= 0.0 || det.is_nan() || !patch.domain().contains(x - step, 0.0) {
                 break;
             }
             x -= step;
