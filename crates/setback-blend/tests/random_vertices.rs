@@ -198,3 +198,32 @@ fn refused_mixed_apex_unfolds() {
     assert!(b.rules.iter().any(|r| matches!(r, Rule::Unfold(_))));
     check(&c).unwrap();
 }
+
+/// Found with `PROPTEST_RNG_SEED=11` (mixed apexes, shrunk): a 17-edge
+/// concave star whose fixed-rule patch is regular but whose worst seam
+/// angle is 1.87e-10 rad, above the 1e-10 bound (the code before unfolding
+/// gives the same). Probably rounding in the C1 rules at many edges; kept
+/// as a known failure of issue 3 until the construction or the bound is
+/// mended: `cargo test --release -p setback-blend --test random_vertices -- --ignored`.
+#[test]
+#[ignore = "known: seam angle 1.87e-10 rad > 1e-10 (issue 3)"]
+fn many_edged_concave_star_meets_the_g1_bound() {
+    let mut jitter = [0.0; 24];
+    jitter[..3].copy_from_slice(&[
+        0.14848702445894293,
+        -0.5188817010107523,
+        0.21579062862987883,
+    ]);
+    let mut star = [0.4; 24];
+    star[..3].copy_from_slice(&[1.480467655386567, 0.8715101350171711, 0.5852225363579979]);
+    let c = finish(
+        apex(17, &jitter, &star, 1.1810535226341699),
+        &[0.3],
+        2.66217313577657,
+        &[1.0, 1.147633558592074],
+        &[0.5],
+        0.2,
+    )
+    .expect("feasible setbacks");
+    check(&c).unwrap();
+}
