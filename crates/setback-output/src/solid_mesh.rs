@@ -256,18 +256,10 @@ fn build(
         sides
     };
     let counts = arcs;
-    // Edge sides are fixed (the edge blend's grid has the same points);
-    // face sides are free.
-    let edge_sides = |v: usize| -> Vec<bool> {
-        let rv = &rounded.vertices[v];
-        let mut fixed = vec![false; rv.blend.patch.sides()];
-        for &e in &rv.edges {
-            let edge = solid.edges()[e as usize];
-            let end = usize::from(edge.a != v as u32);
-            fixed[rv.blend.edge_side(rounded.edges[e as usize].local[end])] = true;
-        }
-        fixed
-    };
+    // Edge sides (a count of at least 1) are fixed: the edge blend's grid
+    // has the same points. Face sides (0) are free.
+    let edge_sides =
+        |v: usize| -> Vec<bool> { side_counts(v, &counts).iter().map(|&n| n > 0).collect() };
     let refining = options.refine_vertex_blends && options.segments.is_none();
     let refine = RefineOptions {
         tolerance: res.tolerance,

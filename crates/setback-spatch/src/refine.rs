@@ -32,7 +32,6 @@
 //! neighbouring patch shares.
 
 use crate::spatch::RationalSPatch;
-use crate::surface::SurfaceJet;
 use crate::tessellate::PatchTessellation;
 use glam::{DVec2, DVec3};
 use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};
@@ -151,29 +150,22 @@ impl PatchTessellation {
 
             // Every probe not yet known, evaluated in one batch.
             let mut probe_at: Vec<DVec2> = Vec::new();
+            let mut flat: Vec<DVec3> = Vec::new();
             let mut probe_of: Vec<(usize, usize)> = Vec::new();
             for (i, t) in self.triangles.iter().enumerate() {
                 if tri_ok[i] {
                     continue;
                 }
-                let d = t.map(|j| self.domain_points[j as usize]);
                 for (p, w) in PROBES.iter().enumerate() {
                     if p < 3 && (!splittable(edge(t, p)) || edge_ok.contains_key(&edge(t, p))) {
                         continue;
                     }
-                    probe_at.push(w[0] * d[0] + w[1] * d[1] + w[2] * d[2]);
+                    let (x, q) = self.probe(t, w);
+                    probe_at.push(x);
+                    flat.push(q);
                     probe_of.push((i, p));
                 }
             }
-            let flat: Vec<DVec3> = probe_of
-                .iter()
-                .map(|&(i, p)| {
-                    let t = &self.triangles[i];
-                    (0..3)
-                        .map(|c| PROBES[p][c] * self.positions[t[c] as usize])
-                        .sum()
-                })
-                .collect();
             let distance = probe_distances(patch, &probe_at, &flat, tolerance);
 
             // Mark failing edges; a triangle failing at its centroid or by
@@ -242,13 +234,7 @@ impl PatchTessellation {
                     0.5 * (self.domain_points[a as usize] + self.domain_points[b as usize])
                 })
                 .collect();
-            let zero = SurfaceJet {
-                point: DVec3::ZERO,
-                du: DVec3::ZERO,
-                dv: DVec3::ZERO,
-            };
-            let mut jets = vec![zero; mids.len()];
-            patch.jets_into(&mids, &mut jets);
+            let jets = patch.jets(&mids);
             for ((key, x), jet) in keys.iter().zip(mids).zip(jets) {
                 marked.insert(*key, self.domain_points.len() as u32);
                 self.domain_points.push(x);
@@ -291,6 +277,16 @@ impl PatchTessellation {
             }
         }
         out
+    }
+
+    /// The domain point and the flat point of triangle `t` at barycentric
+    /// weights `w`.
+    fn probe(&self, t: &[u32; 3], w: &[f64; 3]) -> (DVec2, DVec3) {
+        let x = (0..3)
+            .map(|c| w[c] * self.domain_points[t[c] as usize])
+            .sum();
+        let q = (0..3).map(|c| w[c] * self.positions[t[c] as usize]).sum();
+        (x, q)
     }
 
     /// The largest error of the chords of the fixed sides at their midpoints.
@@ -358,8 +354,7 @@ fn probe_distances(
     flat: &[DVec3],
     tolerance: f64,
 ) -> Vec<f64> {
-    let mut surface = vec![DVec3::ZERO; at.len()];
-    patch.points_into(at, &mut surface);
+    let surface = patch.points(at);
     let mut distance: Vec<f64> = surface
         .iter()
         .zip(flat)
@@ -372,14 +367,8 @@ fn probe_distances(
     if far.is_empty() {
         return distance;
     }
-    let zero = SurfaceJet {
-        point: DVec3::ZERO,
-        du: DVec3::ZERO,
-        dv: DVec3::ZERO,
-    };
     let from: Vec<DVec2> = far.iter().map(|&j| at[j]).collect();
-    let mut jets = vec![zero; far.len()];
-    patch.jets_into(&from, &mut jets);
+    let jets = patch.jets(&from);
     let domain = patch.domain();
     let stepped: Vec<DVec2> = jets
         .iter()
@@ -397,8 +386,7 @@ fn probe_distances(
             }
         })
         .collect();
-    let mut moved = vec![DVec3::ZERO; far.len()];
-    patch.points_into(&stepped, &mut moved);
+    let moved = patch.points(&stepped);
     for (&j, s) in far.iter().zip(&moved) {
         distance[j] = distance[j].min(s.distance(flat[j]));
     }
@@ -470,19 +458,41 @@ mod tests {
         }
     }
 
-    /// The distance part of the test, measured independently of the refiner.
-    fn worst_probe(t: &PatchTessellation, patch: &RationalSPatch) -> f64 {
+    /// The largest `distance(x, q)` over the probes of every triangle.
+    fn worst_over_probes(t: &PatchTessellation, distance: impl Fn(DVec2, DVec3) -> f64) -> f64 {
         let mut worst = 0.0f64;
         for tri in &t.triangles {
-            for w in PROBES {
-                let x: DVec2 = (0..3)
-                    .map(|c| w[c] * t.domain_points[tri[c] as usize])
-                    .sum();
-                let q: DVec3 = (0..3).map(|c| w[c] * t.positions[tri[c] as usize]).sum();
-                worst = worst.max(patch.point(x).distance(q));
+            for w in &PROBES {
+                let (x, q) = t.probe(tri, w);
+                worst = worst.max(distance(x, q));
             }
         }
         worst
+    }
+
+    /// The largest `distance(x, q)` over the midpoints of the chords of
+    /// the given sides.
+    fn worst_over_chords(
+        t: &PatchTessellation,
+        sides: &[Vec<u32>],
+        distance: impl Fn(DVec2, DVec3) -> f64,
+    ) -> f64 {
+        let mut worst = 0.0f64;
+        for ids in sides {
+            for w in ids.windows(2) {
+                let (a, b) = (w[0] as usize, w[1] as usize);
+                let x = 0.5 * (t.domain_points[a] + t.domain_points[b]);
+                let q = 0.5 * (t.positions[a] + t.positions[b]);
+                worst = worst.max(distance(x, q));
+            }
+        }
+        worst
+    }
+
+    /// The distance part of the test at the domain points alone (the
+    /// parametric error, an upper bound of the distance).
+    fn worst_probe(t: &PatchTessellation, patch: &RationalSPatch) -> f64 {
+        worst_over_probes(t, |x, q| patch.point(x).distance(q))
     }
 
     /// The distance from `q` to the patch, by Gauss-Newton iteration from
@@ -511,17 +521,7 @@ mod tests {
     /// The largest distance of the probes (edge midpoints, centroids) from
     /// the patch.
     fn worst_distance(t: &PatchTessellation, patch: &RationalSPatch) -> f64 {
-        let mut worst = 0.0f64;
-        for tri in &t.triangles {
-            for w in PROBES {
-                let x: DVec2 = (0..3)
-                    .map(|c| w[c] * t.domain_points[tri[c] as usize])
-                    .sum();
-                let q: DVec3 = (0..3).map(|c| w[c] * t.positions[tri[c] as usize]).sum();
-                worst = worst.max(distance_to_patch(patch, x, q));
-            }
-        }
-        worst
+        worst_over_probes(t, |x, q| distance_to_patch(patch, x, q))
     }
 
     /// The largest angle between a facet's normal and its vertices' normals,
@@ -547,16 +547,7 @@ mod tests {
     }
 
     fn boundary_worst(t: &PatchTessellation, patch: &RationalSPatch) -> f64 {
-        let mut worst = 0.0f64;
-        for ids in &t.boundary {
-            for w in ids.windows(2) {
-                let (a, b) = (w[0] as usize, w[1] as usize);
-                let x = 0.5 * (t.domain_points[a] + t.domain_points[b]);
-                let q = 0.5 * (t.positions[a] + t.positions[b]);
-                worst = worst.max(patch.point(x).distance(q));
-            }
-        }
-        worst
+        worst_over_chords(t, &t.boundary, |x, q| patch.point(x).distance(q))
     }
 
     fn area(t: &PatchTessellation, tri: &[u32; 3]) -> f64 {
@@ -663,14 +654,9 @@ mod tests {
             }
             let worst = worst_distance(&t, &patch);
             assert!(worst <= tol * (1.0 + 1e-9), "m = {m}: {worst} > {tol}");
-            for ids in &t.boundary[2..] {
-                for w in ids.windows(2) {
-                    let (a, b) = (w[0] as usize, w[1] as usize);
-                    let x = 0.5 * (t.domain_points[a] + t.domain_points[b]);
-                    let q = 0.5 * (t.positions[a] + t.positions[b]);
-                    assert!(distance_to_patch(&patch, x, q) <= tol * (1.0 + 1e-9));
-                }
-            }
+            let free =
+                worst_over_chords(&t, &t.boundary[2..], |x, q| distance_to_patch(&patch, x, q));
+            assert!(free <= tol * (1.0 + 1e-9), "m = {m}: {free} > {tol}");
             assert!(worst_normal_angle(&t) <= 0.5 + 1e-9, "m = {m}");
             assert_sound(&t, &before, &patch);
         }
