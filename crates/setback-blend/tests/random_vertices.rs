@@ -200,13 +200,12 @@ fn refused_mixed_apex_unfolds() {
 }
 
 /// Found with `PROPTEST_RNG_SEED=11` (mixed apexes, shrunk): a 17-edge
-/// concave star whose fixed-rule patch is regular but whose worst seam
-/// angle is 1.87e-10 rad, above the 1e-10 bound (the code before unfolding
-/// gives the same). Probably rounding in the C1 rules at many edges; kept
-/// as a known failure of issue 3 until the construction or the bound is
-/// mended: `cargo test --release -p setback-blend --test random_vertices -- --ignored`.
+/// concave star with a nearly flat concave edge (bend 3e-4 rad), whose
+/// S-patch side there is a section 9e-5 long between spring curves about 7
+/// long. The net is G1 to 7e-12 rad (double-double evaluation), but plain
+/// `f64` sums in the jet put the normals 1.87e-10 rad off; the jet's
+/// compensated sums give 3e-11.
 #[test]
-#[ignore = "known: seam angle 1.87e-10 rad > 1e-10 (issue 3)"]
 fn many_edged_concave_star_meets_the_g1_bound() {
     let mut jitter = [0.0; 24];
     jitter[..3].copy_from_slice(&[

@@ -5,7 +5,9 @@
 //! Groups (throughput in elements = points, or samples x patches):
 //! `point` (one `RationalSPatch::point` per point), `points_into` (the
 //! batched, vectorised position kernel), `naive` (the textbook evaluator),
-//! `jet` (point and exact first partials, one point per call), `jets_into`
+//! `jet` (point and exact first partials, one point per call, with
+//! compensated sums), `jet_plain_sums` (its baseline: the same terms summed
+//! plainly), `jets_into`
 //! (the same, batched), `tessellate_single` (`tessellate_with`: exact jets at
 //! every sample of the ring sampling with 16 segments per side) and
 //! `tessellate_batch` (64 patches through one `BasisTable`). The
@@ -19,7 +21,7 @@ use common::{random_patch, random_points, Rng, BATCH, CASES, SEGMENTS};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use setback_spatch::glam::DVec3;
 use setback_spatch::{
-    tessellate_with, BasisTable, DomainSampling, NaiveSPatch, RationalSPatch, SurfaceJet,
+    tessellate_with, BasisTable, DomainSampling, Dual2, NaiveSPatch, RationalSPatch, SurfaceJet,
 };
 use std::hint::black_box;
 
@@ -90,6 +92,20 @@ fn positions(c: &mut Criterion) {
             b.iter(|| {
                 for &p in &points {
                     black_box(patch.jet(black_box(p)));
+                }
+            })
+        });
+        g.finish();
+
+        // The baseline for `jet`: the same terms with plain sums (the
+        // homogeneous point alone, without the final division).
+        let mut g = c.benchmark_group("jet_plain_sums");
+        g.throughput(Throughput::Elements(points.len() as u64));
+        g.bench_function(BenchmarkId::from_parameter(&id), |b| {
+            b.iter(|| {
+                for &p in &points {
+                    let (x, y) = (Dual2::var_x(p.x), Dual2::var_y(p.y));
+                    black_box(patch.homogeneous(black_box(x), black_box(y)));
                 }
             })
         });
