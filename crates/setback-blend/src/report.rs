@@ -135,8 +135,35 @@ impl SetbackVertexBlend {
         }
     }
 
+    /// Seam `s` at `samples + 1` parameters, from the single-point jets
+    /// (compensated sums: the accurate normals).
     pub(crate) fn seam_report(&self, s: usize, samples: usize) -> SeamReport {
+        let jets: Vec<SurfaceJet> = self
+            .side_points(s, samples)
+            .iter()
+            .map(|&p| self.patch.jet(p))
+            .collect();
+        self.seam_report_from(s, &jets)
+    }
+
+    /// Whether the normals along side `s` face the neighbour's way, from
+    /// batched jets (plain sums: the sign needs no last digits, and this
+    /// runs on every vertex of a solid).
+    pub(crate) fn seam_consistent(&self, s: usize, samples: usize) -> bool {
+        let jets = self.patch.jets(&self.side_points(s, samples));
+        self.seam_report_from(s, &jets).consistent
+    }
+
+    fn side_points(&self, s: usize, samples: usize) -> Vec<DVec2> {
         let domain = self.patch.domain();
+        (0..=samples)
+            .map(|j| domain.side_point(s, j as f64 / samples as f64))
+            .collect()
+    }
+
+    /// The seam report from the S-patch's jets at the side's samples.
+    fn seam_report_from(&self, s: usize, jets: &[SurfaceJet]) -> SeamReport {
+        let samples = jets.len() - 1;
         let mut rep = SeamReport {
             side: s,
             neighbour: Neighbour::Face(0),
@@ -148,9 +175,8 @@ impl SetbackVertexBlend {
             Side::Edge(k) => Some(self.edge_blends[k].patch()),
             Side::Face { .. } => None,
         };
-        for j in 0..=samples {
+        for (j, a) in jets.iter().enumerate() {
             let t = j as f64 / samples as f64;
-            let a: SurfaceJet = self.patch.jet(domain.side_point(s, t));
             let (gap, normal) = match self.plan.sides[s] {
                 Side::Edge(k) => {
                     rep.neighbour = Neighbour::EdgeBlend(k);

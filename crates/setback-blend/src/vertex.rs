@@ -245,7 +245,7 @@ impl SetbackVertexBlend {
     pub(crate) fn check_regular(&self) -> Result<(), BlendError> {
         let r = self.regularity_first_order(8);
         let turned = (0..self.plan.len())
-            .filter(|&s| !self.seam_report(s, 16).consistent)
+            .filter(|&s| !self.seam_consistent(s, 16))
             .count();
         if r.is_regular() && turned == 0 {
             return Ok(());
