@@ -146,12 +146,12 @@ impl SetbackVertexBlend {
         self.seam_report_from(s, &jets)
     }
 
-    /// Whether the normals along side `s` face the neighbour's way, from
-    /// batched jets (plain sums: the sign needs no last digits, and this
-    /// runs on every vertex of a solid).
-    pub(crate) fn seam_consistent(&self, s: usize, samples: usize) -> bool {
+    /// [`Self::seam_report`] from batched jets: plain sums, several times
+    /// faster, with normals to about 1e-10 rad at many sides instead of
+    /// 1e-11 (for checks that run on every vertex of a solid).
+    pub(crate) fn seam_report_batched(&self, s: usize, samples: usize) -> SeamReport {
         let jets = self.patch.jets(&self.side_points(s, samples));
-        self.seam_report_from(s, &jets).consistent
+        self.seam_report_from(s, &jets)
     }
 
     fn side_points(&self, s: usize, samples: usize) -> Vec<DVec2> {
@@ -274,7 +274,9 @@ impl SetbackVertexBlend {
         let samples = self.ring_samples(rings);
         let flat: Vec<DVec2> = samples.iter().flatten().copied().collect();
         let jets = self.patch.jets(&flat);
-        let dens: Vec<f64> = flat.iter().map(|&p| self.patch.denominator(p)).collect();
+        let mut homogeneous = vec![glam::DVec4::ZERO; flat.len()];
+        self.patch.homogeneous_points_into(&flat, &mut homogeneous);
+        let dens: Vec<f64> = homogeneous.iter().map(|h| h.w).collect();
         let mut it = jets.iter().map(|j| j.cross());
         let jac: Vec<Vec<DVec3>> = samples
             .iter()

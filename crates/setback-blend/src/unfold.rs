@@ -46,6 +46,7 @@
 //! places (1125 flips instead of 1).
 
 use crate::plan::Side;
+use crate::report::SeamReport;
 use crate::vertex::{Freedom, Rule, SetbackVertexBlend};
 use glam::{DVec2, DVec3, DVec4};
 use setback_spatch::{homogeneous, multinomial, RationalSPatch, SurfaceJet};
@@ -54,9 +55,10 @@ use setback_spatch::{homogeneous, multinomial, RationalSPatch, SurfaceJet};
 /// construction's check (`SetbackVertexBlend::new`), 12 what the property
 /// tests' reports sample.
 const RINGS: [usize; 2] = [8, 12];
-/// Ring densities at which the result must be regular (16: the sweep's
-/// reports; finer samplings are more lenient, neighbours being closer).
-const CHECK_RINGS: [usize; 3] = [8, 12, 16];
+/// Ring densities at which the result must be regular, besides the
+/// construction's 8 (16: the sweep's reports; finer samplings are more
+/// lenient, neighbours being closer).
+const CHECK_RINGS: [usize; 2] = [12, 16];
 /// Samples per side for the orientation along the seams (twice the check's).
 const SEAM_SAMPLES: usize = 32;
 /// Cosine to reach between neighbouring samples' Jacobians (the check
@@ -125,6 +127,8 @@ struct Problem {
     size: f64,
     /// Embedding, denominator and their gradients at every sample.
     embedding: Vec<Vec<(f64, DVec2)>>,
+    /// `C(3, i)` per rank.
+    multinomials: Vec<f64>,
     denominator: Vec<(f64, DVec2)>,
 }
 
@@ -182,7 +186,7 @@ impl SetbackVertexBlend {
                     .fold((DVec3::ZERO, DVec3::ZERO), |(a, b), e| (a + e.1, b + e.2));
                 for (r, g) in gradient.iter_mut().enumerate() {
                     if freedom[r].is_some() && slot_of[r] == usize::MAX {
-                        let (bx, by) = problem.basis_partials(p, set.get(r), weights[r]);
+                        let (bx, by) = problem.basis_partials(p, r, set.get(r), weights[r]);
                         *g += ax * bx + ay * by;
                     }
                 }
@@ -202,7 +206,7 @@ impl SetbackVertexBlend {
                 slot_rank.push(r);
                 slot_of[r] = slot;
                 let (cx, cy): (Vec<f64>, Vec<f64>) = (0..problem.samples.len())
-                    .map(|p| problem.basis_partials(p, set.get(r), weights[r]))
+                    .map(|p| problem.basis_partials(p, r, set.get(r), weights[r]))
                     .unzip();
                 rx.push(cx);
                 ry.push(cy);
@@ -248,8 +252,13 @@ impl SetbackVertexBlend {
                 .iter()
                 .all(|&q| self.regularity_first_order(q).is_regular())
             && (0..self.plan.len()).all(|s| {
-                let r = self.seam_report(s, SEAM_SAMPLES);
-                r.consistent && r.max_angle <= MAX_SEAM_ANGLE && r.max_gap <= 1e-13 * size
+                // The batched jets first; their plain sums are noisier, so
+                // a seam they fail is measured again with the accurate ones.
+                let good = |r: SeamReport| {
+                    r.consistent && r.max_angle <= MAX_SEAM_ANGLE && r.max_gap <= 1e-13 * size
+                };
+                good(self.seam_report_batched(s, SEAM_SAMPLES))
+                    || good(self.seam_report(s, SEAM_SAMPLES))
             })
     }
 
@@ -370,6 +379,7 @@ impl SetbackVertexBlend {
             .map(|&p| domain.embed_with_gradient(p))
             .collect();
         Some(Problem {
+            multinomials: set.iter().map(multinomial).collect(),
             samples,
             conditions,
             base,
@@ -398,11 +408,11 @@ impl Problem {
         }
     }
 
-    /// `(R_r,x, R_r,y)` of the point with `index` and weight `w` at sample `p`:
-    /// `R_r = w B_r / W`, `B_r = C(3, i) l^i`.
-    fn basis_partials(&self, p: usize, index: &[u8], w: f64) -> (f64, f64) {
+    /// `(R_r,x, R_r,y)` of the point of rank `r` with `index` and weight `w`
+    /// at sample `p`: `R_r = w B_r / W`, `B_r = C(3, i) l^i`.
+    fn basis_partials(&self, p: usize, r: usize, index: &[u8], w: f64) -> (f64, f64) {
         let l = &self.embedding[p];
-        let mut value = multinomial(index);
+        let mut value = self.multinomials[r];
         let mut grad = DVec2::ZERO;
         for (k, &e) in index.iter().enumerate().filter(|(_, &e)| e > 0) {
             // d(value * l_k^e) = d(value) l_k^e + value e l_k^(e-1) dl_k.

@@ -245,7 +245,7 @@ impl SetbackVertexBlend {
     pub(crate) fn check_regular(&self) -> Result<(), BlendError> {
         let r = self.regularity_first_order(8);
         let turned = (0..self.plan.len())
-            .filter(|&s| !self.seam_consistent(s, 16))
+            .filter(|&s| !self.seam_report_batched(s, 16).consistent)
             .count();
         if r.is_regular() && turned == 0 {
             return Ok(());

@@ -304,20 +304,19 @@ fn homogeneous_one<const F: bool>(
 }
 
 #[inline(always)]
-fn points_impl<const F: bool>(
+fn homogeneous_many_impl<const F: bool>(
     domain: &DomainPolygon,
     layout: &TermLayout,
     coeffs: &[[f64; 4]],
     ps: &[DVec2],
-    out: &mut [DVec3],
+    emit: &mut dyn FnMut(usize, [f64; 4]),
 ) {
     let areas = domain.areas();
     let m = areas.len();
     let mut sigma = vec![[0.0; LANES]; m];
     let mut powers = vec![[0.0; LANES]; m * layout.depth];
     let mut chunks = ps.chunks_exact(LANES);
-    let mut outs = out.chunks_exact_mut(LANES);
-    for (pc, oc) in (&mut chunks).zip(&mut outs) {
+    for (c, pc) in (&mut chunks).enumerate() {
         let mut x = [0.0; LANES];
         let mut y = [0.0; LANES];
         for l in 0..LANES {
@@ -335,31 +334,30 @@ fn points_impl<const F: bool>(
         );
         let h = sum_terms_lanes::<LANES, F>(layout, coeffs, &powers);
         for l in 0..LANES {
-            oc[l] = DVec3::new(h[0][l] / h[3][l], h[1][l] / h[3][l], h[2][l] / h[3][l]);
+            emit(c * LANES + l, [h[0][l], h[1][l], h[2][l], h[3][l]]);
         }
     }
-    for (p, o) in chunks.remainder().iter().zip(outs.into_remainder()) {
-        let h = homogeneous_one::<F>(domain, layout, coeffs, *p);
-        *o = DVec3::new(h[0] / h[3], h[1] / h[3], h[2] / h[3]);
+    let done = ps.len() - chunks.remainder().len();
+    for (j, p) in chunks.remainder().iter().enumerate() {
+        emit(done + j, homogeneous_one::<F>(domain, layout, coeffs, *p));
     }
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn points_avx2(
+unsafe fn homogeneous_many_avx2(
     domain: &DomainPolygon,
     layout: &TermLayout,
     coeffs: &[[f64; 4]],
     ps: &[DVec2],
-    out: &mut [DVec3],
+    emit: &mut dyn FnMut(usize, [f64; 4]),
 ) {
     let areas = domain.areas();
     let m = areas.len();
     let mut sigma = vec![[0.0; LANES]; m];
     let mut powers = vec![[0.0; LANES]; m * layout.depth];
     let mut chunks = ps.chunks_exact(LANES);
-    let mut outs = out.chunks_exact_mut(LANES);
-    for (pc, oc) in (&mut chunks).zip(&mut outs) {
+    for (c, pc) in (&mut chunks).enumerate() {
         let mut x = [0.0; LANES];
         let mut y = [0.0; LANES];
         for l in 0..LANES {
@@ -377,12 +375,12 @@ unsafe fn points_avx2(
         );
         let h = avx2::sum_terms8(layout, coeffs, &powers);
         for l in 0..LANES {
-            oc[l] = DVec3::new(h[0][l] / h[3][l], h[1][l] / h[3][l], h[2][l] / h[3][l]);
+            emit(c * LANES + l, [h[0][l], h[1][l], h[2][l], h[3][l]]);
         }
     }
-    for (p, o) in chunks.remainder().iter().zip(outs.into_remainder()) {
-        let h = homogeneous_avx2(domain, layout, coeffs, *p);
-        *o = DVec3::new(h[0] / h[3], h[1] / h[3], h[2] / h[3]);
+    let done = ps.len() - chunks.remainder().len();
+    for (j, p) in chunks.remainder().iter().enumerate() {
+        emit(done + j, homogeneous_avx2(domain, layout, coeffs, *p));
     }
 }
 
@@ -652,6 +650,23 @@ pub(crate) fn homogeneous(
     homogeneous_one::<false>(domain, layout, coeffs, p)
 }
 
+/// Homogeneous points at many domain points: `emit(j, h)` for each `ps[j]`.
+pub(crate) fn homogeneous_many(
+    domain: &DomainPolygon,
+    layout: &TermLayout,
+    coeffs: &[[f64; 4]],
+    ps: &[DVec2],
+    emit: &mut dyn FnMut(usize, [f64; 4]),
+) {
+    #[cfg(target_arch = "x86_64")]
+    if has_avx2_fma() {
+        // SAFETY: the CPU has the features the function was compiled for.
+        unsafe { homogeneous_many_avx2(domain, layout, coeffs, ps, emit) };
+        return;
+    }
+    homogeneous_many_impl::<false>(domain, layout, coeffs, ps, emit)
+}
+
 /// Surface points at many domain points (`out.len() == ps.len()`).
 pub(crate) fn points(
     domain: &DomainPolygon,
@@ -661,13 +676,9 @@ pub(crate) fn points(
     out: &mut [DVec3],
 ) {
     assert_eq!(ps.len(), out.len(), "one output per domain point");
-    #[cfg(target_arch = "x86_64")]
-    if has_avx2_fma() {
-        // SAFETY: the CPU has the features the function was compiled for.
-        unsafe { points_avx2(domain, layout, coeffs, ps, out) };
-        return;
-    }
-    points_impl::<false>(domain, layout, coeffs, ps, out)
+    homogeneous_many(domain, layout, coeffs, ps, &mut |j, h| {
+        out[j] = DVec3::new(h[0] / h[3], h[1] / h[3], h[2] / h[3]);
+    });
 }
 
 /// The term sum of the jet kernel (portable or AVX2).
@@ -938,7 +949,9 @@ mod tests {
             // 19 points: two full batches and a remainder.
             let ps: Vec<DVec2> = (0..19).map(|_| random_inside(&domain, &mut rng)).collect();
             let mut portable = vec![DVec3::ZERO; ps.len()];
-            points_impl::<false>(&domain, &layout, &coeffs, &ps, &mut portable);
+            homogeneous_many_impl::<false>(&domain, &layout, &coeffs, &ps, &mut |j, h| {
+                portable[j] = DVec3::new(h[0], h[1], h[2]) / h[3];
+            });
             let mut dispatched = vec![DVec3::ZERO; ps.len()];
             points(&domain, &layout, &coeffs, &ps, &mut dispatched);
             for (j, &p) in ps.iter().enumerate() {

@@ -270,6 +270,19 @@ impl RationalSPatch {
         out
     }
 
+    /// Homogeneous points `[sum w_i b_i B_i, sum w_i B_i]` at many domain
+    /// points, by the batched kernel of [`Self::points_into`] (the last
+    /// coordinate is the denominator).
+    ///
+    /// # Panics
+    /// If `out.len() != ps.len()`.
+    pub fn homogeneous_points_into(&self, ps: &[DVec2], out: &mut [DVec4]) {
+        assert_eq!(ps.len(), out.len(), "one output per domain point");
+        fast::homogeneous_many(&self.domain, &self.layout, &self.coeffs, ps, &mut |j, h| {
+            out[j] = DVec4::from_array(h);
+        });
+    }
+
     /// The denominator `sum_i w_i B_i(l(p))`: a pole where it vanishes.
     pub fn denominator(&self, p: DVec2) -> f64 {
         self.homogeneous_f64(p).w
