@@ -43,6 +43,10 @@ pub struct Regularity {
     pub min_jacobian: f64,
     /// Neighbouring samples whose Jacobians point apart (a fold).
     pub flips: usize,
+    /// The smallest cosine between neighbouring samples' normals: how
+    /// near the patch comes to a fold or a crease at this sampling (1 for
+    /// a plane; above 0.9 on the catalog at 8 rings; 0 or less is a flip).
+    pub min_cosine: f64,
     /// Samples whose normal points against the faces: its dot product with
     /// their normals' sum is negative. Counted only where every face normal
     /// is strictly on that sum's side (at a vertex whose faces face every
@@ -271,7 +275,19 @@ impl SetbackVertexBlend {
     /// Regularity alone, from batched first derivatives (cheap enough to
     /// run on every vertex of a large solid).
     pub fn regularity_first_order(&self, rings: usize) -> Regularity {
-        let samples = self.ring_samples(rings);
+        self.regularity_of_rings(rings, 0)
+    }
+
+    /// [`Self::regularity_first_order`] on the outer rings `from..=rings`
+    /// alone (of a sampling with `rings` rings): a fine look at the band
+    /// along the boundary, where folds start.
+    pub fn regularity_near_boundary(&self, rings: usize, from: usize) -> Regularity {
+        self.regularity_of_rings(rings, from.min(rings))
+    }
+
+    fn regularity_of_rings(&self, rings: usize, from: usize) -> Regularity {
+        let mut samples = self.ring_samples(rings);
+        samples.drain(..from);
         let flat: Vec<DVec2> = samples.iter().flatten().copied().collect();
         let jets = self.patch.jets(&flat);
         let mut homogeneous = vec![glam::DVec4::ZERO; flat.len()];
@@ -299,17 +315,24 @@ fn assess(jac: &[Vec<DVec3>], dens: &[f64]) -> Regularity {
     lengths.sort_by(|a, b| a.total_cmp(b));
     let median = lengths[lengths.len() / 2];
     let mut flips = 0;
+    let mut min_cosine: f64 = 1.0;
+    let mut cosine = |a: DVec3, b: DVec3| {
+        let c = a.dot(b) / (a.length() * b.length()).max(f64::MIN_POSITIVE);
+        min_cosine = min_cosine.min(c);
+    };
     for q in 1..jac.len() {
         let count = jac[q].len();
         let inner_count = jac[q - 1].len();
         for i in 0..count {
             let c = jac[q][i];
+            cosine(c, jac[q][(i + 1) % count]);
             if c.dot(jac[q][(i + 1) % count]) <= 0.0 {
                 flips += 1;
             }
             // The nearest point of the ring inside.
             let inner =
                 ((i as f64) * inner_count as f64 / count as f64).round() as usize % inner_count;
+            cosine(c, jac[q - 1][inner]);
             if c.dot(jac[q - 1][inner]) <= 0.0 {
                 flips += 1;
             }
@@ -319,6 +342,7 @@ fn assess(jac: &[Vec<DVec3>], dens: &[f64]) -> Regularity {
         min_denominator: min_den / max_den,
         min_jacobian: lengths[0] / median,
         flips,
+        min_cosine,
         inward: 0,
     }
 }

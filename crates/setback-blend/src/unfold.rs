@@ -51,14 +51,33 @@ use crate::vertex::{Freedom, Rule, SetbackVertexBlend};
 use glam::{DVec2, DVec3, DVec4};
 use setback_spatch::{homogeneous, multinomial, RationalSPatch, SurfaceJet};
 
+/// The most sides unfolded (24 edges, the range tested): the search's cost
+/// grows with the cube of the sides (samples times control points), about
+/// 30 s at 128 sides.
+const MAX_SIDES: usize = 48;
 /// Ring densities whose neighbour pairs are pursued: 8 is the
 /// construction's check (`SetbackVertexBlend::new`), 12 what the property
-/// tests' reports sample.
+/// tests' reports sample. (Pursued at 8 and 12 alone, the search can find
+/// patches regular there that fold at 16 and 24 rings, or crease between
+/// the samples; pursuing 16 as well did not rescue more under the checks
+/// below and took 1.5 times as long.)
 const RINGS: [usize; 2] = [8, 12];
 /// Ring densities at which the result must be regular, besides the
-/// construction's 8 (16: the sweep's reports; finer samplings are more
-/// lenient, neighbours being closer).
-const CHECK_RINGS: [usize; 2] = [12, 16];
+/// construction's 8, one finer than the search's.
+const CHECK_RINGS: [usize; 3] = [12, 16, 24];
+/// The largest mean curvature (times the mean radius) an unfolded patch
+/// may have at the samples of [`FAIR_RINGS`] rings: about 4 times the
+/// largest of the fixed rules on regular pyramid apexes up to 24 edges (9.3
+/// there; 0.6 to 3.9 on the catalog). Without it the search returned
+/// patches regular at every sampling checked but with creases between the
+/// samples (mean curvature up to 7000 / r, 1e13 / r at a pole-like pinch).
+const MAX_MEAN_CURVATURE: f64 = 40.0;
+/// Rings at which the curvature is bounded.
+const FAIR_RINGS: usize = 8;
+/// The least cosine between neighbouring samples' normals an unfolded
+/// patch may have at [`CHECK_RINGS`]: fixed-rule patches on the catalog
+/// and on pyramid apexes up to 24 edges have 0.91 at 8 rings, 0.96 at 16.
+const MIN_COSINE: f64 = 0.7;
 /// Samples per side for the orientation along the seams (twice the check's).
 const SEAM_SAMPLES: usize = 32;
 /// Cosine to reach between neighbouring samples' Jacobians (the check
@@ -136,6 +155,9 @@ impl SetbackVertexBlend {
     /// Moves the control points that G1 leaves free (see the module docs)
     /// until the patch passes the regularity check; `None` if it does not.
     pub(crate) fn unfolded(&self) -> Option<SetbackVertexBlend> {
+        if self.plan.len() > MAX_SIDES {
+            return None;
+        }
         let freedom = self.freedoms();
         let problem = self.problem()?;
         let set = self.patch.indices();
@@ -248,9 +270,10 @@ impl SetbackVertexBlend {
     fn passes_unfolded(&self) -> bool {
         let size = self.config.size();
         self.check_regular().is_ok()
-            && CHECK_RINGS
-                .iter()
-                .all(|&q| self.regularity_first_order(q).is_regular())
+            && CHECK_RINGS.iter().all(|&q| {
+                let r = self.regularity_first_order(q);
+                r.is_regular() && r.min_cosine >= MIN_COSINE
+            })
             && (0..self.plan.len()).all(|s| {
                 // The batched jets first; their plain sums are noisier, so
                 // a seam they fail is measured again with the accurate ones.
@@ -260,6 +283,11 @@ impl SetbackVertexBlend {
                 good(self.seam_report_batched(s, SEAM_SAMPLES))
                     || good(self.seam_report(s, SEAM_SAMPLES))
             })
+            && {
+                // Last, as the dearest (second derivatives, one point at a time).
+                let (_, _, (low, high)) = self.regularity(FAIR_RINGS);
+                low.abs().max(high.abs()) <= MAX_MEAN_CURVATURE
+            }
     }
 
     /// Per control point: how it may move without losing G1, if at all.

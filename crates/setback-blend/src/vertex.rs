@@ -244,10 +244,14 @@ impl SetbackVertexBlend {
     /// turned over along a face side).
     pub(crate) fn check_regular(&self) -> Result<(), BlendError> {
         let r = self.regularity_first_order(8);
+        // Folds start along the boundary, and can hide between 8 rings
+        // (a 13-edge mixed apex folded at 24 rings, 59 flips, and passed
+        // at 8 and 12): the outer band again at 24 rings.
+        let band = self.regularity_near_boundary(24, 21);
         let turned = (0..self.plan.len())
             .filter(|&s| !self.seam_report_batched(s, 16).consistent)
             .count();
-        if r.is_regular() && turned == 0 {
+        if r.is_regular() && band.flips == 0 && turned == 0 {
             return Ok(());
         }
         let me = self.config.edges.len();
@@ -271,7 +275,7 @@ impl SetbackVertexBlend {
             _ => Err(BlendError::NotRegular {
                 min_denominator: r.min_denominator,
                 min_jacobian: r.min_jacobian,
-                flips: r.flips + turned,
+                flips: r.flips + band.flips + turned,
             }),
         }
     }

@@ -2,15 +2,16 @@
 //! pyramid apexes with 3 to 24 edges, concave corners and saddles, random
 //! radii per edge, random setbacks per edge (neighbours up to 20% apart),
 //! random runs and mu; vertices where an edge runs straight on through (a
-//! flat face corner). Every vertex must be blended (no refusal), and every
-//! blend is G1 along every seam to 1e-10 rad, its gaps are within 1e-12 of
-//! the vertex's size, its normals agree, and it is regular over the whole
-//! domain. Before the unfolding (`Rule::Unfold`), 300 cases per family
-//! refused one vertex as `NotRegular`, a 19-edge mixed apex (now
-//! `refused_mixed_apex_unfolds`); other seeds found a 17-edge one, and 1
-//! in about 1800 straight-through vertices with radii 0.3 and 1.3 side by
-//! side (`PROPTEST_RNG_SEED=11`, now blended too). More:
-//! `PROPTEST_CASES=300 cargo test --release -p setback-blend --test random_vertices`.
+//! flat face corner). Every blend is G1 along every seam to 1e-10 rad, its
+//! gaps are within 1e-12 of the vertex's size, its normals agree, and it is
+//! regular over the whole domain (at the report's 12 rings and at 24). A
+//! vertex of up to [`ALWAYS_BLENDED`] edges must be blended; above, a
+//! refusal as a fold (`NotRegular`, `UnequalSetbacks`) is allowed: the
+//! unfolding (`Rule::Unfold`) rescued every such vertex seen until its
+//! results were checked at 24 rings and for creases, and most of those
+//! rescues were folded between the samples (`folded_mixed_apex_is_refused`).
+//! More: `PROPTEST_CASES=300 cargo test --release -p setback-blend --test
+//! random_vertices`; other seeds with `PROPTEST_RNG_SEED=N`.
 
 #[path = "../../setback-solid/tests/support/fuzz.rs"]
 mod fuzz;
@@ -18,7 +19,7 @@ mod fuzz;
 use glam::{DVec2, DVec3};
 use proptest::prelude::*;
 use setback_blend::catalog::concave_corner;
-use setback_blend::{BlendOptions, Rule, SetbackVertexBlend, VertexConfig};
+use setback_blend::{BlendError, BlendOptions, SetbackVertexBlend, VertexConfig};
 
 /// Per-edge radii, then per-edge setbacks: `factor` times the largest of
 /// the radii and the least feasible setbacks, times the edge's `spread`
@@ -58,9 +59,25 @@ fn apex(n: usize, jitter: &[f64], star: &[f64], height: f64) -> VertexConfig {
     VertexConfig::uniform(DVec3::ZERO, &dirs, &normals, 1.0, 1.0, 1.0 / 3.0)
 }
 
+/// Vertices with up to this many edges must be blended.
+const ALWAYS_BLENDED: usize = 12;
+
 fn check(c: &VertexConfig) -> Result<(), TestCaseError> {
     match SetbackVertexBlend::new(c) {
+        Err(BlendError::NotRegular { .. } | BlendError::UnequalSetbacks { .. })
+            if c.edges.len() > ALWAYS_BLENDED =>
+        {
+            Ok(())
+        }
         Ok(b) => {
+            let fine = b.regularity_first_order(24);
+            prop_assert!(
+                fine.is_regular(),
+                "at 24 rings: {fine:?}; unfolded {}",
+                b.rules
+                    .iter()
+                    .any(|r| matches!(r, setback_blend::Rule::Unfold(_)))
+            );
             let r = b.report(32, 12);
             let size = c.size();
             prop_assert!(r.max_angle() <= 1e-10, "angle {:e}", r.max_angle());
@@ -165,9 +182,12 @@ proptest! {
 /// unfolding (`mixed_apexes` at 300 cases, shrunk by proptest): the fixed
 /// rules make a patch that the regularity check refuses (the normal turns by
 /// more than 90 degrees between the boundary samples of face 14's side and
-/// the ring inside); unfolding must make it regular, with every seam G1.
+/// the ring inside). Session 3's unfolding returned a patch for it that was
+/// regular at 8, 12, 16 and 24 rings but folded at 48 (74 flips; its
+/// neighbouring normals 78 degrees apart at 8 rings); with the unfolding's
+/// stricter checks it is refused, clearly, as a fold.
 #[test]
-fn refused_mixed_apex_unfolds() {
+fn folded_mixed_apex_is_refused() {
     let mut jitter = [0.0; 24];
     jitter[14] = 0.4887322074937842;
     jitter[15] = -0.3030274402231999;
@@ -184,7 +204,6 @@ fn refused_mixed_apex_unfolds() {
         0.2,
     )
     .expect("feasible setbacks");
-    // What the fixed rules give is refused...
     let fixed = SetbackVertexBlend::with_options(
         &c,
         &BlendOptions {
@@ -193,10 +212,12 @@ fn refused_mixed_apex_unfolds() {
     )
     .unwrap();
     assert!(!fixed.regularity_first_order(8).is_regular());
-    // ... and the blend is built from it by moving points within G1's freedom.
-    let b = SetbackVertexBlend::new(&c).unwrap();
-    assert!(b.rules.iter().any(|r| matches!(r, Rule::Unfold(_))));
-    check(&c).unwrap();
+    let refusal = SetbackVertexBlend::new(&c).unwrap_err();
+    assert!(
+        matches!(refusal, BlendError::NotRegular { .. }),
+        "{refusal}"
+    );
+    assert!(refusal.to_string().contains("would fold"), "{refusal}");
 }
 
 /// Found with `PROPTEST_RNG_SEED=11` (mixed apexes, shrunk): a 17-edge
@@ -224,5 +245,55 @@ fn many_edged_concave_star_meets_the_g1_bound() {
         0.2,
     )
     .expect("feasible setbacks");
+    check(&c).unwrap();
+}
+
+/// Found with `PROPTEST_RNG_SEED=1` (convex apexes, shrunk): a 15-edge
+/// convex apex with radii from 0.36 to 1.37 and setbacks up to 13% apart
+/// whose fixed-rule patch turns over along face 3's side (4 flips). The
+/// unfolding finds a patch regular at 8 to 24 rings, but with a crease
+/// (mean curvature 1271 / r) that its checks now refuse; so the vertex is
+/// refused as a fold, which `check` allows above 12 edges. Blending it is
+/// left for issue 3.
+#[test]
+fn convex_apex_with_unequal_radii_is_refused_as_a_fold() {
+    let jitter = [
+        0.20853001724973322,
+        0.0,
+        -0.4269676151964085,
+        0.9570716092572713,
+        -0.48249537956706795,
+        -0.17929955964112826,
+        0.0,
+    ];
+    let radii = [
+        0.35560259483437606,
+        0.41075684863337086,
+        0.6698178117979882,
+        1.3698646045329648,
+    ];
+    let spread = [
+        1.0,
+        1.044860532330542,
+        1.072675979246653,
+        1.0128591573622678,
+        1.1312973217913582,
+        1.068533046983897,
+    ];
+    let mut j = [0.0; 24];
+    j[..7].copy_from_slice(&jitter);
+    let c = finish(
+        apex(15, &j, &[1.0], 1.761071828775663),
+        &radii,
+        1.2392144609198485,
+        &spread,
+        &[1.5343706324818465],
+        0.24791429246293825,
+    )
+    .expect("feasible setbacks");
+    assert!(matches!(
+        SetbackVertexBlend::new(&c),
+        Err(BlendError::NotRegular { .. })
+    ));
     check(&c).unwrap();
 }

@@ -31,9 +31,11 @@ fn apex_case(spread: f64) -> (Solid, u32, Vec<u32>, Result<(), RoundError>) {
 #[test]
 fn setbacks_alike_enough_round() {
     // 0.19 + 4 / 16^2 = 20.6% is the guide, conservative here: one edge
-    // at 0.3 or 1.0 among setbacks of 0.5 (its neighbours 67% above it, or
-    // it 100% above them) rounds.
-    for spread in [-0.4, -0.1, 0.1, 1.0] {
+    // at 0.3 or 0.85 among setbacks of 0.5 (its neighbours 67% above it, or
+    // it 70% above them) rounds. (1.0, 100% above, rounded through the
+    // unfolding until its results were checked for creases and for folds
+    // at 24 rings.)
+    for spread in [-0.4, -0.1, 0.1, 0.5, 0.7] {
         assert!(apex_case(spread).3.is_ok(), "{spread}");
     }
 }
