@@ -316,26 +316,21 @@ fn assess(jac: &[Vec<DVec3>], dens: &[f64]) -> Regularity {
     let median = lengths[lengths.len() / 2];
     let mut flips = 0;
     let mut min_cosine: f64 = 1.0;
-    let mut cosine = |a: DVec3, b: DVec3| {
-        let c = a.dot(b) / (a.length() * b.length()).max(f64::MIN_POSITIVE);
-        min_cosine = min_cosine.min(c);
+    // A pair flips where its Jacobians point apart (or one vanishes).
+    let mut pair = |a: DVec3, b: DVec3| {
+        let cosine = a.dot(b) / (a.length() * b.length()).max(f64::MIN_POSITIVE);
+        min_cosine = min_cosine.min(cosine);
+        flips += usize::from(cosine <= 0.0);
     };
     for q in 1..jac.len() {
         let count = jac[q].len();
         let inner_count = jac[q - 1].len();
         for i in 0..count {
-            let c = jac[q][i];
-            cosine(c, jac[q][(i + 1) % count]);
-            if c.dot(jac[q][(i + 1) % count]) <= 0.0 {
-                flips += 1;
-            }
+            pair(jac[q][i], jac[q][(i + 1) % count]);
             // The nearest point of the ring inside.
             let inner =
                 ((i as f64) * inner_count as f64 / count as f64).round() as usize % inner_count;
-            cosine(c, jac[q - 1][inner]);
-            if c.dot(jac[q - 1][inner]) <= 0.0 {
-                flips += 1;
-            }
+            pair(jac[q][i], jac[q - 1][inner]);
         }
     }
     Regularity {

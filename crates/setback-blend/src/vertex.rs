@@ -237,7 +237,8 @@ impl SetbackVertexBlend {
     }
 
     /// Refuses a patch with a pole or a fold: the denominator and the
-    /// Jacobian on 8 rings of samples (batched exact first derivatives),
+    /// Jacobian on 8 rings of samples and on the two outer rings of 24
+    /// (batched exact first derivatives),
     /// and the normal along every side, which must face the way its face's
     /// or edge blend's does (a patch can fold over at a side between the
     /// ring samples: found on a random convex polytope, G1 to 1e-13 rad but
@@ -246,8 +247,8 @@ impl SetbackVertexBlend {
         let r = self.regularity_first_order(8);
         // Folds start along the boundary, and can hide between 8 rings
         // (a 13-edge mixed apex folded at 24 rings, 59 flips, and passed
-        // at 8 and 12): the outer band again at 24 rings.
-        let band = self.regularity_near_boundary(24, 21);
+        // at 8 and 12): the two outer rings of 24 again.
+        let band = self.regularity_near_boundary(24, 23);
         let turned = (0..self.plan.len())
             .filter(|&s| !self.seam_report_batched(s, 16).consistent)
             .count();
