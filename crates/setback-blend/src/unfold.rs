@@ -30,8 +30,12 @@
 //! little influence went 0.8 of the vertex's size; with it 0.12 at most in
 //! the cases measured); the moving points are chosen where the gradient of
 //! the shortfall is largest, a few hundred more each round. The result
-//! must pass the construction's own regularity check (unchanged) and a
-//! seam check from exact derivatives, else the vertex is refused as before.
+//! must pass the construction's own regularity check (unchanged), finer
+//! samplings, a bound on creases (neighbouring normals, mean curvature)
+//! and a seam check from exact derivatives, else the vertex is refused as
+//! before. The finer checks came late (session 4): the search meets its
+//! conditions at its samples and can fold or crease between them, and
+//! with them it rescues few vertices (`examples/unfold_cost.rs`).
 //!
 //! Where the fixed rules fail (measured on the refused vertices of
 //! `random_sweep` and of the property tests, 19 to 24 edges, with

@@ -297,3 +297,28 @@ fn convex_apex_with_unequal_radii_is_refused_as_a_fold() {
     ));
     check(&c).unwrap();
 }
+
+/// Found with `PROPTEST_RNG_SEED=1 PROPTEST_CASES=300` (convex apexes,
+/// shrunk): an 8-edge convex apex with setbacks 1.2 times the least and
+/// radii 0.3 and 0.9 side by side, whose fixed-rule patch folds along the
+/// boundary (14 flips) and which the unfolding does not rescue under its
+/// checks. Must blend (it has at most `ALWAYS_BLENDED` edges); a known
+/// failure of issue 3, as are an 8-edge mixed apex of the same seed and a
+/// 9-edge one of seed 3. `cargo test --release -p setback-blend --test
+/// random_vertices -- --ignored`.
+#[test]
+#[ignore = "known: refused as a fold (issue 3)"]
+fn eight_edge_convex_apex_with_tight_setbacks_blends() {
+    let mut jitter = [0.0; 24];
+    jitter[1..4].copy_from_slice(&[-0.7495648128358352, 0.6333389657121758, -0.6449765879837678]);
+    let c = finish(
+        apex(8, &jitter, &[1.0], 1.9193609869778265),
+        &[0.3, 0.3, 0.8950616695243097, 0.3],
+        1.2,
+        &[1.1732106553497361, 1.0, 1.0],
+        &[0.5],
+        0.2,
+    )
+    .expect("feasible setbacks");
+    check(&c).unwrap();
+}
