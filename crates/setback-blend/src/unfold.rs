@@ -56,8 +56,9 @@ use glam::{DVec2, DVec3, DVec4};
 use setback_spatch::{homogeneous, multinomial, RationalSPatch, SurfaceJet};
 
 /// The most sides unfolded (24 edges, the range tested): the search's cost
-/// grows with the cube of the sides (samples times control points), about
-/// 30 s at 128 sides.
+/// grows with the cube of the sides (samples times control points), an
+/// estimated 30 s at 128 sides (without the cap, `fuzz_specs` ran for over
+/// 10 minutes).
 const MAX_SIDES: usize = 48;
 /// Ring densities whose neighbour pairs are pursued: 8 is the
 /// construction's check (`SetbackVertexBlend::new`), 12 what the property
