@@ -289,10 +289,7 @@ impl SetbackVertexBlend {
         let mut samples = self.ring_samples(rings);
         samples.drain(..from);
         let flat: Vec<DVec2> = samples.iter().flatten().copied().collect();
-        let jets = self.patch.jets(&flat);
-        let mut homogeneous = vec![glam::DVec4::ZERO; flat.len()];
-        self.patch.homogeneous_points_into(&flat, &mut homogeneous);
-        let dens: Vec<f64> = homogeneous.iter().map(|h| h.w).collect();
+        let (jets, dens) = self.patch.jets_and_denominators(&flat);
         let mut it = jets.iter().map(|j| j.cross());
         let jac: Vec<Vec<DVec3>> = samples
             .iter()

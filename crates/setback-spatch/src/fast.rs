@@ -304,19 +304,20 @@ fn homogeneous_one<const F: bool>(
 }
 
 #[inline(always)]
-fn homogeneous_many_impl<const F: bool>(
+fn points_impl<const F: bool>(
     domain: &DomainPolygon,
     layout: &TermLayout,
     coeffs: &[[f64; 4]],
     ps: &[DVec2],
-    emit: &mut dyn FnMut(usize, [f64; 4]),
+    out: &mut [DVec3],
 ) {
     let areas = domain.areas();
     let m = areas.len();
     let mut sigma = vec![[0.0; LANES]; m];
     let mut powers = vec![[0.0; LANES]; m * layout.depth];
     let mut chunks = ps.chunks_exact(LANES);
-    for (c, pc) in (&mut chunks).enumerate() {
+    let mut outs = out.chunks_exact_mut(LANES);
+    for (pc, oc) in (&mut chunks).zip(&mut outs) {
         let mut x = [0.0; LANES];
         let mut y = [0.0; LANES];
         for l in 0..LANES {
@@ -334,30 +335,31 @@ fn homogeneous_many_impl<const F: bool>(
         );
         let h = sum_terms_lanes::<LANES, F>(layout, coeffs, &powers);
         for l in 0..LANES {
-            emit(c * LANES + l, [h[0][l], h[1][l], h[2][l], h[3][l]]);
+            oc[l] = DVec3::new(h[0][l] / h[3][l], h[1][l] / h[3][l], h[2][l] / h[3][l]);
         }
     }
-    let done = ps.len() - chunks.remainder().len();
-    for (j, p) in chunks.remainder().iter().enumerate() {
-        emit(done + j, homogeneous_one::<F>(domain, layout, coeffs, *p));
+    for (p, o) in chunks.remainder().iter().zip(outs.into_remainder()) {
+        let h = homogeneous_one::<F>(domain, layout, coeffs, *p);
+        *o = DVec3::new(h[0] / h[3], h[1] / h[3], h[2] / h[3]);
     }
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn homogeneous_many_avx2(
+unsafe fn points_avx2(
     domain: &DomainPolygon,
     layout: &TermLayout,
     coeffs: &[[f64; 4]],
     ps: &[DVec2],
-    emit: &mut dyn FnMut(usize, [f64; 4]),
+    out: &mut [DVec3],
 ) {
     let areas = domain.areas();
     let m = areas.len();
     let mut sigma = vec![[0.0; LANES]; m];
     let mut powers = vec![[0.0; LANES]; m * layout.depth];
     let mut chunks = ps.chunks_exact(LANES);
-    for (c, pc) in (&mut chunks).enumerate() {
+    let mut outs = out.chunks_exact_mut(LANES);
+    for (pc, oc) in (&mut chunks).zip(&mut outs) {
         let mut x = [0.0; LANES];
         let mut y = [0.0; LANES];
         for l in 0..LANES {
@@ -375,12 +377,12 @@ unsafe fn homogeneous_many_avx2(
         );
         let h = avx2::sum_terms8(layout, coeffs, &powers);
         for l in 0..LANES {
-            emit(c * LANES + l, [h[0][l], h[1][l], h[2][l], h[3][l]]);
+            oc[l] = DVec3::new(h[0][l] / h[3][l], h[1][l] / h[3][l], h[2][l] / h[3][l]);
         }
     }
-    let done = ps.len() - chunks.remainder().len();
-    for (j, p) in chunks.remainder().iter().enumerate() {
-        emit(done + j, homogeneous_avx2(domain, layout, coeffs, *p));
+    for (p, o) in chunks.remainder().iter().zip(outs.into_remainder()) {
+        let h = homogeneous_avx2(domain, layout, coeffs, *p);
+        *o = DVec3::new(h[0] / h[3], h[1] / h[3], h[2] / h[3]);
     }
 }
 
@@ -650,23 +652,6 @@ pub(crate) fn homogeneous(
     homogeneous_one::<false>(domain, layout, coeffs, p)
 }
 
-/// Homogeneous points at many domain points: `emit(j, h)` for each `ps[j]`.
-pub(crate) fn homogeneous_many(
-    domain: &DomainPolygon,
-    layout: &TermLayout,
-    coeffs: &[[f64; 4]],
-    ps: &[DVec2],
-    emit: &mut dyn FnMut(usize, [f64; 4]),
-) {
-    #[cfg(target_arch = "x86_64")]
-    if has_avx2_fma() {
-        // SAFETY: the CPU has the features the function was compiled for.
-        unsafe { homogeneous_many_avx2(domain, layout, coeffs, ps, emit) };
-        return;
-    }
-    homogeneous_many_impl::<false>(domain, layout, coeffs, ps, emit)
-}
-
 /// Surface points at many domain points (`out.len() == ps.len()`).
 pub(crate) fn points(
     domain: &DomainPolygon,
@@ -676,9 +661,13 @@ pub(crate) fn points(
     out: &mut [DVec3],
 ) {
     assert_eq!(ps.len(), out.len(), "one output per domain point");
-    homogeneous_many(domain, layout, coeffs, ps, &mut |j, h| {
-        out[j] = DVec3::new(h[0] / h[3], h[1] / h[3], h[2] / h[3]);
-    });
+    #[cfg(target_arch = "x86_64")]
+    if has_avx2_fma() {
+        // SAFETY: the CPU has the features the function was compiled for.
+        unsafe { points_avx2(domain, layout, coeffs, ps, out) };
+        return;
+    }
+    points_impl::<false>(domain, layout, coeffs, ps, out)
 }
 
 /// The term sum of the jet kernel (portable or AVX2).
@@ -838,6 +827,7 @@ fn jets_impl<const F: bool>(
     coeffs: &[[f64; 4]],
     ps: &[DVec2],
     out: &mut [SurfaceJet],
+    mut denominators: Option<&mut [f64]>,
     terms: JetTerms,
 ) {
     const L: usize = JET_LANES;
@@ -845,7 +835,7 @@ fn jets_impl<const F: bool>(
     let m = areas.len();
     let mut sigma = vec![DualLanes::<L>::ZERO; m];
     let mut powers = vec![DualLanes::<L>::ZERO; m * layout.depth];
-    for (pc, oc) in ps.chunks(L).zip(out.chunks_mut(L)) {
+    for (c, (pc, oc)) in ps.chunks(L).zip(out.chunks_mut(L)).enumerate() {
         // A short last chunk repeats its last point in the idle lanes.
         let mut x = [0.0; L];
         let mut y = [0.0; L];
@@ -867,6 +857,11 @@ fn jets_impl<const F: bool>(
         let h = unsafe { terms(layout, coeffs, &powers) };
         for (l, o) in oc.iter_mut().enumerate() {
             *o = project_jet(&h, l);
+        }
+        if let Some(d) = denominators.as_deref_mut() {
+            for (l, w) in d[c * L..].iter_mut().take(oc.len()).enumerate() {
+                *w = h[3].v[l];
+            }
         }
     }
 }
@@ -900,26 +895,48 @@ unsafe fn jets_avx2(
     coeffs: &[[f64; 4]],
     ps: &[DVec2],
     out: &mut [SurfaceJet],
+    denominators: Option<&mut [f64]>,
 ) {
-    jets_impl::<true>(domain, layout, coeffs, ps, out, sum_terms_jet_avx2)
+    jets_impl::<true>(
+        domain,
+        layout,
+        coeffs,
+        ps,
+        out,
+        denominators,
+        sum_terms_jet_avx2,
+    )
 }
 
-/// Points and exact first partials at many domain points.
+/// Points and exact first partials at many domain points, and, if asked
+/// for, the denominators there (from the same sums).
 pub(crate) fn jets(
     domain: &DomainPolygon,
     layout: &TermLayout,
     coeffs: &[[f64; 4]],
     ps: &[DVec2],
     out: &mut [SurfaceJet],
+    denominators: Option<&mut [f64]>,
 ) {
     assert_eq!(ps.len(), out.len(), "one output per domain point");
+    if let Some(d) = &denominators {
+        assert_eq!(ps.len(), d.len(), "one denominator per domain point");
+    }
     #[cfg(target_arch = "x86_64")]
     if has_avx2_fma() {
         // SAFETY: the CPU has the features the function was compiled for.
-        unsafe { jets_avx2(domain, layout, coeffs, ps, out) };
+        unsafe { jets_avx2(domain, layout, coeffs, ps, out, denominators) };
         return;
     }
-    jets_impl::<false>(domain, layout, coeffs, ps, out, sum_terms_jet_portable)
+    jets_impl::<false>(
+        domain,
+        layout,
+        coeffs,
+        ps,
+        out,
+        denominators,
+        sum_terms_jet_portable,
+    )
 }
 
 #[cfg(test)]
@@ -949,9 +966,7 @@ mod tests {
             // 19 points: two full batches and a remainder.
             let ps: Vec<DVec2> = (0..19).map(|_| random_inside(&domain, &mut rng)).collect();
             let mut portable = vec![DVec3::ZERO; ps.len()];
-            homogeneous_many_impl::<false>(&domain, &layout, &coeffs, &ps, &mut |j, h| {
-                portable[j] = DVec3::new(h[0], h[1], h[2]) / h[3];
-            });
+            points_impl::<false>(&domain, &layout, &coeffs, &ps, &mut portable);
             let mut dispatched = vec![DVec3::ZERO; ps.len()];
             points(&domain, &layout, &coeffs, &ps, &mut dispatched);
             for (j, &p) in ps.iter().enumerate() {

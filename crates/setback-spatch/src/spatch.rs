@@ -270,19 +270,6 @@ impl RationalSPatch {
         out
     }
 
-    /// Homogeneous points `[sum w_i b_i B_i, sum w_i B_i]` at many domain
-    /// points, by the batched kernel of [`Self::points_into`] (the last
-    /// coordinate is the denominator).
-    ///
-    /// # Panics
-    /// If `out.len() != ps.len()`.
-    pub fn homogeneous_points_into(&self, ps: &[DVec2], out: &mut [DVec4]) {
-        assert_eq!(ps.len(), out.len(), "one output per domain point");
-        fast::homogeneous_many(&self.domain, &self.layout, &self.coeffs, ps, &mut |j, h| {
-            out[j] = DVec4::from_array(h);
-        });
-    }
-
     /// The denominator `sum_i w_i B_i(l(p))`: a pole where it vanishes.
     pub fn denominator(&self, p: DVec2) -> f64 {
         self.homogeneous_f64(p).w
@@ -326,17 +313,28 @@ impl RationalSPatch {
     /// # Panics
     /// If `out.len() != ps.len()`.
     pub fn jets_into(&self, ps: &[DVec2], out: &mut [SurfaceJet]) {
-        fast::jets(&self.domain, &self.layout, &self.coeffs, ps, out)
+        fast::jets(&self.domain, &self.layout, &self.coeffs, ps, out, None)
+    }
+
+    /// [`Self::jets`], and the denominators `sum_i w_i B_i(l(p))` at the
+    /// same points from the same sums.
+    pub fn jets_and_denominators(&self, ps: &[DVec2]) -> (Vec<SurfaceJet>, Vec<f64>) {
+        let mut out = vec![SurfaceJet::default(); ps.len()];
+        let mut denominators = vec![0.0; ps.len()];
+        fast::jets(
+            &self.domain,
+            &self.layout,
+            &self.coeffs,
+            ps,
+            &mut out,
+            Some(&mut denominators),
+        );
+        (out, denominators)
     }
 
     /// Points and exact first partials at many domain points (see [`Self::jets_into`]).
     pub fn jets(&self, ps: &[DVec2]) -> Vec<SurfaceJet> {
-        let zero = SurfaceJet {
-            point: DVec3::ZERO,
-            du: DVec3::ZERO,
-            dv: DVec3::ZERO,
-        };
-        let mut out = vec![zero; ps.len()];
+        let mut out = vec![SurfaceJet::default(); ps.len()];
         self.jets_into(ps, &mut out);
         out
     }

@@ -4,7 +4,7 @@
 use glam::{DVec2, DVec3};
 
 /// Position and exact first partials at a parameter point.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct SurfaceJet {
     /// The surface point.
     pub point: DVec3,

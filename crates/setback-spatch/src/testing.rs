@@ -389,9 +389,8 @@ mod tests {
                 let size = net_size(&patch);
                 let ps: Vec<DVec2> = (0..21).map(|_| random_inside(&domain, &mut rng)).collect();
                 let batch = patch.points(&ps);
-                let mut homogeneous = vec![DVec4::ZERO; ps.len()];
-                patch.homogeneous_points_into(&ps, &mut homogeneous);
-                for ((&p, &b), hb) in ps.iter().zip(&batch).zip(&homogeneous) {
+                let (jets, dens) = patch.jets_and_denominators(&ps);
+                for ((&p, &b), (jb, &wb)) in ps.iter().zip(&batch).zip(jets.iter().zip(&dens)) {
                     let h = patch.homogeneous(p.x, p.y);
                     let generic = DVec3::new(h[0], h[1], h[2]) / h[3];
                     let fast = patch.point(p);
@@ -413,8 +412,8 @@ mod tests {
                         (jn.du - j.du).length()
                     );
                     assert!((patch.denominator(p) - h[3]).abs() < 1e-13 * h[3].abs());
-                    assert!((hb.w - h[3]).abs() < 1e-13 * h[3].abs());
-                    assert!((hb.truncate() / hb.w - generic).length() < 1e-13 * size);
+                    assert!((wb - h[3]).abs() < 1e-13 * h[3].abs());
+                    assert!((jb.point - generic).length() < 1e-13 * size);
                 }
             }
         }
