@@ -30,6 +30,7 @@ pub mod config;
 pub mod edge;
 pub mod exact;
 pub mod fair;
+pub mod fold_search;
 pub mod plan;
 pub mod report;
 pub mod spec;
@@ -42,6 +43,7 @@ pub use exact::{
     Continuity, DocumentError, ExactModel, ExactPatch, GeometryDocument, SeamCheck, SeamEnd,
     Tolerances,
 };
+pub use fold_search::FoldSearch;
 pub use plan::{FacePart, Side, SidePlan};
 pub use report::{BlendReport, Neighbour, Regularity, SeamReport};
 pub use spec::{SpecError, VertexSpec};

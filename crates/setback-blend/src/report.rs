@@ -5,6 +5,7 @@
 //! regularity over the whole domain (the denominator stays positive and the
 //! Jacobian `S_x x S_y` never vanishes or flips) and a fairness figure.
 
+use crate::fold_search::FoldSearch;
 use crate::plan::Side;
 use crate::vertex::SetbackVertexBlend;
 use glam::{DVec2, DVec3};
@@ -60,6 +61,18 @@ impl Regularity {
     pub fn is_regular(&self) -> bool {
         self.min_denominator > 1e-9 && self.min_jacobian > 1e-6 && self.flips == 0
     }
+
+    /// The worse figure of each, from two samplings of the same patch
+    /// (flips and inward samples add up).
+    pub fn worst_with(&self, other: &Regularity) -> Regularity {
+        Regularity {
+            min_denominator: self.min_denominator.min(other.min_denominator),
+            min_jacobian: self.min_jacobian.min(other.min_jacobian),
+            flips: self.flips + other.flips,
+            min_cosine: self.min_cosine.min(other.min_cosine),
+            inward: self.inward + other.inward,
+        }
+    }
 }
 
 /// The whole report for a vertex blend.
@@ -108,12 +121,16 @@ pub fn angle_between(a: DVec3, b: DVec3) -> f64 {
 
 impl SetbackVertexBlend {
     /// Checks every seam at `samples + 1` parameters and the domain on a
-    /// grid of `rings` concentric polygons.
+    /// grid of `rings` concentric polygons and by the default
+    /// [`FoldSearch`] (the worst of both).
     pub fn report(&self, samples: usize, rings: usize) -> BlendReport {
         let seams = (0..self.plan.len())
             .map(|s| self.seam_report(s, samples))
             .collect();
-        let (regularity, gaussian_range, mean_range) = self.regularity(rings);
+        let (on_rings, gaussian_range, mean_range) = self.regularity(rings);
+        // The rings and the search that follows folds along the sides.
+        let (searched, _) = self.regularity_adaptive(&FoldSearch::default());
+        let regularity = on_rings.worst_with(&searched);
         let circle_error = self
             .edge_blends
             .iter()

@@ -35,6 +35,7 @@
 use crate::config::{ConfigError, EdgeFrame, FaceFrame, FaceSides, VertexConfig};
 use crate::edge::EdgeBlend;
 use crate::exact::{Continuity, GeometryDocument, SeamEnd};
+use crate::fold_search::FoldSearch;
 use crate::plan::{FacePart, Side, SidePlan};
 use glam::{DVec2, DVec3, DVec4};
 use setback_spatch::{
@@ -56,6 +57,16 @@ impl Default for BlendOptions {
         }
     }
 }
+
+/// The fewest edges at which the regularity check runs the fold search:
+/// folds that hug a side between the rings were found from 9 edges on
+/// (a 9-edge mixed apex, and 41 of 42 missed folds at 12 to 24 edges
+/// in 300 random vertices), none below: of 1000 random vertices of 3 to
+/// 8 edges none folded at a sampling 8 times finer than the check's
+/// (`cargo run --release -p setback-blend --example fold_detection`).
+/// Below, the check costs what it did (`round` on menger:3 took 1.9
+/// times as long with the search at every vertex).
+pub const FOLD_SEARCH_FROM: usize = 9;
 
 /// How often the tangents next to an overshooting spring curve are shortened.
 const MAX_SHAPE_STEPS: usize = 12;
@@ -242,7 +253,8 @@ impl SetbackVertexBlend {
     /// and the normal along every side, which must face the way its face's
     /// or edge blend's does (a patch can fold over at a side between the
     /// ring samples: found on a random convex polytope, G1 to 1e-13 rad but
-    /// turned over along a face side).
+    /// turned over along a face side), and from [`FOLD_SEARCH_FROM`] edges
+    /// on the [`FoldSearch`] along the sides.
     pub(crate) fn check_regular(&self) -> Result<(), BlendError> {
         let r = self.regularity_first_order(8);
         // Folds start along the boundary, and can hide between 8 rings
@@ -252,7 +264,16 @@ impl SetbackVertexBlend {
         let turned = (0..self.plan.len())
             .filter(|&s| !self.seam_report_batched(s, 16).consistent)
             .count();
-        if r.is_regular() && band.flips == 0 && turned == 0 {
+        // Folds also hug the sides closer than 1/24 of the apothem (down
+        // to 1/100 at 22 edges), from 9 edges on: the search that follows
+        // them, graded towards the sides. It runs only on what passed the
+        // rest.
+        let mut r = r.worst_with(&band);
+        r.flips += turned;
+        if r.is_regular() && self.config.edges.len() >= FOLD_SEARCH_FROM {
+            r = r.worst_with(&self.regularity_adaptive(&FoldSearch::default()).0);
+        }
+        if r.is_regular() {
             return Ok(());
         }
         let me = self.config.edges.len();
@@ -276,7 +297,7 @@ impl SetbackVertexBlend {
             _ => Err(BlendError::NotRegular {
                 min_denominator: r.min_denominator,
                 min_jacobian: r.min_jacobian,
-                flips: r.flips + band.flips + turned,
+                flips: r.flips,
             }),
         }
     }

@@ -4,7 +4,8 @@
 //! random runs and mu; vertices where an edge runs straight on through (a
 //! flat face corner). Every blend is G1 along every seam to 1e-10 rad, its
 //! gaps are within 1e-12 of the vertex's size, its normals agree, and it is
-//! regular over the whole domain (at the report's 12 rings and at 24). A
+//! regular over the whole domain (at the report's 12 rings, at 24, and by a
+//! fold search finer than the construction's own). A
 //! vertex of up to [`ALWAYS_BLENDED`] edges must be blended; above, a
 //! refusal as a fold (`NotRegular`, `UnequalSetbacks`) is allowed: the
 //! unfolding (`Rule::Unfold`) rescued every such vertex seen until its
@@ -19,7 +20,7 @@ mod fuzz;
 use glam::{DVec2, DVec3};
 use proptest::prelude::*;
 use setback_blend::catalog::concave_corner;
-use setback_blend::{BlendError, BlendOptions, SetbackVertexBlend, VertexConfig};
+use setback_blend::{BlendError, BlendOptions, FoldSearch, SetbackVertexBlend, VertexConfig};
 
 /// Per-edge radii, then per-edge setbacks: `factor` times the largest of
 /// the radii and the least feasible setbacks, times the edge's `spread`
@@ -59,6 +60,18 @@ fn apex(n: usize, jitter: &[f64], star: &[f64], height: f64) -> VertexConfig {
     VertexConfig::uniform(DVec3::ZERO, &dirs, &normals, 1.0, 1.0, 1.0 / 3.0)
 }
 
+/// The fold search the accepted blends must pass, finer than the
+/// construction's own: the whole domain, and the band along the sides in
+/// rows half as deep (1/256 of the apothem), split sooner.
+const FINER: FoldSearch = FoldSearch {
+    base: 8,
+    interior: true,
+    band: 32,
+    levels: 4,
+    refine_below: 0.97,
+    length_spread: 3.0,
+};
+
 /// Vertices with up to this many edges must be blended.
 const ALWAYS_BLENDED: usize = 12;
 
@@ -70,10 +83,12 @@ fn check(c: &VertexConfig) -> Result<(), TestCaseError> {
             Ok(())
         }
         Ok(b) => {
-            let fine = b.regularity_first_order(24);
+            // Finer than the construction's own check, so that this can fail.
+            let (fine, _) = b.regularity_adaptive(&FINER);
+            let fine = fine.worst_with(&b.regularity_first_order(24));
             prop_assert!(
                 fine.is_regular(),
-                "at 24 rings: {fine:?}; unfolded {}",
+                "at 24 rings and the finer search: {fine:?}; unfolded {}",
                 b.rules
                     .iter()
                     .any(|r| matches!(r, setback_blend::Rule::Unfold(_)))
@@ -321,4 +336,78 @@ fn eight_edge_convex_apex_with_tight_setbacks_blends() {
     )
     .expect("feasible setbacks");
     check(&c).unwrap();
+}
+
+/// Folds that hug a side, missed by the fixed rings of the check before
+/// the fold search (`setback_blend::fold_search`): each fixed-rule patch
+/// passes 8 rings and the two outer rings of 24, folds at a finer
+/// sampling, and is now refused.
+///
+/// - a 9-edge mixed apex (radii 5 times apart) folded 1/24 to 2/24 of the
+///   apothem inside face 7's side;
+/// - a random 22-edge apex (`tests/corpus/vertices/side-fold-22-edges.json`)
+///   folded 1/100 inside a face side, along half of it;
+/// - a random 17-edge apex (`sliver-fold-17-edges.json`) folded in a sliver
+///   1/200 deep, 1/40 inside a face side, between every graded row of the
+///   search, which finds it by the Jacobian's length dipping (from 1447 at
+///   the side to 2 in the sliver).
+#[test]
+fn folds_hugging_a_side_are_refused() {
+    let mut jitter = [0.0; 24];
+    jitter[6] = 0.9135973034835579;
+    let star = [
+        1.3278428806912126,
+        0.4,
+        0.4,
+        0.4,
+        1.3946734835444257,
+        0.4,
+        1.0044458970734205,
+        0.8939407489894745,
+        1.2734043327050322,
+        0.4,
+    ];
+    let nine = finish(
+        apex(9, &jitter, &star, 1.4926775059145716),
+        &[1.4809372163370003, 0.3, 0.3],
+        1.2 * 1.2,
+        &[1.1582062502497719, 1.1137180860846667, 1.0],
+        &[0.5],
+        0.2,
+    )
+    .expect("feasible setbacks");
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/corpus/vertices");
+    let spec = |name: &str| {
+        let text = std::fs::read_to_string(dir.join(name)).expect("corpus file");
+        setback_blend::VertexSpec::from_json(&text)
+            .unwrap()
+            .to_config()
+            .unwrap()
+    };
+    for c in [
+        nine,
+        spec("side-fold-22-edges.json"),
+        spec("sliver-fold-17-edges.json"),
+    ] {
+        let edges = c.edges.len();
+        let fixed = SetbackVertexBlend::with_options(
+            &c,
+            &BlendOptions {
+                check_regularity: false,
+            },
+        )
+        .unwrap();
+        assert!(fixed.regularity_first_order(8).is_regular(), "{edges}");
+        assert_eq!(fixed.regularity_near_boundary(24, 23).flips, 0, "{edges}");
+        let (found, _) = fixed.regularity_adaptive(&FoldSearch::default());
+        assert!(found.flips > 0, "{edges} edges: {found:?}");
+        let refusal = SetbackVertexBlend::new(&c).unwrap_err();
+        assert!(
+            matches!(
+                refusal,
+                BlendError::NotRegular { .. } | BlendError::UnequalSetbacks { .. }
+            ),
+            "{edges} edges: {refusal}"
+        );
+    }
 }

@@ -1,0 +1,109 @@
+//! How often does the regularity check miss a fold? Builds random apexes
+//! (3 to `NMAX` edges, convex and star-shaped, per-edge radii 0.3 to 1.5
+//! and setbacks up to 20% apart, `FMAX` the largest setback factor) with
+//! the fixed rules alone and compares, against a sampling far finer than
+//! either (64 rings and the outer rings 248 to 256 of 256):
+//!
+//! - the rings alone (8 rings and the outer two of 24), the check before
+//!   the fold search;
+//! - the check as built (`FoldSearch` from `FOLD_SEARCH_FROM` edges on).
+//!
+//! `cargo run --release -p setback-blend --example fold_detection -- CASES`
+//! (`SEED=N`, `NMAX=24`, `FMAX=2`; at 24 edges the fine sampling takes
+//! about 2 s a vertex).
+use glam::{DVec2, DVec3};
+use setback_blend::vertex::FOLD_SEARCH_FROM;
+use setback_blend::{BlendOptions, FoldSearch, SetbackVertexBlend, VertexConfig};
+
+struct Lcg(u64);
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, a: f64, b: f64) -> f64 {
+        a + (b - a) * self.next()
+    }
+}
+
+fn env(name: &str, default: f64) -> f64 {
+    std::env::var(name).map_or(default, |s| s.parse().expect("a number"))
+}
+
+fn main() {
+    let cases: usize = std::env::args()
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(100);
+    let mut rng = Lcg(env("SEED", 11.0) as u64);
+    let (nmax, fmax) = (env("NMAX", 24.0), env("FMAX", 2.0));
+    let (mut built, mut folded, mut rings_missed, mut check_missed, mut false_alarms) =
+        (0, 0, 0, 0, 0);
+    for case in 0..cases {
+        let n = 3 + (rng.next() * (nmax - 2.0)) as usize;
+        let star = rng.next() < 0.5;
+        let mut angles: Vec<f64> = (0..n)
+            .map(|k| {
+                (k as f64 + 0.5 + 0.35 * rng.range(-1.0, 1.0)) / n as f64 * std::f64::consts::TAU
+            })
+            .collect();
+        angles.sort_by(f64::total_cmp);
+        let base: Vec<DVec2> = angles
+            .iter()
+            .map(|&a| DVec2::from_angle(a) * if star { rng.range(0.4, 1.6) } else { 1.0 })
+            .collect();
+        let h = rng.range(0.3, 2.0);
+        let dirs: Vec<DVec3> = base
+            .iter()
+            .map(|p| DVec3::new(p.x, p.y, -h).normalize())
+            .collect();
+        let normals = VertexConfig::normals_from_directions(&dirs, &[]);
+        let mu = rng.range(0.2, 0.5);
+        let mut c = VertexConfig::uniform(DVec3::ZERO, &dirs, &normals, 1.0, 1.0, mu);
+        let radii: Vec<f64> = (0..n).map(|_| rng.range(0.3, 1.5)).collect();
+        for (e, &r) in c.edges.iter_mut().zip(&radii) {
+            e.radius = r;
+        }
+        let Ok(least) = c.minimum_setbacks() else {
+            continue;
+        };
+        let d = rng.range(1.2, fmax) * least.iter().chain(&radii).cloned().fold(0.0, f64::max);
+        let run = rng.range(0.5, 2.0);
+        for e in &mut c.edges {
+            e.setback = d * rng.range(1.0, 1.2);
+            e.run = d * run;
+        }
+        let options = BlendOptions {
+            check_regularity: false,
+        };
+        let Ok(b) = SetbackVertexBlend::with_options(&c, &options) else {
+            continue;
+        };
+        built += 1;
+        let rings = b.regularity_first_order(8).is_regular()
+            && b.regularity_near_boundary(24, 23).flips == 0;
+        let check = rings
+            && (n < FOLD_SEARCH_FROM
+                || b.regularity_adaptive(&FoldSearch::default()).0.is_regular());
+        let truth = b.regularity_first_order(64).is_regular()
+            && b.regularity_near_boundary(256, 248).flips == 0;
+        folded += usize::from(!truth);
+        if rings && !truth {
+            rings_missed += 1;
+        }
+        if check && !truth {
+            check_missed += 1;
+            println!("case {case}: {n} edges, folded, passes the check");
+        }
+        if !check && truth {
+            false_alarms += 1;
+            println!("case {case}: {n} edges, regular, refused by the check");
+        }
+    }
+    println!(
+        "{built} built, {folded} folded at the fine sampling; the rings alone missed {rings_missed}, the check misses {check_missed}, refuses {false_alarms} regular ones"
+    );
+}

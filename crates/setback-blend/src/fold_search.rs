@@ -1,0 +1,222 @@
+//! Looking for folds with samples that follow them.
+//!
+//! The domain is cut into one sector per side, `(t, rho) -> centre +
+//! rho (side_point(s, t) - centre)`, each sector into a grid of cells in
+//! `(t, rho)`. A cell whose corners' Jacobians `S_x x S_y` turn apart by
+//! more than a threshold (any pair of its four corners, diagonals
+//! included) is split into four, down to a finest level; a pair that
+//! points apart is a flip (a fold, or a vanishing Jacobian). Fixed
+//! rings miss folds that hug a side between two rings (a 9-edge mixed
+//! apex folded at depth 1/24 to 2/24 of the apothem and passed 8 rings
+//! plus the two outer rings of 24); the cells next to such a fold turn
+//! well before it, so the search goes down there.
+//!
+//! This is sampling, not a proof: a fold smaller than the finest cell,
+//! inside cells whose corners agree, is not seen.
+
+use crate::report::Regularity;
+use crate::vertex::SetbackVertexBlend;
+use glam::{DVec2, DVec3};
+use rustc_hash::{FxHashMap, FxHashSet};
+
+/// How the search samples.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FoldSearch {
+    /// Cells per sector along `t` and along `rho` to start with.
+    pub base: usize,
+    /// Whether to start with the whole sector; otherwise only with its
+    /// last row, `rho >= 1 - 1 / base` (when rings sample the rest).
+    pub interior: bool,
+    /// Rows of cells in the last row's place, `rho >= 1 - 1 / base`, with
+    /// twice the cells along `t`: folds start at the sides and hug them.
+    pub band: u32,
+    /// How many times a cell may be halved (finest: `1 / (base 2^levels)`).
+    pub levels: u32,
+    /// A cell is split when two of its corners' Jacobians have a cosine below this,
+    pub refine_below: f64,
+    /// or when the longest of them is more than this times the shortest.
+    pub length_spread: f64,
+}
+
+impl Default for FoldSearch {
+    /// The band along the sides, `rho >= 7/8`, in 16 rows of 16 cells per
+    /// side, 1/128 of the apothem deep (folds 1/100 thin were found there),
+    /// halved down to 1/128 along the sides where neighbouring normals
+    /// turn by more than about 18 degrees or the Jacobian's length changes
+    /// 4 times (a sliver 1/200 thin shows so).
+    /// (The construction's check samples the interior on rings.)
+    fn default() -> Self {
+        FoldSearch {
+            base: 8,
+            interior: false,
+            band: 16,
+            levels: 4,
+            refine_below: 0.95,
+            length_spread: 4.0,
+        }
+    }
+}
+
+/// A cell of sector `side`: `(t, rho)` from `(i, j)` to `(i + w, j + h)`
+/// in units of the finest cell.
+#[derive(Clone, Copy)]
+struct Cell {
+    side: usize,
+    i: u32,
+    j: u32,
+    w: u32,
+    h: u32,
+}
+
+/// Sample coordinates are integers in units of `2^-UNIT_BITS`.
+const UNIT_BITS: u32 = 16;
+
+impl SetbackVertexBlend {
+    /// Regularity from the adaptive search: the denominator and Jacobian
+    /// range over every sample it took, and the flips it found, with how
+    /// many points it evaluated. A pair of corners pointing apart counts
+    /// as a flip only in a cell of the finest size: in a larger one the
+    /// normal may turn that far on a regular surface (round a sharp edge
+    /// blend), so the cell is split instead.
+    pub fn regularity_adaptive(&self, search: &FoldSearch) -> (Regularity, usize) {
+        let domain = self.patch.domain();
+        let m = domain.sides();
+        let centre = domain.centre();
+        let unit = (1u32 << UNIT_BITS) as f64;
+        let point = |s: usize, i: u32, j: u32| {
+            let (t, rho) = (i as f64 / unit, j as f64 / unit);
+            centre + (domain.side_point(s, t) - centre) * rho
+        };
+        // Every sample at rho = 0 is the centre: one key for it.
+        let key = |s: usize, i: u32, j: u32| -> u64 {
+            if j == 0 {
+                return u64::MAX;
+            }
+            ((s as u64) << 40) | ((i as u64) << 20) | j as u64
+        };
+        let mut normals: FxHashMap<u64, DVec3> = FxHashMap::default();
+        let (mut min_den, mut max_den) = (f64::MAX, f64::MIN);
+        let mut lengths: Vec<f64> = Vec::new();
+        let mut flips = 0;
+        let mut min_cosine: f64 = 1.0;
+
+        let full = 1u32 << UNIT_BITS;
+        let step = full / search.base as u32;
+        let finest = (step >> search.levels).max(1);
+        let mut cells = Vec::new();
+        for side in 0..m {
+            let inner_rows = if search.interior {
+                search.base as u32 - 1
+            } else {
+                0
+            };
+            for b in 0..inner_rows {
+                for a in 0..search.base as u32 {
+                    cells.push(Cell {
+                        side,
+                        i: a * step,
+                        j: b * step,
+                        w: step,
+                        h: step,
+                    });
+                }
+            }
+            // The last row in thinner rows, with twice the cells along `t`.
+            let h = step / search.band;
+            for row in 0..search.band {
+                for a in 0..2 * search.base as u32 {
+                    let i = a * step / 2;
+                    cells.push(Cell {
+                        side,
+                        i,
+                        j: full - step + row * h,
+                        w: step / 2,
+                        h,
+                    });
+                }
+            }
+        }
+        while !cells.is_empty() {
+            // Evaluate the corners not seen yet, in one batch.
+            let mut keys = Vec::new();
+            let mut points: Vec<DVec2> = Vec::new();
+            let mut queued = FxHashSet::default();
+            for c in &cells {
+                for (i, j) in corners(c) {
+                    let k = key(c.side, i, j);
+                    if !normals.contains_key(&k) && queued.insert(k) {
+                        keys.push(k);
+                        points.push(point(c.side, i, j));
+                    }
+                }
+            }
+            let (jets, dens) = self.patch.jets_and_denominators(&points);
+            for ((k, jet), d) in keys.into_iter().zip(&jets).zip(dens) {
+                let cross = jet.cross();
+                lengths.push(cross.length());
+                min_den = min_den.min(d);
+                max_den = max_den.max(d);
+                normals.insert(k, cross);
+            }
+            let mut finer = Vec::new();
+            for c in &cells {
+                let n = corners(c).map(|(i, j)| normals[&key(c.side, i, j)]);
+                let mut worst: f64 = 1.0;
+                for (a, b) in [(0, 1), (1, 2), (2, 3), (3, 0), (0, 2), (1, 3)] {
+                    let cosine =
+                        n[a].dot(n[b]) / (n[a].length() * n[b].length()).max(f64::MIN_POSITIVE);
+                    worst = worst.min(cosine);
+                }
+                // The Jacobian's length dips by orders of magnitude next to a
+                // fold (a sliver 1/200 deep at 17 edges: 1447, 72, 2 from the
+                // side inwards), before its direction turns.
+                let at_corners = n.map(|v| v.length());
+                let spread = at_corners.iter().cloned().fold(0.0, f64::max)
+                    / at_corners
+                        .iter()
+                        .cloned()
+                        .fold(f64::MAX, f64::min)
+                        .max(f64::MIN_POSITIVE);
+                let (split_t, split_rho) = (c.w > finest, c.h > finest);
+                let suspect = worst < search.refine_below || spread > search.length_spread;
+                if suspect && (split_t || split_rho) {
+                    let (w, h) = (
+                        if split_t { c.w / 2 } else { c.w },
+                        if split_rho { c.h / 2 } else { c.h },
+                    );
+                    for di in [0, w].into_iter().take(1 + usize::from(split_t)) {
+                        for dj in [0, h].into_iter().take(1 + usize::from(split_rho)) {
+                            finer.push(Cell {
+                                side: c.side,
+                                i: c.i + di,
+                                j: c.j + dj,
+                                w,
+                                h,
+                            });
+                        }
+                    }
+                } else {
+                    min_cosine = min_cosine.min(worst);
+                    flips += usize::from(worst <= 0.0);
+                }
+            }
+            cells = finer;
+        }
+        lengths.sort_by(f64::total_cmp);
+        let median = lengths[lengths.len() / 2];
+        let regularity = Regularity {
+            min_denominator: min_den / max_den,
+            min_jacobian: lengths[0] / median.max(f64::MIN_POSITIVE),
+            flips,
+            min_cosine,
+            inward: 0,
+        };
+        (regularity, lengths.len())
+    }
+}
+
+/// The four corners of a cell, counter-clockwise in `(t, rho)`.
+fn corners(c: &Cell) -> [(u32, u32); 4] {
+    let (i, j, w, h) = (c.i, c.j, c.w, c.h);
+    [(i, j), (i + w, j), (i + w, j + h), (i, j + h)]
+}
