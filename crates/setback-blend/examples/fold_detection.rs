@@ -2,7 +2,9 @@
 //! (3 to `NMAX` edges, convex and star-shaped, per-edge radii 0.3 to 1.5
 //! and setbacks up to 20% apart, `FMAX` the largest setback factor) with
 //! the fixed rules alone and compares, against a sampling far finer than
-//! either (64 rings and the outer rings 248 to 256 of 256):
+//! either (64 rings, and along every side a grid 1/128 of the side by
+//! 1/2000 of the apothem over `rho >= 0.9`, neighbours compared and each
+//! normal with the side's at the same `t`):
 //!
 //! - the rings alone (8 rings and the outer two of 24), the check before
 //!   the fold search;
@@ -10,10 +12,11 @@
 //!
 //! `cargo run --release -p setback-blend --example fold_detection -- CASES`
 //! (`SEED=N`, `NMAX=24`, `FMAX=2`; at 24 edges the fine sampling takes
-//! about 2 s a vertex).
+//! about 2 s a vertex; `DUMP=dir` writes each disagreement there as a
+//! vertex spec, `case-N.json`, and each fold as `folded-N.json`).
 use glam::{DVec2, DVec3};
 use setback_blend::vertex::FOLD_SEARCH_FROM;
-use setback_blend::{BlendOptions, FoldSearch, SetbackVertexBlend, VertexConfig};
+use setback_blend::{BlendOptions, FoldSearch, SetbackVertexBlend, VertexConfig, VertexSpec};
 
 struct Lcg(u64);
 impl Lcg {
@@ -33,6 +36,34 @@ fn env(name: &str, default: f64) -> f64 {
     std::env::var(name).map_or(default, |s| s.parse().expect("a number"))
 }
 
+/// Whether neighbouring samples of a fine grid along the sides have
+/// normals pointing apart, or one points away from its side's.
+fn folds_along_sides(b: &SetbackVertexBlend) -> bool {
+    let domain = b.patch.domain();
+    let centre = domain.centre();
+    let (nt, nr) = (128, 200);
+    (0..domain.sides()).any(|s| {
+        let points: Vec<DVec2> = (0..=nt)
+            .flat_map(|i| {
+                (0..=nr).map(move |j| {
+                    let (t, rho) = (i as f64 / nt as f64, 0.9 + 0.1 * j as f64 / nr as f64);
+                    centre + (domain.side_point(s, t) - centre) * rho
+                })
+            })
+            .collect();
+        let (jets, _) = b.patch.jets_and_denominators(&points);
+        let n: Vec<DVec3> = jets.iter().map(|j| j.cross()).collect();
+        let at = |i: usize, j: usize| n[i * (nr + 1) + j];
+        (0..=nt).any(|i| {
+            (0..=nr).any(|j| {
+                at(i, j).dot(at(i, nr)) <= 0.0
+                    || (j < nr && at(i, j).dot(at(i, j + 1)) <= 0.0)
+                    || (i < nt && at(i, j).dot(at(i + 1, j)) <= 0.0)
+            })
+        })
+    })
+}
+
 fn main() {
     let cases: usize = std::env::args()
         .nth(1)
@@ -42,6 +73,7 @@ fn main() {
     let (nmax, fmax) = (env("NMAX", 24.0), env("FMAX", 2.0));
     let (mut built, mut folded, mut rings_missed, mut check_missed, mut false_alarms) =
         (0, 0, 0, 0, 0);
+    let mut search_alarms = 0;
     for case in 0..cases {
         let n = 3 + (rng.next() * (nmax - 2.0)) as usize;
         let star = rng.next() < 0.5;
@@ -85,14 +117,22 @@ fn main() {
         built += 1;
         let rings = b.regularity_first_order(8).is_regular()
             && b.regularity_near_boundary(24, 23).flips == 0;
-        let check = rings
-            && (n < FOLD_SEARCH_FROM
-                || b.regularity_adaptive(&FoldSearch::default()).0.is_regular());
-        let truth = b.regularity_first_order(64).is_regular()
-            && b.regularity_near_boundary(256, 248).flips == 0;
+        let searched = b.regularity_adaptive(&FoldSearch::default()).0.is_regular();
+        let check = rings && (n < FOLD_SEARCH_FROM || searched);
+        let truth = b.regularity_first_order(64).is_regular() && !folds_along_sides(&b);
+        if n < FOLD_SEARCH_FROM && truth && !searched {
+            search_alarms += 1;
+            println!("case {case}: {n} edges, regular, the search (not run below {FOLD_SEARCH_FROM} edges) would refuse it");
+        }
         folded += usize::from(!truth);
         if rings && !truth {
             rings_missed += 1;
+        }
+        if let (Ok(dir), true) = (std::env::var("DUMP"), check != truth || !truth) {
+            let name = if check != truth { "case" } else { "folded" };
+            let path = std::path::Path::new(&dir).join(format!("{name}-{case}.json"));
+            std::fs::write(path, VertexSpec::from_config(&c).to_json())
+                .expect("DUMP is a directory");
         }
         if check && !truth {
             check_missed += 1;
@@ -104,6 +144,6 @@ fn main() {
         }
     }
     println!(
-        "{built} built, {folded} folded at the fine sampling; the rings alone missed {rings_missed}, the check misses {check_missed}, refuses {false_alarms} regular ones"
+        "{built} built, {folded} folded at the fine sampling; the rings alone missed {rings_missed}, the check misses {check_missed}, refuses {false_alarms} regular ones; below {FOLD_SEARCH_FROM} edges the search would refuse {search_alarms} regular ones"
     );
 }

@@ -2,14 +2,24 @@
 //!
 //! The domain is cut into one sector per side, `(t, rho) -> centre +
 //! rho (side_point(s, t) - centre)`, each sector into a grid of cells in
-//! `(t, rho)`. A cell whose corners' Jacobians `S_x x S_y` turn apart by
-//! more than a threshold (any pair of its four corners, diagonals
-//! included) is split into four, down to a finest level; a pair that
-//! points apart is a flip (a fold, or a vanishing Jacobian). Fixed
-//! rings miss folds that hug a side between two rings (a 9-edge mixed
-//! apex folded at depth 1/24 to 2/24 of the apothem and passed 8 rings
-//! plus the two outer rings of 24); the cells next to such a fold turn
-//! well before it, so the search goes down there.
+//! `(t, rho)`. A cell is split into four, up to a number of times, when
+//! its corners' Jacobians `S_x x S_y` turn apart by more than a threshold
+//! (any pair of its four corners, diagonals included), when their lengths
+//! differ too much, or, in the band along the side, when one leans more
+//! than 60 degrees away from the side's normal at the same `t`. A fold is
+//!
+//! - a pair of corners pointing apart in a cell that is not split further
+//!   (in a larger one the normal may turn that far on a regular surface,
+//!   round a sharp edge blend), or
+//! - a sample in the band whose normal points away from its side's: a
+//!   fold can turn the normal over and back without `|J|` vanishing and
+//!   faster than any two samples show (a 21-edge apex: 180 degrees and
+//!   back within 1/100 of the apothem).
+//!
+//! Fixed rings miss folds that hug a side between two rings (a 9-edge
+//! mixed apex folded at depth 1/24 to 2/24 of the apothem and passed 8
+//! rings plus the two outer rings of 24); the cells next to such a fold
+//! turn, stretch or lean well before it, so the search goes down there.
 //!
 //! This is sampling, not a proof: a fold smaller than the finest cell,
 //! inside cells whose corners agree, is not seen.
@@ -30,7 +40,7 @@ pub struct FoldSearch {
     /// Rows of cells in the last row's place, `rho >= 1 - 1 / base`, with
     /// twice the cells along `t`: folds start at the sides and hug them.
     pub band: u32,
-    /// How many times a cell may be halved (finest: `1 / (base 2^levels)`).
+    /// How many times a starting cell may be halved (both ways).
     pub levels: u32,
     /// A cell is split when two of its corners' Jacobians have a cosine below this,
     pub refine_below: f64,
@@ -41,10 +51,11 @@ pub struct FoldSearch {
 impl Default for FoldSearch {
     /// The band along the sides, `rho >= 7/8`, in 16 rows of 16 cells per
     /// side, 1/128 of the apothem deep (folds 1/100 thin were found there),
-    /// halved down to 1/128 along the sides where neighbouring normals
-    /// turn by more than about 18 degrees or the Jacobian's length changes
-    /// 4 times (a sliver 1/200 thin shows so).
-    /// (The construction's check samples the interior on rings.)
+    /// each halved up to 4 times (to 1/256 of the side by 1/2048 of the
+    /// apothem) where its corners' normals turn by more than about 18
+    /// degrees, the Jacobian's length changes 4 times (slivers 1/500
+    /// thin, between two rows, show so) or a normal leans. The
+    /// construction's check samples the interior on rings.
     fn default() -> Self {
         FoldSearch {
             base: 8,
@@ -58,7 +69,7 @@ impl Default for FoldSearch {
 }
 
 /// A cell of sector `side`: `(t, rho)` from `(i, j)` to `(i + w, j + h)`
-/// in units of the finest cell.
+/// in units of `2^-UNIT_BITS`, halved `depth` times from its starting cell.
 #[derive(Clone, Copy)]
 struct Cell {
     side: usize,
@@ -66,6 +77,7 @@ struct Cell {
     j: u32,
     w: u32,
     h: u32,
+    depth: u32,
 }
 
 /// Sample coordinates are integers in units of `2^-UNIT_BITS`.
@@ -73,11 +85,9 @@ const UNIT_BITS: u32 = 16;
 
 impl SetbackVertexBlend {
     /// Regularity from the adaptive search: the denominator and Jacobian
-    /// range over every sample it took, and the flips it found, with how
-    /// many points it evaluated. A pair of corners pointing apart counts
-    /// as a flip only in a cell of the finest size: in a larger one the
-    /// normal may turn that far on a regular surface (round a sharp edge
-    /// blend), so the cell is split instead.
+    /// range over every sample it took, and the folds it found (as
+    /// `flips`: pairs of corners and samples turned over against their
+    /// side, see the module doc), with how many points it evaluated.
     pub fn regularity_adaptive(&self, search: &FoldSearch) -> (Regularity, usize) {
         let domain = self.patch.domain();
         let m = domain.sides();
@@ -98,11 +108,11 @@ impl SetbackVertexBlend {
         let (mut min_den, mut max_den) = (f64::MAX, f64::MIN);
         let mut lengths: Vec<f64> = Vec::new();
         let mut flips = 0;
+        let mut turned_over = 0;
         let mut min_cosine: f64 = 1.0;
 
         let full = 1u32 << UNIT_BITS;
         let step = full / search.base as u32;
-        let finest = (step >> search.levels).max(1);
         let mut cells = Vec::new();
         for side in 0..m {
             let inner_rows = if search.interior {
@@ -118,6 +128,7 @@ impl SetbackVertexBlend {
                         j: b * step,
                         w: step,
                         h: step,
+                        depth: 0,
                     });
                 }
             }
@@ -132,31 +143,45 @@ impl SetbackVertexBlend {
                         j: full - step + row * h,
                         w: step / 2,
                         h,
+                        depth: 0,
                     });
                 }
             }
         }
         while !cells.is_empty() {
-            // Evaluate the corners not seen yet, in one batch.
+            // Evaluate the corners not seen yet, in one batch, with the
+            // side's point at the same `t` for those in the band.
             let mut keys = Vec::new();
+            let mut at = Vec::new();
             let mut points: Vec<DVec2> = Vec::new();
             let mut queued = FxHashSet::default();
             for c in &cells {
                 for (i, j) in corners(c) {
-                    let k = key(c.side, i, j);
-                    if !normals.contains_key(&k) && queued.insert(k) {
-                        keys.push(k);
-                        points.push(point(c.side, i, j));
+                    let side_point = (j >= full - step).then_some((i, full));
+                    for (i, j) in std::iter::once((i, j)).chain(side_point) {
+                        let k = key(c.side, i, j);
+                        if !normals.contains_key(&k) && queued.insert(k) {
+                            keys.push(k);
+                            at.push((c.side, i, j));
+                            points.push(point(c.side, i, j));
+                        }
                     }
                 }
             }
             let (jets, dens) = self.patch.jets_and_denominators(&points);
-            for ((k, jet), d) in keys.into_iter().zip(&jets).zip(dens) {
+            for ((&k, jet), d) in keys.iter().zip(&jets).zip(dens) {
                 let cross = jet.cross();
                 lengths.push(cross.length());
                 min_den = min_den.min(d);
                 max_den = max_den.max(d);
                 normals.insert(k, cross);
+            }
+            // Turned over against the side (see the module doc).
+            for &(side, i, j) in at.iter().filter(|a| a.2 >= full - step && a.2 < full) {
+                let (n, n_side) = (normals[&key(side, i, j)], normals[&key(side, i, full)]);
+                if n.dot(n_side) <= 0.0 {
+                    turned_over += 1;
+                }
             }
             let mut finer = Vec::new();
             for c in &cells {
@@ -177,23 +202,25 @@ impl SetbackVertexBlend {
                         .cloned()
                         .fold(f64::MAX, f64::min)
                         .max(f64::MIN_POSITIVE);
-                let (split_t, split_rho) = (c.w > finest, c.h > finest);
-                let suspect = worst < search.refine_below || spread > search.length_spread;
-                if suspect && (split_t || split_rho) {
-                    let (w, h) = (
-                        if split_t { c.w / 2 } else { c.w },
-                        if split_rho { c.h / 2 } else { c.h },
-                    );
-                    for di in [0, w].into_iter().take(1 + usize::from(split_t)) {
-                        for dj in [0, h].into_iter().take(1 + usize::from(split_rho)) {
-                            finer.push(Cell {
-                                side: c.side,
-                                i: c.i + di,
-                                j: c.j + dj,
-                                w,
-                                h,
-                            });
-                        }
+                // Half-way to turning over against the side (cosine 0.5).
+                let leaning = c.j + c.h > full - step
+                    && corners(c).into_iter().zip(&n).any(|((i, _), v)| {
+                        let side = normals[&key(c.side, i, full)];
+                        v.dot(side) < 0.5 * v.length() * side.length()
+                    });
+                let suspect =
+                    worst < search.refine_below || spread > search.length_spread || leaning;
+                if suspect && c.depth < search.levels && c.w > 1 && c.h > 1 {
+                    let (w, h) = (c.w / 2, c.h / 2);
+                    for (di, dj) in [(0, 0), (w, 0), (0, h), (w, h)] {
+                        finer.push(Cell {
+                            side: c.side,
+                            i: c.i + di,
+                            j: c.j + dj,
+                            w,
+                            h,
+                            depth: c.depth + 1,
+                        });
                     }
                 } else {
                     min_cosine = min_cosine.min(worst);
@@ -207,7 +234,7 @@ impl SetbackVertexBlend {
         let regularity = Regularity {
             min_denominator: min_den / max_den,
             min_jacobian: lengths[0] / median.max(f64::MIN_POSITIVE),
-            flips,
+            flips: flips + turned_over,
             min_cosine,
             inward: 0,
         };

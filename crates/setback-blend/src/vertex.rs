@@ -60,12 +60,13 @@ impl Default for BlendOptions {
 
 /// The fewest edges at which the regularity check runs the fold search:
 /// folds that hug a side between the rings were found from 9 edges on
-/// (a 9-edge mixed apex, and 41 of 42 missed folds at 12 to 24 edges
-/// in 300 random vertices), none below: of 1000 random vertices of 3 to
-/// 8 edges none folded at a sampling 8 times finer than the check's
-/// (`cargo run --release -p setback-blend --example fold_detection`).
-/// Below, the check costs what it did (`round` on menger:3 took 1.9
-/// times as long with the search at every vertex).
+/// (a 9-edge mixed apex; of 93 folds in 300 random apexes of 3 to 24
+/// edges the rings missed 84, the search none), none below: of 1000
+/// random vertices of 3 to 8 edges none folded at a far finer sampling,
+/// and the search refused none (`cargo run --release -p setback-blend
+/// --example fold_detection`, `SEED=11`, `SEED=12`, `NMAX=8`). Below, the
+/// check costs what it did (`round` on menger:3 took 1.9 times as long
+/// with the search at every vertex).
 pub const FOLD_SEARCH_FROM: usize = 9;
 
 /// How often the tangents next to an overshooting spring curve are shortened.

@@ -350,7 +350,14 @@ fn eight_edge_convex_apex_with_tight_setbacks_blends() {
 /// - a random 17-edge apex (`sliver-fold-17-edges.json`) folded in a sliver
 ///   1/200 deep, 1/40 inside a face side, between every graded row of the
 ///   search, which finds it by the Jacobian's length dipping (from 1447 at
-///   the side to 2 in the sliver).
+///   the side to 2 in the sliver);
+/// - a random 21-edge apex (`turned-over-21-edges.json`) whose normal turns
+///   over and back within 1/100 of the apothem inside a face side without
+///   `|J|` vanishing: no two samples 1/4096 apart point apart, but the
+///   normals there point away from the face's;
+/// - a random 22-edge apex (`leaning-22-edges.json`) whose normals 1/60 inside
+///   a face side point away from the face's between cells whose corners
+///   agree to 18 degrees: found because they lean from the face's.
 #[test]
 fn folds_hugging_a_side_are_refused() {
     let mut jitter = [0.0; 24];
@@ -388,6 +395,8 @@ fn folds_hugging_a_side_are_refused() {
         nine,
         spec("side-fold-22-edges.json"),
         spec("sliver-fold-17-edges.json"),
+        spec("turned-over-21-edges.json"),
+        spec("leaning-22-edges.json"),
     ] {
         let edges = c.edges.len();
         let fixed = SetbackVertexBlend::with_options(
