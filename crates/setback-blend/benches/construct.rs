@@ -1,5 +1,6 @@
 //! Construction time per vertex: the edge blends and the S-patch, with and
-//! without the regularity check, for m = 6, 12, 24 sides (3, 6, 12 edges).
+//! without the regularity check, for m = 6, 12, 24 sides (3, 6, 12 edges),
+//! and 48 sides (24 edges: the fold search runs from 9 edges on).
 //!
 //! `cargo bench -p setback-blend --bench construct`
 
@@ -10,7 +11,11 @@ use std::hint::black_box;
 
 fn construct(c: &mut Criterion) {
     let mut group = c.benchmark_group("construct");
-    for edges in [3, 6, 12] {
+    for edges in [3, 6, 12, 24] {
+        if edges == 24 {
+            // A third of a second per checked vertex.
+            group.sample_size(10);
+        }
         let config = regular_pyramid(edges);
         let m = 2 * edges;
         let unchecked = BlendOptions {
