@@ -374,6 +374,21 @@ pub fn setback_spread_limit(edges: usize) -> f64 {
     0.19 + 4.0 / (edges * edges) as f64
 }
 
+/// How much of the tangent scale an edge is spared when its setback and a
+/// neighbour's differ by `spread` (0.2 for 20%): its tangent is scaled by
+/// `tangent_scale(m)^(1 - easing)`, the easing growing linearly to 0.4 at
+/// 20% apart. Equal setbacks keep the full scale. Tiny tangents next to
+/// unequal setbacks make the spring curves hook and the patch fold along
+/// the face sides; at 24 edges the eased tangent is 4.2 times longer.
+/// Random apexes of up to 24 edges with setbacks up to 50% apart
+/// (`SPREAD=0.5 NMAX=24 cargo run --release -p setback-blend --example
+/// random_sweep 100`): 90 of 100 blend, against 61 with the full scale
+/// (easing to 0.2: 75, 0.3: 83, 0.5: 72, 0.6: 47). Any tangent length
+/// keeps every seam exactly G1.
+pub fn tangent_easing(spread: f64) -> f64 {
+    0.4 * (spread / 0.2).clamp(0.0, 1.0)
+}
+
 /// The scale for the cross-boundary tangent on an m-sided domain:
 /// height of the C1 triangle over the apothem, `tan(pi/m) tan(2 pi/m)`.
 pub fn tangent_scale(m: usize) -> f64 {
@@ -424,11 +439,18 @@ fn build(
     } else {
         1.0
     };
+    let eased = |k: usize| {
+        let setback = |i: usize| config.edges[i % me].setback;
+        let (d, prev, next) = (setback(k), setback(k + me - 1), setback(k + 1));
+        let spread = (prev.max(d) / prev.min(d)).max(next.max(d) / next.min(d)) - 1.0;
+        scale.powf(1.0 - tangent_easing(spread))
+    };
     let effective_mu: Vec<f64> = config
         .edges
         .iter()
         .zip(shrink)
-        .map(|(e, f)| (e.mu * scale * f).clamp(1e-6, 1.0 - 1e-6))
+        .enumerate()
+        .map(|(k, (e, f))| (e.mu * eased(k) * f).clamp(1e-6, 1.0 - 1e-6))
         .collect();
     let edge_blends: Vec<EdgeBlend> = (0..me)
         .map(|k| {

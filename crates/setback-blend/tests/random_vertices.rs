@@ -343,8 +343,12 @@ fn eight_edge_convex_apex_with_tight_setbacks_blends() {
 /// passes 8 rings and the two outer rings of 24, folds at a finer
 /// sampling, and is now refused.
 ///
-/// - a 9-edge mixed apex (radii 5 times apart) folded 1/24 to 2/24 of the
-///   apothem inside face 7's side;
+/// The specs fix each edge's mu at what the rules of session 5 used
+/// (`scale_mu: false`): the tangent easing for unequal setbacks
+/// (`vertex::tangent_easing`) blends some of them regularly now.
+///
+/// - a 9-edge mixed apex (`mixed-fold-9-edges.json`, radii 5 times apart)
+///   folded 1/24 to 2/24 of the apothem inside face 7's side;
 /// - a random 22-edge apex (`tests/corpus/vertices/side-fold-22-edges.json`)
 ///   folded 1/100 inside a face side, along half of it;
 /// - a random 17-edge apex (`sliver-fold-17-edges.json`) folded in a sliver
@@ -360,29 +364,6 @@ fn eight_edge_convex_apex_with_tight_setbacks_blends() {
 ///   agree to 18 degrees: found because they lean from the face's.
 #[test]
 fn folds_hugging_a_side_are_refused() {
-    let mut jitter = [0.0; 24];
-    jitter[6] = 0.9135973034835579;
-    let star = [
-        1.3278428806912126,
-        0.4,
-        0.4,
-        0.4,
-        1.3946734835444257,
-        0.4,
-        1.0044458970734205,
-        0.8939407489894745,
-        1.2734043327050322,
-        0.4,
-    ];
-    let nine = finish(
-        apex(9, &jitter, &star, 1.4926775059145716),
-        &[1.4809372163370003, 0.3, 0.3],
-        1.2 * 1.2,
-        &[1.1582062502497719, 1.1137180860846667, 1.0],
-        &[0.5],
-        0.2,
-    )
-    .expect("feasible setbacks");
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/corpus/vertices");
     let spec = |name: &str| {
         let text = std::fs::read_to_string(dir.join(name)).expect("corpus file");
@@ -392,7 +373,7 @@ fn folds_hugging_a_side_are_refused() {
             .unwrap()
     };
     for c in [
-        nine,
+        spec("mixed-fold-9-edges.json"),
         spec("side-fold-22-edges.json"),
         spec("sliver-fold-17-edges.json"),
         spec("turned-over-21-edges.json"),

@@ -31,25 +31,14 @@ fn apex_case(spread: f64) -> (Solid, u32, Vec<u32>, Result<(), RoundError>) {
 #[test]
 fn setbacks_alike_enough_round() {
     // 0.19 + 4 / 16^2 = 20.6% is the guide, conservative here: one edge
-    // at 0.35 or 0.75 among setbacks of 0.5 (its neighbours 43% above it,
-    // or it 50% above them) rounds.
-    for spread in [-0.3, -0.1, 0.1, 0.3, 0.5] {
+    // at 0.3 or 0.85 among setbacks of 0.5 (its neighbours 67% above it,
+    // or it 70% above them) rounds. With the full tangent scale those two
+    // folded (104 and 90 flips at 64 rings) and were passed by the rings
+    // until the fold search; the easing for unequal setbacks
+    // (`setback_blend::vertex::tangent_easing`) makes them regular.
+    for spread in [-0.4, -0.3, -0.1, 0.1, 0.3, 0.5, 0.7] {
         let result = apex_case(spread).3;
         assert!(result.is_ok(), "{spread}: {result:?}");
-    }
-}
-
-#[test]
-fn setbacks_that_fold_are_refused() {
-    // At 0.3 and 0.85 the fixed-rule patch folds (104 and 90 flips at 64
-    // rings) in slivers along the sides that 8 rings and the outer rings
-    // of 24 miss; these rounded until the fold search (`FoldSearch`).
-    for spread in [-0.4, 0.7] {
-        let result = apex_case(spread).3;
-        assert!(
-            matches!(result, Err(RoundError::Vertex { .. })),
-            "{spread}: {result:?}"
-        );
     }
 }
 
