@@ -61,7 +61,8 @@ impl Default for BlendOptions {
 /// The fewest edges at which the regularity check runs the fold search:
 /// folds that hug a side between the rings were found from 9 edges on
 /// (a 9-edge mixed apex; of 93 folds in 300 random apexes of 3 to 24
-/// edges the rings missed 84, the search none), none below: of 1000
+/// edges, before the tangent easing, the rings missed 84, the search
+/// none; with it, 27 and 25 folds in 150 each, the search missed none), none below: of 1000
 /// random vertices of 3 to 8 edges none folded at a far finer sampling,
 /// and the search refused none (`cargo run --release -p setback-blend
 /// --example fold_detection`, `SEED=11`, `SEED=12`, `NMAX=8`). Below, the
