@@ -217,7 +217,14 @@ impl SetbackVertexBlend {
         let mut shrink = vec![1.0; me];
         for _ in 0..MAX_SHAPE_STEPS {
             let plan = SidePlan::new(&two);
-            let blend = build(config, &edge_frames, &face_frames, plan, &shrink)?;
+            let blend = build(
+                config,
+                &edge_frames,
+                &face_frames,
+                plan.clone(),
+                &shrink,
+                false,
+            )?;
             let leaving: Vec<usize> = (0..me)
                 .filter(|&k| config.faces[k].sides == FaceSides::Auto && !two[k])
                 .filter(|&k| !blend.spring_curve_inside(k))
@@ -226,7 +233,15 @@ impl SetbackVertexBlend {
                 if options.check_regularity {
                     if let Err(refusal) = blend.check_regular() {
                         // Only a refused patch is changed: a regular one
-                        // keeps the fixed rules' points bit for bit.
+                        // keeps the fixed rules' points bit for bit. First
+                        // the tangent easing for unequal setbacks, then
+                        // the unfolding.
+                        let eased = build(config, &edge_frames, &face_frames, plan, &shrink, true)?;
+                        let changed = eased.effective_mu != blend.effective_mu;
+                        let inside = (0..me).all(|k| eased.spring_curve_inside(k));
+                        if changed && inside && eased.check_regular().is_ok() {
+                            return Ok(eased);
+                        }
                         return blend.unfolded().ok_or(refusal);
                     }
                 }
@@ -242,7 +257,7 @@ impl SetbackVertexBlend {
             }
         }
         let plan = SidePlan::new(&two);
-        let blend = build(config, &edge_frames, &face_frames, plan, &shrink)?;
+        let blend = build(config, &edge_frames, &face_frames, plan, &shrink, false)?;
         let face = (0..me)
             .find(|&k| !blend.spring_curve_inside(k))
             .unwrap_or(0);
@@ -378,7 +393,9 @@ pub fn setback_spread_limit(edges: usize) -> f64 {
 /// How much of the tangent scale an edge is spared when its setback and a
 /// neighbour's differ by `spread` (0.2 for 20%): its tangent is scaled by
 /// `tangent_scale(m)^(1 - easing)`, the easing growing linearly to 0.4 at
-/// 20% apart. Equal setbacks keep the full scale. Tiny tangents next to
+/// 20% apart. Equal setbacks keep the full scale. Tried only when the
+/// full-scale patch is refused: eased everywhere, an 8- and a 9-edge mixed
+/// apex that blend with the full scale folded. Tiny tangents next to
 /// unequal setbacks make the spring curves hook and the patch fold along
 /// the face sides; at 24 edges the eased tangent is 4.2 times longer.
 /// Random apexes of up to 24 edges with setbacks up to 50% apart
@@ -429,6 +446,7 @@ fn build(
     face_frames: &[FaceFrame],
     plan: SidePlan,
     shrink: &[f64],
+    ease: bool,
 ) -> Result<SetbackVertexBlend, BlendError> {
     let m = plan.len();
     let me = config.edges.len();
@@ -441,6 +459,9 @@ fn build(
         1.0
     };
     let eased = |k: usize| {
+        if !ease {
+            return scale;
+        }
         let setback = |i: usize| config.edges[i % me].setback;
         let (d, prev, next) = (setback(k), setback(k + me - 1), setback(k + 1));
         let spread = (prev.max(d) / prev.min(d)).max(next.max(d) / next.min(d)) - 1.0;
