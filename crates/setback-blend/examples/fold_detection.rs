@@ -18,19 +18,8 @@ use glam::{DVec2, DVec3};
 use setback_blend::vertex::FOLD_SEARCH_FROM;
 use setback_blend::{BlendOptions, FoldSearch, SetbackVertexBlend, VertexConfig, VertexSpec};
 
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.next()
-    }
-}
+mod common;
+use common::{apex_directions, Lcg};
 
 fn env(name: &str, default: f64) -> f64 {
     std::env::var(name).map_or(default, |s| s.parse().expect("a number"))
@@ -77,21 +66,7 @@ fn main() {
     for case in 0..cases {
         let n = 3 + (rng.next() * (nmax - 2.0)) as usize;
         let star = rng.next() < 0.5;
-        let mut angles: Vec<f64> = (0..n)
-            .map(|k| {
-                (k as f64 + 0.5 + 0.35 * rng.range(-1.0, 1.0)) / n as f64 * std::f64::consts::TAU
-            })
-            .collect();
-        angles.sort_by(f64::total_cmp);
-        let base: Vec<DVec2> = angles
-            .iter()
-            .map(|&a| DVec2::from_angle(a) * if star { rng.range(0.4, 1.6) } else { 1.0 })
-            .collect();
-        let h = rng.range(0.3, 2.0);
-        let dirs: Vec<DVec3> = base
-            .iter()
-            .map(|p| DVec3::new(p.x, p.y, -h).normalize())
-            .collect();
+        let (dirs, _) = apex_directions(&mut rng, n, 0.35, star);
         let normals = VertexConfig::normals_from_directions(&dirs, &[]);
         let mu = rng.range(0.2, 0.5);
         let mut c = VertexConfig::uniform(DVec3::ZERO, &dirs, &normals, 1.0, 1.0, mu);

@@ -1,20 +1,9 @@
 //! Builds many random vertices and counts what fails (exploration aid).
-use glam::{DVec2, DVec3};
+use glam::DVec3;
 use setback_blend::{catalog, SetbackVertexBlend, VertexConfig};
 
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.next()
-    }
-}
+mod common;
+use common::{apex_directions, Lcg};
 
 fn main() {
     let cases: usize = std::env::args()
@@ -28,21 +17,7 @@ fn main() {
         let n = 3 + (rng.next() * (nmax - 2.0)) as usize;
         let star = rng.next() < 0.5 && std::env::var("CONVEX").is_err();
         let jitter: f64 = std::env::var("JITTER").map_or(0.35, |s| s.parse().unwrap());
-        let mut angles: Vec<f64> = (0..n)
-            .map(|k| {
-                (k as f64 + 0.5 + jitter * rng.range(-1.0, 1.0)) / n as f64 * std::f64::consts::TAU
-            })
-            .collect();
-        angles.sort_by(f64::total_cmp);
-        let base: Vec<DVec2> = angles
-            .iter()
-            .map(|&a| DVec2::from_angle(a) * if star { rng.range(0.4, 1.6) } else { 1.0 })
-            .collect();
-        let h = rng.range(0.3, 2.0);
-        let dirs: Vec<DVec3> = base
-            .iter()
-            .map(|p| DVec3::new(p.x, p.y, -h).normalize())
-            .collect();
+        let (dirs, h) = apex_directions(&mut rng, n, jitter, star);
         let normals = VertexConfig::normals_from_directions(&dirs, &[]);
         let mu: f64 = std::env::var("MU").map_or(1.0 / 3.0, |s| s.parse().unwrap());
         let mut c = VertexConfig::uniform(DVec3::ZERO, &dirs, &normals, 1.0, 1.0, mu);

@@ -151,7 +151,6 @@ impl SetbackVertexBlend {
         while !cells.is_empty() {
             // Evaluate the corners not seen yet, in one batch, with the
             // side's point at the same `t` for those in the band.
-            let mut keys = Vec::new();
             let mut at = Vec::new();
             let mut points: Vec<DVec2> = Vec::new();
             let mut queued = FxHashSet::default();
@@ -161,7 +160,6 @@ impl SetbackVertexBlend {
                     for (i, j) in std::iter::once((i, j)).chain(side_point) {
                         let k = key(c.side, i, j);
                         if !normals.contains_key(&k) && queued.insert(k) {
-                            keys.push(k);
                             at.push((c.side, i, j));
                             points.push(point(c.side, i, j));
                         }
@@ -169,12 +167,12 @@ impl SetbackVertexBlend {
                 }
             }
             let (jets, dens) = self.patch.jets_and_denominators(&points);
-            for ((&k, jet), d) in keys.iter().zip(&jets).zip(dens) {
+            for (&(side, i, j), (jet, d)) in at.iter().zip(jets.iter().zip(dens)) {
                 let cross = jet.cross();
                 lengths.push(cross.length());
                 min_den = min_den.min(d);
                 max_den = max_den.max(d);
-                normals.insert(k, cross);
+                normals.insert(key(side, i, j), cross);
             }
             // Turned over against the side (see the module doc).
             for &(side, i, j) in at.iter().filter(|a| a.2 >= full - step && a.2 < full) {
@@ -195,13 +193,11 @@ impl SetbackVertexBlend {
                 // The Jacobian's length dips by orders of magnitude next to a
                 // fold (a sliver 1/200 deep at 17 edges: 1447, 72, 2 from the
                 // side inwards), before its direction turns.
-                let at_corners = n.map(|v| v.length());
-                let spread = at_corners.iter().cloned().fold(0.0, f64::max)
-                    / at_corners
-                        .iter()
-                        .cloned()
-                        .fold(f64::MAX, f64::min)
-                        .max(f64::MIN_POSITIVE);
+                let lengths_here = n.map(|v| v.length());
+                let (shortest, longest) = lengths_here
+                    .iter()
+                    .fold((f64::MAX, 0.0f64), |(lo, hi), &l| (lo.min(l), hi.max(l)));
+                let spread = longest / shortest.max(f64::MIN_POSITIVE);
                 // Half-way to turning over against the side (cosine 0.5).
                 let leaning = c.j + c.h > full - step
                     && corners(c).into_iter().zip(&n).any(|((i, _), v)| {

@@ -59,15 +59,15 @@ impl Default for BlendOptions {
 }
 
 /// The fewest edges at which the regularity check runs the fold search:
-/// folds that hug a side between the rings were found from 9 edges on
-/// (a 9-edge mixed apex; of 93 folds in 300 random apexes of 3 to 24
-/// edges, before the tangent easing, the rings missed 84, the search
-/// none; with it, 27 and 25 folds in 150 each, the search missed none), none below: of 1000
-/// random vertices of 3 to 8 edges none folded at a far finer sampling,
-/// and the search refused none (`cargo run --release -p setback-blend
-/// --example fold_detection`, `SEED=11`, `SEED=12`, `NMAX=8`). Below, the
-/// check costs what it did (`round` on menger:3 took 1.9 times as long
-/// with the search at every vertex).
+/// folds that hug a side between the rings were found from 9 edges on (a
+/// 9-edge mixed apex; of 93 folds in 300 random apexes of 3 to 24 edges,
+/// before the tangent easing, the rings missed 84, the search none; eased,
+/// 27 and 25 folds in 150 each, the search missed none), none below: of
+/// 1000 random vertices of 3 to 8 edges none folded at a far finer
+/// sampling, and the search refused none (`cargo run --release -p
+/// setback-blend --example fold_detection`, `SEED=11`, `SEED=12`,
+/// `NMAX=8`). Below, the check costs what it did (`round` on menger:3 took
+/// 1.9 times as long with the search at every vertex).
 pub const FOLD_SEARCH_FROM: usize = 9;
 
 /// How often the tangents next to an overshooting spring curve are shortened.
@@ -217,14 +217,7 @@ impl SetbackVertexBlend {
         let mut shrink = vec![1.0; me];
         for _ in 0..MAX_SHAPE_STEPS {
             let plan = SidePlan::new(&two);
-            let blend = build(
-                config,
-                &edge_frames,
-                &face_frames,
-                plan.clone(),
-                &shrink,
-                false,
-            )?;
+            let blend = build(config, &edge_frames, &face_frames, plan.clone(), &shrink)?;
             let leaving: Vec<usize> = (0..me)
                 .filter(|&k| config.faces[k].sides == FaceSides::Auto && !two[k])
                 .filter(|&k| !blend.spring_curve_inside(k))
@@ -236,11 +229,17 @@ impl SetbackVertexBlend {
                         // keeps the fixed rules' points bit for bit. First
                         // the tangent easing for unequal setbacks, then
                         // the unfolding.
-                        let eased = build(config, &edge_frames, &face_frames, plan, &shrink, true)?;
-                        let changed = eased.effective_mu != blend.effective_mu;
-                        let inside = (0..me).all(|k| eased.spring_curve_inside(k));
-                        if changed && inside && eased.check_regular().is_ok() {
-                            return Ok(eased);
+                        let eased: Vec<f64> = easing_factors(config, plan.len())
+                            .iter()
+                            .zip(&shrink)
+                            .map(|(e, f)| e * f)
+                            .collect();
+                        if eased != shrink {
+                            let eased = build(config, &edge_frames, &face_frames, plan, &eased)?;
+                            let inside = (0..me).all(|k| eased.spring_curve_inside(k));
+                            if inside && eased.check_regular().is_ok() {
+                                return Ok(eased);
+                            }
                         }
                         return blend.unfolded().ok_or(refusal);
                     }
@@ -257,7 +256,7 @@ impl SetbackVertexBlend {
             }
         }
         let plan = SidePlan::new(&two);
-        let blend = build(config, &edge_frames, &face_frames, plan, &shrink, false)?;
+        let blend = build(config, &edge_frames, &face_frames, plan, &shrink)?;
         let face = (0..me)
             .find(|&k| !blend.spring_curve_inside(k))
             .unwrap_or(0);
@@ -295,13 +294,7 @@ impl SetbackVertexBlend {
         }
         let me = self.config.edges.len();
         let limit = setback_spread_limit(me);
-        let spread = |k: usize| {
-            let (x, y) = (
-                self.config.edges[k].setback,
-                self.config.edges[(k + 1) % me].setback,
-            );
-            x.max(y) / x.min(y) - 1.0
-        };
+        let spread = |k: usize| setback_spread(&self.config, k);
         let worst = (0..me).max_by(|&i, &j| spread(i).total_cmp(&spread(j)));
         match worst {
             Some(k) if spread(k) > limit => Err(BlendError::UnequalSetbacks {
@@ -407,6 +400,33 @@ pub fn tangent_easing(spread: f64) -> f64 {
     0.4 * (spread / 0.2).clamp(0.0, 1.0)
 }
 
+/// How much the setbacks of edges `k` and `k + 1` differ: the larger over
+/// the smaller, less 1.
+fn setback_spread(config: &VertexConfig, k: usize) -> f64 {
+    let me = config.edges.len();
+    let (x, y) = (config.edges[k].setback, config.edges[(k + 1) % me].setback);
+    x.max(y) / x.min(y) - 1.0
+}
+
+/// Per-edge factors on mu that ease an m-sided patch's tangent scale to
+/// `tangent_scale(m)^(1 - tangent_easing(spread))`, the spread the larger
+/// of the edge's with either neighbour: 1 where the setbacks agree or the
+/// tangents are not scaled.
+fn easing_factors(config: &VertexConfig, m: usize) -> Vec<f64> {
+    let me = config.edges.len();
+    let scale = if config.scale_mu {
+        tangent_scale(m)
+    } else {
+        1.0
+    };
+    (0..me)
+        .map(|k| {
+            let spread = setback_spread(config, (k + me - 1) % me).max(setback_spread(config, k));
+            scale.powf(-tangent_easing(spread))
+        })
+        .collect()
+}
+
 /// The scale for the cross-boundary tangent on an m-sided domain:
 /// height of the C1 triangle over the apothem, `tan(pi/m) tan(2 pi/m)`.
 pub fn tangent_scale(m: usize) -> f64 {
@@ -446,7 +466,6 @@ fn build(
     face_frames: &[FaceFrame],
     plan: SidePlan,
     shrink: &[f64],
-    ease: bool,
 ) -> Result<SetbackVertexBlend, BlendError> {
     let m = plan.len();
     let me = config.edges.len();
@@ -458,21 +477,11 @@ fn build(
     } else {
         1.0
     };
-    let eased = |k: usize| {
-        if !ease {
-            return scale;
-        }
-        let setback = |i: usize| config.edges[i % me].setback;
-        let (d, prev, next) = (setback(k), setback(k + me - 1), setback(k + 1));
-        let spread = (prev.max(d) / prev.min(d)).max(next.max(d) / next.min(d)) - 1.0;
-        scale.powf(1.0 - tangent_easing(spread))
-    };
     let effective_mu: Vec<f64> = config
         .edges
         .iter()
         .zip(shrink)
-        .enumerate()
-        .map(|(k, (e, f))| (e.mu * eased(k) * f).clamp(1e-6, 1.0 - 1e-6))
+        .map(|(e, f)| (e.mu * scale * f).clamp(1e-6, 1.0 - 1e-6))
         .collect();
     let edge_blends: Vec<EdgeBlend> = (0..me)
         .map(|k| {
