@@ -47,4 +47,4 @@ pub use fold_search::FoldSearch;
 pub use plan::{FacePart, Side, SidePlan};
 pub use report::{BlendReport, Neighbour, Regularity, SeamReport};
 pub use spec::{SpecError, VertexSpec};
-pub use vertex::{BlendError, BlendOptions, Freedom, Rule, SetbackVertexBlend};
+pub use vertex::{BlendError, BlendOptions, FaceSideRule, Freedom, Rule, SetbackVertexBlend};

@@ -43,6 +43,27 @@ use setback_spatch::{
 };
 use std::f64::consts::PI;
 
+/// Where the inner points of a face side's `B_s` are put before they are
+/// projected onto the face plane (Theorem 1 leaves them free in the plane).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FaceSideRule {
+    /// The paper's eq. 32: the index-weighted centroid of the net's corners.
+    Centroid,
+    /// Eq. 32 with every corner more than one side away from the face side
+    /// replaced by the fullness point (beyond the paper): the face side then
+    /// heads for the patch centre that the free points (eq. 34) hold,
+    /// instead of for corners across the domain. Used only when the
+    /// centroid's patch is refused: with many sides the projected far
+    /// corners pull the second row far into the face, `|J|` at the side
+    /// grows to 10 to 300 times its value just inside, and the patch folds
+    /// in a thin strip along the side. Random apexes of 9 to 24 edges with
+    /// tight setbacks up to 20% apart (`cargo run --release -p setback-blend
+    /// --example fold_detection`): 96 of 100 blend with it, 75 without.
+    /// Where both are regular the centroid is fairer (mean-curvature range
+    /// 3.8 against 4.3 / r on `pyramid12`), hence the order.
+    TowardCentre,
+}
+
 /// Choices of the construction beyond the vertex configuration.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct BlendOptions {
@@ -180,6 +201,8 @@ pub struct SetbackVertexBlend {
     pub edge_blends: Vec<EdgeBlend>,
     /// The mu actually used per edge (after scaling with the domain).
     pub effective_mu: Vec<f64>,
+    /// Where the face sides' inner points were put.
+    pub face_rule: FaceSideRule,
     /// Which rule set each control point (rank order).
     pub rules: Vec<Rule>,
     /// Largest disagreement where a second rule touched a point already set
@@ -217,7 +240,14 @@ impl SetbackVertexBlend {
         let mut shrink = vec![1.0; me];
         for _ in 0..MAX_SHAPE_STEPS {
             let plan = SidePlan::new(&two);
-            let blend = build(config, &edge_frames, &face_frames, plan.clone(), &shrink)?;
+            let blend = build(
+                config,
+                &edge_frames,
+                &face_frames,
+                plan.clone(),
+                &shrink,
+                FaceSideRule::Centroid,
+            )?;
             let leaving: Vec<usize> = (0..me)
                 .filter(|&k| config.faces[k].sides == FaceSides::Auto && !two[k])
                 .filter(|&k| !blend.spring_curve_inside(k))
@@ -228,17 +258,30 @@ impl SetbackVertexBlend {
                         // Only a refused patch is changed: a regular one
                         // keeps the fixed rules' points bit for bit. First
                         // the tangent easing for unequal setbacks, then
-                        // the unfolding.
+                        // the face sides toward the centre, with the full
+                        // and the eased tangents, then the unfolding.
                         let eased: Vec<f64> = easing_factors(config, plan.len())
                             .iter()
                             .zip(&shrink)
                             .map(|(e, f)| e * f)
                             .collect();
+                        let mut tries = vec![(&shrink, FaceSideRule::TowardCentre)];
                         if eased != shrink {
-                            let eased = build(config, &edge_frames, &face_frames, plan, &eased)?;
-                            let inside = (0..me).all(|k| eased.spring_curve_inside(k));
-                            if inside && eased.check_regular().is_ok() {
-                                return Ok(eased);
+                            tries.insert(0, (&eased, FaceSideRule::Centroid));
+                            tries.push((&eased, FaceSideRule::TowardCentre));
+                        }
+                        for (factors, rule) in tries {
+                            let retry = build(
+                                config,
+                                &edge_frames,
+                                &face_frames,
+                                plan.clone(),
+                                factors,
+                                rule,
+                            )?;
+                            let inside = (0..me).all(|k| retry.spring_curve_inside(k));
+                            if inside && retry.check_regular().is_ok() {
+                                return Ok(retry);
                             }
                         }
                         return blend.unfolded().ok_or(refusal);
@@ -256,7 +299,14 @@ impl SetbackVertexBlend {
             }
         }
         let plan = SidePlan::new(&two);
-        let blend = build(config, &edge_frames, &face_frames, plan, &shrink)?;
+        let blend = build(
+            config,
+            &edge_frames,
+            &face_frames,
+            plan,
+            &shrink,
+            FaceSideRule::Centroid,
+        )?;
         let face = (0..me)
             .find(|&k| !blend.spring_curve_inside(k))
             .unwrap_or(0);
@@ -466,6 +516,7 @@ fn build(
     face_frames: &[FaceFrame],
     plan: SidePlan,
     shrink: &[f64],
+    face_rule: FaceSideRule,
 ) -> Result<SetbackVertexBlend, BlendError> {
     let m = plan.len();
     let me = config.edges.len();
@@ -599,6 +650,27 @@ fn build(
             .sum()
     };
 
+    // The patch centre the free points hold (eq. 34).
+    let nbar = config
+        .faces
+        .iter()
+        .map(|f| f.normal.normalize())
+        .sum::<DVec3>()
+        .normalize_or_zero();
+    let full = v + nbar * config.fullness;
+    // Eq. 32 with the corners more than one side from side `s` replaced by
+    // the centre (`FaceSideRule::TowardCentre`).
+    let toward_centre = |index: &[u8], s: usize| -> DVec3 {
+        index
+            .iter()
+            .enumerate()
+            .map(|(j, &e)| {
+                let near = (j + m - s) % m <= 2 || (s + m - j) % m == 1;
+                (if near { corners[j] } else { full }) * (e as f64 / 3.0)
+            })
+            .sum()
+    };
+
     // 3. Face sides: the rest of B_s onto the plane (Theorem 1).
     for (s, side) in plan.sides.iter().enumerate() {
         let Side::Face { face, part } = *side else {
@@ -621,8 +693,11 @@ fn build(
                 b.mismatch = b.mismatch.max((p - v).dot(normal).abs());
                 continue;
             }
-            let p = centroid(index);
             let on_boundary = set.distance_to_side(index, s) == 0;
+            let p = match face_rule {
+                FaceSideRule::TowardCentre if !on_boundary => toward_centre(index, s),
+                _ => centroid(index),
+            };
             match line {
                 Some((origin, dir)) if on_boundary => {
                     let q = origin + dir * (p - origin).dot(dir);
@@ -634,13 +709,6 @@ fn build(
     }
 
     // 4. Free points: the fullness rule (eq. 34).
-    let nbar = config
-        .faces
-        .iter()
-        .map(|f| f.normal.normalize())
-        .sum::<DVec3>()
-        .normalize_or_zero();
-    let full = v + nbar * config.fullness;
     for r in set.free() {
         b.set(r, homogeneous(full, 1.0), Rule::Fullness);
     }
@@ -666,6 +734,7 @@ fn build(
         patch,
         edge_blends,
         effective_mu,
+        face_rule,
         rules,
         shared_mismatch: b.mismatch,
     })

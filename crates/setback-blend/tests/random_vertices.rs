@@ -20,7 +20,9 @@ mod fuzz;
 use glam::{DVec2, DVec3};
 use proptest::prelude::*;
 use setback_blend::catalog::concave_corner;
-use setback_blend::{BlendError, BlendOptions, FoldSearch, SetbackVertexBlend, VertexConfig};
+use setback_blend::{
+    BlendError, BlendOptions, FaceSideRule, FoldSearch, SetbackVertexBlend, VertexConfig,
+};
 
 /// Per-edge radii, then per-edge setbacks: `factor` times the largest of
 /// the radii and the least feasible setbacks, times the edge's `spread`
@@ -267,11 +269,11 @@ fn many_edged_concave_star_meets_the_g1_bound() {
 /// convex apex with radii from 0.36 to 1.37 and setbacks up to 13% apart
 /// whose fixed-rule patch turns over along face 3's side (4 flips). The
 /// unfolding finds a patch regular at 8 to 24 rings, but with a crease
-/// (mean curvature 1271 / r) that its checks now refuse; so the vertex is
-/// refused as a fold, which `check` allows above 12 edges. Blending it is
-/// left for issue 3.
+/// (mean curvature 1271 / r) that its checks refuse; the eased tangents
+/// fold too. With the face sides toward the centre
+/// (`FaceSideRule::TowardCentre`) it blends.
 #[test]
-fn convex_apex_with_unequal_radii_is_refused_as_a_fold() {
+fn convex_apex_with_unequal_radii_blends_toward_centre() {
     let jitter = [
         0.20853001724973322,
         0.0,
@@ -306,10 +308,16 @@ fn convex_apex_with_unequal_radii_is_refused_as_a_fold() {
         0.24791429246293825,
     )
     .expect("feasible setbacks");
-    assert!(matches!(
-        SetbackVertexBlend::new(&c),
-        Err(BlendError::NotRegular { .. })
-    ));
+    let fixed = SetbackVertexBlend::with_options(
+        &c,
+        &BlendOptions {
+            check_regularity: false,
+        },
+    )
+    .unwrap();
+    assert!(fixed.report(32, 12).regularity.flips > 0);
+    let b = SetbackVertexBlend::new(&c).unwrap();
+    assert_eq!(b.face_rule, FaceSideRule::TowardCentre);
     check(&c).unwrap();
 }
 
@@ -391,13 +399,17 @@ fn folds_hugging_a_side_are_refused() {
         assert_eq!(fixed.regularity_near_boundary(24, 23).flips, 0, "{edges}");
         let (found, _) = fixed.regularity_adaptive(&FoldSearch::default());
         assert!(found.flips > 0, "{edges} edges: {found:?}");
-        let refusal = SetbackVertexBlend::new(&c).unwrap_err();
-        assert!(
-            matches!(
-                refusal,
-                BlendError::NotRegular { .. } | BlendError::UnequalSetbacks { .. }
-            ),
-            "{edges} edges: {refusal}"
-        );
+        // The folded patch is never returned: either a refusal, or the
+        // face sides toward the centre (the only fallback with mu frozen)
+        // and regular under the finer search.
+        match SetbackVertexBlend::new(&c) {
+            Err(BlendError::NotRegular { .. } | BlendError::UnequalSetbacks { .. }) => {}
+            Ok(b) => {
+                assert_eq!(b.face_rule, FaceSideRule::TowardCentre, "{edges} edges");
+                let (fine, _) = b.regularity_adaptive(&FINER);
+                assert!(fine.is_regular(), "{edges} edges: {fine:?}");
+            }
+            Err(e) => panic!("{edges} edges: {e}"),
+        }
     }
 }
