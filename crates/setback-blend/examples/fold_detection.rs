@@ -8,7 +8,10 @@
 //!
 //! - the rings alone (8 rings and the outer two of 24), the check before
 //!   the fold search;
-//! - the check as built (`FoldSearch` from `FOLD_SEARCH_FROM` edges on).
+//! - the check as built (`FoldSearch` from `FOLD_SEARCH_FROM` edges on);
+//! - the construction as a whole (`SetbackVertexBlend::new`, with its
+//!   fallbacks for a refused patch): how many it blends, and whether each
+//!   blend is regular at the fine sampling too.
 //!
 //! `cargo run --release -p setback-blend --example fold_detection -- CASES`
 //! (`SEED=N`, `NMAX=24`, `FMAX=2`; at 24 edges the fine sampling takes
@@ -63,6 +66,7 @@ fn main() {
     let (mut built, mut folded, mut rings_missed, mut check_missed, mut false_alarms) =
         (0, 0, 0, 0, 0);
     let mut search_alarms = 0;
+    let (mut blended, mut blended_folded) = (0, 0);
     for case in 0..cases {
         let n = 3 + (rng.next() * (nmax - 2.0)) as usize;
         let star = rng.next() < 0.5;
@@ -95,6 +99,13 @@ fn main() {
         let searched = b.regularity_adaptive(&FoldSearch::default()).0.is_regular();
         let check = rings && (n < FOLD_SEARCH_FROM || searched);
         let truth = b.regularity_first_order(64).is_regular() && !folds_along_sides(&b);
+        if let Ok(nb) = SetbackVertexBlend::new(&c) {
+            blended += 1;
+            if !(nb.regularity_first_order(64).is_regular() && !folds_along_sides(&nb)) {
+                blended_folded += 1;
+                println!("case {case}: {n} edges, blended ({:?} face sides) but folded", nb.face_rule);
+            }
+        }
         if n < FOLD_SEARCH_FROM && truth && !searched {
             search_alarms += 1;
             println!("case {case}: {n} edges, regular, the search (not run below {FOLD_SEARCH_FROM} edges) would refuse it");
@@ -118,6 +129,9 @@ fn main() {
             println!("case {case}: {n} edges, regular, refused by the check");
         }
     }
+    println!(
+        "new blends {blended} of {built}, of which {blended_folded} fold at the fine sampling"
+    );
     println!(
         "{built} built, {folded} folded at the fine sampling; the rings alone missed {rings_missed}, the check misses {check_missed}, refuses {false_alarms} regular ones; below {FOLD_SEARCH_FROM} edges the search would refuse {search_alarms} regular ones"
     );

@@ -1,4 +1,4 @@
-//! Where does a vertex blend fold, and what does unfolding do to it?
+//! Where does a vertex blend fold, and what do the fallbacks do to it?
 //! Reads vertex specs (e.g. written by `DUMP=dir random_sweep`), builds each
 //! with the fixed rules alone (no regularity check) and prints where the
 //! check's neighbouring samples turn apart, then builds it as `new` does
@@ -7,7 +7,7 @@
 //! `cargo run --release -p setback-blend --example fold_probe -- case37.json ...`
 //! (`RINGS=24` for a finer look than the check's 8 rings).
 use glam::DVec3;
-use setback_blend::{BlendOptions, Rule, SetbackVertexBlend, VertexSpec};
+use setback_blend::{BlendOptions, SetbackVertexBlend, VertexSpec};
 
 fn main() {
     let rings: usize = std::env::var("RINGS").map_or(8, |s| s.parse().unwrap());
@@ -31,18 +31,11 @@ fn main() {
         match built {
             Err(e) => println!("  new ({took:.2?}): {e}"),
             Ok(b) => {
-                let moved: Vec<usize> = (0..b.rules.len())
-                    .filter(|&r| matches!(b.rules[r], Rule::Unfold(_)))
-                    .collect();
-                let far = moved
-                    .iter()
-                    .map(|&r| (b.patch.point_weight(r).0 - fixed.patch.point_weight(r).0).length())
-                    .fold(0.0, f64::max);
                 let (before, after) = (fixed.report(32, 16), b.report(32, 16));
+                let eased = b.effective_mu != fixed.effective_mu;
                 println!(
-                    "  new ({took:.2?}): {} points moved, furthest {:.3} of the size; angle {:.1e} -> {:.1e} rad, H*r {:.2}..{:.2} -> {:.2}..{:.2}, regular {} -> {}",
-                    moved.len(),
-                    far / config.size(),
+                    "  new ({took:.2?}): face sides {:?}, tangents eased {eased}; angle {:.1e} -> {:.1e} rad, H*r {:.2}..{:.2} -> {:.2}..{:.2}, regular {} -> {}",
+                    b.face_rule,
                     before.max_angle(),
                     after.max_angle(),
                     before.mean_range.0,

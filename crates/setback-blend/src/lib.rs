@@ -34,7 +34,6 @@ pub mod fold_search;
 pub mod plan;
 pub mod report;
 pub mod spec;
-mod unfold;
 pub mod vertex;
 
 pub use config::{ConfigError, EdgeFrame, EdgeSpec, FaceFrame, FaceSides, FaceSpec, VertexConfig};
@@ -47,4 +46,4 @@ pub use fold_search::FoldSearch;
 pub use plan::{FacePart, Side, SidePlan};
 pub use report::{BlendReport, Neighbour, Regularity, SeamReport};
 pub use spec::{SpecError, VertexSpec};
-pub use vertex::{BlendError, BlendOptions, FaceSideRule, Freedom, Rule, SetbackVertexBlend};
+pub use vertex::{BlendError, BlendOptions, FaceSideRule, Rule, SetbackVertexBlend};

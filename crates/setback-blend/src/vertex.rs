@@ -20,11 +20,12 @@
 //!    (onto the contact line for the inner boundary points of a two-sided face).
 //! 4. **Free points** (no `B_s`): the fullness rule, eq. 34 for `m = 6`.
 //! 5. **The rest**: eq. 32-33.
-//! 6. **Unfolding**, only when the regularity check refuses the patch
-//!    (beyond the paper): points not on the boundary move within the
-//!    freedom G1 leaves them (along an edge, within a face plane, or
-//!    anywhere for free points) until the check passes; see `crate::unfold`.
-//!    A patch the check accepts keeps the points of rules 1-5 bit for bit.
+//!
+//! Only when the regularity check refuses that patch (beyond the paper):
+//! the tangents are eased where setbacks differ ([`tangent_easing`]), and
+//! the face sides are aimed at the patch centre
+//! ([`FaceSideRule::TowardCentre`]); the first patch that passes is kept.
+//! A patch the check accepts keeps the points of rules 1-5 bit for bit.
 //!
 //! Shape: the C1 rule extrapolates the edge blend's second row by the
 //! barycentric coordinates of far domain corners, which grow with `m`; the
@@ -49,8 +50,8 @@ use std::f64::consts::PI;
 pub enum FaceSideRule {
     /// The paper's eq. 32: the index-weighted centroid of the net's corners.
     Centroid,
-    /// Eq. 32 with every corner more than one side away from the face side
-    /// replaced by the fullness point (beyond the paper): the face side then
+    /// Eq. 32 with every corner but the face side's two ends replaced by
+    /// the fullness point (beyond the paper): the face side then
     /// heads for the patch centre that the free points (eq. 34) hold,
     /// instead of for corners across the domain. Used only when the
     /// centroid's patch is refused: with many sides the projected far
@@ -116,21 +117,6 @@ pub enum Rule {
     Fullness,
     /// Everything else: eq. 32-33.
     Centroid,
-    /// Moved from where its rule put it, within the freedom G1 leaves it,
-    /// because the patch failed the regularity check (see `crate::unfold`;
-    /// beyond the paper).
-    Unfold(Freedom),
-}
-
-/// How a control point may move without losing G1 (see `crate::unfold`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Freedom {
-    /// Within distance 1 of edge `k`'s side: along the edge's direction.
-    AlongEdge(usize),
-    /// In a face side's `B_s` only: within face `k`'s plane (Theorem 1).
-    InFace(usize),
-    /// In no `B_s` (a free point, eq. 34): anywhere.
-    Free,
 }
 
 /// Why a vertex cannot be blended.
@@ -156,7 +142,7 @@ pub enum BlendError {
         /// The face.
         face: usize,
     },
-    /// The S-patch would fold (even after unfolding), and the setbacks of two neighbouring edges
+    /// The S-patch would fold (whatever the fallbacks), and the setbacks of two neighbouring edges
     /// differ by more than [`setback_spread_limit`] allows.
     #[error("the vertex blend would fold: the setbacks of edges {a} and {b} differ by {spread_percent:.1}%, and at a vertex of {edges} edges neighbouring setbacks may differ by about {limit_percent:.1}%; make them closer or equal")]
     UnequalSetbacks {
@@ -171,7 +157,7 @@ pub enum BlendError {
         /// Edges at the vertex.
         edges: usize,
     },
-    /// The S-patch would fold or have a pole, even after unfolding.
+    /// The S-patch would fold or have a pole, whatever the fallbacks.
     #[error("the vertex blend would fold or have a pole (min denominator {min_denominator:.2e}, min Jacobian {min_jacobian:.2e}, {flips} flips); try setbacks that are larger and alike on neighbouring edges")]
     NotRegular {
         /// Smallest relative denominator.
@@ -259,7 +245,10 @@ impl SetbackVertexBlend {
                         // keeps the fixed rules' points bit for bit. First
                         // the tangent easing for unequal setbacks, then
                         // the face sides toward the centre, with the full
-                        // and the eased tangents, then the unfolding.
+                        // and the eased tangents. (Moving the free control
+                        // points until the samples pass, sessions 3 to 6,
+                        // rescued none of 85 refusals in the test suite
+                        // once its results were checked between samples.)
                         let eased: Vec<f64> = easing_factors(config, plan.len())
                             .iter()
                             .zip(&shrink)
@@ -284,7 +273,7 @@ impl SetbackVertexBlend {
                                 return Ok(retry);
                             }
                         }
-                        return blend.unfolded().ok_or(refusal);
+                        return Err(refusal);
                     }
                 }
                 return Ok(blend);
@@ -417,18 +406,15 @@ impl SetbackVertexBlend {
 
 /// About how much the setbacks of neighbouring edges may differ (as a
 /// fraction of the smaller) at a vertex of `edges` edges before the blend
-/// folds: `0.19 + 4 / edges^2`. Measured on regular pyramid apexes with
-/// one edge's setback changed (`cargo run --release -p setback-blend
-/// --example stagger`): a shorter edge between two longer ones is the hard
-/// case, 32% at 6 edges, 26% at 8, 23% at 12, 21% at 24 (a longer one may
-/// exceed its neighbours by 72% at 24 edges, 132% at 6); the rule is below
-/// these from 6 edges on. (Before the spring-curve tangents were
-/// lengthened, see `reach_spring_tangents`, it was about `9 / edges^2`:
-/// 2% at 24 edges.) These figures are the fixed rules'; unfolding
-/// (`crate::unfold`) rescues more, so the guide is now conservative: the
-/// same measurement gives 41% at 6 edges, 43% at 8, 35% at 24 for the
-/// shorter edge (25% at 12, where success is not monotonic in the
-/// setback) and 124% to 200% for the longer one.
+/// folds: `0.19 + 4 / edges^2`, a guide for the refusal's message. Measured
+/// on regular pyramid apexes with one edge's setback changed, by bisection
+/// (`cargo run --release -p setback-blend --example stagger`, with every
+/// fallback): a shorter edge between two longer ones is the hard case,
+/// 24% at 6 edges, 22% at 8, 23% at 12, 19% at 24 (a longer one may
+/// exceed its neighbours by 200% up to 6 edges, 115% at 8, 95% at 12, 84%
+/// at 24). Success is not monotonic in the setback: at 16 edges one edge
+/// at half its neighbours' setback blends (`setback-solid`'s
+/// `unequal_setbacks` test), beyond the bisection's 20%.
 pub fn setback_spread_limit(edges: usize) -> f64 {
     0.19 + 4.0 / (edges * edges) as f64
 }
@@ -658,15 +644,17 @@ fn build(
         .sum::<DVec3>()
         .normalize_or_zero();
     let full = v + nbar * config.fullness;
-    // Eq. 32 with the corners more than one side from side `s` replaced by
-    // the centre (`FaceSideRule::TowardCentre`).
+    // Eq. 32 with every corner but side `s`'s two ends replaced by the
+    // centre (`FaceSideRule::TowardCentre`). The points this changes have
+    // one unit at a corner at least two sides away: the others are the
+    // edge sides'.
     let toward_centre = |index: &[u8], s: usize| -> DVec3 {
         index
             .iter()
             .enumerate()
             .map(|(j, &e)| {
-                let near = (j + m - s) % m <= 2 || (s + m - j) % m == 1;
-                (if near { corners[j] } else { full }) * (e as f64 / 3.0)
+                let end = j == s || j == (s + 1) % m;
+                (if end { corners[j] } else { full }) * (e as f64 / 3.0)
             })
             .sum()
     };

@@ -7,10 +7,8 @@
 //! regular over the whole domain (at the report's 12 rings, at 24, and by a
 //! fold search finer than the construction's own). A
 //! vertex of up to [`ALWAYS_BLENDED`] edges must be blended; above, a
-//! refusal as a fold (`NotRegular`, `UnequalSetbacks`) is allowed: the
-//! unfolding (`Rule::Unfold`) rescued every such vertex seen until its
-//! results were checked at 24 rings and for creases, and most of those
-//! rescues were folded between the samples (`folded_mixed_apex_is_refused`).
+//! refusal as a fold (`NotRegular`, `UnequalSetbacks`) is allowed (a few
+//! remain at 18 to 23 edges; see `eighteen_edge_star_apex_with_a_ridge_blends`).
 //! More: `PROPTEST_CASES=300 cargo test --release -p setback-blend --test
 //! random_vertices`; other seeds with `PROPTEST_RNG_SEED=N`.
 
@@ -74,8 +72,12 @@ const FINER: FoldSearch = FoldSearch {
     length_spread: 3.0,
 };
 
-/// Vertices with up to this many edges must be blended.
-const ALWAYS_BLENDED: usize = 12;
+/// Vertices with up to this many edges must be blended. Above, a few are
+/// still refused as folds: with the face sides toward the centre as a
+/// fallback, 6 of about 690 apexes of 3 to 24 edges (`PROPTEST_CASES=150`,
+/// the default seed and `PROPTEST_RNG_SEED=2`), at 18 to 23 edges (the 18
+/// one shrunk from a 32-case run); before it, refusals from 13 edges on.
+const ALWAYS_BLENDED: usize = 16;
 
 fn check(c: &VertexConfig) -> Result<(), TestCaseError> {
     match SetbackVertexBlend::new(c) {
@@ -90,10 +92,8 @@ fn check(c: &VertexConfig) -> Result<(), TestCaseError> {
             let fine = fine.worst_with(&b.regularity_first_order(24));
             prop_assert!(
                 fine.is_regular(),
-                "at 24 rings and the finer search: {fine:?}; unfolded {}",
-                b.rules
-                    .iter()
-                    .any(|r| matches!(r, setback_blend::Rule::Unfold(_)))
+                "at 24 rings and the finer search: {fine:?}; face sides {:?}",
+                b.face_rule
             );
             let r = b.report(32, 12);
             let size = c.size();
@@ -201,8 +201,9 @@ proptest! {
 /// more than 90 degrees between the boundary samples of face 14's side and
 /// the ring inside). Session 3's unfolding returned a patch for it that was
 /// regular at 8, 12, 16 and 24 rings but folded at 48 (74 flips; its
-/// neighbouring normals 78 degrees apart at 8 rings); with the unfolding's
-/// stricter checks it is refused, clearly, as a fold.
+/// neighbouring normals 78 degrees apart at 8 rings); with stricter checks
+/// it rescued none, and it is gone. Every fallback (eased tangents, face
+/// sides toward the centre) folds too: refused, clearly, as a fold.
 #[test]
 fn folded_mixed_apex_is_refused() {
     let mut jitter = [0.0; 24];
@@ -268,8 +269,8 @@ fn many_edged_concave_star_meets_the_g1_bound() {
 /// Found with `PROPTEST_RNG_SEED=1` (convex apexes, shrunk): a 15-edge
 /// convex apex with radii from 0.36 to 1.37 and setbacks up to 13% apart
 /// whose fixed-rule patch turns over along face 3's side (4 flips). The
-/// unfolding finds a patch regular at 8 to 24 rings, but with a crease
-/// (mean curvature 1271 / r) that its checks refuse; the eased tangents
+/// unfolding (sessions 3 to 6) found a patch regular at 8 to 24 rings, but
+/// with a crease (mean curvature 1271 / r); the eased tangents
 /// fold too. With the face sides toward the centre
 /// (`FaceSideRule::TowardCentre`) it blends.
 #[test]
@@ -324,8 +325,7 @@ fn convex_apex_with_unequal_radii_blends_toward_centre() {
 /// Found with `PROPTEST_RNG_SEED=1 PROPTEST_CASES=300` (convex apexes,
 /// shrunk): an 8-edge convex apex with setbacks 1.2 times the least and
 /// radii 0.3 and 0.9 side by side, whose fixed-rule patch folds along the
-/// boundary (14 flips) and which the unfolding does not rescue under its
-/// checks. Must blend (it has at most `ALWAYS_BLENDED` edges); a known
+/// boundary (14 flips) and which no fallback rescues. Must blend (it has at most `ALWAYS_BLENDED` edges); a known
 /// failure of issue 3, as are an 8-edge mixed apex of the same seed and a
 /// 9-edge one of seed 3. `cargo test --release -p setback-blend --test
 /// random_vertices -- --ignored`.
@@ -344,6 +344,45 @@ fn eight_edge_convex_apex_with_tight_setbacks_blends() {
     )
     .expect("feasible setbacks");
     check(&c).unwrap();
+}
+
+/// Found with the default seed (mixed apexes, shrunk) once the property
+/// tests required blends up to 24 edges: an 18-edge star apex with one
+/// edge (14) standing out, radii 0.3 and 1.03. Every patch the
+/// construction tries folds: the centroid's (59129 flips under the
+/// search), eased (46085), toward the centre (1976) and both (1034). The
+/// last folds 1/30 of the apothem inside edge 14's side, near its end
+/// (t 0.70 to 0.88), where `|J|` climbs from 52 at `rho = 0.8` to 3637 at
+/// the side: a boundary layer at an edge side, which no face rule reaches.
+/// Refused clearly as a fold, which `check` allows above
+/// [`ALWAYS_BLENDED`] edges. `cargo test --release -p setback-blend --test
+/// random_vertices -- --ignored`.
+#[test]
+#[ignore = "known: refused as a fold (issue 3)"]
+fn eighteen_edge_star_apex_with_a_ridge_blends() {
+    let mut jitter = [0.0; 24];
+    jitter[16] = 0.9344761344504051;
+    jitter[17] = -0.902508467958768;
+    let mut star = [0.4; 24];
+    star[14] = 1.2158788417240312;
+    let c = finish(
+        apex(18, &jitter, &star, 1.9348717284653127),
+        &[0.3, 0.3, 0.3, 1.0254719731981226, 0.3],
+        2.3735758794163706,
+        &[
+            1.0170961638226363,
+            1.0,
+            1.0,
+            1.1242130165806126,
+            1.1207553580923881,
+        ],
+        &[0.5],
+        0.2,
+    )
+    .expect("feasible setbacks");
+    let b = SetbackVertexBlend::new(&c).unwrap();
+    let (fine, _) = b.regularity_adaptive(&FINER);
+    assert!(fine.is_regular(), "{fine:?}");
 }
 
 /// Folds that hug a side, missed by the fixed rings of the check before

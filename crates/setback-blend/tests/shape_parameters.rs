@@ -94,10 +94,10 @@ fn fairing_keeps_every_seam_g1_and_the_patch_regular() {
 }
 
 /// Setbacks that differ between neighbouring edges by more than
-/// `setback_spread_limit` can make the patch fold beyond what unfolding
-/// repairs; the refusal says which edges and by how much. Within the limit
-/// the blend is regular. (At 12 edges unfolding now rescues every feasible
-/// shortening of one edge, so the refusal is tested at 6.)
+/// `setback_spread_limit` can make the patch fold whatever the fallbacks;
+/// the refusal says which edges and by how much. Within the limit the
+/// blend is regular. (At 12 edges the fallbacks blend far shorter edges,
+/// so the refusal is tested at 6.)
 #[test]
 fn unequal_neighbouring_setbacks_are_refused_with_the_limit() {
     use setback_blend::vertex::setback_spread_limit;

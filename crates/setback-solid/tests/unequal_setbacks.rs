@@ -35,8 +35,10 @@ fn setbacks_alike_enough_round() {
     // or it 70% above them) rounds. With the full tangent scale those two
     // folded (104 and 90 flips at 64 rings) and were passed by the rings
     // until the fold search; the easing for unequal setbacks
-    // (`setback_blend::vertex::tangent_easing`) makes them regular.
-    for spread in [-0.4, -0.3, -0.1, 0.1, 0.3, 0.5, 0.7] {
+    // (`setback_blend::vertex::tangent_easing`) makes them regular. With
+    // the face sides toward the centre as a further fallback, 0.25 (its
+    // neighbours 100% above it) and 1.5 (200% above them) round too.
+    for spread in [-0.5, -0.4, -0.3, -0.1, 0.1, 0.3, 0.5, 0.7, 2.0] {
         let result = apex_case(spread).3;
         assert!(result.is_ok(), "{spread}: {result:?}");
     }
@@ -44,8 +46,8 @@ fn setbacks_alike_enough_round() {
 
 #[test]
 fn setbacks_too_unequal_are_refused_naming_the_edges() {
-    // Edge 3 at 0.25 between neighbours at 0.5: they exceed it by 100%.
-    let (_, apex, edges, result) = apex_case(-0.5);
+    // Edge 3 at 0.2 between neighbours at 0.5: they exceed it by 150%.
+    let (_, apex, edges, result) = apex_case(-0.6);
     let Err(RoundError::Vertex {
         vertex, message, ..
     }) = result
@@ -57,7 +59,7 @@ fn setbacks_too_unequal_are_refused_naming_the_edges() {
     let pair = |a: usize, b: usize| format!("edges {} and {}", edges[a], edges[b]);
     let named = message.contains(&pair(2, 3)) || message.contains(&pair(3, 4));
     assert!(named, "{message}");
-    assert!(message.contains("differ by 100.0%"), "{message}");
+    assert!(message.contains("differ by 150.0%"), "{message}");
     assert!(
         message.contains("16 edges") && message.contains("about 20.6%"),
         "{message}"
