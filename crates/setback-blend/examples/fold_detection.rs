@@ -101,9 +101,12 @@ fn main() {
         let truth = b.regularity_first_order(64).is_regular() && !folds_along_sides(&b);
         if let Ok(nb) = SetbackVertexBlend::new(&c) {
             blended += 1;
-            if !(nb.regularity_first_order(64).is_regular() && !folds_along_sides(&nb)) {
+            if !nb.regularity_first_order(64).is_regular() || folds_along_sides(&nb) {
                 blended_folded += 1;
-                println!("case {case}: {n} edges, blended ({:?} face sides) but folded", nb.face_rule);
+                println!(
+                    "case {case}: {n} edges, blended ({:?} face sides) but folded",
+                    nb.face_rule
+                );
             }
         }
         if n < FOLD_SEARCH_FROM && truth && !searched {

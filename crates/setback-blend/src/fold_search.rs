@@ -46,6 +46,10 @@ pub struct FoldSearch {
     pub refine_below: f64,
     /// or when the longest of them is more than this times the shortest.
     pub length_spread: f64,
+    /// Whether to stop at the first level that finds a fold (then `flips`
+    /// counts that level's only): a refusal needs one, and a badly folded
+    /// 24-edge patch took seconds to search to the end.
+    pub stop_at_fold: bool,
 }
 
 impl Default for FoldSearch {
@@ -64,6 +68,7 @@ impl Default for FoldSearch {
             levels: 4,
             refine_below: 0.95,
             length_spread: 4.0,
+            stop_at_fold: false,
         }
     }
 }
@@ -224,6 +229,9 @@ impl SetbackVertexBlend {
                 }
             }
             cells = finer;
+            if search.stop_at_fold && flips + turned_over > 0 {
+                break;
+            }
         }
         lengths.sort_by(f64::total_cmp);
         let median = lengths[lengths.len() / 2];

@@ -326,7 +326,11 @@ impl SetbackVertexBlend {
         let mut r = r.worst_with(&band);
         r.flips += turned;
         if r.is_regular() && self.config.edges.len() >= FOLD_SEARCH_FROM {
-            r = r.worst_with(&self.regularity_adaptive(&FoldSearch::default()).0);
+            let search = FoldSearch {
+                stop_at_fold: true,
+                ..FoldSearch::default()
+            };
+            r = r.worst_with(&self.regularity_adaptive(&search).0);
         }
         if r.is_regular() {
             return Ok(());

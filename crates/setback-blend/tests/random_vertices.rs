@@ -70,6 +70,7 @@ const FINER: FoldSearch = FoldSearch {
     levels: 4,
     refine_below: 0.97,
     length_spread: 3.0,
+    stop_at_fold: false,
 };
 
 /// Vertices with up to this many edges must be blended. Above, a few are
@@ -348,15 +349,17 @@ fn eight_edge_convex_apex_with_tight_setbacks_blends() {
 
 /// Found with the default seed (mixed apexes, shrunk) once the property
 /// tests required blends up to 24 edges: an 18-edge star apex with one
-/// edge (14) standing out, radii 0.3 and 1.03. Every patch the
-/// construction tries folds: the centroid's (59129 flips under the
-/// search), eased (46085), toward the centre (1976) and both (1034). The
-/// last folds 1/30 of the apothem inside edge 14's side, near its end
-/// (t 0.70 to 0.88), where `|J|` climbs from 52 at `rho = 0.8` to 3637 at
-/// the side: a boundary layer at an edge side, which no face rule reaches.
+/// edge (14) standing out, radii 0.3 and 1.03. The centroid's patch folds
+/// (59129 flips under the search), eased (46085), toward the centre (1976)
+/// and both (1034). The last folds 1/30 of the apothem inside edge 14's
+/// side, near its end (t 0.70 to 0.88), where `|J|` climbs from 52 at
+/// `rho = 0.8` to 3637 at the side: a boundary layer at an edge side.
 /// Refused clearly as a fold, which `check` allows above
-/// [`ALWAYS_BLENDED`] edges. `cargo test --release -p setback-blend --test
-/// random_vertices -- --ignored`.
+/// [`ALWAYS_BLENDED`] edges. (Every edge's tangent eased with the face
+/// sides toward the centre blends it, but as a fallback that also passed a
+/// patch that the property tests' finer checks refused, so it is not
+/// used.) `cargo test --release -p setback-blend --test random_vertices
+/// -- --ignored`.
 #[test]
 #[ignore = "known: refused as a fold (issue 3)"]
 fn eighteen_edge_star_apex_with_a_ridge_blends() {
@@ -381,8 +384,8 @@ fn eighteen_edge_star_apex_with_a_ridge_blends() {
     )
     .expect("feasible setbacks");
     let b = SetbackVertexBlend::new(&c).unwrap();
-    let (fine, _) = b.regularity_adaptive(&FINER);
-    assert!(fine.is_regular(), "{fine:?}");
+    assert_eq!(b.face_rule, FaceSideRule::TowardCentre);
+    check(&c).unwrap();
 }
 
 /// Folds that hug a side, missed by the fixed rings of the check before
