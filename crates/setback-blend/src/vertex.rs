@@ -92,6 +92,23 @@ impl Default for BlendOptions {
 /// 1.9 times as long with the search at every vertex).
 pub const FOLD_SEARCH_FROM: usize = 9;
 
+/// The fold search a fallback's patch must pass: the whole domain, and the
+/// band along the sides in rows half as deep (1/256 of the apothem). A
+/// 20-edge mixed apex's eased patch passed the default search and turned
+/// over in a strip the finer rows see (77 flips; `PROPTEST_CASES=150 cargo
+/// test --release -p setback-blend --test random_vertices mixed`). The
+/// fallbacks are less tried than the fixed rules, and run only on refused
+/// vertices, so they can afford it.
+pub const FALLBACK_SEARCH: FoldSearch = FoldSearch {
+    base: 8,
+    interior: true,
+    band: 32,
+    levels: 4,
+    refine_below: 0.95,
+    length_spread: 4.0,
+    stop_at_fold: true,
+};
+
 /// How often the tangents next to an overshooting spring curve are shortened.
 const MAX_SHAPE_STEPS: usize = 12;
 /// By how much each time.
@@ -240,7 +257,7 @@ impl SetbackVertexBlend {
                 .collect();
             if leaving.is_empty() {
                 if options.check_regularity {
-                    if let Err(refusal) = blend.check_regular() {
+                    if let Err(refusal) = blend.check_regular(&FoldSearch::default()) {
                         // Only a refused patch is changed: a regular one
                         // keeps the fixed rules' points bit for bit. First
                         // the tangent easing for unequal setbacks, then
@@ -269,7 +286,7 @@ impl SetbackVertexBlend {
                                 rule,
                             )?;
                             let inside = (0..me).all(|k| retry.spring_curve_inside(k));
-                            if inside && retry.check_regular().is_ok() {
+                            if inside && retry.check_regular(&FALLBACK_SEARCH).is_ok() {
                                 return Ok(retry);
                             }
                         }
@@ -309,8 +326,9 @@ impl SetbackVertexBlend {
     /// or edge blend's does (a patch can fold over at a side between the
     /// ring samples: found on a random convex polytope, G1 to 1e-13 rad but
     /// turned over along a face side), and from [`FOLD_SEARCH_FROM`] edges
-    /// on the [`FoldSearch`] along the sides.
-    pub(crate) fn check_regular(&self) -> Result<(), BlendError> {
+    /// on `search` ([`FoldSearch::default`] for the fixed rules' patch,
+    /// [`FALLBACK_SEARCH`] for the fallbacks').
+    pub(crate) fn check_regular(&self, search: &FoldSearch) -> Result<(), BlendError> {
         let r = self.regularity_first_order(8);
         // Folds start along the boundary, and can hide between 8 rings
         // (a 13-edge mixed apex folded at 24 rings, 59 flips, and passed
@@ -328,7 +346,7 @@ impl SetbackVertexBlend {
         if r.is_regular() && self.config.edges.len() >= FOLD_SEARCH_FROM {
             let search = FoldSearch {
                 stop_at_fold: true,
-                ..FoldSearch::default()
+                ..*search
             };
             r = r.worst_with(&self.regularity_adaptive(&search).0);
         }
