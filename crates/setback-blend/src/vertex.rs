@@ -261,12 +261,17 @@ impl SetbackVertexBlend {
                         // Only a refused patch is changed: a regular one
                         // keeps the fixed rules' points bit for bit. First
                         // the tangent easing for unequal setbacks, then
-                        // the face sides toward the centre, with the full
-                        // and the eased tangents. (Moving the free control
+                        // the face sides toward the centre, with the full,
+                        // the eased and every edge's eased tangents. (Moving the free control
                         // points until the samples pass, sessions 3 to 6,
                         // rescued none of 85 refusals in the test suite
                         // once its results were checked between samples.)
-                        let eased: Vec<f64> = easing_factors(config, plan.len())
+                        let eased: Vec<f64> = easing_factors(config, plan.len(), false)
+                            .iter()
+                            .zip(&shrink)
+                            .map(|(e, f)| e * f)
+                            .collect();
+                        let lifted: Vec<f64> = easing_factors(config, plan.len(), true)
                             .iter()
                             .zip(&shrink)
                             .map(|(e, f)| e * f)
@@ -275,6 +280,9 @@ impl SetbackVertexBlend {
                         if eased != shrink {
                             tries.insert(0, (&eased, FaceSideRule::Centroid));
                             tries.push((&eased, FaceSideRule::TowardCentre));
+                        }
+                        if lifted != eased {
+                            tries.push((&lifted, FaceSideRule::TowardCentre));
                         }
                         for (factors, rule) in tries {
                             let retry = build(
@@ -469,8 +477,12 @@ fn setback_spread(config: &VertexConfig, k: usize) -> f64 {
 /// Per-edge factors on mu that ease an m-sided patch's tangent scale to
 /// `tangent_scale(m)^(1 - tangent_easing(spread))`, the spread the larger
 /// of the edge's with either neighbour: 1 where the setbacks agree or the
-/// tangents are not scaled.
-fn easing_factors(config: &VertexConfig, m: usize) -> Vec<f64> {
+/// tangents are not scaled. With `every_edge`, every edge is eased fully
+/// (`tangent_scale(m)^0.6`), the last fallback: an 18-edge star apex with
+/// one edge standing out folded in a boundary layer along that edge's
+/// side with every other patch (`|J|` 3637 at the side, 52 at
+/// `rho = 0.8`).
+fn easing_factors(config: &VertexConfig, m: usize, every_edge: bool) -> Vec<f64> {
     let me = config.edges.len();
     let scale = if config.scale_mu {
         tangent_scale(m)
@@ -479,7 +491,11 @@ fn easing_factors(config: &VertexConfig, m: usize) -> Vec<f64> {
     };
     (0..me)
         .map(|k| {
-            let spread = setback_spread(config, (k + me - 1) % me).max(setback_spread(config, k));
+            let spread = if every_edge {
+                f64::INFINITY
+            } else {
+                setback_spread(config, (k + me - 1) % me).max(setback_spread(config, k))
+            };
             scale.powf(-tangent_easing(spread))
         })
         .collect()

@@ -8,7 +8,7 @@
 //! fold search finer than the construction's own). A
 //! vertex of up to [`ALWAYS_BLENDED`] edges must be blended; above, a
 //! refusal as a fold (`NotRegular`, `UnequalSetbacks`) is allowed (a few
-//! remain at 18 to 23 edges; see `eighteen_edge_star_apex_with_a_ridge_blends`).
+//! remain at 18 to 23 edges).
 //! More: `PROPTEST_CASES=300 cargo test --release -p setback-blend --test
 //! random_vertices`; other seeds with `PROPTEST_RNG_SEED=N`.
 
@@ -77,7 +77,8 @@ const FINER: FoldSearch = FoldSearch {
 /// still refused as folds: with the face sides toward the centre as a
 /// fallback, 6 of about 690 apexes of 3 to 24 edges (`PROPTEST_CASES=150`,
 /// the default seed and `PROPTEST_RNG_SEED=2`), at 18 to 23 edges (the 18
-/// one shrunk from a 32-case run); before it, refusals from 13 edges on.
+/// one shrunk from a 32-case run, which every edge's eased tangents now
+/// blend); before it, refusals from 13 edges on.
 const ALWAYS_BLENDED: usize = 16;
 
 fn check(c: &VertexConfig) -> Result<(), TestCaseError> {
@@ -354,14 +355,9 @@ fn eight_edge_convex_apex_with_tight_setbacks_blends() {
 /// and both (1034). The last folds 1/30 of the apothem inside edge 14's
 /// side, near its end (t 0.70 to 0.88), where `|J|` climbs from 52 at
 /// `rho = 0.8` to 3637 at the side: a boundary layer at an edge side.
-/// Refused clearly as a fold, which `check` allows above
-/// [`ALWAYS_BLENDED`] edges. (Every edge's tangent eased with the face
-/// sides toward the centre blends it, but as a fallback that also passed a
-/// patch that the property tests' finer checks refused, so it is not
-/// used.) `cargo test --release -p setback-blend --test random_vertices
-/// -- --ignored`.
+/// With every edge's tangent eased and the face sides toward the centre,
+/// the last fallback, it blends.
 #[test]
-#[ignore = "known: refused as a fold (issue 3)"]
 fn eighteen_edge_star_apex_with_a_ridge_blends() {
     let mut jitter = [0.0; 24];
     jitter[16] = 0.9344761344504051;
