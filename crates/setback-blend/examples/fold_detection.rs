@@ -56,6 +56,11 @@ fn folds_along_sides(b: &SetbackVertexBlend) -> bool {
     })
 }
 
+/// The fine sampling: 64 rings and the grid along every side.
+fn regular_by_truth(b: &SetbackVertexBlend) -> bool {
+    b.regularity_first_order(64).is_regular() && !folds_along_sides(b)
+}
+
 fn main() {
     let cases: usize = std::env::args()
         .nth(1)
@@ -98,10 +103,10 @@ fn main() {
             && b.regularity_near_boundary(24, 23).flips == 0;
         let searched = b.regularity_adaptive(&FoldSearch::default()).0.is_regular();
         let check = rings && (n < FOLD_SEARCH_FROM || searched);
-        let truth = b.regularity_first_order(64).is_regular() && !folds_along_sides(&b);
+        let truth = regular_by_truth(&b);
         if let Ok(nb) = SetbackVertexBlend::new(&c) {
             blended += 1;
-            if !nb.regularity_first_order(64).is_regular() || folds_along_sides(&nb) {
+            if !regular_by_truth(&nb) {
                 blended_folded += 1;
                 println!(
                     "case {case}: {n} edges, blended ({:?} face sides) but folded",

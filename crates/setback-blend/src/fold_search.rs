@@ -52,7 +52,7 @@ pub struct FoldSearch {
     pub stop_at_fold: bool,
 }
 
-impl Default for FoldSearch {
+impl FoldSearch {
     /// The band along the sides, `rho >= 7/8`, in 16 rows of 16 cells per
     /// side, 1/128 of the apothem deep (folds 1/100 thin were found there),
     /// each halved up to 4 times (to 1/256 of the side by 1/2048 of the
@@ -60,16 +60,21 @@ impl Default for FoldSearch {
     /// degrees, the Jacobian's length changes 4 times (slivers 1/500
     /// thin, between two rows, show so) or a normal leans. The
     /// construction's check samples the interior on rings.
+    pub const DEFAULT: FoldSearch = FoldSearch {
+        base: 8,
+        interior: false,
+        band: 16,
+        levels: 4,
+        refine_below: 0.95,
+        length_spread: 4.0,
+        stop_at_fold: false,
+    };
+}
+
+impl Default for FoldSearch {
+    /// [`FoldSearch::DEFAULT`].
     fn default() -> Self {
-        FoldSearch {
-            base: 8,
-            interior: false,
-            band: 16,
-            levels: 4,
-            refine_below: 0.95,
-            length_spread: 4.0,
-            stop_at_fold: false,
-        }
+        FoldSearch::DEFAULT
     }
 }
 

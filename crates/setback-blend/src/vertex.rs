@@ -22,9 +22,10 @@
 //! 5. **The rest**: eq. 32-33.
 //!
 //! Only when the regularity check refuses that patch (beyond the paper):
-//! the tangents are eased where setbacks differ ([`tangent_easing`]), and
-//! the face sides are aimed at the patch centre
-//! ([`FaceSideRule::TowardCentre`]); the first patch that passes is kept.
+//! the tangents are eased where setbacks differ ([`tangent_easing`]), the
+//! face sides are aimed at the patch centre ([`FaceSideRule::TowardCentre`]),
+//! and last every edge's tangent is eased; the first patch that passes
+//! the check (with [`FALLBACK_SEARCH`]) is kept.
 //! A patch the check accepts keeps the points of rules 1-5 bit for bit.
 //!
 //! Shape: the C1 rule extrapolates the edge blend's second row by the
@@ -57,9 +58,13 @@ pub enum FaceSideRule {
     /// centroid's patch is refused: with many sides the projected far
     /// corners pull the second row far into the face, `|J|` at the side
     /// grows to 10 to 300 times its value just inside, and the patch folds
-    /// in a thin strip along the side. Random apexes of 9 to 24 edges with
-    /// tight setbacks up to 20% apart (`cargo run --release -p setback-blend
-    /// --example fold_detection`): 96 of 100 blend with it, 75 without.
+    /// in a thin strip along the side. Random apexes of 3 to 24 edges with
+    /// tight setbacks up to 20% apart (`SEED=11 cargo run --release -p
+    /// setback-blend --example fold_detection 150`, and `SEED=12`): the
+    /// fixed rules fold in 43 and 50 of 150, the construction with this
+    /// fallback blends 146 and 150, none folded at the example's fine
+    /// sampling (measured before [`FALLBACK_SEARCH`] and the last
+    /// fallback).
     /// Where both are regular the centroid is fairer (mean-curvature range
     /// 3.8 against 4.3 / r on `pyramid12`), hence the order.
     TowardCentre,
@@ -100,13 +105,9 @@ pub const FOLD_SEARCH_FROM: usize = 9;
 /// fallbacks are less tried than the fixed rules, and run only on refused
 /// vertices, so they can afford it.
 pub const FALLBACK_SEARCH: FoldSearch = FoldSearch {
-    base: 8,
     interior: true,
     band: 32,
-    levels: 4,
-    refine_below: 0.95,
-    length_spread: 4.0,
-    stop_at_fold: true,
+    ..FoldSearch::DEFAULT
 };
 
 /// How often the tangents next to an overshooting spring curve are shortened.
@@ -262,29 +263,31 @@ impl SetbackVertexBlend {
                         // keeps the fixed rules' points bit for bit. First
                         // the tangent easing for unequal setbacks, then
                         // the face sides toward the centre, with the full,
-                        // the eased and every edge's eased tangents. (Moving the free control
-                        // points until the samples pass, sessions 3 to 6,
-                        // rescued none of 85 refusals in the test suite
-                        // once its results were checked between samples.)
-                        let eased: Vec<f64> = easing_factors(config, plan.len(), false)
-                            .iter()
-                            .zip(&shrink)
-                            .map(|(e, f)| e * f)
-                            .collect();
-                        let lifted: Vec<f64> = easing_factors(config, plan.len(), true)
-                            .iter()
-                            .zip(&shrink)
-                            .map(|(e, f)| e * f)
-                            .collect();
-                        let mut tries = vec![(&shrink, FaceSideRule::TowardCentre)];
-                        if eased != shrink {
-                            tries.insert(0, (&eased, FaceSideRule::Centroid));
-                            tries.push((&eased, FaceSideRule::TowardCentre));
-                        }
-                        if lifted != eased {
-                            tries.push((&lifted, FaceSideRule::TowardCentre));
-                        }
-                        for (factors, rule) in tries {
+                        // the eased and every edge's eased tangents; a
+                        // patch already built is not built again. (Moving
+                        // the free control points until the samples pass,
+                        // sessions 3 to 6, rescued none of 85 refusals in
+                        // the test suite once its results were checked
+                        // between samples.)
+                        let eased_by = |every_edge: bool| -> Vec<f64> {
+                            easing_factors(config, plan.len(), every_edge)
+                                .iter()
+                                .zip(&shrink)
+                                .map(|(e, f)| e * f)
+                                .collect()
+                        };
+                        let (eased, lifted) = (eased_by(false), eased_by(true));
+                        let mut built = vec![(&shrink, FaceSideRule::Centroid)];
+                        for (factors, rule) in [
+                            (&eased, FaceSideRule::Centroid),
+                            (&shrink, FaceSideRule::TowardCentre),
+                            (&eased, FaceSideRule::TowardCentre),
+                            (&lifted, FaceSideRule::TowardCentre),
+                        ] {
+                            if built.contains(&(factors, rule)) {
+                                continue;
+                            }
+                            built.push((factors, rule));
                             let retry = build(
                                 config,
                                 &edge_frames,

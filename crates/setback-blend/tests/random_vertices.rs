@@ -62,7 +62,9 @@ fn apex(n: usize, jitter: &[f64], star: &[f64], height: f64) -> VertexConfig {
 
 /// The fold search the accepted blends must pass, finer than the
 /// construction's own: the whole domain, and the band along the sides in
-/// rows half as deep (1/256 of the apothem), split sooner.
+/// rows half as deep (1/256 of the apothem), as `FALLBACK_SEARCH` samples
+/// a fallback's patch, but split sooner. Written out, so that a change to
+/// the construction's searches does not change this test.
 const FINER: FoldSearch = FoldSearch {
     base: 8,
     interior: true,
