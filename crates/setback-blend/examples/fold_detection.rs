@@ -4,7 +4,7 @@
 //! the fixed rules alone and compares, against a sampling far finer than
 //! either (64 rings, and along every side a grid 1/128 of the side by
 //! 1/2000 of the apothem over `rho >= 0.9`, neighbours compared and each
-//! normal with the side's at the same `t`):
+//! column checked for a normal turned over against its side's and back):
 //!
 //! - the rings alone (8 rings and the outer two of 24), the check before
 //!   the fold search;
@@ -29,7 +29,8 @@ fn env(name: &str, default: f64) -> f64 {
 }
 
 /// Whether neighbouring samples of a fine grid along the sides have
-/// normals pointing apart, or one points away from its side's.
+/// normals pointing apart, or a column of it (one `t`, `rho` from 0.9 to
+/// 1) turns over against its side's normal and back.
 fn folds_along_sides(b: &SetbackVertexBlend) -> bool {
     let domain = b.patch.domain();
     let centre = domain.centre();
@@ -46,12 +47,20 @@ fn folds_along_sides(b: &SetbackVertexBlend) -> bool {
         let (jets, _) = b.patch.jets_and_denominators(&points);
         let n: Vec<DVec3> = jets.iter().map(|j| j.cross()).collect();
         let at = |i: usize, j: usize| n[i * (nr + 1) + j];
+        // A column turned over against the side and back (as the search's
+        // `over_and_back`, at this finer sampling).
+        let over_and_back = |i: usize| {
+            let side = at(i, nr);
+            let total: f64 = (0..nr).map(|j| at(i, j).angle_between(at(i, j + 1))).sum();
+            let net = at(i, 0).angle_between(side);
+            (0..nr).any(|j| at(i, j).dot(side) <= 0.0) && total - net > std::f64::consts::FRAC_PI_2
+        };
         (0..=nt).any(|i| {
-            (0..=nr).any(|j| {
-                at(i, j).dot(at(i, nr)) <= 0.0
-                    || (j < nr && at(i, j).dot(at(i, j + 1)) <= 0.0)
-                    || (i < nt && at(i, j).dot(at(i + 1, j)) <= 0.0)
-            })
+            over_and_back(i)
+                || (0..=nr).any(|j| {
+                    (j < nr && at(i, j).dot(at(i, j + 1)) <= 0.0)
+                        || (i < nt && at(i, j).dot(at(i + 1, j)) <= 0.0)
+                })
         })
     })
 }

@@ -11,10 +11,12 @@
 //! - a pair of corners pointing apart in a cell that is not split further
 //!   (in a larger one the normal may turn that far on a regular surface,
 //!   round a sharp edge blend), or
-//! - a sample in the band whose normal points away from its side's: a
-//!   fold can turn the normal over and back without `|J|` vanishing and
-//!   faster than any two samples show (a 21-edge apex: 180 degrees and
-//!   back within 1/100 of the apothem).
+//! - a column of samples in the band (one `t`, from the side inwards)
+//!   along which the normal turns over against the side's and back: a
+//!   fold can do so without `|J|` vanishing and faster than any two
+//!   samples show (a 21-edge apex: 180 degrees and back within 1/100 of
+//!   the apothem). Turning past 90 degrees without coming back is no fold
+//!   (beside a sharp concave edge blend; see [`over_and_back`]).
 //!
 //! Fixed rings miss folds that hug a side between two rings (a 9-edge
 //! mixed apex folded at depth 1/24 to 2/24 of the apothem and passed 8
@@ -94,10 +96,27 @@ struct Cell {
 const UNIT_BITS: u32 = 16;
 
 impl SetbackVertexBlend {
+    /// `rings` (a ring sampling's regularity) with its flips looked at
+    /// closer: ring samples are 1/8 to 1/24 of the apothem apart, and
+    /// there two normals may point apart on a regular patch (beside a
+    /// sharp edge blend: a 23-edge apex's, turning 151 degrees, at 8 rings
+    /// and not at 64). So a pair of ring samples pointing apart sends
+    /// `search` over the whole domain, and the folds it finds are the
+    /// flips; the rest of `rings` (denominators, Jacobian lengths, inward
+    /// samples) stands as sampled, worst with the search's.
+    pub fn regularity_confirmed(&self, rings: &Regularity, search: &FoldSearch) -> Regularity {
+        let search = FoldSearch {
+            interior: search.interior || rings.flips > 0,
+            ..*search
+        };
+        let (found, _) = self.regularity_adaptive(&search);
+        Regularity { flips: 0, ..*rings }.worst_with(&found)
+    }
+
     /// Regularity from the adaptive search: the denominator and Jacobian
     /// range over every sample it took, and the folds it found (as
-    /// `flips`: pairs of corners and samples turned over against their
-    /// side, see the module doc), with how many points it evaluated.
+    /// `flips`: pairs of corners pointing apart and columns turned over
+    /// and back, see the module doc), with how many points it evaluated.
     pub fn regularity_adaptive(&self, search: &FoldSearch) -> (Regularity, usize) {
         let domain = self.patch.domain();
         let m = domain.sides();
@@ -118,7 +137,6 @@ impl SetbackVertexBlend {
         let (mut min_den, mut max_den) = (f64::MAX, f64::MIN);
         let mut lengths: Vec<f64> = Vec::new();
         let mut flips = 0;
-        let mut turned_over = 0;
         let mut min_cosine: f64 = 1.0;
 
         let full = 1u32 << UNIT_BITS;
@@ -184,13 +202,6 @@ impl SetbackVertexBlend {
                 max_den = max_den.max(d);
                 normals.insert(key(side, i, j), cross);
             }
-            // Turned over against the side (see the module doc).
-            for &(side, i, j) in at.iter().filter(|a| a.2 >= full - step && a.2 < full) {
-                let (n, n_side) = (normals[&key(side, i, j)], normals[&key(side, i, full)]);
-                if n.dot(n_side) <= 0.0 {
-                    turned_over += 1;
-                }
-            }
             let mut finer = Vec::new();
             for c in &cells {
                 let n = corners(c).map(|(i, j)| normals[&key(c.side, i, j)]);
@@ -234,10 +245,11 @@ impl SetbackVertexBlend {
                 }
             }
             cells = finer;
-            if search.stop_at_fold && flips + turned_over > 0 {
+            if search.stop_at_fold && flips + over_and_back(&normals, full - step) > 0 {
                 break;
             }
         }
+        let turned_over = over_and_back(&normals, full - step);
         lengths.sort_by(f64::total_cmp);
         let median = lengths[lengths.len() / 2];
         let regularity = Regularity {
@@ -249,6 +261,45 @@ impl SetbackVertexBlend {
         };
         (regularity, lengths.len())
     }
+}
+
+/// How far the normal may turn away and back along a line into the
+/// band, beyond its net turn from the side (see [`over_and_back`]).
+const EXCESS_TURN: f64 = std::f64::consts::FRAC_PI_2;
+
+/// The columns of band samples (one sector, one `t`, from the side inwards
+/// to `rho >= from`) along which the normal turns away and back: its
+/// total turn from sample to sample exceeds its net turn, side to inner
+/// end, by more than [`EXCESS_TURN`]. A regular patch turns its normal
+/// from the side's towards the inside's without going back (at most 18
+/// degrees more than net, beside a 151-degree concave edge); the folds of
+/// the corpus went out to 90 to 99 degrees from the side's normal within
+/// 1/60 of the apothem and back, 150 to 185 degrees in excess. (Comparing
+/// each sample with its side's normal alone refused patches whose normal
+/// turns past 90 degrees smoothly next to a sharp concave edge.)
+fn over_and_back(normals: &FxHashMap<u64, DVec3>, from: u32) -> usize {
+    let mut columns: FxHashMap<u64, Vec<(u32, DVec3)>> = FxHashMap::default();
+    for (&k, &n) in normals {
+        let j = (k & 0xF_FFFF) as u32;
+        if k != u64::MAX && j >= from {
+            columns.entry(k >> 20).or_default().push((j, n));
+        }
+    }
+    columns
+        .values_mut()
+        .map(|column| {
+            column.sort_by_key(|&(j, _)| std::cmp::Reverse(j));
+            let total: f64 = column
+                .windows(2)
+                .map(|w| w[0].1.angle_between(w[1].1))
+                .sum();
+            let net = column[0].1.angle_between(column[column.len() - 1].1);
+            let side = column[0].1;
+            let turned = column.iter().any(|&(_, n)| n.dot(side) <= 0.0);
+            turned && total - net > EXCESS_TURN
+        })
+        .filter(|&folded| folded)
+        .count()
 }
 
 /// The four corners of a cell, counter-clockwise in `(t, rho)`.

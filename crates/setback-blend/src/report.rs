@@ -128,9 +128,9 @@ impl SetbackVertexBlend {
             .map(|s| self.seam_report(s, samples))
             .collect();
         let (on_rings, gaussian_range, mean_range) = self.regularity(rings);
-        // The rings and the search that follows folds along the sides.
-        let (searched, _) = self.regularity_adaptive(&FoldSearch::default());
-        let regularity = on_rings.worst_with(&searched);
+        // The rings and the search that follows folds along the sides
+        // (and over the whole domain where ring samples point apart).
+        let regularity = self.regularity_confirmed(&on_rings, &FoldSearch::default());
         let circle_error = self
             .edge_blends
             .iter()

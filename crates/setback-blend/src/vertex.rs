@@ -39,6 +39,7 @@ use crate::edge::EdgeBlend;
 use crate::exact::{Continuity, GeometryDocument, SeamEnd};
 use crate::fold_search::FoldSearch;
 use crate::plan::{FacePart, Side, SidePlan};
+use crate::report::Regularity;
 use glam::{DVec2, DVec3, DVec4};
 use setback_spatch::{
     affine, homogeneous, ControlNet, DomainPolygon, MultiIndexSet, RationalSPatch, SPatchError,
@@ -352,15 +353,21 @@ impl SetbackVertexBlend {
         // to 1/100 at 22 edges), from 9 edges on: the search that follows
         // them, graded towards the sides. It runs only on what passed the
         // rest.
+        // Ring samples pointing apart are looked at closer, over the
+        // whole domain, at any number of edges (`regularity_confirmed`).
         let mut r = r.worst_with(&band);
-        r.flips += turned;
-        if r.is_regular() && self.config.edges.len() >= FOLD_SEARCH_FROM {
+        let unflipped = Regularity { flips: 0, ..r };
+        if unflipped.is_regular()
+            && turned == 0
+            && (r.flips > 0 || self.config.edges.len() >= FOLD_SEARCH_FROM)
+        {
             let search = FoldSearch {
                 stop_at_fold: true,
                 ..*search
             };
-            r = r.worst_with(&self.regularity_adaptive(&search).0);
+            r = self.regularity_confirmed(&r, &search);
         }
+        r.flips += turned;
         if r.is_regular() {
             return Ok(());
         }

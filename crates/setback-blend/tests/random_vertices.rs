@@ -92,8 +92,7 @@ fn check(c: &VertexConfig) -> Result<(), TestCaseError> {
         }
         Ok(b) => {
             // Finer than the construction's own check, so that this can fail.
-            let (fine, _) = b.regularity_adaptive(&FINER);
-            let fine = fine.worst_with(&b.regularity_first_order(24));
+            let fine = b.regularity_confirmed(&b.regularity_first_order(24), &FINER);
             prop_assert!(
                 fine.is_regular(),
                 "at 24 rings and the finer search: {fine:?}; face sides {:?}",
@@ -201,15 +200,17 @@ proptest! {
 
 /// The 19-edge mixed apex that the property tests refused before the
 /// unfolding (`mixed_apexes` at 300 cases, shrunk by proptest): the fixed
-/// rules make a patch that the regularity check refuses (the normal turns by
-/// more than 90 degrees between the boundary samples of face 14's side and
-/// the ring inside). Session 3's unfolding returned a patch for it that was
-/// regular at 8, 12, 16 and 24 rings but folded at 48 (74 flips; its
-/// neighbouring normals 78 degrees apart at 8 rings); with stricter checks
-/// it rescued none, and it is gone. Every fallback (eased tangents, face
-/// sides toward the centre) folds too: refused, clearly, as a fold.
+/// rules' patch has ring samples pointing apart (the normal turns by more
+/// than 90 degrees between the boundary samples of face 14's side and the
+/// ring inside), and the search over the whole domain that this sends
+/// finds the fold (session 3's unfolding returned a patch for it that was
+/// regular at 8 to 24 rings and folded at 48). The face sides toward the
+/// centre blend it: that patch's 8 rings point apart too, but at 64 rings
+/// none do, nor at a grid 1/64 of each side by 1/1000 of the apothem over
+/// `rho >= 0.4` (neighbours' normals within 3.6 degrees; measured in
+/// session 8), and the finer search finds no fold.
 #[test]
-fn folded_mixed_apex_is_refused() {
+fn folded_mixed_apex_blends_toward_centre() {
     let mut jitter = [0.0; 24];
     jitter[14] = 0.4887322074937842;
     jitter[15] = -0.3030274402231999;
@@ -233,13 +234,14 @@ fn folded_mixed_apex_is_refused() {
         },
     )
     .unwrap();
-    assert!(!fixed.regularity_first_order(8).is_regular());
-    let refusal = SetbackVertexBlend::new(&c).unwrap_err();
-    assert!(
-        matches!(refusal, BlendError::NotRegular { .. }),
-        "{refusal}"
-    );
-    assert!(refusal.to_string().contains("would fold"), "{refusal}");
+    let rings = fixed.regularity_first_order(8);
+    assert!(rings.flips > 0);
+    let confirmed = fixed.regularity_confirmed(&rings, &FoldSearch::default());
+    assert!(confirmed.flips > 0, "{confirmed:?}");
+    let b = SetbackVertexBlend::new(&c).unwrap();
+    assert_eq!(b.face_rule, FaceSideRule::TowardCentre);
+    assert!(b.regularity_first_order(64).is_regular());
+    check(&c).unwrap();
 }
 
 /// Found with `PROPTEST_RNG_SEED=11` (mixed apexes, shrunk): a 17-edge
@@ -358,7 +360,9 @@ fn eight_edge_convex_apex_with_tight_setbacks_blends() {
 /// side, near its end (t 0.70 to 0.88), where `|J|` climbs from 52 at
 /// `rho = 0.8` to 3637 at the side: a boundary layer at an edge side.
 /// With every edge's tangent eased and the face sides toward the centre,
-/// the last fallback, it blends.
+/// the last fallback, it blended. Since folds are columns turned over and
+/// back (session 8) the eased patch toward the centre blends it first:
+/// its flags were samples turned past 90 degrees that do not come back.
 #[test]
 fn eighteen_edge_star_apex_with_a_ridge_blends() {
     let mut jitter = [0.0; 24];
