@@ -339,7 +339,10 @@ impl SetbackVertexBlend {
     /// ring samples: found on a random convex polytope, G1 to 1e-13 rad but
     /// turned over along a face side), and from [`FOLD_SEARCH_FROM`] edges
     /// on `search` ([`FoldSearch::default`] for the fixed rules' patch,
-    /// [`FALLBACK_SEARCH`] for the fallbacks').
+    /// [`FALLBACK_SEARCH`] for the fallbacks'). Ring samples pointing
+    /// apart are not a fold by themselves: they send `search` over the
+    /// whole domain at any number of edges, and its folds decide
+    /// ([`Self::regularity_confirmed`]).
     pub(crate) fn check_regular(&self, search: &FoldSearch) -> Result<(), BlendError> {
         let r = self.regularity_first_order(8);
         // Folds start along the boundary, and can hide between 8 rings

@@ -5,10 +5,9 @@
 //! flat face corner). Every blend is G1 along every seam to 1e-10 rad, its
 //! gaps are within 1e-12 of the vertex's size, its normals agree, and it is
 //! regular over the whole domain (at the report's 12 rings, at 24, and by a
-//! fold search finer than the construction's own). A
-//! vertex of up to [`ALWAYS_BLENDED`] edges must be blended; above, a
-//! refusal as a fold (`NotRegular`, `UnequalSetbacks`) is allowed (a few
-//! remain at 18 to 23 edges).
+//! fold search finer than the construction's own). Every vertex must be
+//! blended, up to 24 edges (until session 8 only up to 16; known
+//! exceptions are the ignored tests below).
 //! More: `PROPTEST_CASES=300 cargo test --release -p setback-blend --test
 //! random_vertices`; other seeds with `PROPTEST_RNG_SEED=N`.
 
@@ -75,21 +74,8 @@ const FINER: FoldSearch = FoldSearch {
     stop_at_fold: false,
 };
 
-/// Vertices with up to this many edges must be blended. Above, a few are
-/// still refused as folds: with the face sides toward the centre as a
-/// fallback, 6 of about 690 apexes of 3 to 24 edges (`PROPTEST_CASES=150`,
-/// the default seed and `PROPTEST_RNG_SEED=2`), at 18 to 23 edges (the 18
-/// one shrunk from a 32-case run, which every edge's eased tangents now
-/// blend); before it, refusals from 13 edges on.
-const ALWAYS_BLENDED: usize = 16;
-
 fn check(c: &VertexConfig) -> Result<(), TestCaseError> {
     match SetbackVertexBlend::new(c) {
-        Err(BlendError::NotRegular { .. } | BlendError::UnequalSetbacks { .. })
-            if c.edges.len() > ALWAYS_BLENDED =>
-        {
-            Ok(())
-        }
         Ok(b) => {
             // Finer than the construction's own check, so that this can fail.
             let fine = b.regularity_confirmed(&b.regularity_first_order(24), &FINER);
@@ -331,7 +317,7 @@ fn convex_apex_with_unequal_radii_blends_toward_centre() {
 /// Found with `PROPTEST_RNG_SEED=1 PROPTEST_CASES=300` (convex apexes,
 /// shrunk): an 8-edge convex apex with setbacks 1.2 times the least and
 /// radii 0.3 and 0.9 side by side, whose fixed-rule patch folds along the
-/// boundary (14 flips) and which no fallback rescues. Must blend (it has at most `ALWAYS_BLENDED` edges); a known
+/// boundary (14 flips) and which no fallback rescues. Must blend; a known
 /// failure of issue 3, as are an 8-edge mixed apex of the same seed and a
 /// 9-edge one of seed 3. `cargo test --release -p setback-blend --test
 /// random_vertices -- --ignored`.
@@ -349,6 +335,24 @@ fn eight_edge_convex_apex_with_tight_setbacks_blends() {
         0.2,
     )
     .expect("feasible setbacks");
+    check(&c).unwrap();
+}
+
+/// From `SPREAD=0.2 random_sweep 400` (case 51): a 24-edge star apex with
+/// faces as narrow as 5.5 degrees, so setbacks 55 to 222 times the radii
+/// (neighbours up to 15% apart). Every fallback folds; a known failure of
+/// issue 3 (the property tests at 150 cases, the default seed and
+/// `PROPTEST_RNG_SEED=2` and `3`, refuse none since session 8).
+#[test]
+#[ignore = "known: refused as a fold (issue 3)"]
+fn narrow_faced_24_edge_apex_blends() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/corpus/vertices");
+    let text =
+        std::fs::read_to_string(dir.join("narrow-faces-24-edges.json")).expect("corpus file");
+    let c = setback_blend::VertexSpec::from_json(&text)
+        .unwrap()
+        .to_config()
+        .unwrap();
     check(&c).unwrap();
 }
 
