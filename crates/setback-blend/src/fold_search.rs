@@ -48,9 +48,10 @@ pub struct FoldSearch {
     pub refine_below: f64,
     /// or when the longest of them is more than this times the shortest.
     pub length_spread: f64,
-    /// Whether to stop at the first level that finds a fold (then `flips`
-    /// counts that level's only): a refusal needs one, and a badly folded
-    /// 24-edge patch took seconds to search to the end.
+    /// Whether to stop at the first level that finds a pair of corners
+    /// pointing apart (then `flips` counts that level's only, and the
+    /// columns turned over and back so far): a refusal needs one, and a
+    /// badly folded 24-edge patch took seconds to search to the end.
     pub stop_at_fold: bool,
 }
 
@@ -245,7 +246,8 @@ impl SetbackVertexBlend {
                 }
             }
             cells = finer;
-            if search.stop_at_fold && flips + over_and_back(&normals, full - step) > 0 {
+            // Pairs only: the columns are looked at once, at the end.
+            if search.stop_at_fold && flips > 0 {
                 break;
             }
         }
@@ -278,27 +280,26 @@ const EXCESS_TURN: f64 = std::f64::consts::FRAC_PI_2;
 /// each sample with its side's normal alone refused patches whose normal
 /// turns past 90 degrees smoothly next to a sharp concave edge.)
 fn over_and_back(normals: &FxHashMap<u64, DVec3>, from: u32) -> usize {
-    let mut columns: FxHashMap<u64, Vec<(u32, DVec3)>> = FxHashMap::default();
-    for (&k, &n) in normals {
-        let j = (k & 0xF_FFFF) as u32;
-        if k != u64::MAX && j >= from {
-            columns.entry(k >> 20).or_default().push((j, n));
-        }
-    }
-    columns
-        .values_mut()
-        .map(|column| {
-            column.sort_by_key(|&(j, _)| std::cmp::Reverse(j));
-            let total: f64 = column
-                .windows(2)
-                .map(|w| w[0].1.angle_between(w[1].1))
-                .sum();
-            let net = column[0].1.angle_between(column[column.len() - 1].1);
-            let side = column[0].1;
-            let turned = column.iter().any(|&(_, n)| n.dot(side) <= 0.0);
-            turned && total - net > EXCESS_TURN
+    // (sector and t, rho, normal), each column from the side inwards.
+    let mut band: Vec<(u64, u32, DVec3)> = normals
+        .iter()
+        .filter(|&(&k, _)| k != u64::MAX && (k & 0xF_FFFF) as u32 >= from)
+        .map(|(&k, &n)| (k >> 20, (k & 0xF_FFFF) as u32, n))
+        .collect();
+    band.sort_unstable_by_key(|&(column, j, _)| (column, std::cmp::Reverse(j)));
+    band.chunk_by(|a, b| a.0 == b.0)
+        .filter(|column| {
+            let side = column[0].2;
+            // The turns (arc cosines) only where the normal turned over.
+            column.iter().any(|&(_, _, n)| n.dot(side) <= 0.0) && {
+                let total: f64 = column
+                    .windows(2)
+                    .map(|w| w[0].2.angle_between(w[1].2))
+                    .sum();
+                let net = side.angle_between(column[column.len() - 1].2);
+                total - net > EXCESS_TURN
+            }
         })
-        .filter(|&folded| folded)
         .count()
 }
 
