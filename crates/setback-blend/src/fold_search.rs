@@ -48,10 +48,9 @@ pub struct FoldSearch {
     pub refine_below: f64,
     /// or when the longest of them is more than this times the shortest.
     pub length_spread: f64,
-    /// Whether to stop at the first level that finds a pair of corners
-    /// pointing apart (then `flips` counts that level's only, and the
-    /// columns turned over and back so far): a refusal needs one, and a
-    /// badly folded 24-edge patch took seconds to search to the end.
+    /// Whether to stop at the first level that finds a fold (then `flips`
+    /// counts that level's only): a refusal needs one, and a badly folded
+    /// 24-edge patch took seconds to search to the end.
     pub stop_at_fold: bool,
 }
 
@@ -246,8 +245,7 @@ impl SetbackVertexBlend {
                 }
             }
             cells = finer;
-            // Pairs only: the columns are looked at once, at the end.
-            if search.stop_at_fold && flips > 0 {
+            if search.stop_at_fold && flips + over_and_back(&normals, full - step) > 0 {
                 break;
             }
         }
