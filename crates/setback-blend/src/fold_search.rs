@@ -137,6 +137,7 @@ impl SetbackVertexBlend {
         let (mut min_den, mut max_den) = (f64::MAX, f64::MIN);
         let mut lengths: Vec<f64> = Vec::new();
         let mut flips = 0;
+        let mut turned_over = 0;
         let mut min_cosine: f64 = 1.0;
 
         let full = 1u32 << UNIT_BITS;
@@ -245,11 +246,17 @@ impl SetbackVertexBlend {
                 }
             }
             cells = finer;
-            if search.stop_at_fold && flips + over_and_back(&normals, full - step) > 0 {
-                break;
+            if search.stop_at_fold {
+                turned_over = over_and_back(&normals, full - step);
+                if flips + turned_over > 0 {
+                    break;
+                }
             }
         }
-        let turned_over = over_and_back(&normals, full - step);
+        // Stopping at a fold looked at the columns after the last level.
+        if !search.stop_at_fold {
+            turned_over = over_and_back(&normals, full - step);
+        }
         lengths.sort_by(f64::total_cmp);
         let median = lengths[lengths.len() / 2];
         let regularity = Regularity {

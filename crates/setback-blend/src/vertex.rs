@@ -354,10 +354,10 @@ impl SetbackVertexBlend {
             .count();
         // Folds also hug the sides closer than 1/24 of the apothem (down
         // to 1/100 at 22 edges), from 9 edges on: the search that follows
-        // them, graded towards the sides. It runs only on what passed the
+        // them, graded towards the sides. Ring samples pointing apart are
+        // looked at closer by it, over the whole domain, at any number of
+        // edges (`regularity_confirmed`). It runs only on what passed the
         // rest.
-        // Ring samples pointing apart are looked at closer, over the
-        // whole domain, at any number of edges (`regularity_confirmed`).
         let mut r = r.worst_with(&band);
         let unflipped = Regularity { flips: 0, ..r };
         if unflipped.is_regular()

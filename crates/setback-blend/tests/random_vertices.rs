@@ -74,6 +74,16 @@ const FINER: FoldSearch = FoldSearch {
     stop_at_fold: false,
 };
 
+/// A vertex spec of `tests/corpus/vertices`.
+fn corpus_vertex(name: &str) -> VertexConfig {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/corpus/vertices");
+    let text = std::fs::read_to_string(dir.join(name)).expect("corpus file");
+    setback_blend::VertexSpec::from_json(&text)
+        .unwrap()
+        .to_config()
+        .unwrap()
+}
+
 fn check(c: &VertexConfig) -> Result<(), TestCaseError> {
     match SetbackVertexBlend::new(c) {
         Ok(b) => {
@@ -346,14 +356,7 @@ fn eight_edge_convex_apex_with_tight_setbacks_blends() {
 #[test]
 #[ignore = "known: refused as a fold (issue 3)"]
 fn narrow_faced_24_edge_apex_blends() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/corpus/vertices");
-    let text =
-        std::fs::read_to_string(dir.join("narrow-faces-24-edges.json")).expect("corpus file");
-    let c = setback_blend::VertexSpec::from_json(&text)
-        .unwrap()
-        .to_config()
-        .unwrap();
-    check(&c).unwrap();
+    check(&corpus_vertex("narrow-faces-24-edges.json")).unwrap();
 }
 
 /// Found with the default seed (mixed apexes, shrunk) once the property
@@ -420,20 +423,12 @@ fn eighteen_edge_star_apex_with_a_ridge_blends() {
 ///   agree to 18 degrees: found because they lean from the face's.
 #[test]
 fn folds_hugging_a_side_are_refused() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/corpus/vertices");
-    let spec = |name: &str| {
-        let text = std::fs::read_to_string(dir.join(name)).expect("corpus file");
-        setback_blend::VertexSpec::from_json(&text)
-            .unwrap()
-            .to_config()
-            .unwrap()
-    };
     for c in [
-        spec("mixed-fold-9-edges.json"),
-        spec("side-fold-22-edges.json"),
-        spec("sliver-fold-17-edges.json"),
-        spec("turned-over-21-edges.json"),
-        spec("leaning-22-edges.json"),
+        corpus_vertex("mixed-fold-9-edges.json"),
+        corpus_vertex("side-fold-22-edges.json"),
+        corpus_vertex("sliver-fold-17-edges.json"),
+        corpus_vertex("turned-over-21-edges.json"),
+        corpus_vertex("leaning-22-edges.json"),
     ] {
         let edges = c.edges.len();
         let fixed = SetbackVertexBlend::with_options(
