@@ -17,6 +17,8 @@
 //! (`SEED=N`, `NMAX=24`, `FMAX=2`; at 24 edges the fine sampling takes
 //! about 2 s a vertex; `DUMP=dir` writes each disagreement there as a
 //! vertex spec, `case-N.json`, and each fold as `folded-N.json`).
+//! `fold_detection -- a.json b.json ...` builds the given vertex specs with
+//! `new` instead and checks each blend at the fine sampling.
 use glam::{DVec2, DVec3};
 use setback_blend::vertex::FOLD_SEARCH_FROM;
 use setback_blend::{BlendOptions, FoldSearch, SetbackVertexBlend, VertexConfig, VertexSpec};
@@ -70,11 +72,38 @@ fn regular_by_truth(b: &SetbackVertexBlend) -> bool {
     b.regularity_first_order(64).is_regular() && !folds_along_sides(b)
 }
 
+/// Vertex specs given by name: whether `new` blends each, and whether the
+/// blend is regular at the fine sampling.
+fn check_specs(paths: &[String]) {
+    for path in paths {
+        let text = std::fs::read_to_string(path).expect("a readable spec");
+        let c = VertexSpec::from_json(&text)
+            .and_then(|s| s.to_config())
+            .expect("a valid spec");
+        match SetbackVertexBlend::new(&c) {
+            Ok(b) => {
+                let rings = b.regularity_first_order(64);
+                let sides = folds_along_sides(&b);
+                let verdict = match (rings.is_regular(), sides) {
+                    (true, false) => "regular".to_string(),
+                    _ => format!("FOLDED (64 rings: {rings:?}; along the sides: {sides})"),
+                };
+                println!(
+                    "{path}: blended ({:?} face sides, {:?} spring tangents), {verdict} at the fine sampling",
+                    b.face_rule, b.spring_reach
+                );
+            }
+            Err(e) => println!("{path}: refused: {e}"),
+        }
+    }
+}
+
 fn main() {
-    let cases: usize = std::env::args()
-        .nth(1)
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(100);
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if args.iter().any(|a| a.ends_with(".json")) {
+        return check_specs(&args);
+    }
+    let cases: usize = args.first().and_then(|s| s.parse().ok()).unwrap_or(100);
     let mut rng = Lcg(env("SEED", 11.0) as u64);
     let (nmax, fmax) = (env("NMAX", 24.0), env("FMAX", 2.0));
     let (mut built, mut folded, mut rings_missed, mut check_missed, mut false_alarms) =

@@ -5,7 +5,8 @@
 //! and compares (exploration aid).
 //!
 //! `cargo run --release -p setback-blend --example fold_probe -- case37.json ...`
-//! (`RINGS=24` for a finer look than the check's 8 rings).
+//! (`RINGS=24` for a finer look than the check's 8 rings; `NEW=1` shows
+//! the same for the blend `new` returns).
 use glam::DVec3;
 use setback_blend::{BlendOptions, SetbackVertexBlend, VertexSpec};
 
@@ -31,6 +32,10 @@ fn main() {
         match built {
             Err(e) => println!("  new ({took:.2?}): {e}"),
             Ok(b) => {
+                if std::env::var("NEW").is_ok() {
+                    println!("  new's blend:");
+                    worst_pairs(&b, rings);
+                }
                 let (before, after) = (fixed.report(32, 16), b.report(32, 16));
                 let eased = b.effective_mu != fixed.effective_mu;
                 println!(

@@ -46,4 +46,4 @@ pub use fold_search::FoldSearch;
 pub use plan::{FacePart, Side, SidePlan};
 pub use report::{BlendReport, Neighbour, Regularity, SeamReport};
 pub use spec::{SpecError, VertexSpec};
-pub use vertex::{BlendError, BlendOptions, FaceSideRule, Rule, SetbackVertexBlend};
+pub use vertex::{BlendError, BlendOptions, FaceSideRule, Rule, SetbackVertexBlend, SpringReach};

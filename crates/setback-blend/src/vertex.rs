@@ -71,6 +71,28 @@ pub enum FaceSideRule {
     TowardCentre,
 }
 
+/// How far the end tangents of a convex face's spring curve reach when the
+/// face's two setbacks differ (beyond the paper; see
+/// `reach_spring_tangents`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SpringReach {
+    /// Each tangent point goes [`SPRING_REACH`] of its own corner's way to
+    /// the contact-line crossing.
+    OwnWay,
+    /// Both tangent points end level, as far from the crossing as the
+    /// nearer corner's does under [`SpringReach::OwnWay`]: the farther
+    /// corner's tangent is longer. Used only when every patch with
+    /// [`SpringReach::OwnWay`] is refused: in a narrow face (11 degrees)
+    /// with setbacks 17% apart, the spring curve from the nearer corner
+    /// turns back within the face's width and runs down to the farther
+    /// one, and along the turn the patch is folded over at its side (an
+    /// 8-edge convex apex, whatever the tangent lengths of the edges).
+    /// Level, the curve turns while crossing the face, and the patch
+    /// is regular. Tried first, it refused an 18-edge star apex that
+    /// blends otherwise, hence the order.
+    Level,
+}
+
 /// Choices of the construction beyond the vertex configuration.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct BlendOptions {
@@ -208,6 +230,8 @@ pub struct SetbackVertexBlend {
     pub effective_mu: Vec<f64>,
     /// Where the face sides' inner points were put.
     pub face_rule: FaceSideRule,
+    /// How far the spring curves' end tangents reach.
+    pub spring_reach: SpringReach,
     /// Which rule set each control point (rank order).
     pub rules: Vec<Rule>,
     /// Largest disagreement where a second rule touched a point already set
@@ -252,6 +276,7 @@ impl SetbackVertexBlend {
                 plan.clone(),
                 &shrink,
                 FaceSideRule::Centroid,
+                SpringReach::OwnWay,
             )?;
             let leaving: Vec<usize> = (0..me)
                 .filter(|&k| config.faces[k].sides == FaceSides::Auto && !two[k])
@@ -261,41 +286,47 @@ impl SetbackVertexBlend {
                 if options.check_regularity {
                     if let Err(refusal) = blend.check_regular(&FoldSearch::default()) {
                         // Only a refused patch is changed: a regular one
-                        // keeps the fixed rules' points bit for bit. First
-                        // the tangent easing for unequal setbacks, then
-                        // the face sides toward the centre, with the full,
-                        // the eased and every edge's eased tangents; a
-                        // patch already built is not built again. (Moving
+                        // keeps the fixed rules' points bit for bit. Then
+                        // [`FALLBACKS`] in order; a patch already built is
+                        // not built again. (Moving
                         // the free control points until the samples pass,
                         // sessions 3 to 6, rescued none of 85 refusals in
                         // the test suite once its results were checked
                         // between samples.)
-                        let eased_by = |every_edge: bool| -> Vec<f64> {
-                            easing_factors(config, plan.len(), every_edge)
+                        let staggered = blend
+                            .rules
+                            .iter()
+                            .any(|r| matches!(r, Rule::SpringTangent(_)));
+                        let mut built = vec![shrink.clone()];
+                        let mut tried = vec![(0, FaceSideRule::Centroid, SpringReach::OwnWay)];
+                        for shape in FALLBACKS {
+                            let factors: Vec<f64> = shape
+                                .tangents
+                                .factors(config, plan.len())
                                 .iter()
                                 .zip(&shrink)
                                 .map(|(e, f)| e * f)
-                                .collect()
-                        };
-                        let (eased, lifted) = (eased_by(false), eased_by(true));
-                        let mut built = vec![(&shrink, FaceSideRule::Centroid)];
-                        for (factors, rule) in [
-                            (&eased, FaceSideRule::Centroid),
-                            (&shrink, FaceSideRule::TowardCentre),
-                            (&eased, FaceSideRule::TowardCentre),
-                            (&lifted, FaceSideRule::TowardCentre),
-                        ] {
-                            if built.contains(&(factors, rule)) {
+                                .collect();
+                            let n = built.iter().position(|f| *f == factors).unwrap_or_else(|| {
+                                built.push(factors);
+                                built.len() - 1
+                            });
+                            // Level spring tangents change nothing where no
+                            // face's setbacks differ.
+                            if tried.contains(&(n, shape.face_rule, shape.spring))
+                                || (shape.spring == SpringReach::Level && !staggered)
+                            {
                                 continue;
                             }
-                            built.push((factors, rule));
+                            tried.push((n, shape.face_rule, shape.spring));
                             let retry = build(
                                 config,
                                 &edge_frames,
                                 &face_frames,
                                 plan.clone(),
-                                factors,
-                                rule,
+                                &built[n],
+                                shape.face_rule,
+                                shape.spring,
                             )?;
                             let inside = (0..me).all(|k| retry.spring_curve_inside(k));
                             if inside && retry.check_regular(&FALLBACK_SEARCH).is_ok() {
@@ -324,6 +355,7 @@ impl SetbackVertexBlend {
             plan,
             &shrink,
             FaceSideRule::Centroid,
+            SpringReach::OwnWay,
         )?;
         let face = (0..me)
             .find(|&k| !blend.spring_curve_inside(k))
@@ -487,32 +519,109 @@ fn setback_spread(config: &VertexConfig, k: usize) -> f64 {
     x.max(y) / x.min(y) - 1.0
 }
 
-/// Per-edge factors on mu that ease an m-sided patch's tangent scale to
-/// `tangent_scale(m)^(1 - tangent_easing(spread))`, the spread the larger
-/// of the edge's with either neighbour: 1 where the setbacks agree or the
-/// tangents are not scaled. With `every_edge`, every edge is eased fully
-/// (`tangent_scale(m)^0.6`), the last fallback: an 18-edge star apex with
-/// one edge standing out folded in a boundary layer along that edge's
-/// side with every other patch (`|J|` 3637 at the side, 52 at
-/// `rho = 0.8`).
-fn easing_factors(config: &VertexConfig, m: usize, every_edge: bool) -> Vec<f64> {
-    let me = config.edges.len();
-    let scale = if config.scale_mu {
-        tangent_scale(m)
-    } else {
-        1.0
-    };
-    (0..me)
-        .map(|k| {
-            let spread = if every_edge {
-                f64::INFINITY
-            } else {
-                setback_spread(config, (k + me - 1) % me).max(setback_spread(config, k))
-            };
-            scale.powf(-tangent_easing(spread))
-        })
-        .collect()
+/// How long the edge sides' cross-boundary tangents are, against the
+/// fixed rules' `tangent_scale(m)` (a factor on each edge's mu).
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Tangents {
+    /// The full scale.
+    Full,
+    /// Eased where neighbouring setbacks differ: `tangent_scale(m)^(1 -
+    /// tangent_easing(spread))`, the spread the larger of the edge's with
+    /// either neighbour.
+    EasedAtUnequal,
+    /// Every edge eased by the same amount: `tangent_scale(m)^(1 - easing)`.
+    EveryEdge(f64),
 }
+
+impl Tangents {
+    /// The per-edge factors on mu (1 where the tangents are not scaled).
+    fn factors(self, config: &VertexConfig, m: usize) -> Vec<f64> {
+        let me = config.edges.len();
+        let scale = if config.scale_mu {
+            tangent_scale(m)
+        } else {
+            1.0
+        };
+        (0..me)
+            .map(|k| {
+                let easing = match self {
+                    Tangents::Full => 0.0,
+                    Tangents::EasedAtUnequal => tangent_easing(
+                        setback_spread(config, (k + me - 1) % me).max(setback_spread(config, k)),
+                    ),
+                    Tangents::EveryEdge(easing) => easing,
+                };
+                scale.powf(-easing)
+            })
+            .collect()
+    }
+}
+
+/// One way to build the patch: a fallback's choices.
+#[derive(Clone, Copy, Debug)]
+struct Shape {
+    tangents: Tangents,
+    face_rule: FaceSideRule,
+    spring: SpringReach,
+}
+
+/// What is tried, in order, when the fixed rules' patch (full tangents,
+/// [`FaceSideRule::Centroid`], [`SpringReach::OwnWay`]) is refused; the
+/// first regular patch is taken, so a patch an earlier entry blends is
+/// never changed by a later one.
+///
+/// - Every edge eased by 0.4 with the face sides toward the centre: an
+///   18-edge star apex with one edge standing out folded in a boundary
+///   layer along that edge's side with every patch before it (`|J|` 3637
+///   at the side, 52 at `rho = 0.8`).
+/// - Level spring tangents (session 9): an 8-edge convex apex (see
+///   [`SpringReach::Level`]). Of 20 fold refusals in random apexes with
+///   setbacks up to 30% apart and more jitter (`JITTER=0.9 SPREAD=0.3
+///   DUMP=dir cargo run --release -p setback-blend --example random_sweep
+///   300`) it blends none, nor does it with the other face rule or tangents.
+/// - Every edge eased by 0.3, then 0.35, toward the centre (session 9):
+///   of those 20, 9 blend at 0.3 and 2 more at 0.35 (easings 0.15, 0.2,
+///   0.25 and 0.5 blend none of the rest); the narrow-faced 24-edge apex
+///   of `SPREAD=0.2 ... random_sweep 400` blends at 0.3 (at 0.2 it folds in
+///   4 columns, at 0.4 in 470). Too short, the tangents leave the spring
+///   curves hooked; too long, the C1 rule's extrapolation folds the patch.
+const FALLBACKS: [Shape; 7] = [
+    Shape {
+        tangents: Tangents::EasedAtUnequal,
+        face_rule: FaceSideRule::Centroid,
+        spring: SpringReach::OwnWay,
+    },
+    Shape {
+        tangents: Tangents::Full,
+        face_rule: FaceSideRule::TowardCentre,
+        spring: SpringReach::OwnWay,
+    },
+    Shape {
+        tangents: Tangents::EasedAtUnequal,
+        face_rule: FaceSideRule::TowardCentre,
+        spring: SpringReach::OwnWay,
+    },
+    Shape {
+        tangents: Tangents::EveryEdge(0.4),
+        face_rule: FaceSideRule::TowardCentre,
+        spring: SpringReach::OwnWay,
+    },
+    Shape {
+        tangents: Tangents::Full,
+        face_rule: FaceSideRule::Centroid,
+        spring: SpringReach::Level,
+    },
+    Shape {
+        tangents: Tangents::EveryEdge(0.3),
+        face_rule: FaceSideRule::TowardCentre,
+        spring: SpringReach::OwnWay,
+    },
+    Shape {
+        tangents: Tangents::EveryEdge(0.35),
+        face_rule: FaceSideRule::TowardCentre,
+        spring: SpringReach::OwnWay,
+    },
+];
 
 /// The scale for the cross-boundary tangent on an m-sided domain:
 /// height of the C1 triangle over the apothem, `tan(pi/m) tan(2 pi/m)`.
@@ -554,6 +663,7 @@ fn build(
     plan: SidePlan,
     shrink: &[f64],
     face_rule: FaceSideRule,
+    spring: SpringReach,
 ) -> Result<SetbackVertexBlend, BlendError> {
     let m = plan.len();
     let me = config.edges.len();
@@ -671,7 +781,7 @@ fn build(
             let stagger = ((da - db).abs() / da.min(db) / FULL_STAGGER).min(1.0);
             if sound(face) && sound(next) && stagger > 0.0 {
                 let along = [edge_frames[face].t, edge_frames[next].t];
-                reach_spring_tangents(&mut b, &set, &face_frames[face], along, stagger, s);
+                reach_spring_tangents(&mut b, &set, &face_frames[face], along, stagger, spring, s);
             }
         }
     }
@@ -774,6 +884,7 @@ fn build(
         edge_blends,
         effective_mu,
         face_rule,
+        spring_reach: spring,
         rules,
         shared_mismatch: b.mismatch,
     })
@@ -820,6 +931,7 @@ fn reach_spring_tangents(
     face: &FaceFrame,
     along: [DVec3; 2],
     stagger: f64,
+    spring: SpringReach,
     s: usize,
 ) {
     let Some(crossing) = face.crossing else {
@@ -844,14 +956,21 @@ fn reach_spring_tangents(
             rank(&[(s, 1), (s + 1, 1), (s + 2, 1)]),
         ),
     ];
-    for (t, corner, tangent, twist) in ends {
+    // Each corner's way to the crossing, along its edge (negative along t:
+    // the crossing is nearer the vertex).
+    let ways =
+        ends.map(|(t, corner, _, _)| (crossing - affine(b.get(rank(&[(corner, 3)]))).0).dot(t));
+    let nearer = ways[0].abs().min(ways[1].abs());
+    for ((t, corner, tangent, twist), way) in ends.into_iter().zip(ways) {
         let c = affine(b.get(rank(&[(corner, 3)]))).0;
         let (p, w) = affine(b.get(tangent));
         let now = (p - c).dot(t);
-        let full = (crossing - c).dot(t) * SPRING_REACH;
+        let full = match spring {
+            SpringReach::OwnWay => way * SPRING_REACH,
+            // Left as far from the crossing as the nearer corner's point.
+            SpringReach::Level => way - way.signum() * (1.0 - SPRING_REACH) * nearer,
+        };
         let reach = now + (full - now) * stagger;
-        // Both measured along the edge, away from the corner towards the
-        // crossing (negative along t: the crossing is nearer the vertex).
         if reach.abs() > now.abs() && reach * now >= 0.0 {
             // Exactly along the edge, whatever the rounding of the crossing.
             let shift = t * (reach - now);

@@ -6,8 +6,8 @@
 //! gaps are within 1e-12 of the vertex's size, its normals agree, and it is
 //! regular over the whole domain (at the report's 12 rings, at 24, and by a
 //! fold search finer than the construction's own). Every vertex must be
-//! blended, up to 24 edges (until session 8 only up to 16; known
-//! exceptions are the ignored tests below).
+//! blended, up to 24 edges (until session 8 only up to 16); since
+//! session 9 no known vertex of these families is refused.
 //! More: `PROPTEST_CASES=300 cargo test --release -p setback-blend --test
 //! random_vertices`; other seeds with `PROPTEST_RNG_SEED=N`.
 
@@ -18,7 +18,8 @@ use glam::{DVec2, DVec3};
 use proptest::prelude::*;
 use setback_blend::catalog::concave_corner;
 use setback_blend::{
-    BlendError, BlendOptions, FaceSideRule, FoldSearch, SetbackVertexBlend, VertexConfig,
+    BlendError, BlendOptions, FaceSideRule, FoldSearch, SetbackVertexBlend, SpringReach,
+    VertexConfig,
 };
 
 /// Per-edge radii, then per-edge setbacks: `factor` times the largest of
@@ -327,12 +328,12 @@ fn convex_apex_with_unequal_radii_blends_toward_centre() {
 /// Found with `PROPTEST_RNG_SEED=1 PROPTEST_CASES=300` (convex apexes,
 /// shrunk): an 8-edge convex apex with setbacks 1.2 times the least and
 /// radii 0.3 and 0.9 side by side, whose fixed-rule patch folds along the
-/// boundary (14 flips) and which no fallback rescues. Must blend; a known
-/// failure of issue 3, as are an 8-edge mixed apex of the same seed and a
-/// 9-edge one of seed 3. `cargo test --release -p setback-blend --test
-/// random_vertices -- --ignored`.
+/// side of face 2 (11 degrees wide, setbacks 17% apart): the spring curve
+/// from the nearer corner turns back within the face's width, and along
+/// the turn the patch is folded over at its side, whatever the tangent
+/// lengths of the edges (14 flips with every fallback of session 8). With
+/// the spring tangents ending level (`SpringReach::Level`) it blends.
 #[test]
-#[ignore = "known: refused as a fold (issue 3)"]
 fn eight_edge_convex_apex_with_tight_setbacks_blends() {
     let mut jitter = [0.0; 24];
     jitter[1..4].copy_from_slice(&[-0.7495648128358352, 0.6333389657121758, -0.6449765879837678]);
@@ -345,18 +346,22 @@ fn eight_edge_convex_apex_with_tight_setbacks_blends() {
         0.2,
     )
     .expect("feasible setbacks");
+    let b = SetbackVertexBlend::new(&c).unwrap();
+    assert_eq!(b.spring_reach, SpringReach::Level);
     check(&c).unwrap();
 }
 
 /// From `SPREAD=0.2 random_sweep 400` (case 51): a 24-edge star apex with
 /// faces as narrow as 5.5 degrees, so setbacks 55 to 222 times the radii
-/// (neighbours up to 15% apart). Every fallback folds; a known failure of
-/// issue 3 (the property tests at 150 cases, the default seed and
-/// `PROPTEST_RNG_SEED=2` and `3`, refuse none since session 8).
+/// (neighbours up to 15% apart). Every patch of session 8 folded; with
+/// every edge's tangent eased by 0.3 and the face sides toward the centre
+/// it blends (eased by 0.2 it folds in 4 columns, by 0.4 in 470).
 #[test]
-#[ignore = "known: refused as a fold (issue 3)"]
 fn narrow_faced_24_edge_apex_blends() {
-    check(&corpus_vertex("narrow-faces-24-edges.json")).unwrap();
+    let c = corpus_vertex("narrow-faces-24-edges.json");
+    let b = SetbackVertexBlend::new(&c).unwrap();
+    assert_eq!(b.face_rule, FaceSideRule::TowardCentre);
+    check(&c).unwrap();
 }
 
 /// Found with the default seed (mixed apexes, shrunk) once the property
@@ -367,7 +372,7 @@ fn narrow_faced_24_edge_apex_blends() {
 /// side, near its end (t 0.70 to 0.88), where `|J|` climbs from 52 at
 /// `rho = 0.8` to 3637 at the side: a boundary layer at an edge side.
 /// With every edge's tangent eased and the face sides toward the centre,
-/// the last fallback, it blended. Since folds are columns turned over and
+/// the fourth fallback, it blended. Since folds are columns turned over and
 /// back (session 8) the eased patch toward the centre blends it first:
 /// its flags were samples turned past 90 degrees that do not come back.
 #[test]
