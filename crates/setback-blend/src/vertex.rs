@@ -76,13 +76,13 @@ pub enum FaceSideRule {
 /// `reach_spring_tangents`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SpringReach {
-    /// Each tangent point goes [`SPRING_REACH`] of its own corner's way to
-    /// the contact-line crossing.
+    /// Each tangent point goes 0.4 of its own corner's way to the
+    /// contact-line crossing (the fixed rule).
     OwnWay,
     /// Both tangent points end level, as far from the crossing as the
     /// nearer corner's does under [`SpringReach::OwnWay`]: the farther
-    /// corner's tangent is longer. Used only when every patch with
-    /// [`SpringReach::OwnWay`] is refused: in a narrow face (11 degrees)
+    /// corner's tangent is longer. A fallback, tried after the fixed
+    /// rules' patch and the first four others are refused: in a narrow face (11 degrees)
     /// with setbacks 17% apart, the spring curve from the nearer corner
     /// turns back within the face's width and runs down to the farther
     /// one, and along the turn the patch is folded over at its side (an
@@ -287,12 +287,11 @@ impl SetbackVertexBlend {
                     if let Err(refusal) = blend.check_regular(&FoldSearch::default()) {
                         // Only a refused patch is changed: a regular one
                         // keeps the fixed rules' points bit for bit. Then
-                        // [`FALLBACKS`] in order; a patch already built is
-                        // not built again. (Moving
-                        // the free control points until the samples pass,
-                        // sessions 3 to 6, rescued none of 85 refusals in
-                        // the test suite once its results were checked
-                        // between samples.)
+                        // `FALLBACKS` in order; a patch already built is
+                        // not built again. (Moving the free control points
+                        // until the samples pass, sessions 3 to 6, rescued
+                        // none of 85 refusals in the test suite once its
+                        // results were checked between samples.)
                         let staggered = blend
                             .rules
                             .iter()
@@ -485,11 +484,14 @@ impl SetbackVertexBlend {
 /// on regular pyramid apexes with one edge's setback changed, by bisection
 /// (`cargo run --release -p setback-blend --example stagger`, with every
 /// fallback): a shorter edge between two longer ones is the hard case,
-/// 24% at 6 edges, 22% at 8, 23% at 12, 19% at 24 (a longer one may
-/// exceed its neighbours by 200% up to 6 edges, 115% at 8, 95% at 12, 84%
-/// at 24). Success is not monotonic in the setback: at 16 edges one edge
-/// at half its neighbours' setback blends (`setback-solid`'s
-/// `unequal_setbacks` test), beyond the bisection's 20%.
+/// 24% at 6 edges, 22% at 8, 23% at 12, 19% at 24 in sessions 7 and 8;
+/// since session 9's fallbacks 29% at 6, 28% at 8, 26% at 12, 24.5% at 24
+/// (a longer one may exceed its neighbours by 200% up to 8 edges, 119% at
+/// 12, 84% at 24). Random apexes are harder: with every fallback, 24-edge
+/// ones with neighbours 22.6% apart fold, hence the guide stays below.
+/// Success is not monotonic in the setback: at 16 edges one edge at half
+/// its neighbours' setback blends (`setback-solid`'s `unequal_setbacks`
+/// test), beyond the bisection's 20%.
 pub fn setback_spread_limit(edges: usize) -> f64 {
     0.19 + 4.0 / (edges * edges) as f64
 }
@@ -570,22 +572,28 @@ struct Shape {
 /// first regular patch is taken, so a patch an earlier entry blends is
 /// never changed by a later one.
 ///
-/// - Every edge eased by 0.4 with the face sides toward the centre: an
-///   18-edge star apex with one edge standing out folded in a boundary
-///   layer along that edge's side with every patch before it (`|J|` 3637
-///   at the side, 52 at `rho = 0.8`).
+/// - Every edge eased by 0.4 with the face sides toward the centre
+///   (session 7): an 18-edge star apex with one edge standing out folded in
+///   a boundary layer along that edge's side with every patch before it
+///   (`|J|` 3637 at the side, 52 at `rho = 0.8`); since folds are columns
+///   turned over and back (session 8) it blends earlier, toward the centre
+///   with the eased tangents.
 /// - Level spring tangents (session 9): an 8-edge convex apex (see
 ///   [`SpringReach::Level`]). Of 20 fold refusals in random apexes with
 ///   setbacks up to 30% apart and more jitter (`JITTER=0.9 SPREAD=0.3
 ///   DUMP=dir cargo run --release -p setback-blend --example random_sweep
 ///   300`) it blends none, nor does it with the other face rule or tangents.
 /// - Every edge eased by 0.3, then 0.35, toward the centre (session 9):
-///   of those 20, 9 blend at 0.3 and 2 more at 0.35 (easings 0.15, 0.2,
+///   of those 20, 8 blend at 0.3 and 2 more at 0.35 (easings 0.15, 0.2,
 ///   0.25 and 0.5 blend none of the rest); the narrow-faced 24-edge apex
 ///   of `SPREAD=0.2 ... random_sweep 400` blends at 0.3 (at 0.2 it folds in
 ///   4 columns, at 0.4 in 470). Too short, the tangents leave the spring
 ///   curves hooked; too long, the C1 rule's extrapolation folds the patch.
-const FALLBACKS: [Shape; 7] = [
+/// - Every edge eased by 0.1 toward the centre (session 9): a 22-edge star
+///   apex with two edges standing out, from the property tests
+///   (`PROPTEST_RNG_SEED=1`), folds with every entry before it and blends
+///   eased by 0.05 to 0.15.
+const FALLBACKS: [Shape; 8] = [
     Shape {
         tangents: Tangents::EasedAtUnequal,
         face_rule: FaceSideRule::Centroid,
@@ -618,6 +626,11 @@ const FALLBACKS: [Shape; 7] = [
     },
     Shape {
         tangents: Tangents::EveryEdge(0.35),
+        face_rule: FaceSideRule::TowardCentre,
+        spring: SpringReach::OwnWay,
+    },
+    Shape {
+        tangents: Tangents::EveryEdge(0.1),
         face_rule: FaceSideRule::TowardCentre,
         spring: SpringReach::OwnWay,
     },

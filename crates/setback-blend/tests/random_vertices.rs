@@ -461,3 +461,33 @@ fn folds_hugging_a_side_are_refused() {
         }
     }
 }
+
+/// Found with `PROPTEST_RNG_SEED=1 PROPTEST_CASES=300` (mixed apexes,
+/// shrunk; session 9): a 22-edge star apex with two edges standing out
+/// (6 and 11), radii 0.3 and 1.27, whose fixed-rule patch turns sharply
+/// in a boundary layer along edge 6's side (`|J|` 135 times its median
+/// there) and which every fallback of session 9's first seven folds (1 to
+/// 1256 flips). With every edge's tangent eased by only 0.1 (0.05 and 0.15
+/// blend too; 0.2 to 0.4 fold) and the face sides toward the centre it
+/// blends.
+#[test]
+fn twenty_two_edge_star_apex_with_two_ridges_blends() {
+    let mut jitter = [0.0; 24];
+    jitter[6] = 0.3190571415815118;
+    jitter[7] = -0.9930876726375525;
+    let mut star = [0.4; 24];
+    star[6] = 1.3332841847108987;
+    star[11] = 1.4047774968462823;
+    let c = finish(
+        apex(22, &jitter, &star, 1.175807784072777),
+        &[0.3, 0.3, 1.26760291298184],
+        1.476841741922834,
+        &[1.161375443990475, 1.182012989569797, 1.0],
+        &[1.661109263749564],
+        0.44011656924964015,
+    )
+    .expect("feasible setbacks");
+    let b = SetbackVertexBlend::new(&c).unwrap();
+    assert_eq!(b.face_rule, FaceSideRule::TowardCentre);
+    check(&c).unwrap();
+}
