@@ -82,13 +82,13 @@ pub enum SpringReach {
     /// Both tangent points end level, as far from the crossing as the
     /// nearer corner's does under [`SpringReach::OwnWay`]: the farther
     /// corner's tangent is longer. A fallback, tried after the fixed
-    /// rules' patch and the first four others are refused: in a narrow face (11 degrees)
-    /// with setbacks 17% apart, the spring curve from the nearer corner
-    /// turns back within the face's width and runs down to the farther
-    /// one, and along the turn the patch is folded over at its side (an
-    /// 8-edge convex apex, whatever the tangent lengths of the edges).
-    /// Level, the curve turns while crossing the face, and the patch
-    /// is regular. Tried first, it refused an 18-edge star apex that
+    /// rules' patch and the first four others are refused: in a narrow
+    /// face (11 degrees) with setbacks 17% apart, the spring curve from the
+    /// nearer corner turns back within the face's width and runs down to
+    /// the farther one, and along the turn the patch is folded over at its
+    /// side (an 8-edge convex apex, whatever the tangent lengths of the
+    /// edges). Level, the curve turns while crossing the face, and the
+    /// patch is regular. Tried first, it refused an 18-edge star apex that
     /// blends otherwise, hence the order.
     Level,
 }
@@ -296,8 +296,8 @@ impl SetbackVertexBlend {
                             .rules
                             .iter()
                             .any(|r| matches!(r, Rule::SpringTangent(_)));
-                        let mut built = vec![shrink.clone()];
-                        let mut tried = vec![(0, FaceSideRule::Centroid, SpringReach::OwnWay)];
+                        let mut tried =
+                            vec![(shrink.clone(), FaceSideRule::Centroid, SpringReach::OwnWay)];
                         for shape in FALLBACKS {
                             let factors: Vec<f64> = shape
                                 .tangents
@@ -306,27 +306,24 @@ impl SetbackVertexBlend {
                                 .zip(&shrink)
                                 .map(|(e, f)| e * f)
                                 .collect();
-                            let n = built.iter().position(|f| *f == factors).unwrap_or_else(|| {
-                                built.push(factors);
-                                built.len() - 1
-                            });
+                            let key = (factors, shape.face_rule, shape.spring);
                             // Level spring tangents change nothing where no
                             // face's setbacks differ.
-                            if tried.contains(&(n, shape.face_rule, shape.spring))
+                            if tried.contains(&key)
                                 || (shape.spring == SpringReach::Level && !staggered)
                             {
                                 continue;
                             }
-                            tried.push((n, shape.face_rule, shape.spring));
                             let retry = build(
                                 config,
                                 &edge_frames,
                                 &face_frames,
                                 plan.clone(),
-                                &built[n],
+                                &key.0,
                                 shape.face_rule,
                                 shape.spring,
                             )?;
+                            tried.push(key);
                             let inside = (0..me).all(|k| retry.spring_curve_inside(k));
                             if inside && retry.check_regular(&FALLBACK_SEARCH).is_ok() {
                                 return Ok(retry);
@@ -971,11 +968,10 @@ fn reach_spring_tangents(
     ];
     // Each corner's way to the crossing, along its edge (negative along t:
     // the crossing is nearer the vertex).
-    let ways =
-        ends.map(|(t, corner, _, _)| (crossing - affine(b.get(rank(&[(corner, 3)]))).0).dot(t));
+    let corners = ends.map(|(_, corner, _, _)| affine(b.get(rank(&[(corner, 3)]))).0);
+    let ways = [0, 1].map(|e| (crossing - corners[e]).dot(ends[e].0));
     let nearer = ways[0].abs().min(ways[1].abs());
-    for ((t, corner, tangent, twist), way) in ends.into_iter().zip(ways) {
-        let c = affine(b.get(rank(&[(corner, 3)]))).0;
+    for (((t, _, tangent, twist), c), way) in ends.into_iter().zip(corners).zip(ways) {
         let (p, w) = affine(b.get(tangent));
         let now = (p - c).dot(t);
         let full = match spring {

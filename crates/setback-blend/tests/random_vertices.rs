@@ -85,30 +85,35 @@ fn corpus_vertex(name: &str) -> VertexConfig {
         .unwrap()
 }
 
+/// Builds `c` and checks the blend ([`check_blend`]); a refusal fails.
 fn check(c: &VertexConfig) -> Result<(), TestCaseError> {
     match SetbackVertexBlend::new(c) {
-        Ok(b) => {
-            // Finer than the construction's own check, so that this can fail.
-            let fine = b.regularity_confirmed(&b.regularity_first_order(24), &FINER);
-            prop_assert!(
-                fine.is_regular(),
-                "at 24 rings and the finer search: {fine:?}; face sides {:?}",
-                b.face_rule
-            );
-            let r = b.report(32, 12);
-            let size = c.size();
-            prop_assert!(r.max_angle() <= 1e-10, "angle {:e}", r.max_angle());
-            prop_assert!(r.max_gap() <= 1e-12 * size, "gap {:e}", r.max_gap());
-            prop_assert!(r.consistent(), "normals disagree along a seam");
-            prop_assert!(r.regularity.is_regular(), "{:?}", r.regularity);
-            prop_assert!(r.circle_error <= 1e-12);
-            Ok(())
-        }
+        Ok(b) => check_blend(c, &b),
         Err(e) => Err(TestCaseError::fail(format!(
             "refused {} edges: {e}",
             c.edges.len()
         ))),
     }
+}
+
+/// The claims for a blend of `c`: regular under a search finer than the
+/// construction's own, G1 and closed along every seam, exact edge blends.
+fn check_blend(c: &VertexConfig, b: &SetbackVertexBlend) -> Result<(), TestCaseError> {
+    // Finer than the construction's own check, so that this can fail.
+    let fine = b.regularity_confirmed(&b.regularity_first_order(24), &FINER);
+    prop_assert!(
+        fine.is_regular(),
+        "at 24 rings and the finer search: {fine:?}; face sides {:?}",
+        b.face_rule
+    );
+    let r = b.report(32, 12);
+    let size = c.size();
+    prop_assert!(r.max_angle() <= 1e-10, "angle {:e}", r.max_angle());
+    prop_assert!(r.max_gap() <= 1e-12 * size, "gap {:e}", r.max_gap());
+    prop_assert!(r.consistent(), "normals disagree along a seam");
+    prop_assert!(r.regularity.is_regular(), "{:?}", r.regularity);
+    prop_assert!(r.circle_error <= 1e-12);
+    Ok(())
 }
 
 proptest! {
@@ -238,7 +243,7 @@ fn folded_mixed_apex_blends_toward_centre() {
     let b = SetbackVertexBlend::new(&c).unwrap();
     assert_eq!(b.face_rule, FaceSideRule::TowardCentre);
     assert!(b.regularity_first_order(64).is_regular());
-    check(&c).unwrap();
+    check_blend(&c, &b).unwrap();
 }
 
 /// Found with `PROPTEST_RNG_SEED=11` (mixed apexes, shrunk): a 17-edge
@@ -322,7 +327,7 @@ fn convex_apex_with_unequal_radii_blends_toward_centre() {
     assert!(fixed.report(32, 12).regularity.flips > 0);
     let b = SetbackVertexBlend::new(&c).unwrap();
     assert_eq!(b.face_rule, FaceSideRule::TowardCentre);
-    check(&c).unwrap();
+    check_blend(&c, &b).unwrap();
 }
 
 /// Found with `PROPTEST_RNG_SEED=1 PROPTEST_CASES=300` (convex apexes,
@@ -348,7 +353,7 @@ fn eight_edge_convex_apex_with_tight_setbacks_blends() {
     .expect("feasible setbacks");
     let b = SetbackVertexBlend::new(&c).unwrap();
     assert_eq!(b.spring_reach, SpringReach::Level);
-    check(&c).unwrap();
+    check_blend(&c, &b).unwrap();
 }
 
 /// From `SPREAD=0.2 random_sweep 400` (case 51): a 24-edge star apex with
@@ -361,7 +366,7 @@ fn narrow_faced_24_edge_apex_blends() {
     let c = corpus_vertex("narrow-faces-24-edges.json");
     let b = SetbackVertexBlend::new(&c).unwrap();
     assert_eq!(b.face_rule, FaceSideRule::TowardCentre);
-    check(&c).unwrap();
+    check_blend(&c, &b).unwrap();
 }
 
 /// Found with the default seed (mixed apexes, shrunk) once the property
@@ -399,7 +404,7 @@ fn eighteen_edge_star_apex_with_a_ridge_blends() {
     .expect("feasible setbacks");
     let b = SetbackVertexBlend::new(&c).unwrap();
     assert_eq!(b.face_rule, FaceSideRule::TowardCentre);
-    check(&c).unwrap();
+    check_blend(&c, &b).unwrap();
 }
 
 /// Folds that hug a side, missed by the fixed rings of the check before
@@ -489,5 +494,5 @@ fn twenty_two_edge_star_apex_with_two_ridges_blends() {
     .expect("feasible setbacks");
     let b = SetbackVertexBlend::new(&c).unwrap();
     assert_eq!(b.face_rule, FaceSideRule::TowardCentre);
-    check(&c).unwrap();
+    check_blend(&c, &b).unwrap();
 }
