@@ -165,6 +165,120 @@ fn inside_triangle(p: DVec2, a: DVec2, b: DVec2, c: DVec2) -> bool {
         && (a - c).perp_dot(p - c) >= 0.0
 }
 
+/// Whether the closed segments `ab` and `cd` share a point (touching and
+/// collinear overlap count), orientation values within `eps` being zero.
+fn segments_meet_oriented(a: DVec2, b: DVec2, c: DVec2, d: DVec2, eps: f64) -> bool {
+    if a.x.max(b.x) < c.x.min(d.x)
+        || c.x.max(d.x) < a.x.min(b.x)
+        || a.y.max(b.y) < c.y.min(d.y)
+        || c.y.max(d.y) < a.y.min(b.y)
+    {
+        return false;
+    }
+    let sign = |x: f64| {
+        if x > eps {
+            1
+        } else if x < -eps {
+            -1
+        } else {
+            0
+        }
+    };
+    let o1 = sign((b - a).perp_dot(c - a));
+    let o2 = sign((b - a).perp_dot(d - a));
+    let o3 = sign((d - c).perp_dot(a - c));
+    let o4 = sign((d - c).perp_dot(b - c));
+    // On the segment pq, given collinear: within its extent.
+    let within = |p: DVec2, q: DVec2, x: DVec2| (x - p).dot(x - q) <= eps;
+    if o1 != o2 && o3 != o4 && o1 * o2 <= 0 && o3 * o4 <= 0 && !(o1 == 0 && o2 == 0) {
+        return true;
+    }
+    (o1 == 0 && within(a, b, c))
+        || (o2 == 0 && within(a, b, d))
+        || (o3 == 0 && within(c, d, a))
+        || (o4 == 0 && within(c, d, b))
+}
+
+/// Checks loops of points in the plane with normal `normal`: the first
+/// counter-clockwise about the normal, the rest clockwise, no two segments
+/// crossing.
+pub(crate) fn check_loops(normal: DVec3, loops: &[Vec<DVec3>]) -> Result<(), (String, DVec3)> {
+    let e1 = normal.any_orthonormal_vector();
+    let e2 = normal.cross(e1);
+    let origin = loops
+        .first()
+        .and_then(|l| l.first())
+        .copied()
+        .unwrap_or(DVec3::ZERO);
+    let to2 = |p: DVec3| DVec2::new((p - origin).dot(e1), (p - origin).dot(e2));
+    let flat: Vec<Vec<DVec2>> = loops
+        .iter()
+        .map(|l| l.iter().map(|&p| to2(p)).collect())
+        .collect();
+    let back = |q: DVec2| origin + e1 * q.x + e2 * q.y;
+    let mut size: f64 = 0.0;
+    for (i, l) in flat.iter().enumerate() {
+        let area: f64 = (0..l.len())
+            .map(|k| l[k].perp_dot(l[(k + 1) % l.len()]))
+            .sum::<f64>()
+            / 2.0;
+        if (i == 0) != (area > 0.0) {
+            return Err(("turns inside out".into(), back(l[0])));
+        }
+        for q in l {
+            size = size.max(q.abs().max_element());
+        }
+    }
+    // Segments as (min x, loop, index), swept in x.
+    struct Seg {
+        a: DVec2,
+        b: DVec2,
+        lp: usize,
+        k: usize,
+    }
+    let mut segs: Vec<Seg> = Vec::new();
+    for (lp, l) in flat.iter().enumerate() {
+        for k in 0..l.len() {
+            segs.push(Seg {
+                a: l[k],
+                b: l[(k + 1) % l.len()],
+                lp,
+                k,
+            });
+        }
+    }
+    segs.sort_by(|s, t| s.a.x.min(s.b.x).total_cmp(&t.a.x.min(t.b.x)));
+    let eps = 1e-12 * size * size;
+    for i in 0..segs.len() {
+        let s = &segs[i];
+        let xmax = s.a.x.max(s.b.x);
+        for t in segs[i + 1..].iter() {
+            if t.a.x.min(t.b.x) > xmax + 1e-12 * size {
+                break;
+            }
+            let consecutive = s.lp == t.lp && {
+                let n = flat[s.lp].len();
+                (s.k + 1) % n == t.k || (t.k + 1) % n == s.k
+            };
+            let hit = if consecutive {
+                // Sharing an end: only a fold back along the same line is wrong.
+                let (p, q, r) = if (s.k + 1) % flat[s.lp].len() == t.k {
+                    (s.a, s.b, t.b)
+                } else {
+                    (t.a, t.b, s.b)
+                };
+                (q - p).perp_dot(r - p).abs() <= eps && (r - q).dot(p - q) > 0.0
+            } else {
+                segments_meet_oriented(s.a, s.b, t.a, t.b, eps)
+            };
+            if hit {
+                return Err(("crosses itself".into(), back(s.a)));
+            }
+        }
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -250,5 +364,103 @@ mod tests {
                     |&[a, b, c]| (rotated[b] - rotated[a]).cross(rotated[c] - rotated[a]).z > 0.0
                 ));
         }
+    }
+
+    fn v2(x: f64, y: f64) -> DVec2 {
+        DVec2::new(x, y)
+    }
+
+    #[test]
+    fn oriented_segment_meetings() {
+        let eps = 1e-12;
+        // Crossing, apart, touching at an end, collinear overlap, collinear apart.
+        assert!(segments_meet_oriented(
+            v2(0., 0.),
+            v2(2., 2.),
+            v2(0., 2.),
+            v2(2., 0.),
+            eps
+        ));
+        assert!(!segments_meet_oriented(
+            v2(0., 0.),
+            v2(1., 0.),
+            v2(0., 1.),
+            v2(1., 1.),
+            eps
+        ));
+        assert!(segments_meet_oriented(
+            v2(0., 0.),
+            v2(1., 0.),
+            v2(1., 0.),
+            v2(1., 1.),
+            eps
+        ));
+        assert!(segments_meet_oriented(
+            v2(0., 0.),
+            v2(2., 0.),
+            v2(1., 0.),
+            v2(3., 0.),
+            eps
+        ));
+        assert!(!segments_meet_oriented(
+            v2(0., 0.),
+            v2(1., 0.),
+            v2(2., 0.),
+            v2(3., 0.),
+            eps
+        ));
+        // A T: one end on the other segment's interior.
+        assert!(segments_meet_oriented(
+            v2(0., 0.),
+            v2(2., 0.),
+            v2(1., 0.),
+            v2(1., 1.),
+            eps
+        ));
+    }
+
+    fn square_loop(c: f64, h: f64, ccw: bool) -> Vec<DVec3> {
+        let mut l = vec![
+            DVec3::new(c - h, c - h, 0.0),
+            DVec3::new(c + h, c - h, 0.0),
+            DVec3::new(c + h, c + h, 0.0),
+            DVec3::new(c - h, c + h, 0.0),
+        ];
+        if !ccw {
+            l.reverse();
+        }
+        l
+    }
+
+    #[test]
+    fn loops_keep_orientation_and_do_not_cross() {
+        // A square with a square hole.
+        let ok = [square_loop(0.0, 2.0, true), square_loop(0.0, 1.0, false)];
+        assert!(check_loops(DVec3::Z, &ok).is_ok());
+        // The hole running the wrong way.
+        let turned = [square_loop(0.0, 2.0, true), square_loop(0.0, 1.0, true)];
+        assert_eq!(
+            check_loops(DVec3::Z, &turned).unwrap_err().0,
+            "turns inside out"
+        );
+        // Seen from below, the outer loop is clockwise.
+        assert!(check_loops(-DVec3::Z, &ok[..1]).is_err());
+        // A hole that sticks out through the outer loop.
+        let crossing = [square_loop(0.0, 2.0, true), square_loop(1.5, 1.0, false)];
+        assert_eq!(
+            check_loops(DVec3::Z, &crossing).unwrap_err().0,
+            "crosses itself"
+        );
+        // A bow tie has zero area: inside out.
+        let bow = vec![DVec3::ZERO, DVec3::new(1., 1., 0.), DVec3::X, DVec3::Y];
+        assert!(check_loops(DVec3::Z, &[bow]).is_err());
+        // A loop folding back along itself.
+        let spike = vec![
+            DVec3::ZERO,
+            DVec3::new(2., 0., 0.),
+            DVec3::new(1., 0., 0.),
+            DVec3::new(1., 1., 0.),
+        ];
+        assert!(check_loops(DVec3::Z, &[spike]).is_err());
     }
 }

@@ -1,0 +1,126 @@
+//! The exact geometry of a rounded solid as a `setback-geometry` document.
+
+use super::{BoundaryPiece, RoundedSolid};
+use setback_blend::exact::{PatchGeometry, PatchRecord};
+use setback_blend::{Continuity, GeometryDocument, SeamEnd, Side};
+use setback_spatch::affine;
+
+impl RoundedSolid {
+    /// The exact geometry as a `setback-geometry` document:
+    ///
+    /// - `v{i}`: the S-patch of vertex `i`;
+    /// - `e{j}a`, `e{j}b`: the two pieces of edge `j`'s blend, at its ends
+    ///   `a` and `b` (`v0` at the setback, `v1` at the middle);
+    /// - `f{k}`: the plane of face `k`, with its trimmed `boundary` (below);
+    ///
+    /// and every seam, all G1: each S-patch side with its edge piece (`v0`,
+    /// reversed) or face plane, each piece's `u0`/`u1` with its two face
+    /// planes, and `e{j}a v1` with `e{j}b v1` (reversed).
+    ///
+    /// A plane's `boundary` is a list of loops (outer first, in the face's
+    /// loop direction, holes clockwise about the normal); each loop is a list
+    /// of pieces, `{"line": [[x,y,z], [x,y,z]]}` (a contact line) or
+    /// `{"patch": "v3", "side": 2, "reversed": true}` (an S-patch side,
+    /// 1-based, walked from `t = 1` to `t = 0`).
+    pub fn to_document(&self) -> GeometryDocument {
+        let mut doc = GeometryDocument::new();
+        let vid = |v: u32| format!("v{v}");
+        let eid = |e: u32, v: u32| {
+            let end = if self.solid.edges()[e as usize].a == v {
+                "a"
+            } else {
+                "b"
+            };
+            format!("e{e}{end}")
+        };
+        let fid = |f: u32| format!("f{f}");
+        for (v, rv) in self.vertices.iter().enumerate() {
+            doc.push_spatch(&vid(v as u32), &rv.blend.patch);
+        }
+        for (e, edge) in self.solid.edges().iter().enumerate() {
+            for v in [edge.a, edge.b] {
+                let piece = self.edge_piece(e as u32, v);
+                doc.push_rect(&eid(e as u32, v), &piece.control.map(|c| c.to_vec()));
+            }
+        }
+        for (f, face) in self.solid.faces().iter().enumerate() {
+            let origin = self.solid.vertices()[face.loops[0][0] as usize];
+            let loops: Vec<serde_json::Value> = self
+                .face_boundary(f as u32)
+                .iter()
+                .map(|lp| {
+                    let items: Vec<serde_json::Value> = lp
+                        .iter()
+                        .flat_map(|p| match p {
+                            BoundaryPiece::Contact { edge, from, to } => {
+                                let a = affine(self.edge_piece(*edge, *from).control[0][0]).0;
+                                let b = affine(self.edge_piece(*edge, *to).control[2][0]).0;
+                                vec![serde_json::json!({ "line": [a.to_array(), b.to_array()] })]
+                            }
+                            BoundaryPiece::Spring { vertex, sides } => sides
+                                .iter()
+                                .map(|s| {
+                                    serde_json::json!({
+                                        "patch": vid(*vertex), "side": s + 1, "reversed": true
+                                    })
+                                })
+                                .collect(),
+                        })
+                        .collect();
+                    serde_json::Value::Array(items)
+                })
+                .collect();
+            doc.patches.push(PatchRecord {
+                id: fid(f as u32),
+                geometry: PatchGeometry::Plane {
+                    origin: origin.to_array(),
+                    normal: face.normal.to_array(),
+                    boundary: Some(serde_json::Value::Array(loops)),
+                },
+            });
+        }
+        for (v, rv) in self.vertices.iter().enumerate() {
+            let v = v as u32;
+            let blend = &rv.blend;
+            for (s, side) in blend.plan.sides.iter().enumerate() {
+                match *side {
+                    Side::Edge(k) => doc.push_seam(
+                        SeamEnd::side(&vid(v), s),
+                        SeamEnd::boundary(&eid(rv.edges[k], v), "v0"),
+                        true,
+                        Continuity::G1,
+                    ),
+                    Side::Face { face, .. } => doc.push_seam(
+                        SeamEnd::side(&vid(v), s),
+                        SeamEnd::plane(&fid(rv.faces[face])),
+                        false,
+                        Continuity::G1,
+                    ),
+                }
+            }
+            let me = rv.edges.len();
+            for (k, &e) in rv.edges.iter().enumerate() {
+                // u = 0 on the face after the edge, u = 1 on the face before.
+                let (after, before) = (rv.faces[k], rv.faces[(k + me - 1) % me]);
+                for (b, f) in [("u0", after), ("u1", before)] {
+                    doc.push_seam(
+                        SeamEnd::boundary(&eid(e, v), b),
+                        SeamEnd::plane(&fid(f)),
+                        false,
+                        Continuity::G1,
+                    );
+                }
+            }
+        }
+        for (e, edge) in self.solid.edges().iter().enumerate() {
+            // At the middle the two pieces run across the edge in opposite directions.
+            doc.push_seam(
+                SeamEnd::boundary(&eid(e as u32, edge.a), "v1"),
+                SeamEnd::boundary(&eid(e as u32, edge.b), "v1"),
+                true,
+                Continuity::G1,
+            );
+        }
+        doc
+    }
+}
