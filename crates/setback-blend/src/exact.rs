@@ -31,6 +31,21 @@ pub struct GeometryDocument {
     pub patches: Vec<PatchRecord>,
     /// Every seam.
     pub seams: Vec<SeamRecord>,
+    /// How the input was made exact, for a rounded solid; optional (older
+    /// documents and single vertices have none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub healing: Option<HealingRecord>,
+}
+
+/// How a solid's input was healed to exact planes before rounding: every
+/// claim of the document is about the healed solid, whose vertices are at
+/// most `max_displacement` from the file's.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct HealingRecord {
+    /// The input tolerance, in model units.
+    pub input_tolerance: f64,
+    /// The largest distance a vertex moved.
+    pub max_displacement: f64,
 }
 
 /// One patch: an id and its geometry.
@@ -180,6 +195,7 @@ impl GeometryDocument {
             version: VERSION,
             patches: Vec::new(),
             seams: Vec::new(),
+            healing: None,
         }
     }
 

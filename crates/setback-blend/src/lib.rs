@@ -39,8 +39,8 @@ pub mod vertex;
 pub use config::{ConfigError, EdgeFrame, EdgeSpec, FaceFrame, FaceSides, FaceSpec, VertexConfig};
 pub use edge::EdgeBlend;
 pub use exact::{
-    Continuity, DocumentError, ExactModel, ExactPatch, GeometryDocument, SeamCheck, SeamEnd,
-    Tolerances,
+    Continuity, DocumentError, ExactModel, ExactPatch, GeometryDocument, HealingRecord, SeamCheck,
+    SeamEnd, Tolerances,
 };
 pub use fold_search::FoldSearch;
 pub use plan::{FacePart, Side, SidePlan};

@@ -230,6 +230,13 @@ pub struct RoundArgs {
     /// Per-edge radii and mu, per-end setbacks (JSON, see below).
     #[arg(long, value_name = "FILE.json")]
     pub params: Option<PathBuf>,
+    /// Input tolerance, a length: points closer than T are the same point and
+    /// corners within T of a plane lie on it; faces are healed to exact
+    /// planes moving no vertex farther [default: from the file: 4 times the
+    /// float32 spacing at the largest coordinate, or the last written digit
+    /// of text files, within 1e-9 to 1e-4 of the model's size].
+    #[arg(long, value_name = "T", value_parser = parse_positive)]
+    pub input_tolerance: Option<f64>,
     /// Chordal tolerance of the mesh, a length [default: 1% of the smallest radius].
     #[arg(long, value_name = "T", value_parser = parse_positive)]
     pub tolerance: Option<f64>,

@@ -4,7 +4,8 @@
 //!
 //! 1. indices in range, at least 3 corners per polygon, finite coordinates,
 //!    a size the arithmetic can take ([`MIN_MODEL_SIZE`], [`MAX_COORDINATE`]);
-//! 2. exactly coincident vertices welded (a warning says how many);
+//! 2. the input tolerance ([`InputTolerance`]) chosen, and vertices that
+//!    are the same point by it welded (a warning says how many);
 //! 3. each polygon: no zero-length edge, no repeated corner, non-zero area,
 //!    planar, outline not self-intersecting;
 //! 4. half-edges: closed (no open edge), manifold (two polygons per edge, one
@@ -12,57 +13,39 @@
 //! 5. each shell encloses volume, positive (negative for a cavity): shells
 //!    that are inside out are flipped, with a warning;
 //! 6. adjacent coplanar polygons merged into faces with holes, and vertices
-//!    where only two faces meet dropped.
+//!    where only two faces meet dropped;
+//! 7. healed to exact planes ([`crate::heal`]): every vertex on the
+//!    least-squares planes of its faces, refused where that moves a vertex
+//!    farther than the tolerance or changes the model.
 //!
 //! Not checked: intersections between different faces (a solid passing
 //! through itself, or two shells overlapping).
 
 use crate::halfedge::HalfEdges;
+use crate::heal::heal;
 use crate::merge::{group_coplanar, merge_faces};
 use crate::polygon::{self, newell, planarity_deviation};
 use crate::shells::{inside_out, Shell};
+use crate::tolerance::InputTolerance;
 use crate::{weld, BoundingBox, PolygonSoup, Solid};
 use glam::DVec3;
 use std::fmt;
 use thiserror::Error;
 
-/// Tolerances for building a solid.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// How a solid is built.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct BuildOptions {
-    /// Distances up to this fraction of the bounding-box diagonal count as
-    /// zero: edge lengths, polygon heights (area / longest edge), distances
-    /// of corners from their polygon's plane, and from a neighbour's plane
-    /// when merging coplanar polygons. Default `1e-9`.
-    pub linear_tolerance: f64,
-    /// Normals of adjacent polygons differing by at most this angle, in
-    /// radians, may merge into one face. Default `1e-6`.
-    pub angular_tolerance: f64,
-}
-
-impl Default for BuildOptions {
-    fn default() -> BuildOptions {
-        BuildOptions {
-            linear_tolerance: 1e-9,
-            angular_tolerance: 1e-6,
-        }
-    }
-}
-
-impl BuildOptions {
-    /// Tolerances for coordinates that went through 32-bit floats (binary
-    /// STL of models not aligned with the axes): `1e-6` of the diagonal and
-    /// `1e-5` radians.
-    pub fn single_precision() -> BuildOptions {
-        BuildOptions {
-            linear_tolerance: 1e-6,
-            angular_tolerance: 1e-5,
-        }
-    }
+    /// The input tolerance in model units: points closer than this are the
+    /// same point, corners this close to a plane lie on it (welding,
+    /// planarity, coplanar merging, collinear corners, healing). `None`
+    /// (the default) derives it from the coordinates
+    /// ([`InputTolerance::from_points`]).
+    pub input_tolerance: Option<f64>,
 }
 
 /// Why a soup is not the boundary of a solid. Vertex and polygon numbers are
-/// indices into the soup (counting from 0); of exactly coincident vertices
-/// the lowest index is named.
+/// indices into the soup (counting from 0); of vertices that are the same
+/// point the lowest index is named.
 #[derive(Clone, Debug, Error, PartialEq)]
 pub enum SolidError {
     /// No polygons at all.
@@ -210,6 +193,27 @@ pub enum SolidError {
         /// Its signed volume.
         volume: f64,
     },
+    /// Healing to exact planes would move a vertex farther than the input
+    /// tolerance: the faces around it are not planar enough to be planes.
+    #[error("vertex {vertex} at {position}: healing the faces to exact planes would move it by {displacement:e}, more than the input tolerance {tolerance:e} (the faces around it are not planar; a larger --input-tolerance heals it)")]
+    HealingMovesTooFar {
+        /// The vertex (soup index).
+        vertex: u32,
+        /// Its position.
+        position: DVec3,
+        /// How far it would move.
+        displacement: f64,
+        /// The input tolerance.
+        tolerance: f64,
+    },
+    /// Healing to exact planes would change the model.
+    #[error("vertex {vertex}: healing the faces to exact planes would change the model: the vertex {what}")]
+    HealingChangesModel {
+        /// The vertex (soup index).
+        vertex: u32,
+        /// What would happen.
+        what: String,
+    },
     /// Coplanar polygons merged into something that is not a face with one
     /// outer boundary (only possible for nearly degenerate input).
     #[error(
@@ -231,8 +235,8 @@ pub const MAX_COORDINATE: f64 = 1e50;
 /// Something the builder repaired.
 #[derive(Clone, Debug, PartialEq)]
 pub enum BuildWarning {
-    /// Vertices at exactly the same position as a lower-numbered vertex were
-    /// merged with it.
+    /// Vertices at the same point as a lower-numbered vertex (within the
+    /// input tolerance) were merged with it.
     WeldedVertices {
         /// How many vertices were merged away.
         count: usize,
@@ -254,7 +258,7 @@ impl fmt::Display for BuildWarning {
         match self {
             BuildWarning::WeldedVertices { count } => write!(
                 f,
-                "{count} vertices at exactly the position of an earlier vertex were merged with it"
+                "{count} vertices at the same point as an earlier vertex (within the input tolerance) were merged with it"
             ),
             BuildWarning::FlippedShell {
                 first_polygon,
@@ -310,11 +314,20 @@ impl Solid {
         if !size_ok || !extent_ok {
             return Err(SolidError::SizeOutOfRange { size, extent });
         }
-        let tol = options.linear_tolerance * bounds.diagonal();
-
-        // 2. Exactly coincident vertices become one.
+        // 2. The input tolerance; vertices that are the same point become one.
+        let used: Vec<DVec3> = soup
+            .polygons
+            .iter()
+            .flatten()
+            .map(|&v| vertices[v as usize])
+            .collect();
+        let input = match options.input_tolerance {
+            Some(t) => InputTolerance::given(t),
+            None => InputTolerance::from_points(&used),
+        };
+        let tol = input.length;
         let mut warnings = Vec::new();
-        let representative = weld::representatives(vertices);
+        let representative = weld::representatives(vertices, &input);
         let mut merged_away = vec![false; vertices.len()];
         for &v in soup.polygons.iter().flatten() {
             merged_away[v as usize] = representative[v as usize] != v;
@@ -364,16 +377,14 @@ impl Solid {
         }
 
         // 6. Faces from coplanar polygons; only true corners stay vertices.
-        let groups = group_coplanar(
-            &he,
-            &polygons,
-            vertices,
-            &normals,
-            tol,
-            options.angular_tolerance,
-        );
-        let faces = merge_faces(&he, groups, vertices, tol)?;
-        Solid::assemble(vertices, faces, warnings)
+        let groups = group_coplanar(&he, &polygons, vertices, &normals, &input);
+        let faces = merge_faces(&he, groups, vertices, &input)?;
+        let solid = Solid::assemble(vertices, faces, warnings)?;
+
+        // 7. Exact planes.
+        let (mut solid, healing) = heal(solid, &input)?;
+        solid.set_build_record(tol, healing);
+        Ok(solid)
     }
 }
 
@@ -567,7 +578,11 @@ mod tests {
                 ..
             } => {
                 assert!((deviation - 0.0025).abs() < 1e-5, "{deviation}");
-                assert!(tolerance < 1e-8);
+                // Three significant digits: capped at 1e-4 of the size.
+                assert!(
+                    tolerance <= 1.01 * crate::tolerance::MAX_RELATIVE,
+                    "{tolerance}"
+                );
             }
             e => panic!("{e}"),
         }
@@ -710,12 +725,20 @@ mod tests {
             let solid = build(&shapes::prism(&base, scale)).unwrap();
             assert_eq!(solid.faces().len(), 11, "scale {scale}");
         }
-        // A slightly bent quad passes with looser tolerances.
+        // A slightly bent quad passes with the derived tolerance, healed,
+        // and is refused with a tighter one.
         let mut s = cube();
         let v = s.polygons[1][2];
         s.vertices[v as usize].z += 1e-8;
-        assert!(build(&s).is_err());
-        assert!(Solid::from_soup_with(&s, &BuildOptions::single_precision()).is_ok());
+        assert!(build(&s).unwrap().healing().max_displacement > 0.0);
+        let tight = BuildOptions {
+            input_tolerance: Some(1e-10),
+        };
+        assert!(Solid::from_soup_with(&s, &tight).is_err());
+        let loose = BuildOptions {
+            input_tolerance: Some(1e-6),
+        };
+        assert!(Solid::from_soup_with(&s, &loose).is_ok());
     }
 
     #[test]

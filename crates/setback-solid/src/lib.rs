@@ -36,6 +36,9 @@
 //!   and [`BuildWarning`];
 //! - [`solid`] has [`Solid`] and its [`Face`]s, [`Edge`]s, [`VertexRing`]s
 //!   and [`VertexStar`]s;
+//! - [`tolerance`] has [`InputTolerance`], what "the same point" and "on
+//!   the plane" mean for input, and [`heal`] moves vertices onto exact
+//!   face planes ([`Healing`]);
 //! - [`shapes`] has the test solids;
 //! - [`bbox`] has [`BoundingBox`].
 
@@ -45,6 +48,7 @@ pub mod bbox;
 pub mod build;
 mod cells;
 mod halfedge;
+pub mod heal;
 mod hull;
 mod merge;
 pub mod obj;
@@ -59,10 +63,12 @@ pub mod solid;
 pub mod soup;
 pub mod stl;
 mod text;
+pub mod tolerance;
 mod weld;
 
 pub use bbox::BoundingBox;
 pub use build::{BuildOptions, BuildWarning, SolidError};
+pub use heal::Healing;
 pub use read::{read_bytes, read_path, Format, ReadError};
 pub use round::{
     round, round_with_progress, BoundaryPiece, Progress, RoundError, RoundNote, RoundOptions,
@@ -71,3 +77,4 @@ pub use round::{
 pub use round_params::{Params, ParamsError};
 pub use solid::{Edge, Face, Solid, StarEdge, StarFace, VertexRing, VertexStar};
 pub use soup::PolygonSoup;
+pub use tolerance::InputTolerance;

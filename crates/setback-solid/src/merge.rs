@@ -5,6 +5,7 @@
 
 use crate::halfedge::HalfEdges;
 use crate::polygon::newell;
+use crate::tolerance::InputTolerance;
 use crate::SolidError;
 use glam::DVec3;
 
@@ -20,47 +21,45 @@ pub(crate) struct MergedFace {
 }
 
 /// Groups polygons into faces by flood fill across shared edges: a polygon
-/// joins the face of its neighbour when its normal is within `angular_tol`
-/// of the face's first polygon's normal and all its corners lie within
-/// `linear_tol` of that polygon's plane. Comparing with the first polygon,
-/// not the neighbour, keeps slightly bent chains from drifting.
+/// joins the face of its neighbour when its normal points to the same side
+/// as the face's and all its corners lie on the face's plane by `tol`. The
+/// face's plane is that of all its polygons so far (area-weighted normal
+/// through the mean corner), so long chains of slightly bent polygons do not
+/// drift and many float32 triangles of one face agree.
 pub(crate) fn group_coplanar(
     he: &HalfEdges,
     polygons: &[Vec<u32>],
     vertices: &[DVec3],
     normals: &[DVec3],
-    linear_tol: f64,
-    angular_tol: f64,
+    tol: &InputTolerance,
 ) -> Vec<Vec<u32>> {
     let mut face_of = vec![u32::MAX; polygons.len()];
     let mut faces = Vec::new();
     let mut stack = Vec::new();
+    let points =
+        |q: usize| -> Vec<DVec3> { polygons[q].iter().map(|&v| vertices[v as usize]).collect() };
     for seed in 0..polygons.len() {
         if face_of[seed] != u32::MAX {
             continue;
         }
         let face = faces.len() as u32;
-        let n = normals[seed];
-        let corners = &polygons[seed];
-        let offset = corners
-            .iter()
-            .map(|&v| n.dot(vertices[v as usize]))
-            .sum::<f64>()
-            / corners.len() as f64;
-        let coplanar = |q: usize| {
-            let m = normals[q];
-            n.cross(m).length().atan2(n.dot(m)) <= angular_tol
-                && polygons[q]
-                    .iter()
-                    .all(|&v| (n.dot(vertices[v as usize]) - offset).abs() <= linear_tol)
-        };
+        let mut plane = GroupPlane::default();
+        plane.add(&points(seed));
         let mut members = vec![seed as u32];
         face_of[seed] = face;
         stack.push(seed as u32);
         while let Some(p) = stack.pop() {
             for h in he.of_polygon(p) {
                 let q = he.polygon[he.twin[h as usize] as usize] as usize;
-                if face_of[q] == u32::MAX && coplanar(q) {
+                if face_of[q] != u32::MAX {
+                    continue;
+                }
+                let corners = points(q);
+                let (n, d) = plane.plane();
+                let coplanar =
+                    normals[q].dot(n) > 0.0 && corners.iter().all(|&c| tol.on_plane(n, d, c));
+                if coplanar {
+                    plane.add(&corners);
                     face_of[q] = face;
                     members.push(q as u32);
                     stack.push(q as u32);
@@ -73,13 +72,43 @@ pub(crate) fn group_coplanar(
     faces
 }
 
+/// The plane of a growing group of polygons.
+#[derive(Default)]
+struct GroupPlane {
+    /// Sum of Newell vectors (twice the area times the normal).
+    area: DVec3,
+    /// Sum of corners, relative to the first corner.
+    sum: DVec3,
+    origin: Option<DVec3>,
+    count: usize,
+}
+
+impl GroupPlane {
+    fn add(&mut self, corners: &[DVec3]) {
+        let origin = *self.origin.get_or_insert(corners[0]);
+        self.area += newell(corners);
+        self.sum += corners.iter().map(|&c| c - origin).sum::<DVec3>();
+        self.count += corners.len();
+    }
+
+    /// Unit normal and offset.
+    fn plane(&self) -> (DVec3, f64) {
+        let n = self.area.normalize_or_zero();
+        let origin = self.origin.unwrap_or(DVec3::ZERO);
+        (
+            n,
+            n.dot(origin) + n.dot(self.sum / self.count.max(1) as f64),
+        )
+    }
+}
+
 /// The boundary loops of each group of polygons, as vertex ids, outer loop
 /// first; then drops the vertices that only two faces meet at.
 pub(crate) fn merge_faces(
     he: &HalfEdges,
     groups: Vec<Vec<u32>>,
     vertices: &[DVec3],
-    linear_tol: f64,
+    tol: &InputTolerance,
 ) -> Result<Vec<MergedFace>, SolidError> {
     let mut face_of = vec![0u32; groups.iter().map(Vec::len).sum()];
     for (f, group) in groups.iter().enumerate() {
@@ -128,7 +157,7 @@ pub(crate) fn merge_faces(
                 loops.push(corners);
             }
         }
-        faces.push(shape_face(group, loops, vertices, &degree, linear_tol)?);
+        faces.push(shape_face(group, loops, vertices, &degree, tol)?);
     }
     Ok(faces)
 }
@@ -154,7 +183,7 @@ fn shape_face(
     loops: Vec<Vec<u32>>,
     vertices: &[DVec3],
     degree: &[u32],
-    linear_tol: f64,
+    tol: &InputTolerance,
 ) -> Result<MergedFace, SolidError> {
     let points = |l: &[u32]| l.iter().map(|&v| vertices[v as usize]).collect::<Vec<_>>();
     let areas: Vec<DVec3> = loops.iter().map(|l| newell(&points(l))).collect();
@@ -188,9 +217,7 @@ fn shape_face(
                 vertices[l[(k + 1) % n] as usize],
             );
             let p = vertices[v];
-            degree[v] == 2
-                && (b - a).cross(p - a).length() <= linear_tol * (b - a).length()
-                && (p - a).dot(b - p) > 0.0
+            degree[v] == 2 && tol.on_line(a, b, p) && (p - a).dot(b - p) > 0.0
         };
         let keep: Vec<bool> = (0..l.len()).map(|k| !straight(k)).collect();
         let mut k = 0;

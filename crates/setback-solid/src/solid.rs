@@ -3,6 +3,7 @@
 //! convexity, and the counter-clockwise ring of edges and faces around each
 //! vertex. Built by [`Solid::from_soup`] (see [`crate::build`]).
 
+use crate::heal::Healing;
 use crate::merge::MergedFace;
 use crate::polygon::newell;
 use crate::{BoundingBox, BuildWarning, SolidError};
@@ -26,6 +27,12 @@ pub struct Solid {
     warnings: Vec<BuildWarning>,
     /// Edge id by (from, to) vertex pair, both directions.
     edge_index: HashMap<(u32, u32), u32>,
+    /// Per vertex: its index in the soup it was built from.
+    source_vertices: Vec<u32>,
+    /// The input tolerance it was built with.
+    input_tolerance: f64,
+    /// What healing did.
+    healing: Healing,
 }
 
 /// A planar face of a [`Solid`].
@@ -144,11 +151,13 @@ impl Solid {
     ) -> Result<Solid, SolidError> {
         let mut new_id = vec![u32::MAX; positions.len()];
         let mut vertices = Vec::new();
+        let mut source_vertices = Vec::new();
         for f in &merged {
             for &v in f.loops.iter().flatten() {
                 if new_id[v as usize] == u32::MAX {
                     new_id[v as usize] = vertices.len() as u32;
                     vertices.push(positions[v as usize]);
+                    source_vertices.push(v);
                 }
             }
         }
@@ -275,7 +284,51 @@ impl Solid {
             shell_count,
             warnings,
             edge_index,
+            source_vertices,
+            input_tolerance: 0.0,
+            healing: Healing::default(),
         })
+    }
+
+    /// `solid` again with its vertices at `points` (indexed by its vertex
+    /// ids) and its faces as `merged`: the same topology and numbering.
+    pub(crate) fn assemble_again(
+        solid: &Solid,
+        points: &[DVec3],
+        merged: Vec<MergedFace>,
+    ) -> Result<Solid, SolidError> {
+        let mut rebuilt = Solid::assemble(points, merged, solid.warnings.clone())?;
+        debug_assert!(rebuilt
+            .source_vertices
+            .iter()
+            .enumerate()
+            .all(|(i, &v)| i as u32 == v));
+        rebuilt.source_vertices = solid.source_vertices.clone();
+        rebuilt.input_tolerance = solid.input_tolerance;
+        Ok(rebuilt)
+    }
+
+    /// Records the input tolerance and what healing did.
+    pub(crate) fn set_build_record(&mut self, input_tolerance: f64, healing: Healing) {
+        self.input_tolerance = input_tolerance;
+        self.healing = healing;
+    }
+
+    /// The index in the soup of vertex `v` (of exactly coincident or welded
+    /// soup vertices, the lowest). Panics if `v` is out of range.
+    pub fn source_vertex(&self, v: u32) -> u32 {
+        self.source_vertices[v as usize]
+    }
+
+    /// The input tolerance the solid was built with, in model units
+    /// ([`crate::tolerance`]).
+    pub fn input_tolerance(&self) -> f64 {
+        self.input_tolerance
+    }
+
+    /// What healing to exact planes did ([`crate::heal`]).
+    pub fn healing(&self) -> Healing {
+        self.healing
     }
 
     /// Vertex positions.

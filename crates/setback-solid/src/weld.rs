@@ -1,7 +1,9 @@
-//! Exact vertex welding: positions that are bitwise equal (after turning
-//! `-0.0` into `0.0`) become one vertex. Never by distance: merging nearly
-//! equal points is a modelling decision this crate does not make silently.
+//! Vertex welding. Readers weld exactly ([`Welder`]: positions that are
+//! bitwise equal, after turning `-0.0` into `0.0`, become one vertex); the
+//! solid builder welds what the input tolerance calls the same point
+//! ([`representatives`]), with a warning that says how many.
 
+use crate::tolerance::InputTolerance;
 use glam::DVec3;
 use std::collections::HashMap;
 
@@ -35,14 +37,53 @@ impl Welder {
     }
 }
 
-/// For each vertex, the lowest index with exactly the same position.
-pub(crate) fn representatives(vertices: &[DVec3]) -> Vec<u32> {
-    let mut first: HashMap<[u64; 3], u32> = HashMap::with_capacity(vertices.len());
-    vertices
-        .iter()
-        .enumerate()
-        .map(|(i, &p)| *first.entry(key(p)).or_insert(i as u32))
-        .collect()
+/// For each vertex, the lowest index of a vertex that is the same point by
+/// `tol` (bitwise equal positions always are). Greedy in index order: a
+/// vertex joins the first earlier representative within `tol`, so chains of
+/// near points do not drift.
+pub(crate) fn representatives(vertices: &[DVec3], tol: &InputTolerance) -> Vec<u32> {
+    let cell = tol.length;
+    let cell_of = |p: DVec3| -> [i64; 3] {
+        if cell > 0.0 {
+            (p / cell).floor().as_i64vec3().to_array()
+        } else {
+            [0; 3]
+        }
+    };
+    let mut exact: HashMap<[u64; 3], u32> = HashMap::with_capacity(vertices.len());
+    let mut grid: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
+    let mut out = Vec::with_capacity(vertices.len());
+    for (i, &p) in vertices.iter().enumerate() {
+        if let Some(&r) = exact.get(&key(p)) {
+            out.push(r);
+            continue;
+        }
+        let c = cell_of(p);
+        let mut found = None;
+        if cell > 0.0 {
+            for dx in -1..=1 {
+                for dy in -1..=1 {
+                    for dz in -1..=1 {
+                        let k = [c[0] + dx, c[1] + dy, c[2] + dz];
+                        for &r in grid.get(&k).into_iter().flatten() {
+                            if tol.same_point(vertices[r as usize], p)
+                                && found.map_or(true, |f| r < f)
+                            {
+                                found = Some(r);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        let r = found.unwrap_or(i as u32);
+        exact.insert(key(p), r);
+        if r == i as u32 {
+            grid.entry(c).or_default().push(r);
+        }
+        out.push(r);
+    }
+    out
 }
 
 #[cfg(test)]
@@ -62,6 +103,18 @@ mod tests {
     #[test]
     fn representatives_are_first_occurrences() {
         let v = [DVec3::X, DVec3::Y, DVec3::X, DVec3::Y, DVec3::Z];
-        assert_eq!(representatives(&v), vec![0, 1, 0, 1, 4]);
+        let exact = InputTolerance::given(0.0);
+        assert_eq!(representatives(&v, &exact), vec![0, 1, 0, 1, 4]);
+        // Within the tolerance: the same point, also across grid cells.
+        let near = [
+            DVec3::X,
+            DVec3::X * (1.0 + 4e-7),
+            DVec3::Y,
+            DVec3::X * (1.0 - 4e-7),
+        ];
+        let t = InputTolerance::given(1e-6);
+        assert_eq!(representatives(&near, &t), vec![0, 0, 2, 0]);
+        let far = [DVec3::X, DVec3::X * 1.01];
+        assert_eq!(representatives(&far, &t), vec![0, 1]);
     }
 }

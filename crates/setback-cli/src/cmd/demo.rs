@@ -192,6 +192,7 @@ fn solid(
     let r = compute(
         shape,
         &soup,
+        &setback_solid::BuildOptions::default(),
         &RoundOptions::new(radius),
         &SolidMeshOptions::default(),
         want,

@@ -20,8 +20,8 @@ use setback_output::{
     write_mesh, Mesh, OutputFormat, RenderOptions, SolidMeshOptions,
 };
 use setback_solid::{
-    read_path, round_with_progress, shapes, Format, Params, PolygonSoup, RoundError, RoundOptions,
-    RoundedSolid, Setback, Solid,
+    read_path, round_with_progress, shapes, BuildOptions, Format, Params, PolygonSoup, RoundError,
+    RoundOptions, RoundedSolid, Setback, Solid,
 };
 use std::io::IsTerminal;
 use std::path::Path;
@@ -67,12 +67,14 @@ pub struct Rounding {
 pub fn compute(
     label: &str,
     soup: &PolygonSoup,
+    build: &BuildOptions,
     options: &RoundOptions,
     mesh_options: &SolidMeshOptions,
     want: Want,
     params: Option<&Path>,
 ) -> Result<Rounding, Failure> {
-    let solid = Solid::from_soup(soup).map_err(|e| Failure::input(format!("{label}: {e}")))?;
+    let solid =
+        Solid::from_soup_with(soup, build).map_err(|e| Failure::input(format!("{label}: {e}")))?;
     let (nv, nf) = (solid.vertices().len(), solid.faces().len());
     let show = want.progress;
 
@@ -184,9 +186,13 @@ pub fn run(args: &RoundArgs) -> Outcome {
         },
         progress: !args.quiet && std::io::stderr().is_terminal(),
     };
+    let build = BuildOptions {
+        input_tolerance: args.input_tolerance,
+    };
     let r = compute(
         label,
         &soup,
+        &build,
         &options,
         &mesh_options,
         want,
@@ -223,6 +229,24 @@ pub fn run(args: &RoundArgs) -> Outcome {
         for w in solid.warnings() {
             say!("  note: {w}");
         }
+        let healing = solid.healing();
+        say!(
+            "input tolerance {:.1e}{}; {}",
+            solid.input_tolerance(),
+            if args.input_tolerance.is_some() {
+                " (given)"
+            } else {
+                " (from the file)"
+            },
+            match healing.vertex {
+                None => "faces planar, nothing healed".to_string(),
+                Some(v) => format!(
+                    "faces healed to exact planes: largest vertex displacement {:.1e} (vertex {})",
+                    healing.max_displacement,
+                    solid.source_vertex(v)
+                ),
+            }
+        );
         let setback = match options.setback {
             Setback::Absolute(d) => format!("setback {d}"),
             Setback::Factor(k) => format!("setbacks {k} x max(R, least feasible)"),

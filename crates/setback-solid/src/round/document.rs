@@ -2,7 +2,7 @@
 
 use super::{BoundaryPiece, RoundedSolid};
 use setback_blend::exact::{PatchGeometry, PatchRecord};
-use setback_blend::{Continuity, GeometryDocument, SeamEnd, Side};
+use setback_blend::{Continuity, GeometryDocument, HealingRecord, SeamEnd, Side};
 use setback_spatch::affine;
 
 impl RoundedSolid {
@@ -22,8 +22,15 @@ impl RoundedSolid {
     /// of pieces, `{"line": [[x,y,z], [x,y,z]]}` (a contact line) or
     /// `{"patch": "v3", "side": 2, "reversed": true}` (an S-patch side,
     /// 1-based, walked from `t = 1` to `t = 0`).
+    ///
+    /// Its `healing` records the input tolerance and the largest distance a
+    /// vertex moved when the solid was healed to exact planes.
     pub fn to_document(&self) -> GeometryDocument {
         let mut doc = GeometryDocument::new();
+        doc.healing = Some(HealingRecord {
+            input_tolerance: self.solid().input_tolerance(),
+            max_displacement: self.solid().healing().max_displacement,
+        });
         let vid = |v: u32| format!("v{v}");
         let eid = |e: u32, v: u32| {
             let end = if self.solid.edges()[e as usize].a == v {

@@ -401,7 +401,7 @@ pub fn cases() -> Vec<Case> {
                 obj(&s)
             },
             |o| matches!(o, Outcome::Rounded(w) if w == &[BuildWarning::WeldedVertices { count: 16 }]),
-            &["16 vertices at exactly the position of an earlier vertex were merged"],
+            &["16 vertices at the same point as an earlier vertex (within the input tolerance) were merged"],
             0,
         ),
         case(
