@@ -67,7 +67,7 @@ pub(crate) fn representatives(vertices: &[DVec3], tol: &InputTolerance) -> Vec<u
                         let k = [c[0] + dx, c[1] + dy, c[2] + dz];
                         for &r in grid.get(&k).into_iter().flatten() {
                             if tol.same_point(vertices[r as usize], p)
-                                && found.map_or(true, |f| r < f)
+                                && found.is_none_or(|f| r < f)
                             {
                                 found = Some(r);
                             }
