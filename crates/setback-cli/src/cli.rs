@@ -186,7 +186,9 @@ stderr when it is a terminal (not with --quiet).
 Exit status: 0 ok, 1 a seam misses its claim (when checked; the files are
 still written), 2 bad input (unreadable or open mesh, bad flag or parameter
 file), 3 infeasible geometry (the message names the vertex, edge or face and
-the largest value that fits), 4 cannot write an output file.
+the largest value that fits; also where two blends on one face would
+overlap), 4 cannot write an output file, 5 a bug (the mesh built is not closed
+and consistently oriented; nothing is written).
 
 Examples:
   setback round part.obj --radius 1 -o part.stl

@@ -201,54 +201,196 @@ fn segments_meet_oriented(a: DVec2, b: DVec2, c: DVec2, d: DVec2, eps: f64) -> b
 
 /// Checks loops of points in the plane with normal `normal`: the first
 /// counter-clockwise about the normal, the rest clockwise, no two segments
-/// crossing.
+/// crossing; `Err((how, near))` otherwise (see [`check_region`]).
+#[cfg(test)]
 pub(crate) fn check_loops(normal: DVec3, loops: &[Vec<DVec3>]) -> Result<(), (String, DVec3)> {
-    let e1 = normal.any_orthonormal_vector();
-    let e2 = normal.cross(e1);
+    check_region(normal, loops, &[]).map_err(|f| (f.how.to_string(), f.near))
+}
+
+/// A segment named in a [`RegionFault`]: segment `seg` (from point `seg` to
+/// the next) of loop `lp` of the region or of its container.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Part {
+    /// Of the region checked.
+    Region { lp: usize, seg: usize },
+    /// Of the container it must lie in.
+    Container { lp: usize, seg: usize },
+}
+
+/// Why loops are not a valid region: what happens, the two segments
+/// involved, and a point near the trouble.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct RegionFault {
+    pub how: &'static str,
+    pub parts: [Part; 2],
+    pub near: DVec3,
+}
+
+/// Checks that `loops` (points in the plane with normal `normal`; outer loop
+/// first) bound a valid region inside `container` (loops of the same kind;
+/// none: no container): the outer loop counter-clockwise about the normal
+/// and the holes clockwise, no two segments of either crossing or touching,
+/// every hole inside the outer loop and outside the other holes, and every
+/// loop inside the container. Segments are swept in x, so the cost is about
+/// `n log n` for `n` segments that do not overlap much.
+pub(crate) fn check_region(
+    normal: DVec3,
+    loops: &[Vec<DVec3>],
+    container: &[Vec<DVec3>],
+) -> Result<(), RegionFault> {
+    let (e1, e2) = plane_basis(normal);
     let origin = loops
         .first()
         .and_then(|l| l.first())
         .copied()
         .unwrap_or(DVec3::ZERO);
-    let to2 = |p: DVec3| DVec2::new((p - origin).dot(e1), (p - origin).dot(e2));
-    let flat: Vec<Vec<DVec2>> = loops
-        .iter()
-        .map(|l| l.iter().map(|&p| to2(p)).collect())
-        .collect();
+    let to2 = |l: &Vec<DVec3>| -> Vec<DVec2> {
+        l.iter()
+            .map(|&p| DVec2::new((p - origin).dot(e1), (p - origin).dot(e2)))
+            .collect()
+    };
+    let flat: Vec<Vec<DVec2>> = loops.iter().map(to2).collect();
+    let outside: Vec<Vec<DVec2>> = container.iter().map(to2).collect();
     let back = |q: DVec2| origin + e1 * q.x + e2 * q.y;
-    let mut size: f64 = 0.0;
+    let size = flat
+        .iter()
+        .chain(&outside)
+        .flatten()
+        .fold(0.0f64, |m, q| m.max(q.abs().max_element()));
+    let eps = 1e-12 * size * size;
+    let fault = |how, parts: [Part; 2], q: DVec2| RegionFault {
+        how,
+        parts,
+        near: back(q),
+    };
     for (i, l) in flat.iter().enumerate() {
-        let area: f64 = (0..l.len())
-            .map(|k| l[k].perp_dot(l[(k + 1) % l.len()]))
-            .sum::<f64>()
-            / 2.0;
-        if (i == 0) != (area > 0.0) {
-            return Err(("turns inside out".into(), back(l[0])));
-        }
-        for q in l {
-            size = size.max(q.abs().max_element());
+        if (i == 0) != (signed_area(l) > 0.0) {
+            let far = farthest_segment(l, 0);
+            let parts = [
+                Part::Region { lp: i, seg: 0 },
+                Part::Region { lp: i, seg: far },
+            ];
+            return Err(fault("turns inside out", parts, l[0]));
         }
     }
-    // Segments as (min x, loop, index), swept in x.
+    crossings(&flat, &outside, eps, size).map_err(|[s, t]| {
+        let how = match t {
+            Part::Container { .. } => "leaves the face",
+            Part::Region { .. } => "crosses itself",
+        };
+        let Part::Region { lp, seg } = s else {
+            unreachable!("region first")
+        };
+        fault(how, [s, t], flat[lp][seg])
+    })?;
+    // No crossings: one point per loop tells where the whole loop lies.
+    for (i, l) in flat.iter().enumerate() {
+        if !outside.is_empty() && !inside_loops(l[0], &outside) {
+            let (lp, seg) = nearest_segment(l[0], &outside);
+            let parts = [Part::Region { lp: i, seg: 0 }, Part::Container { lp, seg }];
+            return Err(fault("leaves the face", parts, l[0]));
+        }
+        if i == 0 {
+            continue;
+        }
+        let others = flat.iter().enumerate().filter(|&(j, _)| j != i);
+        let mut wrong = None;
+        if !inside_loops(l[0], &flat[..1]) {
+            wrong = Some(("has a hole outside its outer boundary", 0));
+        } else if let Some((j, _)) = others.skip(1).find(|(_, h)| winds(l[0], h)) {
+            wrong = Some(("has holes inside each other", j));
+        }
+        if let Some((how, j)) = wrong {
+            let (_, seg) = nearest_segment(l[0], &flat[j..=j]);
+            let parts = [Part::Region { lp: i, seg: 0 }, Part::Region { lp: j, seg }];
+            return Err(fault(how, parts, l[0]));
+        }
+    }
+    Ok(())
+}
+
+/// The signed area of a closed 2D loop (positive counter-clockwise).
+fn signed_area(l: &[DVec2]) -> f64 {
+    (0..l.len())
+        .map(|k| l[k].perp_dot(l[(k + 1) % l.len()]))
+        .sum::<f64>()
+        / 2.0
+}
+
+/// Whether `q` is inside the region the closed `loops` bound together
+/// (crossing parity over all of them).
+fn inside_loops(q: DVec2, loops: &[Vec<DVec2>]) -> bool {
+    loops.iter().filter(|l| winds(q, l)).count() % 2 == 1
+}
+
+/// Whether a ray from `q` in +x crosses the closed loop `l` an odd number of times.
+fn winds(q: DVec2, l: &[DVec2]) -> bool {
+    let mut odd = false;
+    for k in 0..l.len() {
+        let (a, b) = (l[k], l[(k + 1) % l.len()]);
+        if (a.y > q.y) != (b.y > q.y) {
+            let x = a.x + (q.y - a.y) / (b.y - a.y) * (b.x - a.x);
+            if x > q.x {
+                odd = !odd;
+            }
+        }
+    }
+    odd
+}
+
+/// The (loop, segment) of `loops` nearest to `q`.
+fn nearest_segment(q: DVec2, loops: &[Vec<DVec2>]) -> (usize, usize) {
+    let mut best = (f64::MAX, 0, 0);
+    for (lp, l) in loops.iter().enumerate() {
+        for k in 0..l.len() {
+            let d = point_segment_distance(q, l[k], l[(k + 1) % l.len()]);
+            if d < best.0 {
+                best = (d, lp, k);
+            }
+        }
+    }
+    (best.1, best.2)
+}
+
+/// The segment of `l` whose start is farthest from segment `k`'s start.
+fn farthest_segment(l: &[DVec2], k: usize) -> usize {
+    (0..l.len())
+        .max_by(|&i, &j| l[i].distance(l[k]).total_cmp(&l[j].distance(l[k])))
+        .unwrap_or(k)
+}
+
+/// The first pair of segments that meet: of the region with each other
+/// (neighbours only where they fold back), or of the region with the
+/// container (the region's segment first).
+fn crossings(
+    flat: &[Vec<DVec2>],
+    outside: &[Vec<DVec2>],
+    eps: f64,
+    size: f64,
+) -> Result<(), [Part; 2]> {
     struct Seg {
         a: DVec2,
         b: DVec2,
-        lp: usize,
-        k: usize,
+        part: Part,
     }
     let mut segs: Vec<Seg> = Vec::new();
-    for (lp, l) in flat.iter().enumerate() {
-        for k in 0..l.len() {
-            segs.push(Seg {
-                a: l[k],
-                b: l[(k + 1) % l.len()],
-                lp,
-                k,
-            });
+    for (loops, region) in [(flat, true), (outside, false)] {
+        for (lp, l) in loops.iter().enumerate() {
+            for seg in 0..l.len() {
+                let part = if region {
+                    Part::Region { lp, seg }
+                } else {
+                    Part::Container { lp, seg }
+                };
+                segs.push(Seg {
+                    a: l[seg],
+                    b: l[(seg + 1) % l.len()],
+                    part,
+                });
+            }
         }
     }
     segs.sort_by(|s, t| s.a.x.min(s.b.x).total_cmp(&t.a.x.min(t.b.x)));
-    let eps = 1e-12 * size * size;
     for i in 0..segs.len() {
         let s = &segs[i];
         let xmax = s.a.x.max(s.b.x);
@@ -256,23 +398,30 @@ pub(crate) fn check_loops(normal: DVec3, loops: &[Vec<DVec3>]) -> Result<(), (St
             if t.a.x.min(t.b.x) > xmax + 1e-12 * size {
                 break;
             }
-            let consecutive = s.lp == t.lp && {
-                let n = flat[s.lp].len();
-                (s.k + 1) % n == t.k || (t.k + 1) % n == s.k
-            };
-            let hit = if consecutive {
-                // Sharing an end: only a fold back along the same line is wrong.
-                let (p, q, r) = if (s.k + 1) % flat[s.lp].len() == t.k {
-                    (s.a, s.b, t.b)
-                } else {
-                    (t.a, t.b, s.b)
-                };
-                (q - p).perp_dot(r - p).abs() <= eps && (r - q).dot(p - q) > 0.0
-            } else {
-                segments_meet_oriented(s.a, s.b, t.a, t.b, eps)
+            let hit = match (s.part, t.part) {
+                (Part::Container { .. }, Part::Container { .. }) => false,
+                (Part::Region { lp: l1, seg: k1 }, Part::Region { lp: l2, seg: k2 })
+                    if l1 == l2 && {
+                        let n = flat[l1].len();
+                        (k1 + 1) % n == k2 || (k2 + 1) % n == k1
+                    } =>
+                {
+                    // Sharing an end: only a fold back along the same line is wrong.
+                    let n = flat[l1].len();
+                    let (p, q, r) = if (k1 + 1) % n == k2 {
+                        (s.a, s.b, t.b)
+                    } else {
+                        (t.a, t.b, s.b)
+                    };
+                    (q - p).perp_dot(r - p).abs() <= eps && (r - q).dot(p - q) > 0.0
+                }
+                _ => segments_meet_oriented(s.a, s.b, t.a, t.b, eps),
             };
             if hit {
-                return Err(("crosses itself".into(), back(s.a)));
+                return Err(match s.part {
+                    Part::Container { .. } => [t.part, s.part],
+                    Part::Region { .. } => [s.part, t.part],
+                });
             }
         }
     }

@@ -51,6 +51,30 @@ pub fn prism(base: &[DVec2], height: f64) -> PolygonSoup {
     soup
 }
 
+/// A tube (an annular prism): regular `sides`-gons of circumradius `outer`
+/// and `inner` (`inner < outer`, both around the z axis, corners at the
+/// same angles) from `z = 0` to `z = height`. The end faces are annuli,
+/// written as one quad per side (merged into one face with a hole).
+pub fn tube(sides: usize, outer: f64, inner: f64, height: f64) -> PolygonSoup {
+    let n = sides as u32;
+    let mut soup = PolygonSoup::new();
+    // Vertex ids: ring r (0 outer bottom, 1 outer top, 2 inner bottom, 3 inner top).
+    for (radius, z) in [(outer, 0.0), (outer, height), (inner, 0.0), (inner, height)] {
+        for p in regular_polygon(sides, radius) {
+            soup.add_vertex(p.extend(z));
+        }
+    }
+    let id = |ring: u32, i: u32| ring * n + i % n;
+    for i in 0..n {
+        let j = i + 1;
+        soup.add_polygon([id(0, i), id(0, j), id(1, j), id(1, i)]); // outside
+        soup.add_polygon([id(2, j), id(2, i), id(3, i), id(3, j)]); // inside
+        soup.add_polygon([id(1, i), id(1, j), id(3, j), id(3, i)]); // top
+        soup.add_polygon([id(0, j), id(0, i), id(2, i), id(2, j)]); // bottom
+    }
+    soup
+}
+
 /// A pyramid over `base` (counter-clockwise seen from +z, in the plane
 /// `z = 0`, possibly non-convex) with its apex at `apex` (`apex.z > 0`).
 /// For a valid solid every base edge must be seen from the apex's foot

@@ -91,7 +91,9 @@ pub fn compute(
             b.set_position(done as u64)
         });
         b.finish_and_clear();
-        mesh.map_err(|e| Failure::new(Exit::Infeasible, format!("{label}: {e}")))?
+        let mesh = mesh.map_err(|e| Failure::new(Exit::Infeasible, format!("{label}: {e}")))?;
+        check_mesh(label, &mesh)?;
+        mesh
     } else {
         Mesh::default()
     };
@@ -129,6 +131,23 @@ pub fn compute(
         document,
         seams,
     })
+}
+
+/// Refuses a mesh that is not closed and consistently oriented (every edge
+/// used once in each direction): that is a bug (exit 5), and nothing is
+/// written.
+fn check_mesh(label: &str, mesh: &Mesh) -> Result<(), Failure> {
+    let r = mesh.manifold_report();
+    if r.boundary_edges + r.nonmanifold_edges + r.misoriented_edges == 0 {
+        return Ok(());
+    }
+    Err(Failure::new(
+        Exit::Internal,
+        format!(
+            "{label}: the mesh is not a closed, consistently oriented surface ({} open, {} non-manifold, {} misoriented edges); this is a bug, nothing was written",
+            r.boundary_edges, r.nonmanifold_edges, r.misoriented_edges
+        ),
+    ))
 }
 
 /// How pictures of rounded solids look: seams drawn, seen from `view`

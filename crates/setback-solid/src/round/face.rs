@@ -2,7 +2,7 @@
 //! regions, walked as [`BoundaryPiece`]s and checked as a planar region.
 
 use super::planner::Planner;
-use crate::polygon::check_loops;
+use crate::polygon::{check_region, Part};
 use crate::Solid;
 use glam::DVec3;
 use setback_blend::{EdgeBlend, SetbackVertexBlend, Side};
@@ -102,14 +102,57 @@ pub(super) fn boundary_polyline<'b>(
     pts
 }
 
+/// For each segment of [`boundary_polyline`]'s loop (from point `k` to
+/// `k + 1`), the edge whose blend it bounds: a contact line's edge, and for
+/// a spring curve the edge the loop arrives along.
+pub(super) fn segment_edges(pieces: &[BoundaryPiece], samples: usize) -> Vec<u32> {
+    let mut edges = Vec::new();
+    let mut last = match pieces.last() {
+        Some(BoundaryPiece::Spring { .. }) | None => pieces.iter().find_map(|p| match p {
+            BoundaryPiece::Contact { edge, .. } => Some(*edge),
+            BoundaryPiece::Spring { .. } => None,
+        }),
+        Some(BoundaryPiece::Contact { edge, .. }) => Some(*edge),
+    }
+    .unwrap_or(u32::MAX);
+    for p in pieces {
+        match p {
+            BoundaryPiece::Contact { edge, .. } => {
+                last = *edge;
+                edges.push(*edge);
+            }
+            BoundaryPiece::Spring { sides, .. } => {
+                edges.extend(std::iter::repeat_n(last, sides.len() * samples));
+            }
+        }
+    }
+    edges
+}
+
+/// Why a trimmed face is not a valid region.
+#[derive(Clone, Debug, PartialEq)]
+pub(super) struct FaceFault {
+    /// What happens ("crosses itself", "leaves the face", ...).
+    pub how: &'static str,
+    /// The two edges whose blends meet or overrun.
+    pub edges: [u32; 2],
+    /// A point near the trouble.
+    pub near: DVec3,
+}
+
+/// Spring-curve samples per S-patch side in the face check.
+const FACE_CHECK_SAMPLES: usize = 8;
+
 impl Planner<'_> {
-    /// Checks face `f`'s trimmed boundary: `Err((how, near))` if it crosses
-    /// itself or a loop turns inside out.
+    /// Checks face `f`'s trimmed region: its loops keep their orientation,
+    /// cross neither each other nor the face's own boundary, its holes lie
+    /// inside its outer loop and outside each other, and all of it inside
+    /// the face ([`check_region`]).
     pub(super) fn check_face<'b>(
         &self,
         f: u32,
         blend_of: &dyn Fn(u32) -> &'b SetbackVertexBlend,
-    ) -> Result<(), (String, DVec3)> {
+    ) -> Result<(), FaceFault> {
         let loops = face_walk(self.solid, f, &|v| &blend_of(v).plan);
         let face = &self.solid.faces()[f as usize];
         let piece = |e: u32, v: u32| -> &'b EdgeBlend {
@@ -117,11 +160,46 @@ impl Planner<'_> {
             let end = usize::from(edge.a != v);
             &blend_of(v).edge_blends[self.local[e as usize][end]]
         };
+        let samples = FACE_CHECK_SAMPLES;
         let polylines: Vec<Vec<DVec3>> = loops
             .iter()
-            .map(|lp| boundary_polyline(lp, &piece, &|v| blend_of(v), 8))
+            .map(|lp| boundary_polyline(lp, &piece, &|v| blend_of(v), samples))
             .collect();
-        check_loops(face.normal, &polylines)
+        let container: Vec<Vec<DVec3>> = face
+            .loops
+            .iter()
+            .map(|l| {
+                l.iter()
+                    .map(|&v| self.solid.vertices()[v as usize])
+                    .collect()
+            })
+            .collect();
+        check_region(face.normal, &polylines, &container).map_err(|fault| {
+            let edge_of = |part: Part| match part {
+                Part::Region { lp, seg } => segment_edges(&loops[lp], samples)[seg],
+                Part::Container { lp, seg } => {
+                    let l = &face.loops[lp];
+                    let (a, b) = (l[seg], l[(seg + 1) % l.len()]);
+                    self.solid.edge_between(a, b).expect("loop edges are edges")
+                }
+            };
+            FaceFault {
+                how: fault.how,
+                edges: fault.parts.map(edge_of),
+                near: fault.near,
+            }
+        })
+    }
+
+    /// The largest radius of the edges at face `f`'s vertices.
+    pub(super) fn largest_radius_at_face(&self, f: u32) -> f64 {
+        let face = &self.solid.faces()[f as usize];
+        face.loops
+            .iter()
+            .flatten()
+            .flat_map(|&v| self.solid.ring(v).edges.iter())
+            .map(|&e| self.radius(e))
+            .fold(0.0, f64::max)
     }
 
     /// The largest factor on all radii (with default setbacks scaling along)

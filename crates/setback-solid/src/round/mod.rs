@@ -137,14 +137,17 @@ pub fn round_with_progress(
         .into_par_iter()
         .find_first(|&f| planner.check_face(f, &|v| &blends[v as usize]).is_err());
     if let Some(f) = bad_face {
-        let (how, near) = planner
+        let fault = planner
             .check_face(f, &|v| &blends[v as usize])
             .expect_err("found failing");
+        let largest_scale = planner.largest_scale(f);
         return Err(RoundError::FaceTooSmall {
             face: f,
-            how,
-            near: near.to_array(),
-            largest_scale: planner.largest_scale(f),
+            how: fault.how.to_string(),
+            edges: fault.edges,
+            near: fault.near.to_array(),
+            largest_scale,
+            largest_radius: largest_scale.map(|s| s * planner.largest_radius_at_face(f)),
         });
     }
 

@@ -154,17 +154,26 @@ pub enum RoundError {
         /// for which the edge fits: an upper bound, its faces may need less.
         largest_radius: f64,
     },
-    /// A face whose trimmed boundary crosses itself or turns inside out.
-    #[error("face {face}: its radii are too large for it: the trimmed face {how} near {near:?}; {}", scale_hint(.largest_scale))]
+    /// A face whose trimmed region (the face minus its edge-blend strips and
+    /// vertex-blend regions) is not a valid region: two blends on it overlap
+    /// or one overruns it.
+    #[error("face {face}: its radii are too large for it: the trimmed face {how} near {near:?}, where the blends of edges {} and {} meet; {}", .edges[0], .edges[1], scale_hint(.largest_scale, .largest_radius))]
     FaceTooSmall {
         /// The face.
         face: u32,
-        /// What happens: "crosses itself" or "turns inside out".
+        /// What happens: "crosses itself", "turns inside out", "leaves the
+        /// face", "has a hole outside its outer boundary" or "has holes
+        /// inside each other".
         how: String,
+        /// The two edges whose blends meet or overrun (the same edge where
+        /// one blend overruns the face by itself).
+        edges: [u32; 2],
         /// A point near the trouble.
         near: [f64; 3],
         /// The largest factor on the radii of the face's vertices that fits, if any.
         largest_scale: Option<f64>,
+        /// That factor times the largest radius at the face's vertices.
+        largest_radius: Option<f64>,
     },
     /// A one-sided face's spring curve leaves the face.
     #[error("vertex {vertex}: the spring curve on face {face} leaves the face")]
@@ -176,10 +185,13 @@ pub enum RoundError {
     },
 }
 
-fn scale_hint(scale: &Option<f64>) -> String {
-    match scale {
-        Some(s) => format!("radii up to {s:.4} times the current ones fit"),
-        None => "no smaller radius fits either (check the explicit setbacks)".into(),
+fn scale_hint(scale: &Option<f64>, radius: &Option<f64>) -> String {
+    match (scale, radius) {
+        (Some(s), Some(r)) => format!(
+            "radii up to {s:.4} times the current ones fit (the largest radius that fits is about {r:.6})"
+        ),
+        (Some(s), None) => format!("radii up to {s:.4} times the current ones fit"),
+        (None, _) => "no smaller radius fits either (check the explicit setbacks)".into(),
     }
 }
 
