@@ -54,6 +54,7 @@ mod merge;
 pub mod obj;
 pub mod off;
 mod polygon;
+pub mod polyhedra;
 pub mod read;
 pub mod round;
 pub mod round_params;

@@ -53,3 +53,65 @@ fn the_thin_tube_at_radius_0_24_is_refused_naming_an_end_face() {
     );
     round(&s, &RoundOptions::new(0.98 * largest)).unwrap_or_else(|e| panic!("{e}"));
 }
+
+/// The largest radius a refusal names (a face's or an edge's).
+fn named_largest(e: &RoundError) -> Option<f64> {
+    match *e {
+        RoundError::FaceTooSmall { largest_radius, .. } => largest_radius,
+        RoundError::RadiusTooLargeForEdge { largest_radius, .. } => Some(largest_radius),
+        _ => None,
+    }
+}
+
+/// The largest radius the refusals allow, starting from a refusal at
+/// `radius`: the named largest radius (shrunk while another face or edge
+/// refuses) rounds at 97 %, and 10 % above it is refused.
+fn largest_that_rounds(name: &str, s: &Solid, radius: f64) -> f64 {
+    let first = round(s, &RoundOptions::new(radius)).expect_err("refused");
+    let mut largest = named_largest(&first).unwrap_or_else(|| panic!("{name}: {first}"));
+    for _ in 0..6 {
+        match round(s, &RoundOptions::new(0.97 * largest)) {
+            Ok(_) => {
+                let above = round(s, &RoundOptions::new(1.1 * largest));
+                assert!(above.is_err(), "{name}: {} rounds", 1.1 * largest);
+                return largest;
+            }
+            Err(e) => match named_largest(&e) {
+                Some(r) if r < largest => largest = r,
+                _ => panic!("{name} at {}: {e}", 0.97 * largest),
+            },
+        }
+    }
+    panic!("{name}: no radius found that rounds");
+}
+
+#[test]
+fn tubes_of_8_to_64_sides_round_below_the_largest_radius_and_refuse_above() {
+    // Walls from 0.05 to 1 times the blend radius: the strips on the end
+    // annuli overlap, and the end face is named.
+    for sides in [8, 64] {
+        for (wall, per_radius) in [(0.01, 0.05), (0.02, 0.3), (0.03, 1.0)] {
+            let s = Solid::from_soup(&shapes::tube(sides, 1.0, 1.0 - wall, 4.0)).unwrap();
+            let name = format!("tube of {sides} sides, wall {wall}");
+            let radius = wall / per_radius;
+            match round(&s, &RoundOptions::new(radius)) {
+                Err(RoundError::FaceTooSmall { face, .. }) => {
+                    assert!(
+                        s.faces()[face as usize].normal.z.abs() > 0.99,
+                        "{name}: face {face}"
+                    )
+                }
+                Err(e @ RoundError::RadiusTooLargeForEdge { .. }) if per_radius < 0.1 => {
+                    // Twenty wall widths: too large for the edges first.
+                    assert!(
+                        e.to_string().contains("the largest radius that fits"),
+                        "{e}"
+                    )
+                }
+                other => panic!("{name} at radius {radius}: {other:?}"),
+            }
+            let largest = largest_that_rounds(&name, &s, radius);
+            assert!(largest <= 0.5 * wall + 1e-9, "{name}: {largest}");
+        }
+    }
+}
