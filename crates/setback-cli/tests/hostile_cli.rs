@@ -62,7 +62,8 @@ fn every_hostile_input_through_setback_round() {
                 wrong.push("not one `setback: error:` line".into());
             }
             for s in case.says {
-                if !stderr.contains(s) {
+                let s = in_file_numbers(s, case.file);
+                if !stderr.contains(&s) {
                     wrong.push(format!("stderr lacks {s:?}"));
                 }
             }
@@ -80,6 +81,27 @@ fn every_hostile_input_through_setback_round() {
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// A library message fragment as `setback round` words it for `file`: OBJ
+/// and STL polygons count from 1 there (the library counts from 0).
+fn in_file_numbers(fragment: &str, file: &str) -> String {
+    if !(file.ends_with(".obj") || file.ends_with(".stl")) {
+        return fragment.to_string();
+    }
+    let mut out = String::new();
+    let mut rest = fragment;
+    while let Some(i) = rest.find("polygon ") {
+        let (head, tail) = rest.split_at(i + "polygon ".len());
+        out.push_str(head);
+        let digits = tail.bytes().take_while(u8::is_ascii_digit).count();
+        if let Ok(n) = tail[..digits].parse::<u32>() {
+            out.push_str(&(n + 1).to_string());
+        }
+        rest = &tail[digits..];
+    }
+    out.push_str(rest);
+    out
 }
 
 /// The exact-geometry corpus (`setback-blend/tests/corpus/geometry`, the

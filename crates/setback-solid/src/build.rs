@@ -207,12 +207,12 @@ pub enum SolidError {
         tolerance: f64,
     },
     /// Healing to exact planes would change the model.
-    #[error("vertex {vertex}: healing the faces to exact planes would change the model: the vertex {what}")]
+    #[error("vertex {vertex}: healing the faces to exact planes would change the model: {change}")]
     HealingChangesModel {
         /// The vertex (soup index).
         vertex: u32,
         /// What would happen.
-        what: String,
+        change: ModelChange,
     },
     /// Coplanar polygons merged into something that is not a face with one
     /// outer boundary (only possible for nearly degenerate input).
@@ -224,6 +224,35 @@ pub enum SolidError {
         polygon: u32,
         /// What is wrong.
         reason: String,
+    },
+}
+
+/// How healing would change a model ([`SolidError::HealingChangesModel`]).
+#[derive(Clone, Debug, Error, PartialEq)]
+pub enum ModelChange {
+    /// A face through the vertex would turn over.
+    #[error("the face of polygon {polygon} would turn over")]
+    FaceTurnsOver {
+        /// The face's lowest polygon.
+        polygon: u32,
+    },
+    /// The vertex and another would meet.
+    #[error("it and vertex {other} would meet (the edge between them {length:e} long)")]
+    EdgeCollapses {
+        /// The other vertex (soup index).
+        other: u32,
+        /// The edge's healed length.
+        length: f64,
+    },
+    /// The iteration does not settle.
+    #[error("it does not settle on the plane of the face of polygon {polygon} ({residual:e} off after {rounds} rounds)")]
+    DoesNotSettle {
+        /// The face's lowest polygon.
+        polygon: u32,
+        /// The vertex's distance from the plane.
+        residual: f64,
+        /// Rounds done.
+        rounds: usize,
     },
 }
 
@@ -251,6 +280,135 @@ pub enum BuildWarning {
         /// Its signed volume before flipping.
         volume: f64,
     },
+}
+
+impl SolidError {
+    /// The same error with vertex numbers counted from `vertex_base` and
+    /// polygon numbers from `polygon_base` (1 and 1 for OBJ, 0 and 0 for
+    /// OFF, polygons 1 for STL facets): the file's own numbering.
+    pub fn numbered_from(self, vertex_base: u32, polygon_base: u32) -> SolidError {
+        let v = |x: u32| x + vertex_base;
+        let p = |x: u32| x + polygon_base;
+        use SolidError as E;
+        match self {
+            E::IndexOutOfRange {
+                polygon,
+                index,
+                vertex_count,
+            } => E::IndexOutOfRange {
+                polygon: p(polygon),
+                index: v(index),
+                vertex_count,
+            },
+            E::TooFewVertices { polygon, count } => E::TooFewVertices {
+                polygon: p(polygon),
+                count,
+            },
+            E::NonFiniteVertex { vertex, position } => E::NonFiniteVertex {
+                vertex: v(vertex),
+                position,
+            },
+            E::ZeroLengthEdge {
+                polygon,
+                a,
+                b,
+                length,
+            } => E::ZeroLengthEdge {
+                polygon: p(polygon),
+                a: v(a),
+                b: v(b),
+                length,
+            },
+            E::RepeatedVertex {
+                polygon,
+                first,
+                second,
+            } => E::RepeatedVertex {
+                polygon: p(polygon),
+                first: v(first),
+                second: v(second),
+            },
+            E::ZeroAreaPolygon { polygon, area } => E::ZeroAreaPolygon {
+                polygon: p(polygon),
+                area,
+            },
+            E::NonPlanarPolygon {
+                polygon,
+                vertex,
+                deviation,
+                tolerance,
+            } => E::NonPlanarPolygon {
+                polygon: p(polygon),
+                vertex: v(vertex),
+                deviation,
+                tolerance,
+            },
+            E::SelfIntersectingPolygon { polygon, edges } => E::SelfIntersectingPolygon {
+                polygon: p(polygon),
+                edges: edges.map(|e| e.map(v)),
+            },
+            E::OpenSurface { a, b, polygon } => E::OpenSurface {
+                a: v(a),
+                b: v(b),
+                polygon: p(polygon),
+            },
+            E::NonManifoldEdge { a, b, polygons } => E::NonManifoldEdge {
+                a: v(a),
+                b: v(b),
+                polygons: polygons.into_iter().map(p).collect(),
+            },
+            E::InconsistentOrientation { a, b, polygons } => E::InconsistentOrientation {
+                a: v(a),
+                b: v(b),
+                polygons: polygons.map(p),
+            },
+            E::NonManifoldVertex { vertex, fans } => E::NonManifoldVertex {
+                vertex: v(vertex),
+                fans,
+            },
+            E::FlatShell { polygon, volume } => E::FlatShell {
+                polygon: p(polygon),
+                volume,
+            },
+            E::HealingMovesTooFar {
+                vertex,
+                position,
+                displacement,
+                tolerance,
+            } => E::HealingMovesTooFar {
+                vertex: v(vertex),
+                position,
+                displacement,
+                tolerance,
+            },
+            E::HealingChangesModel { vertex, change } => E::HealingChangesModel {
+                vertex: v(vertex),
+                change: match change {
+                    ModelChange::FaceTurnsOver { polygon } => ModelChange::FaceTurnsOver {
+                        polygon: p(polygon),
+                    },
+                    ModelChange::EdgeCollapses { other, length } => ModelChange::EdgeCollapses {
+                        other: v(other),
+                        length,
+                    },
+                    ModelChange::DoesNotSettle {
+                        polygon,
+                        residual,
+                        rounds,
+                    } => ModelChange::DoesNotSettle {
+                        polygon: p(polygon),
+                        residual,
+                        rounds,
+                    },
+                },
+            },
+            E::InvalidMergedFace { polygon, reason } => E::InvalidMergedFace {
+                polygon: p(polygon),
+                reason,
+            },
+            other @ (E::Empty | E::SizeOutOfRange { .. }) => other,
+        }
+    }
 }
 
 impl fmt::Display for BuildWarning {

@@ -12,6 +12,7 @@
 //! already is returned unchanged, bit for bit. Tests: this module's, and the
 //! `real_like` integration tests.
 
+use crate::build::ModelChange;
 use crate::merge::MergedFace;
 use crate::tolerance::InputTolerance;
 use crate::{Solid, SolidError};
@@ -69,10 +70,11 @@ pub(crate) fn heal(solid: Solid, tol: &InputTolerance) -> Result<(Solid, Healing
         if rounds == MAX_HEALING_ROUNDS {
             return Err(SolidError::HealingChangesModel {
                 vertex: solid.source_vertex(v),
-                what: format!(
-                    "does not settle on the plane of the face of polygon {} ({residual:e} off after {rounds} rounds)",
-                    solid.faces()[f as usize].source_polygons[0]
-                ),
+                change: ModelChange::DoesNotSettle {
+                    polygon: solid.faces()[f as usize].source_polygons[0],
+                    residual,
+                    rounds,
+                },
             });
         }
         for (v, p) in points.iter_mut().enumerate() {
@@ -124,10 +126,9 @@ fn fit_planes(
             if plane.normal.dot(face.normal) <= 0.0 {
                 return Err(SolidError::HealingChangesModel {
                     vertex: solid.source_vertex(vs[0]),
-                    what: format!(
-                        "lies on the face of polygon {}, which would turn over",
-                        face.source_polygons[0]
-                    ),
+                    change: ModelChange::FaceTurnsOver {
+                        polygon: face.source_polygons[0],
+                    },
                 });
             }
             Ok(plane)
@@ -276,10 +277,10 @@ fn check_edges(solid: &Solid, points: &[DVec3], tol: &InputTolerance) -> Result<
         if tol.is_zero(length) {
             return Err(SolidError::HealingChangesModel {
                 vertex: solid.source_vertex(edge.a),
-                what: format!(
-                    "and vertex {} would meet (the edge between them {length:e} long)",
-                    solid.source_vertex(edge.b)
-                ),
+                change: ModelChange::EdgeCollapses {
+                    other: solid.source_vertex(edge.b),
+                    length,
+                },
             });
         }
     }

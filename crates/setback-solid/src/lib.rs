@@ -68,7 +68,7 @@ pub mod tolerance;
 mod weld;
 
 pub use bbox::BoundingBox;
-pub use build::{BuildOptions, BuildWarning, SolidError};
+pub use build::{BuildOptions, BuildWarning, ModelChange, SolidError};
 pub use heal::Healing;
 pub use read::{read_bytes, read_path, Format, ReadError};
 pub use round::{

@@ -42,8 +42,14 @@ pub fn read(bytes: &[u8]) -> Result<PolygonSoup, ReadError> {
     let mut tokens: Vec<&str> = header.split_ascii_whitespace().collect();
     let first = tokens[0];
     if first.parse::<u64>().is_err() {
-        check_header(first, tokens.get(1).copied(), header_line)?;
+        // `OFF8 6 12`: the vertex count glued to the keyword, as other
+        // readers accept.
+        let (keyword, glued) = split_glued_count(first);
+        check_header(keyword, tokens.get(1).copied(), header_line)?;
         tokens.remove(0);
+        if let Some(count) = glued {
+            tokens.insert(0, count);
+        }
     }
     let mut counts_line = header_line;
     if tokens.is_empty() {
@@ -96,6 +102,21 @@ pub fn read(bytes: &[u8]) -> Result<PolygonSoup, ReadError> {
         return Err(ReadError::NoPolygons);
     }
     Ok(soup)
+}
+
+/// `("OFF", Some("8"))` for `OFF8`; the token alone if no digits follow
+/// the keyword.
+fn split_glued_count(token: &str) -> (&str, Option<&str>) {
+    let end = token
+        .find("OFF")
+        .or_else(|| token.find("off"))
+        .map(|i| i + 3);
+    match end {
+        Some(end) if end < token.len() && token[end..].bytes().all(|b| b.is_ascii_digit()) => {
+            (&token[..end], Some(&token[end..]))
+        }
+        _ => (token, None),
+    }
 }
 
 /// Accepts `[ST][C][N]OFF` (`off` also), refuses the 4D, n-dimensional and
@@ -216,6 +237,7 @@ mod tests {
         for head in [
             "OFF\n3 1 0\n",
             "OFF 3 1 0\n",
+            "OFF3 1 0\n",
             "# c\nOFF\n# c\n3 1\n",
             "3 1 0\n",
             "COFF\n3 1 0\n",

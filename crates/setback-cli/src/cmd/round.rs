@@ -73,8 +73,7 @@ pub fn compute(
     want: Want,
     params: Option<&Path>,
 ) -> Result<Rounding, Failure> {
-    let solid =
-        Solid::from_soup_with(soup, build).map_err(|e| Failure::input(format!("{label}: {e}")))?;
+    let solid = Solid::from_soup_with(soup, build).map_err(|e| build_failure(label, e))?;
     let (nv, nf) = (solid.vertices().len(), solid.faces().len());
     let show = want.progress;
 
@@ -131,6 +130,25 @@ pub fn compute(
         document,
         seams,
     })
+}
+
+/// A solid that cannot be built, numbered as its file counts (the format
+/// from `label`'s extension; built-in shapes count from 0).
+fn build_failure(label: &str, e: setback_solid::SolidError) -> Failure {
+    let format = Path::new(label)
+        .extension()
+        .and_then(|e| e.to_str())
+        .and_then(|e| Format::from_extension(&e.to_ascii_lowercase()));
+    let (e, numbering) = match format {
+        Some(Format::Obj) => (e.numbered_from(1, 1), "; OBJ numbers: vertices and faces from 1"),
+        Some(Format::Off) => (e, "; OFF numbers: vertices and faces from 0"),
+        Some(Format::Stl) => (
+            e.numbered_from(1, 1),
+            "; STL numbers: polygons are facets from 1, vertices the distinct corners from 1 in order of appearance",
+        ),
+        None => (e, ""),
+    };
+    Failure::input(format!("{label}: {e}{numbering}"))
 }
 
 /// Refuses a mesh that is not closed and consistently oriented (every edge
