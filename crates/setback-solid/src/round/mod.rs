@@ -40,7 +40,10 @@ pub mod options;
 mod planner;
 
 pub use face::BoundaryPiece;
-pub use options::{Progress, RoundError, RoundNote, RoundOptions, Setback, DEFAULT_SETBACK_FACTOR};
+pub use options::{
+    Progress, RoundError, RoundNote, RoundOptions, Setback, DEFAULT_SETBACK_FACTOR,
+    TESSELLATION_BEND_DEG, TESSELLATION_MIN_EDGES,
+};
 
 use crate::Solid;
 use face::{boundary_polyline, face_walk};
@@ -103,6 +106,7 @@ pub fn round_with_progress(
     progress: Progress,
 ) -> Result<RoundedSolid, RoundError> {
     let planner = Planner::new(solid, options)?;
+    check_tessellation(solid)?;
     let nv = solid.vertices().len();
     let ne = solid.edges().len();
 
@@ -209,6 +213,39 @@ pub fn round_with_progress(
         vertices,
         edges,
         notes,
+    })
+}
+
+/// Refuses a tessellated curved surface: an edge too flat to blend among
+/// many gently bending ones ([`RoundError::TessellatedSurface`]). Test:
+/// `tests/tessellated.rs`.
+fn check_tessellation(solid: &Solid) -> Result<(), RoundError> {
+    let bend = |e: &crate::Edge| (std::f64::consts::PI - e.dihedral).abs();
+    let edges = solid.edges();
+    let min_bend = setback_blend::config::MIN_BEND;
+    let flat = edges.iter().filter(|e| bend(e) < min_bend).count();
+    let gentle = edges
+        .iter()
+        .filter(|e| bend(e) < TESSELLATION_BEND_DEG.to_radians())
+        .count();
+    if flat == 0 || gentle < TESSELLATION_MIN_EDGES {
+        return Ok(());
+    }
+    let (edge, e) = edges
+        .iter()
+        .enumerate()
+        .min_by(|a, b| bend(a.1).total_cmp(&bend(b.1)))
+        .expect("a flat edge exists");
+    let p = solid.vertices();
+    Err(RoundError::TessellatedSurface {
+        gentle,
+        total: edges.len(),
+        bend_deg: TESSELLATION_BEND_DEG,
+        flat,
+        min_bend,
+        edge: edge as u32,
+        near: ((p[e.a as usize] + p[e.b as usize]) / 2.0).to_array(),
+        flattest: bend(e),
     })
 }
 

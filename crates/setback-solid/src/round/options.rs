@@ -22,6 +22,15 @@ impl Default for Setback {
     }
 }
 
+/// Edges bending by less than this many degrees count as facets of a
+/// tessellated curved surface ([`RoundError::TessellatedSurface`]).
+pub const TESSELLATION_BEND_DEG: f64 = 10.0;
+
+/// With an edge too flat to blend, at least this many gently bending edges
+/// make the model a tessellated surface; fewer leave the flat edge's own
+/// message.
+pub const TESSELLATION_MIN_EDGES: usize = 8;
+
 /// The default [`Setback::Factor`].
 pub const DEFAULT_SETBACK_FACTOR: f64 = 1.5;
 
@@ -174,6 +183,27 @@ pub enum RoundError {
         largest_scale: Option<f64>,
         /// That factor times the largest radius at the face's vertices.
         largest_radius: Option<f64>,
+    },
+    /// Some edge is too flat to blend, and many edges bend only a little:
+    /// the model is a tessellated curved surface, not a polyhedron.
+    #[error("{gentle} of {total} edges bend by less than {bend_deg} degrees and {flat} by less than {min_bend:e} rad, too little to blend (the flattest, edge {edge} near {near:?}, by {flattest:.2e} rad): the model looks like a tessellated curved surface; setback rounds polyhedra, whose edges are meant as edges")]
+    TessellatedSurface {
+        /// Edges bending less than `bend_deg`.
+        gentle: usize,
+        /// All edges.
+        total: usize,
+        /// The bend counted as gentle, in degrees ([`TESSELLATION_BEND_DEG`]).
+        bend_deg: f64,
+        /// Edges bending less than `min_bend`.
+        flat: usize,
+        /// The least bend that can be blended, in radians (the blend's `MIN_BEND`).
+        min_bend: f64,
+        /// The flattest edge.
+        edge: u32,
+        /// Its middle.
+        near: [f64; 3],
+        /// Its bend, in radians.
+        flattest: f64,
     },
     /// A one-sided face's spring curve leaves the face.
     #[error("vertex {vertex}: the spring curve on face {face} leaves the face")]
