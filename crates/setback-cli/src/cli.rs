@@ -186,7 +186,9 @@ stderr when it is a terminal (not with --quiet).
 Exit status: 0 ok, 1 a seam misses its claim (when checked; the files are
 still written), 2 bad input (unreadable or open mesh, bad flag or parameter
 file), 3 infeasible geometry (the message names the vertex, edge or face and
-the largest value that fits), 4 cannot write an output file.
+the largest value that fits; also where two blends on one face would
+overlap), 4 cannot write an output file, 5 a bug (the mesh built is not closed
+and consistently oriented; nothing is written).
 
 Examples:
   setback round part.obj --radius 1 -o part.stl
@@ -230,6 +232,13 @@ pub struct RoundArgs {
     /// Per-edge radii and mu, per-end setbacks (JSON, see below).
     #[arg(long, value_name = "FILE.json")]
     pub params: Option<PathBuf>,
+    /// Input tolerance, a length: points closer than T are the same point and
+    /// corners within T of a plane lie on it; faces are healed to exact
+    /// planes moving no vertex farther [default: from the file: 4 times the
+    /// float32 spacing at the largest coordinate, or the last written digit
+    /// of text files, within 1e-9 to 1e-4 of the model's size].
+    #[arg(long, value_name = "T", value_parser = parse_positive)]
+    pub input_tolerance: Option<f64>,
     /// Chordal tolerance of the mesh, a length [default: 1% of the smallest radius].
     #[arg(long, value_name = "T", value_parser = parse_positive)]
     pub tolerance: Option<f64>,

@@ -165,6 +165,269 @@ fn inside_triangle(p: DVec2, a: DVec2, b: DVec2, c: DVec2) -> bool {
         && (a - c).perp_dot(p - c) >= 0.0
 }
 
+/// Whether the closed segments `ab` and `cd` share a point (touching and
+/// collinear overlap count), orientation values within `eps` being zero.
+fn segments_meet_oriented(a: DVec2, b: DVec2, c: DVec2, d: DVec2, eps: f64) -> bool {
+    if a.x.max(b.x) < c.x.min(d.x)
+        || c.x.max(d.x) < a.x.min(b.x)
+        || a.y.max(b.y) < c.y.min(d.y)
+        || c.y.max(d.y) < a.y.min(b.y)
+    {
+        return false;
+    }
+    let sign = |x: f64| {
+        if x > eps {
+            1
+        } else if x < -eps {
+            -1
+        } else {
+            0
+        }
+    };
+    let o1 = sign((b - a).perp_dot(c - a));
+    let o2 = sign((b - a).perp_dot(d - a));
+    let o3 = sign((d - c).perp_dot(a - c));
+    let o4 = sign((d - c).perp_dot(b - c));
+    // On the segment pq, given collinear: within its extent.
+    let within = |p: DVec2, q: DVec2, x: DVec2| (x - p).dot(x - q) <= eps;
+    if o1 != o2 && o3 != o4 && o1 * o2 <= 0 && o3 * o4 <= 0 && !(o1 == 0 && o2 == 0) {
+        return true;
+    }
+    (o1 == 0 && within(a, b, c))
+        || (o2 == 0 && within(a, b, d))
+        || (o3 == 0 && within(c, d, a))
+        || (o4 == 0 && within(c, d, b))
+}
+
+/// Checks loops of points in the plane with normal `normal`: the first
+/// counter-clockwise about the normal, the rest clockwise, no two segments
+/// crossing; `Err((how, near))` otherwise (see [`check_region`]).
+#[cfg(test)]
+pub(crate) fn check_loops(normal: DVec3, loops: &[Vec<DVec3>]) -> Result<(), (String, DVec3)> {
+    check_region(normal, loops, &[]).map_err(|f| (f.how.to_string(), f.near))
+}
+
+/// A segment named in a [`RegionFault`]: segment `seg` (from point `seg` to
+/// the next) of loop `lp` of the region or of its container.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Part {
+    /// Of the region checked.
+    Region { lp: usize, seg: usize },
+    /// Of the container it must lie in.
+    Container { lp: usize, seg: usize },
+}
+
+/// Why loops are not a valid region: what happens, the two segments
+/// involved, and a point near the trouble.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct RegionFault {
+    pub how: &'static str,
+    pub parts: [Part; 2],
+    pub near: DVec3,
+}
+
+/// Checks that `loops` (points in the plane with normal `normal`; outer loop
+/// first) bound a valid region inside `container` (loops of the same kind;
+/// none: no container): the outer loop counter-clockwise about the normal
+/// and the holes clockwise, no two segments of either crossing or touching,
+/// every hole inside the outer loop and outside the other holes, and every
+/// loop inside the container. Segments are swept in x, so the cost is about
+/// `n log n` for `n` segments that do not overlap much.
+pub(crate) fn check_region(
+    normal: DVec3,
+    loops: &[Vec<DVec3>],
+    container: &[Vec<DVec3>],
+) -> Result<(), RegionFault> {
+    let (e1, e2) = plane_basis(normal);
+    let origin = loops
+        .first()
+        .and_then(|l| l.first())
+        .copied()
+        .unwrap_or(DVec3::ZERO);
+    let to2 = |l: &Vec<DVec3>| -> Vec<DVec2> {
+        l.iter()
+            .map(|&p| DVec2::new((p - origin).dot(e1), (p - origin).dot(e2)))
+            .collect()
+    };
+    let flat: Vec<Vec<DVec2>> = loops.iter().map(to2).collect();
+    let outside: Vec<Vec<DVec2>> = container.iter().map(to2).collect();
+    let back = |q: DVec2| origin + e1 * q.x + e2 * q.y;
+    let size = flat
+        .iter()
+        .chain(&outside)
+        .flatten()
+        .fold(0.0f64, |m, q| m.max(q.abs().max_element()));
+    let eps = 1e-12 * size * size;
+    let fault = |how, parts: [Part; 2], q: DVec2| RegionFault {
+        how,
+        parts,
+        near: back(q),
+    };
+    for (i, l) in flat.iter().enumerate() {
+        if (i == 0) != (signed_area(l) > 0.0) {
+            let far = farthest_segment(l, 0);
+            let parts = [
+                Part::Region { lp: i, seg: 0 },
+                Part::Region { lp: i, seg: far },
+            ];
+            return Err(fault("turns inside out", parts, l[0]));
+        }
+    }
+    crossings(&flat, &outside, eps, size).map_err(|[s, t]| {
+        let how = match t {
+            Part::Container { .. } => "leaves the face",
+            Part::Region { .. } => "crosses itself",
+        };
+        let Part::Region { lp, seg } = s else {
+            unreachable!("region first")
+        };
+        fault(how, [s, t], flat[lp][seg])
+    })?;
+    // No crossings: one point per loop tells where the whole loop lies.
+    for (i, l) in flat.iter().enumerate() {
+        if !outside.is_empty() && !inside_loops(l[0], &outside) {
+            let (lp, seg) = nearest_segment(l[0], &outside);
+            let parts = [Part::Region { lp: i, seg: 0 }, Part::Container { lp, seg }];
+            return Err(fault("leaves the face", parts, l[0]));
+        }
+        if i == 0 {
+            continue;
+        }
+        let others = flat.iter().enumerate().filter(|&(j, _)| j != i);
+        let mut wrong = None;
+        if !inside_loops(l[0], &flat[..1]) {
+            wrong = Some(("has a hole outside its outer boundary", 0));
+        } else if let Some((j, _)) = others.skip(1).find(|(_, h)| winds(l[0], h)) {
+            wrong = Some(("has holes inside each other", j));
+        }
+        if let Some((how, j)) = wrong {
+            let (_, seg) = nearest_segment(l[0], &flat[j..=j]);
+            let parts = [Part::Region { lp: i, seg: 0 }, Part::Region { lp: j, seg }];
+            return Err(fault(how, parts, l[0]));
+        }
+    }
+    Ok(())
+}
+
+/// The signed area of a closed 2D loop (positive counter-clockwise).
+fn signed_area(l: &[DVec2]) -> f64 {
+    (0..l.len())
+        .map(|k| l[k].perp_dot(l[(k + 1) % l.len()]))
+        .sum::<f64>()
+        / 2.0
+}
+
+/// Whether `q` is inside the region the closed `loops` bound together
+/// (crossing parity over all of them).
+fn inside_loops(q: DVec2, loops: &[Vec<DVec2>]) -> bool {
+    loops.iter().filter(|l| winds(q, l)).count() % 2 == 1
+}
+
+/// Whether a ray from `q` in +x crosses the closed loop `l` an odd number of times.
+fn winds(q: DVec2, l: &[DVec2]) -> bool {
+    let mut odd = false;
+    for k in 0..l.len() {
+        let (a, b) = (l[k], l[(k + 1) % l.len()]);
+        if (a.y > q.y) != (b.y > q.y) {
+            let x = a.x + (q.y - a.y) / (b.y - a.y) * (b.x - a.x);
+            if x > q.x {
+                odd = !odd;
+            }
+        }
+    }
+    odd
+}
+
+/// The (loop, segment) of `loops` nearest to `q`.
+fn nearest_segment(q: DVec2, loops: &[Vec<DVec2>]) -> (usize, usize) {
+    let mut best = (f64::MAX, 0, 0);
+    for (lp, l) in loops.iter().enumerate() {
+        for k in 0..l.len() {
+            let d = point_segment_distance(q, l[k], l[(k + 1) % l.len()]);
+            if d < best.0 {
+                best = (d, lp, k);
+            }
+        }
+    }
+    (best.1, best.2)
+}
+
+/// The segment of `l` whose start is farthest from segment `k`'s start.
+fn farthest_segment(l: &[DVec2], k: usize) -> usize {
+    (0..l.len())
+        .max_by(|&i, &j| l[i].distance(l[k]).total_cmp(&l[j].distance(l[k])))
+        .unwrap_or(k)
+}
+
+/// The first pair of segments that meet: of the region with each other
+/// (neighbours only where they fold back), or of the region with the
+/// container (the region's segment first).
+fn crossings(
+    flat: &[Vec<DVec2>],
+    outside: &[Vec<DVec2>],
+    eps: f64,
+    size: f64,
+) -> Result<(), [Part; 2]> {
+    struct Seg {
+        a: DVec2,
+        b: DVec2,
+        part: Part,
+    }
+    let mut segs: Vec<Seg> = Vec::new();
+    for (loops, region) in [(flat, true), (outside, false)] {
+        for (lp, l) in loops.iter().enumerate() {
+            for seg in 0..l.len() {
+                let part = if region {
+                    Part::Region { lp, seg }
+                } else {
+                    Part::Container { lp, seg }
+                };
+                segs.push(Seg {
+                    a: l[seg],
+                    b: l[(seg + 1) % l.len()],
+                    part,
+                });
+            }
+        }
+    }
+    segs.sort_by(|s, t| s.a.x.min(s.b.x).total_cmp(&t.a.x.min(t.b.x)));
+    for i in 0..segs.len() {
+        let s = &segs[i];
+        let xmax = s.a.x.max(s.b.x);
+        for t in segs[i + 1..].iter() {
+            if t.a.x.min(t.b.x) > xmax + 1e-12 * size {
+                break;
+            }
+            let hit = match (s.part, t.part) {
+                (Part::Container { .. }, Part::Container { .. }) => false,
+                (Part::Region { lp: l1, seg: k1 }, Part::Region { lp: l2, seg: k2 })
+                    if l1 == l2 && {
+                        let n = flat[l1].len();
+                        (k1 + 1) % n == k2 || (k2 + 1) % n == k1
+                    } =>
+                {
+                    // Sharing an end: only a fold back along the same line is wrong.
+                    let n = flat[l1].len();
+                    let (p, q, r) = if (k1 + 1) % n == k2 {
+                        (s.a, s.b, t.b)
+                    } else {
+                        (t.a, t.b, s.b)
+                    };
+                    (q - p).perp_dot(r - p).abs() <= eps && (r - q).dot(p - q) > 0.0
+                }
+                _ => segments_meet_oriented(s.a, s.b, t.a, t.b, eps),
+            };
+            if hit {
+                return Err(match s.part {
+                    Part::Container { .. } => [t.part, s.part],
+                    Part::Region { .. } => [s.part, t.part],
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -250,5 +513,103 @@ mod tests {
                     |&[a, b, c]| (rotated[b] - rotated[a]).cross(rotated[c] - rotated[a]).z > 0.0
                 ));
         }
+    }
+
+    fn v2(x: f64, y: f64) -> DVec2 {
+        DVec2::new(x, y)
+    }
+
+    #[test]
+    fn oriented_segment_meetings() {
+        let eps = 1e-12;
+        // Crossing, apart, touching at an end, collinear overlap, collinear apart.
+        assert!(segments_meet_oriented(
+            v2(0., 0.),
+            v2(2., 2.),
+            v2(0., 2.),
+            v2(2., 0.),
+            eps
+        ));
+        assert!(!segments_meet_oriented(
+            v2(0., 0.),
+            v2(1., 0.),
+            v2(0., 1.),
+            v2(1., 1.),
+            eps
+        ));
+        assert!(segments_meet_oriented(
+            v2(0., 0.),
+            v2(1., 0.),
+            v2(1., 0.),
+            v2(1., 1.),
+            eps
+        ));
+        assert!(segments_meet_oriented(
+            v2(0., 0.),
+            v2(2., 0.),
+            v2(1., 0.),
+            v2(3., 0.),
+            eps
+        ));
+        assert!(!segments_meet_oriented(
+            v2(0., 0.),
+            v2(1., 0.),
+            v2(2., 0.),
+            v2(3., 0.),
+            eps
+        ));
+        // A T: one end on the other segment's interior.
+        assert!(segments_meet_oriented(
+            v2(0., 0.),
+            v2(2., 0.),
+            v2(1., 0.),
+            v2(1., 1.),
+            eps
+        ));
+    }
+
+    fn square_loop(c: f64, h: f64, ccw: bool) -> Vec<DVec3> {
+        let mut l = vec![
+            DVec3::new(c - h, c - h, 0.0),
+            DVec3::new(c + h, c - h, 0.0),
+            DVec3::new(c + h, c + h, 0.0),
+            DVec3::new(c - h, c + h, 0.0),
+        ];
+        if !ccw {
+            l.reverse();
+        }
+        l
+    }
+
+    #[test]
+    fn loops_keep_orientation_and_do_not_cross() {
+        // A square with a square hole.
+        let ok = [square_loop(0.0, 2.0, true), square_loop(0.0, 1.0, false)];
+        assert!(check_loops(DVec3::Z, &ok).is_ok());
+        // The hole running the wrong way.
+        let turned = [square_loop(0.0, 2.0, true), square_loop(0.0, 1.0, true)];
+        assert_eq!(
+            check_loops(DVec3::Z, &turned).unwrap_err().0,
+            "turns inside out"
+        );
+        // Seen from below, the outer loop is clockwise.
+        assert!(check_loops(-DVec3::Z, &ok[..1]).is_err());
+        // A hole that sticks out through the outer loop.
+        let crossing = [square_loop(0.0, 2.0, true), square_loop(1.5, 1.0, false)];
+        assert_eq!(
+            check_loops(DVec3::Z, &crossing).unwrap_err().0,
+            "crosses itself"
+        );
+        // A bow tie has zero area: inside out.
+        let bow = vec![DVec3::ZERO, DVec3::new(1., 1., 0.), DVec3::X, DVec3::Y];
+        assert!(check_loops(DVec3::Z, &[bow]).is_err());
+        // A loop folding back along itself.
+        let spike = vec![
+            DVec3::ZERO,
+            DVec3::new(2., 0., 0.),
+            DVec3::new(1., 0., 0.),
+            DVec3::new(1., 1., 0.),
+        ];
+        assert!(check_loops(DVec3::Z, &[spike]).is_err());
     }
 }

@@ -20,8 +20,8 @@ use setback_output::{
     write_mesh, Mesh, OutputFormat, RenderOptions, SolidMeshOptions,
 };
 use setback_solid::{
-    read_path, round_with_progress, shapes, Format, Params, PolygonSoup, RoundError, RoundOptions,
-    RoundedSolid, Setback, Solid,
+    read_path, round_with_progress, shapes, BuildOptions, Format, Params, PolygonSoup, RoundError,
+    RoundOptions, RoundedSolid, Setback, Solid,
 };
 use std::io::IsTerminal;
 use std::path::Path;
@@ -67,12 +67,13 @@ pub struct Rounding {
 pub fn compute(
     label: &str,
     soup: &PolygonSoup,
+    build: &BuildOptions,
     options: &RoundOptions,
     mesh_options: &SolidMeshOptions,
     want: Want,
     params: Option<&Path>,
 ) -> Result<Rounding, Failure> {
-    let solid = Solid::from_soup(soup).map_err(|e| Failure::input(format!("{label}: {e}")))?;
+    let solid = Solid::from_soup_with(soup, build).map_err(|e| build_failure(label, e))?;
     let (nv, nf) = (solid.vertices().len(), solid.faces().len());
     let show = want.progress;
 
@@ -89,7 +90,9 @@ pub fn compute(
             b.set_position(done as u64)
         });
         b.finish_and_clear();
-        mesh.map_err(|e| Failure::new(Exit::Infeasible, format!("{label}: {e}")))?
+        let mesh = mesh.map_err(|e| Failure::new(Exit::Infeasible, format!("{label}: {e}")))?;
+        check_mesh(label, &mesh)?;
+        mesh
     } else {
         Mesh::default()
     };
@@ -127,6 +130,42 @@ pub fn compute(
         document,
         seams,
     })
+}
+
+/// A solid that cannot be built, numbered as its file counts (the format
+/// from `label`'s extension; built-in shapes count from 0).
+fn build_failure(label: &str, e: setback_solid::SolidError) -> Failure {
+    let format = Path::new(label)
+        .extension()
+        .and_then(|e| e.to_str())
+        .and_then(|e| Format::from_extension(&e.to_ascii_lowercase()));
+    let (e, numbering) = match format {
+        Some(Format::Obj) => (e.numbered_from(1, 1), "; OBJ numbers: vertices and faces from 1"),
+        Some(Format::Off) => (e, "; OFF numbers: vertices and faces from 0"),
+        Some(Format::Stl) => (
+            e.numbered_from(1, 1),
+            "; STL numbers: polygons are facets from 1, vertices the distinct corners from 1 in order of appearance",
+        ),
+        None => (e, ""),
+    };
+    Failure::input(format!("{label}: {e}{numbering}"))
+}
+
+/// Refuses a mesh that is not closed and consistently oriented (every edge
+/// used once in each direction): that is a bug (exit 5), and nothing is
+/// written.
+fn check_mesh(label: &str, mesh: &Mesh) -> Result<(), Failure> {
+    let r = mesh.manifold_report();
+    if r.boundary_edges + r.nonmanifold_edges + r.misoriented_edges == 0 {
+        return Ok(());
+    }
+    Err(Failure::new(
+        Exit::Internal,
+        format!(
+            "{label}: the mesh is not a closed, consistently oriented surface ({} open, {} non-manifold, {} misoriented edges); this is a bug, nothing was written",
+            r.boundary_edges, r.nonmanifold_edges, r.misoriented_edges
+        ),
+    ))
 }
 
 /// How pictures of rounded solids look: seams drawn, seen from `view`
@@ -184,9 +223,13 @@ pub fn run(args: &RoundArgs) -> Outcome {
         },
         progress: !args.quiet && std::io::stderr().is_terminal(),
     };
+    let build = BuildOptions {
+        input_tolerance: args.input_tolerance,
+    };
     let r = compute(
         label,
         &soup,
+        &build,
         &options,
         &mesh_options,
         want,
@@ -223,6 +266,24 @@ pub fn run(args: &RoundArgs) -> Outcome {
         for w in solid.warnings() {
             say!("  note: {w}");
         }
+        let healing = solid.healing();
+        say!(
+            "input tolerance {:.1e}{}; {}",
+            solid.input_tolerance(),
+            if args.input_tolerance.is_some() {
+                " (given)"
+            } else {
+                " (from the file)"
+            },
+            match healing.vertex {
+                None => "faces planar, nothing healed".to_string(),
+                Some(v) => format!(
+                    "faces healed to exact planes: largest vertex displacement {:.1e} (vertex {})",
+                    healing.max_displacement,
+                    solid.source_vertex(v)
+                ),
+            }
+        );
         let setback = match options.setback {
             Setback::Absolute(d) => format!("setback {d}"),
             Setback::Factor(k) => format!("setbacks {k} x max(R, least feasible)"),
