@@ -1,16 +1,16 @@
 //! How often does the regularity check miss a fold? Builds random apexes
 //! (3 to `NMAX` edges, convex and star-shaped, per-edge radii 0.3 to 1.5
 //! and setbacks up to 20% apart, `FMAX` the largest setback factor) with
-//! the fixed rules alone and compares, against a sampling far finer than
+//! the paper's rules alone and compares, against a sampling far finer than
 //! either (64 rings, and along every side a grid 1/128 of the side by
 //! 1/2000 of the apothem over `rho >= 0.9`, neighbours compared and each
 //! column checked for a normal turned over against its side's and back):
 //!
-//! - the rings alone (8 rings and the outer two of 24), the check before
-//!   the fold search;
+//! - the rings alone (8 rings and the outer two of 24), without the fold
+//!   search;
 //! - the check as built (`FoldSearch` from `FOLD_SEARCH_FROM` edges on);
 //! - the construction as a whole (`SetbackVertexBlend::new`, with its
-//!   fallbacks for a refused patch): how many it blends, and whether each
+//!   later recipes for a refused patch): how many it blends, and whether each
 //!   blend is regular at the fine sampling too.
 //!
 //! `cargo run --release -p setback-blend --example fold_detection -- CASES`
@@ -21,7 +21,9 @@
 //! `new` instead and checks each blend at the fine sampling.
 use glam::{DVec2, DVec3};
 use setback_blend::vertex::FOLD_SEARCH_FROM;
-use setback_blend::{BlendOptions, FoldSearch, SetbackVertexBlend, VertexConfig, VertexSpec};
+use setback_blend::{
+    BlendOptions, FoldSearch, Sampling, SetbackVertexBlend, VertexConfig, VertexSpec,
+};
 
 mod common;
 use common::{apex_directions, Lcg};
@@ -34,7 +36,7 @@ fn env(name: &str, default: f64) -> f64 {
 /// normals pointing apart, or a column of it (one `t`, `rho` from 0.9 to
 /// 1) turns over against its side's normal and back.
 fn folds_along_sides(b: &SetbackVertexBlend) -> bool {
-    let domain = b.patch.domain();
+    let domain = b.patch().domain();
     let centre = domain.centre();
     let (nt, nr) = (128, 200);
     (0..domain.sides()).any(|s| {
@@ -46,7 +48,7 @@ fn folds_along_sides(b: &SetbackVertexBlend) -> bool {
                 })
             })
             .collect();
-        let (jets, _) = b.patch.jets_and_denominators(&points);
+        let (jets, _) = b.patch().jets_and_denominators(&points);
         let n: Vec<DVec3> = jets.iter().map(|j| j.cross()).collect();
         let at = |i: usize, j: usize| n[i * (nr + 1) + j];
         // A column turned over against the side and back (as the search's
@@ -69,7 +71,7 @@ fn folds_along_sides(b: &SetbackVertexBlend) -> bool {
 
 /// The fine sampling: 64 rings and the grid along every side.
 fn regular_by_truth(b: &SetbackVertexBlend) -> bool {
-    b.regularity_first_order(64).is_regular() && !folds_along_sides(b)
+    b.regularity(&Sampling::rings(64)).is_regular() && !folds_along_sides(b)
 }
 
 /// Vertex specs given by name: whether `new` blends each, and whether the
@@ -82,7 +84,7 @@ fn check_specs(paths: &[String]) {
             .expect("a valid spec");
         match SetbackVertexBlend::new(&c) {
             Ok(b) => {
-                let rings = b.regularity_first_order(64);
+                let rings = b.regularity(&Sampling::rings(64));
                 let sides = folds_along_sides(&b);
                 let verdict = match (rings.is_regular(), sides) {
                     (true, false) => "regular".to_string(),
@@ -90,7 +92,7 @@ fn check_specs(paths: &[String]) {
                 };
                 println!(
                     "{path}: blended ({:?} face sides, {:?} spring tangents), {verdict} at the fine sampling",
-                    b.face_rule, b.spring_reach
+                    b.face_rule(), b.spring_reach()
                 );
             }
             Err(e) => println!("{path}: refused: {e}"),
@@ -137,9 +139,16 @@ fn main() {
             continue;
         };
         built += 1;
-        let rings = b.regularity_first_order(8).is_regular()
-            && b.regularity_near_boundary(24, 23).flips == 0;
-        let searched = b.regularity_adaptive(&FoldSearch::default()).0.is_regular();
+        let rings = b.regularity(&Sampling::rings(8)).is_regular()
+            && b.regularity(&Sampling::Rings {
+                rings: 24,
+                from: 23,
+            })
+            .flips
+                == 0;
+        let searched = b
+            .regularity(&Sampling::Search(FoldSearch::DEFAULT))
+            .is_regular();
         let check = rings && (n < FOLD_SEARCH_FROM || searched);
         let truth = regular_by_truth(&b);
         if let Ok(nb) = SetbackVertexBlend::new(&c) {
@@ -148,7 +157,7 @@ fn main() {
                 blended_folded += 1;
                 println!(
                     "case {case}: {n} edges, blended ({:?} face sides) but folded",
-                    nb.face_rule
+                    nb.face_rule()
                 );
             }
         }

@@ -1,6 +1,6 @@
-//! Where does a vertex blend fold, and what do the fallbacks do to it?
+//! Where does a vertex blend fold, and what do the later recipes do to it?
 //! Reads vertex specs (e.g. written by `DUMP=dir random_sweep`), builds each
-//! with the fixed rules alone (no regularity check) and prints where the
+//! with the paper's rules alone (no regularity check) and prints where the
 //! check's neighbouring samples turn apart, then builds it as `new` does
 //! and compares (exploration aid).
 //!
@@ -8,7 +8,7 @@
 //! (`RINGS=24` for a finer look than the check's 8 rings; `NEW=1` shows
 //! the same for the blend `new` returns).
 use glam::DVec3;
-use setback_blend::{BlendOptions, SetbackVertexBlend, VertexSpec};
+use setback_blend::{BlendOptions, Sampling, SetbackVertexBlend, VertexSpec};
 
 fn main() {
     let rings: usize = std::env::var("RINGS").map_or(8, |s| s.parse().unwrap());
@@ -20,10 +20,10 @@ fn main() {
         };
         let fixed = SetbackVertexBlend::with_options(&config, &options).unwrap();
         println!(
-            "{path}: {} edges, m {}, fixed rules: {:?}",
+            "{path}: {} edges, m {}, paper's rules: {:?}",
             config.edges.len(),
-            fixed.plan.len(),
-            fixed.regularity_first_order(8)
+            fixed.plan().len(),
+            fixed.regularity(&Sampling::rings(8))
         );
         worst_pairs(&fixed, rings);
         let clock = std::time::Instant::now();
@@ -37,10 +37,10 @@ fn main() {
                     worst_pairs(&b, rings);
                 }
                 let (before, after) = (fixed.report(32, 16), b.report(32, 16));
-                let eased = b.effective_mu != fixed.effective_mu;
+                let eased = b.effective_mu() != fixed.effective_mu();
                 println!(
                     "  new ({took:.2?}): face sides {:?}, tangents eased {eased}; angle {:.1e} -> {:.1e} rad, H*r {:.2}..{:.2} -> {:.2}..{:.2}, regular {} -> {}",
-                    b.face_rule,
+                    b.face_rule(),
                     before.max_angle(),
                     after.max_angle(),
                     before.mean_range.0,
@@ -58,7 +58,7 @@ fn main() {
 /// The neighbouring samples (as the regularity check pairs them, on
 /// `rings` rings) whose Jacobians turn furthest apart.
 fn worst_pairs(blend: &SetbackVertexBlend, rings: usize) {
-    let patch = &blend.patch;
+    let patch = &blend.patch();
     let domain = patch.domain();
     let m = domain.sides();
     let centre = domain.centre();
@@ -96,7 +96,7 @@ fn worst_pairs(blend: &SetbackVertexBlend, rings: usize) {
         let s = i / q;
         println!(
             "  ring {q:>2}/{rings} side {s:>2} ({:?}) t {:.2}: neighbour cos {cos:.3}, |J|/median {:.2}",
-            blend.plan.sides[s],
+            blend.plan().sides[s],
             (i % q) as f64 / q as f64,
             jac[q][i].length() / median
         );

@@ -98,7 +98,7 @@ fn main() {
                             c.edges.iter().map(|e| e.direction).collect::<Vec<_>>()
                         );
                     }
-                    println!("case {case} n={n} star={star} h={h:.2} m={} angle {:.1e} gap {:.1e} cons {} reg {:?}", b.plan.len(), r.max_angle(), r.max_gap(), r.consistent(), r.regularity);
+                    println!("case {case} n={n} star={star} h={h:.2} m={} angle {:.1e} gap {:.1e} cons {} reg {:?}", b.plan().len(), r.max_angle(), r.max_gap(), r.consistent(), r.regularity);
                 }
             }
         }

@@ -28,7 +28,7 @@ fn main() {
                 let r = b.report(64, 24);
                 println!(
                     "{:<18} {:>3} {:>10.2e} {:>10.2e} {:>5} {:>9.2e} {:>9.2e} {:>5} {:>6} {:>7.2}..{:<7.2} mismatch {:.1e} circle {:.1e}",
-                    ex.name, b.plan.len(), r.max_gap(), r.max_angle(), r.consistent(), r.regularity.min_denominator,
+                    ex.name, b.plan().len(), r.max_gap(), r.max_angle(), r.consistent(), r.regularity.min_denominator,
                     r.regularity.min_jacobian, r.regularity.flips, r.regularity.inward, r.mean_range.0, r.mean_range.1, r.shared_mismatch, r.circle_error
                 );
             }

@@ -341,7 +341,8 @@ impl VertexConfig {
     /// Sets every setback (and run) to `factor` times the largest radius and
     /// least feasible setback of the vertex: one setback for the whole
     /// vertex, with room to spare. (Setbacks that differ between
-    /// neighbouring edges make many-sided S-patches fold; see the README.)
+    /// neighbouring edges make many-sided S-patches fold; see
+    /// [`crate::vertex::setback_spread_limit`].)
     pub fn with_setback_factor(mut self, factor: f64) -> Result<Self, ConfigError> {
         let minimum = self.minimum_setbacks()?;
         let d = factor

@@ -1,5 +1,5 @@
 //! The exact-geometry JSON format (`setback-geometry`, version 1; see
-//! `shared/geometry-format.md`): control nets, weights and planes, and the
+//! `docs/geometry-format.md`): control nets, weights and planes, and the
 //! seams between them, so that any program can evaluate the surfaces and
 //! check the continuity claims independently.
 //!

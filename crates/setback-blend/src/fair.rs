@@ -1,5 +1,5 @@
 //! Fairing: choose the control points the G1 construction leaves free by
-//! minimising a fairness energy instead of the paper's fixed rules.
+//! minimising a fairness energy instead of the paper's rules.
 //!
 //! Movable: the free points (no `B_s`) and the eq. 32 points in all three
 //! coordinates, and the face-side points of Theorem 1 within their face
@@ -48,14 +48,14 @@ impl SetbackVertexBlend {
 
         let mut unknowns = Vec::new();
         let mut first_unknown = vec![usize::MAX; count];
-        for (r, rule) in self.rules.iter().enumerate() {
+        for (r, rule) in self.rules().iter().enumerate() {
             let dirs: Vec<DVec3> = match *rule {
                 Rule::Fullness | Rule::Centroid => vec![DVec3::X, DVec3::Y, DVec3::Z],
                 Rule::FacePlane(s) => {
-                    let Side::Face { face, .. } = self.plan.sides[s] else {
+                    let Side::Face { face, .. } = self.plan().sides[s] else {
                         continue;
                     };
-                    let n = self.config.faces[face].normal.normalize();
+                    let n = self.config().faces[face].normal.normalize();
                     let e1 = n.any_orthonormal_vector();
                     vec![e1, n.cross(e1)]
                 }
@@ -76,7 +76,10 @@ impl SetbackVertexBlend {
         let basis = SPatchBasis::new(patch.domain().clone(), patch.depth());
         let mut b = vec![Jet2::default(); count];
         let mut rows: Vec<Vec<f64>> = Vec::new();
-        for p in self.ring_samples(FAIR_RINGS).into_iter().flatten() {
+        for p in crate::regularity::ring_samples(&self.patch, FAIR_RINGS)
+            .into_iter()
+            .flatten()
+        {
             basis.eval_into(Jet2::var_x(p.x), Jet2::var_y(p.y), &mut b);
             let w = b
                 .iter()
@@ -163,7 +166,7 @@ impl SetbackVertexBlend {
         }
         let mut out = self.clone();
         out.patch = RationalSPatch::new(patch.domain().clone(), patch.depth(), control)?;
-        let r = out.regularity_first_order(24);
+        let r = out.regularity(&crate::regularity::Sampling::rings(24));
         if !r.is_regular() {
             return Err(BlendError::NotRegular {
                 min_denominator: r.min_denominator,

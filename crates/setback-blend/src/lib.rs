@@ -13,7 +13,7 @@
 //! // The paper's Fig. 1a: three convex edges at right angles.
 //! let config = catalog::example("suitcase").unwrap().config;
 //! let blend = SetbackVertexBlend::new(&config).unwrap();
-//! assert_eq!(blend.patch.sides(), 6); // 3 edge sides + 3 face sides
+//! assert_eq!(blend.patch().sides(), 6); // 3 edge sides + 3 face sides
 //!
 //! let report = blend.report(32, 8);
 //! assert!(report.max_angle() < 1e-12); // G1 to rounding, along every seam
@@ -30,10 +30,14 @@ pub mod config;
 pub mod edge;
 pub mod exact;
 pub mod fair;
-pub mod fold_search;
+pub(crate) mod net;
 pub mod plan;
+pub mod recipe;
+pub mod regularity;
 pub mod report;
+pub mod seams;
 pub mod spec;
+pub mod tangents;
 pub mod vertex;
 
 pub use config::{ConfigError, EdgeFrame, EdgeSpec, FaceFrame, FaceSides, FaceSpec, VertexConfig};
@@ -42,8 +46,10 @@ pub use exact::{
     Continuity, DocumentError, ExactModel, ExactPatch, GeometryDocument, SeamCheck, SeamEnd,
     Tolerances,
 };
-pub use fold_search::FoldSearch;
 pub use plan::{FacePart, Side, SidePlan};
-pub use report::{BlendReport, Neighbour, Regularity, SeamReport};
+pub use recipe::{FaceSideRule, Recipe, SpringReach, TangentRule, RECIPES};
+pub use regularity::{FoldSearch, Regularity, RegularityCheck, Sampling};
+pub use report::{BlendReport, Neighbour, SeamReport};
+pub use seams::{push_vertex_seams, VertexPatchIds};
 pub use spec::{SpecError, VertexSpec};
-pub use vertex::{BlendError, BlendOptions, FaceSideRule, Rule, SetbackVertexBlend, SpringReach};
+pub use vertex::{BlendError, BlendOptions, Rule, SetbackVertexBlend};

@@ -71,8 +71,8 @@ fn one_sided_spring_curve_on_a_reflex_face_leaves_it_and_auto_picks_two() {
     let one = blend(&catalog::example("concave90-one").unwrap());
     assert!(!one.spring_curve_inside(0));
     let auto = blend(&catalog::example("lbracket").unwrap());
-    assert!(auto.plan.is_two_sided(0));
-    assert_eq!(auto.plan.len(), 7, "the paper's 7-sided case");
+    assert!(auto.plan().is_two_sided(0));
+    assert_eq!(auto.plan().len(), 7, "the paper's 7-sided case");
     let wide = blend(&catalog::example("concave150-one").unwrap());
     assert!(
         wide.spring_curve_inside(0),
@@ -83,8 +83,8 @@ fn one_sided_spring_curve_on_a_reflex_face_leaves_it_and_auto_picks_two() {
 #[test]
 fn every_control_point_is_set_by_one_rule_of_the_construction() {
     let b = blend(&catalog::example("suitcase").unwrap());
-    let count = |f: fn(&Rule) -> bool| b.rules.iter().filter(|r| f(r)).count();
-    assert_eq!(b.rules.len(), 56);
+    let count = |f: fn(&Rule) -> bool| b.rules().iter().filter(|r| f(r)).count();
+    assert_eq!(b.rules().len(), 56);
     assert_eq!(
         count(|r| matches!(r, Rule::Fullness)),
         2,
@@ -93,6 +93,31 @@ fn every_control_point_is_set_by_one_rule_of_the_construction() {
     // M = {b101001, b100101} per face (paper section 5.3).
     assert_eq!(count(|r| matches!(r, Rule::FacePlane(_))), 6);
     assert_eq!(count(|r| matches!(r, Rule::Corner)), 6);
+}
+
+/// The spring reach moves the end tangents of a convex face whose two
+/// setbacks differ, and the rule record says so: on a regular pyramid's
+/// apex with one setback 10% longer, the two faces beside that edge have
+/// tangent and twist points set by `Rule::SpringTangent`; with equal
+/// setbacks none is.
+#[test]
+fn spring_reach_points_are_recorded_as_such() {
+    let mut config = catalog::regular_pyramid(6);
+    config.edges[0].setback *= 1.1;
+    let b = SetbackVertexBlend::new(&config).unwrap();
+    let moved = b
+        .rules()
+        .iter()
+        .filter(|r| matches!(r, Rule::SpringTangent(_)))
+        .count();
+    // At least a tangent and a twist point on each of the two faces.
+    assert!(moved >= 4, "{moved}");
+    assert_eq!(b.recipe().0, 0, "the paper's rules blend it");
+    let equal = SetbackVertexBlend::new(&catalog::regular_pyramid(6)).unwrap();
+    assert!(!equal
+        .rules()
+        .iter()
+        .any(|r| matches!(r, Rule::SpringTangent(_))));
 }
 
 #[test]
@@ -109,7 +134,7 @@ fn exact_json_round_trips_and_checks_independently() {
         let model = ExactModel::new(&back).unwrap();
         let size = model.size();
         let checks = model.check(50);
-        assert_eq!(checks.len(), b.plan.len() + 2 * b.edge_blends.len());
+        assert_eq!(checks.len(), b.plan().len() + 2 * b.edge_blends().len());
         for c in &checks {
             assert!(
                 c.meets(

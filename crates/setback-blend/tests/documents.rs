@@ -30,11 +30,11 @@ fn describe(blend: Result<SetbackVertexBlend, setback_blend::BlendError>) -> Str
         Err(e) => return format!("refused: {e}\n"),
     };
     let mut text = String::new();
-    writeln!(text, "face sides: {:?}", b.face_rule).unwrap();
-    writeln!(text, "spring reach: {:?}", b.spring_reach).unwrap();
-    writeln!(text, "mu: {:?}", b.effective_mu).unwrap();
-    writeln!(text, "rules: {:?}", b.rules).unwrap();
-    writeln!(text, "shared mismatch: {:?}", b.shared_mismatch).unwrap();
+    writeln!(text, "face sides: {:?}", b.face_rule()).unwrap();
+    writeln!(text, "spring reach: {:?}", b.spring_reach()).unwrap();
+    writeln!(text, "mu: {:?}", b.effective_mu()).unwrap();
+    writeln!(text, "rules: {:?}", b.rules()).unwrap();
+    writeln!(text, "shared mismatch: {:?}", b.shared_mismatch()).unwrap();
     writeln!(text, "report: {:?}", b.report(16, 8)).unwrap();
     text.push_str(&b.to_document().to_json());
     text.push('\n');
@@ -118,14 +118,20 @@ fn texts() -> Vec<(String, String)> {
     for name in apexes::corpus_names() {
         let c = apexes::corpus_vertex(&name);
         let stem = name.trim_end_matches(".json");
-        out.push((format!("corpus-{stem}"), describe(SetbackVertexBlend::new(&c))));
+        out.push((
+            format!("corpus-{stem}"),
+            describe(SetbackVertexBlend::new(&c)),
+        ));
         out.push((
             format!("corpus-{stem}-unchecked"),
             describe(SetbackVertexBlend::with_options(&c, &unchecked)),
         ));
     }
     for (name, c) in apexes::named() {
-        out.push((format!("named-{name}"), describe(SetbackVertexBlend::new(&c))));
+        out.push((
+            format!("named-{name}"),
+            describe(SetbackVertexBlend::new(&c)),
+        ));
     }
     for (name, c) in random_apexes() {
         out.push((name, describe(SetbackVertexBlend::new(&c))));

@@ -261,8 +261,8 @@ fn huge_spatch_claims_are_refused_before_allocating() {
     }
 }
 
-/// `degree` is a usize: `degree + 1` overflowed (a panic in debug builds)
-/// before the fix.
+/// `degree` is a usize: a huge one is refused, not overflowed in `degree + 1`
+/// (a panic in debug builds).
 #[test]
 fn huge_degrees_are_refused() {
     for degree in [

@@ -99,7 +99,7 @@ fn exercise(text: &str) -> Result<String, TestCaseError> {
                 .map(|e| e.radius)
                 .fold(f64::INFINITY, f64::min);
             let bend = blend
-                .edge_frames
+                .edge_frames()
                 .iter()
                 .map(|f| (std::f64::consts::PI - f.alpha).abs())
                 .fold(1.0, f64::min);
@@ -290,12 +290,12 @@ fn too_many_edges_are_refused_before_building() {
     // The limit itself blends (a regular 24-gon apex: 48 sides, quickly).
     let apex = catalog::regular_pyramid(24);
     let blend = SetbackVertexBlend::new(&apex).expect("24 edges blend");
-    assert_eq!(blend.plan.len(), 48);
+    assert_eq!(blend.plan().len(), 48);
 }
 
-/// Found by the parameter-file fuzzer (`setback-solid/tests/fuzz_params.rs`):
-/// a tiny mu was accepted and gave seams off by up to 1e-8 rad. A spec
-/// refuses it, naming the field.
+/// A tiny mu gives seams off by up to 1e-8 rad (found by the parameter-file
+/// fuzzer, `setback-solid/tests/fuzz_params.rs`): a spec refuses it,
+/// naming the field.
 #[test]
 fn tiny_mu_is_refused_naming_the_field() {
     let t = r#"{"edges": [{"direction": [-1, 0, 0], "mu": 1e-9}, {"direction": [0, -1, 0]}, {"direction": [0, 0, -1]}]}"#;
@@ -330,11 +330,10 @@ fn a_vertex_far_from_the_origin_keeps_the_rounding_floor() {
     assert!(far > floor && far < 100.0 * floor, "{far:e}");
 }
 
-/// Found by `mutated_specs` at 10000 cases: a vertex at 1.8e308 failed
-/// inside the construction ("S-patch construction failed", the command
-/// line's exit 5 for a bug), and radii of 1e100 or 1e-100 were refused as
-/// "would fold" with NaN Jacobians. Magnitudes outside 1e-50 to 1e50 are
-/// now refused by name; within, the blends are exact.
+/// Magnitudes outside 1e-50 to 1e50 are refused by name (found by
+/// `mutated_specs` at 10000 cases: a vertex at 1.8e308 overflows inside
+/// the construction, radii of 1e100 or 1e-100 give NaN Jacobians); within,
+/// the blends are exact.
 #[test]
 fn extreme_magnitudes_are_refused_by_range() {
     let spec = |vertex: f64, radius: f64| {

@@ -11,7 +11,7 @@ fn centre_height(fullness: f64) -> f64 {
     c.fullness = fullness;
     let b = SetbackVertexBlend::new(&c).unwrap();
     let nbar = c.faces.iter().map(|f| f.normal).sum::<DVec3>().normalize();
-    (b.patch.point(b.patch.domain().centre()) - c.vertex).dot(nbar)
+    (b.patch().point(b.patch().domain().centre()) - c.vertex).dot(nbar)
 }
 
 #[test]
@@ -28,7 +28,7 @@ fn fullness_moves_the_centre_monotonically() {
 /// Distance from the middle of face k's spring curve to the crossing.
 fn spring_gap(b: &SetbackVertexBlend, face: usize) -> f64 {
     let s = b
-        .plan
+        .plan()
         .sides
         .iter()
         .position(|&s| {
@@ -38,8 +38,8 @@ fn spring_gap(b: &SetbackVertexBlend, face: usize) -> f64 {
             }
         })
         .unwrap();
-    (b.patch.boundary_curve(s).point(0.5)
-        - b.face_frames[face]
+    (b.patch().boundary_curve(s).point(0.5)
+        - b.face_frames()[face]
             .crossing
             .expect("the suitcase's faces cross"))
     .length()
@@ -79,11 +79,11 @@ fn fairing_keeps_every_seam_g1_and_the_patch_regular() {
         );
         assert!(r.regularity.is_regular(), "{}", ex.name);
         // Only the movable points moved.
-        for (rank, rule) in b.rules.iter().enumerate() {
+        for (rank, rule) in b.rules().iter().enumerate() {
             if matches!(rule, Rule::EdgeC1(_) | Rule::EdgeBoundary(_) | Rule::Corner) {
                 assert_eq!(
-                    b.patch.control()[rank],
-                    plain.patch.control()[rank],
+                    b.patch().control()[rank],
+                    plain.patch().control()[rank],
                     "{}",
                     ex.name
                 );
@@ -94,10 +94,10 @@ fn fairing_keeps_every_seam_g1_and_the_patch_regular() {
 }
 
 /// Setbacks that differ between neighbouring edges by more than
-/// `setback_spread_limit` can make the patch fold whatever the fallbacks;
+/// `setback_spread_limit` can make the patch fold whatever the recipe;
 /// the refusal says which edges and by how much. Within the limit the
-/// blend is regular. (At 12 edges the fallbacks blend far shorter edges,
-/// so the refusal is tested at 6.)
+/// blend is regular. (At 12 edges the later recipes blend far shorter
+/// edges, so the refusal is tested at 6.)
 #[test]
 fn unequal_neighbouring_setbacks_are_refused_with_the_limit() {
     use setback_blend::vertex::setback_spread_limit;

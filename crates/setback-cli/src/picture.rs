@@ -56,7 +56,7 @@ pub fn blend_look(blend: &SetbackVertexBlend, picture: &PictureArgs, size: (u32,
         },
         view: picture
             .view
-            .unwrap_or_else(|| vertex_view(blend.config.faces.iter().map(|f| f.normal))),
+            .unwrap_or_else(|| vertex_view(blend.config().faces.iter().map(|f| f.normal))),
         seams: false,
     }
 }

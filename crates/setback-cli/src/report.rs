@@ -17,8 +17,8 @@ pub fn report(blend: &SetbackVertexBlend) -> BlendReport {
 pub fn summary_line(name: &str, blend: &SetbackVertexBlend, r: &BlendReport) -> String {
     format!(
         "{name}: {}-sided S-patch, {} edge blends; max gap {:.1e}, max angle {:.1e} rad, normals {}, regular {}",
-        blend.plan.len(),
-        blend.edge_blends.len(),
+        blend.plan().len(),
+        blend.edge_blends().len(),
         r.max_gap(),
         r.max_angle(),
         if r.consistent() { "agree" } else { "FLIP" },

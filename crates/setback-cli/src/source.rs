@@ -155,10 +155,10 @@ mod tests {
             ..Overrides::default()
         };
         let small = example("suitcase", &radius).unwrap().blend;
-        assert!(small.config.edges.iter().all(|e| e.radius == 0.5));
+        assert!(small.config().edges.iter().all(|e| e.radius == 0.5));
         // Setbacks recomputed: 1.5 x max(0.5, least feasible = 0.5).
         assert!(small
-            .config
+            .config()
             .edges
             .iter()
             .all(|e| (e.setback - 0.75).abs() < 1e-12));
@@ -175,8 +175,8 @@ mod tests {
             ..Overrides::default()
         };
         let b = example("suitcase", &mu).unwrap().blend;
-        assert!(b.config.edges.iter().all(|e| e.mu == 0.25));
-        assert_eq!(b.config.fullness, 0.5);
-        assert_eq!(plain.config.edges[0].mu, 1.0 / 3.0);
+        assert!(b.config().edges.iter().all(|e| e.mu == 0.25));
+        assert_eq!(b.config().fullness, 0.5);
+        assert_eq!(plain.config().edges[0].mu, 1.0 / 3.0);
     }
 }

@@ -82,10 +82,10 @@ pub fn mesh_vertex_blend(
     let mut b = Builder {
         mesh: Mesh::default(),
     };
-    let me = blend.edge_blends.len();
+    let me = blend.edge_blends().len();
 
     // The S-patch.
-    let t = tessellate(&blend.patch, k);
+    let t = tessellate(&blend.patch(), k);
     let base = b.mesh.positions.len() as u32;
     for (&p, &n) in t.positions.iter().zip(&t.normals) {
         b.vertex(p, n);
@@ -103,7 +103,7 @@ pub fn mesh_vertex_blend(
 
     // Edge blends: grid (i across, j along); row j = 0 is the S-patch side.
     let mut contact_ids: Vec<[Vec<u32>; 2]> = Vec::with_capacity(me);
-    for e in &blend.edge_blends {
+    for e in blend.edge_blends() {
         let patch = e.patch();
         let side = &side_ids[blend.edge_side(e.edge)];
         let mut grid = vec![vec![0u32; along + 1]; k + 1];
@@ -135,11 +135,11 @@ pub fn mesh_vertex_blend(
     // Face pieces, counter-clockwise about the face normal: out along edge
     // k's contact line, an outer arc, back along edge k+1's, then the
     // S-patch side(s) from edge k+1 back to edge k.
-    let v = blend.config.vertex;
-    let mean_radius = blend.config.edges.iter().map(|e| e.radius).sum::<f64>() / me as f64;
+    let v = blend.config().vertex;
+    let mean_radius = blend.config().edges.iter().map(|e| e.radius).sum::<f64>() / me as f64;
     for face in 0..me {
         let next = (face + 1) % me;
-        let normal = blend.config.faces[face].normal.normalize();
+        let normal = blend.config().faces[face].normal.normalize();
         let mut lp: Vec<u32> = contact_ids[face][0].clone();
         let (a_far, b_far) = (
             b.mesh.positions[*contact_ids[face][0].last().unwrap() as usize] - v,
@@ -160,8 +160,8 @@ pub fn mesh_vertex_blend(
         }
         lp.extend(contact_ids[next][1].iter().rev());
         // S-patch sides of this face, walked backwards from edge k+1 to edge k.
-        let sides: Vec<usize> = (0..blend.plan.len())
-            .filter(|&s| matches!(blend.plan.sides[s], Side::Face { face: f, .. } if f == face))
+        let sides: Vec<usize> = (0..blend.plan().len())
+            .filter(|&s| matches!(blend.plan().sides[s], Side::Face { face: f, .. } if f == face))
             .collect();
         for &s in sides.iter().rev() {
             let ids = &side_ids[s];
@@ -191,7 +191,7 @@ pub fn mesh_vertex_blend(
 /// every pair of indices that differ by moving one unit between
 /// neighbouring parts.
 pub fn control_net_lines(blend: &SetbackVertexBlend) -> Vec<[DVec3; 2]> {
-    let patch = &blend.patch;
+    let patch = &blend.patch();
     let set = patch.indices();
     let m = set.sides();
     let mut lines = Vec::new();

@@ -118,7 +118,7 @@ pub fn resolution(rounded: &RoundedSolid, options: &SolidMeshOptions) -> SolidMe
         let mut k = 1;
         for (e, edge) in rounded.solid().edges().iter().enumerate() {
             let re = &rounded.edges[e];
-            let alpha = rounded.vertices[edge.a as usize].blend.edge_frames[re.local[0]].alpha;
+            let alpha = rounded.vertices[edge.a as usize].blend.edge_frames()[re.local[0]].alpha;
             k = k.max(MeshOptions::segments_for(re.radius, PI - alpha, tolerance));
         }
         k.clamp(options.min_segments.max(1), options.max_segments.max(1))
@@ -144,7 +144,7 @@ pub fn edge_segments(rounded: &RoundedSolid, options: &SolidMeshOptions) -> Vec<
             Some(k) => k.max(1),
             None => {
                 let re = &rounded.edges[e];
-                let alpha = rounded.vertices[edge.a as usize].blend.edge_frames[re.local[0]].alpha;
+                let alpha = rounded.vertices[edge.a as usize].blend.edge_frames()[re.local[0]].alpha;
                 let hi = hi.max(lo);
                 let mut n =
                     MeshOptions::segments_for(re.radius, PI - alpha, tolerance).clamp(lo, hi);
@@ -247,7 +247,7 @@ fn build(
     let arcs = edge_segments(rounded, options);
     let side_counts = |v: usize, counts: &[usize]| -> Vec<usize> {
         let rv = &rounded.vertices[v];
-        let mut sides = vec![0usize; rv.blend.patch.sides()];
+        let mut sides = vec![0usize; rv.blend.patch().sides()];
         for &e in &rv.edges {
             let edge = solid.edges()[e as usize];
             let end = usize::from(edge.a != v as u32);
@@ -302,7 +302,7 @@ fn build(
         .par_iter()
         .map(|vs| {
             let (_, inner, sides) = &keys[vs[0]];
-            let patch = &rounded.vertices[vs[0]].blend.patch;
+            let patch = &rounded.vertices[vs[0]].blend.patch();
             let ring = DomainSampling::with_side_counts(patch.domain(), *inner, sides);
             let uniform = sides.iter().all(|n| n == inner);
             let table = (uniform && vs.len() >= 4)
@@ -326,7 +326,7 @@ fn build(
             let s = &samplings[i];
             let patches: Vec<&RationalSPatch> = vs
                 .iter()
-                .map(|&v| &rounded.vertices[v].blend.patch)
+                .map(|&v| rounded.vertices[v].blend.patch())
                 .collect();
             let mut tess = match &s.table {
                 Some(table) => table.evaluate(&patches),
@@ -359,7 +359,7 @@ fn build(
         .map(|e| {
             let re = &rounded.edges[e];
             let a = solid.edges()[e].a as usize;
-            let alpha = rounded.vertices[a].blend.edge_frames[re.local[0]].alpha;
+            let alpha = rounded.vertices[a].blend.edge_frames()[re.local[0]].alpha;
             let across = re.radius * (PI - alpha) / counts[e] as f64;
             let n = (re.run / (options.max_aspect.max(0.1) * across)).ceil();
             (n as usize).clamp(1, 4096)
@@ -590,7 +590,7 @@ pub fn mesh_deviation(
                         .fold(0.0, f64::max)
                 }
                 PatchKind::VertexBlend => {
-                    let patch = &rounded.vertices[id].blend.patch;
+                    let patch = &rounded.vertices[id].blend.patch();
                     let mut worst = 0.0f64;
                     for t in tris {
                         let d = t.map(|i| domain[i as usize]);

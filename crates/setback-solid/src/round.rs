@@ -810,12 +810,12 @@ impl<'a> Planner<'a> {
         f: u32,
         blend_of: &dyn Fn(u32) -> &'b SetbackVertexBlend,
     ) -> Result<(), (String, DVec3)> {
-        let loops = face_walk(self.solid, f, &|v| &blend_of(v).plan);
+        let loops = face_walk(self.solid, f, &|v| &blend_of(v).plan());
         let face = &self.solid.faces()[f as usize];
         let piece = |e: u32, v: u32| -> &'b EdgeBlend {
             let edge = self.solid.edges()[e as usize];
             let end = usize::from(edge.a != v);
-            &blend_of(v).edge_blends[self.local[e as usize][end]]
+            &blend_of(v).edge_blends()[self.local[e as usize][end]]
         };
         let polylines: Vec<Vec<DVec3>> = loops
             .iter()
@@ -1006,7 +1006,7 @@ fn boundary_polyline<'b>(
                 pts.push(affine(piece(*edge, *from).control[0][0]).0);
             }
             BoundaryPiece::Spring { vertex, sides } => {
-                let patch = &blend_of(*vertex).patch;
+                let patch = &blend_of(*vertex).patch();
                 for &s in sides {
                     let curve = patch.boundary_curve(s);
                     for j in (1..=samples).rev() {
@@ -1168,13 +1168,13 @@ impl RoundedSolid {
             "vertex {v} is not an end of edge {e}"
         );
         let end = usize::from(edge.a != v);
-        &self.vertices[v as usize].blend.edge_blends[self.edges[e as usize].local[end]]
+        &self.vertices[v as usize].blend.edge_blends()[self.edges[e as usize].local[end]]
     }
 
     /// Face `f`'s trimmed boundary: one list of pieces per loop (outer loop
     /// first), in the loop's direction.
     pub fn face_boundary(&self, f: u32) -> Vec<Vec<BoundaryPiece>> {
-        face_walk(&self.solid, f, &|v| &self.vertices[v as usize].blend.plan)
+        face_walk(&self.solid, f, &|v| &self.vertices[v as usize].blend.plan())
     }
 
     /// Face `f`'s trimmed boundary as closed polylines (S-patch sides
@@ -1233,7 +1233,7 @@ impl RoundedSolid {
         };
         let fid = |f: u32| format!("f{f}");
         for (v, rv) in self.vertices.iter().enumerate() {
-            doc.push_spatch(&vid(v as u32), &rv.blend.patch);
+            doc.push_spatch(&vid(v as u32), &rv.blend.patch());
         }
         for (e, edge) in self.solid.edges().iter().enumerate() {
             for v in [edge.a, edge.b] {
@@ -1280,7 +1280,7 @@ impl RoundedSolid {
         for (v, rv) in self.vertices.iter().enumerate() {
             let v = v as u32;
             let blend = &rv.blend;
-            for (s, side) in blend.plan.sides.iter().enumerate() {
+            for (s, side) in blend.plan().sides.iter().enumerate() {
                 match *side {
                     Side::Edge(k) => doc.push_seam(
                         SeamEnd::side(&vid(v), s),

@@ -408,7 +408,7 @@ fn document_planes_carry_their_trimmed_boundaries() {
         assert_eq!(lines, 4);
     }
     // Seams: S-patch sides, two per edge piece side, one per edge middle.
-    let sides: usize = r.vertices.iter().map(|v| v.blend.plan.len()).sum();
+    let sides: usize = r.vertices.iter().map(|v| v.blend.plan().len()).sum();
     assert_eq!(doc.seams.len(), sides + 4 * r.edges.len() + r.edges.len());
 }
 

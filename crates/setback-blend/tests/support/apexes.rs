@@ -194,12 +194,18 @@ pub fn named() -> Vec<(&'static str, VertexConfig)> {
     vec![
         ("folded-mixed-apex", folded_mixed_apex()),
         ("many-edged-concave-star", many_edged_concave_star()),
-        ("convex-apex-unequal-radii", convex_apex_with_unequal_radii()),
+        (
+            "convex-apex-unequal-radii",
+            convex_apex_with_unequal_radii(),
+        ),
         (
             "eight-edge-tight-setbacks",
             eight_edge_convex_apex_with_tight_setbacks(),
         ),
-        ("eighteen-edge-ridge", eighteen_edge_star_apex_with_a_ridge()),
+        (
+            "eighteen-edge-ridge",
+            eighteen_edge_star_apex_with_a_ridge(),
+        ),
         (
             "twenty-two-edge-two-ridges",
             twenty_two_edge_star_apex_with_two_ridges(),
@@ -222,7 +228,12 @@ pub fn corpus_names() -> Vec<String> {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/corpus/vertices");
     let mut names: Vec<String> = std::fs::read_dir(dir)
         .expect("corpus folder")
-        .map(|e| e.expect("corpus entry").file_name().to_string_lossy().into_owned())
+        .map(|e| {
+            e.expect("corpus entry")
+                .file_name()
+                .to_string_lossy()
+                .into_owned()
+        })
         .collect();
     names.sort();
     names

@@ -55,12 +55,12 @@ pub fn run(args: &ExamplesArgs) -> Outcome {
         say!("  {k:>4}  {:<28} {:?}", triple(n), f.sides);
     }
     if let Ok(b) = SetbackVertexBlend::new(c) {
-        let convex = b.edge_frames.iter().filter(|e| e.convex).count();
+        let convex = b.edge_frames().iter().filter(|e| e.convex).count();
         say!(
             "{} convex and {} concave edges; the S-patch has {} sides{}",
             convex,
             c.edges.len() - convex,
-            b.plan.len(),
+            b.plan().len(),
             if ex.expect_regular {
                 ""
             } else {

@@ -385,7 +385,7 @@ fn round_failure(label: &str, params: Option<&Path>, e: RoundError) -> Failure {
 fn sides(vertices: &[setback_solid::RoundedVertex]) -> String {
     let mut counts = std::collections::BTreeMap::new();
     for v in vertices {
-        *counts.entry(v.blend.plan.len()).or_insert(0usize) += 1;
+        *counts.entry(v.blend.plan().len()).or_insert(0usize) += 1;
     }
     let parts: Vec<String> = counts
         .iter()

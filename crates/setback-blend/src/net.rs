@@ -1,0 +1,321 @@
+//! The control net of the vertex blend, built by the paper's five rules
+//! (sections 5-7, eq. 26-34) over one [`NetBuilder`], every point by
+//! exactly one rule, in this order:
+//!
+//! 1. **Corners**: the ends of the edge blends' sections at the setbacks
+//!    and, for two-sided faces, the crossing of the two contact lines.
+//! 2. **Edge sides** (eq. 26-28): the boundary row is the degree-elevated
+//!    section arc; every point within distance 1 of the side is the
+//!    blossom of the cubic triangular patch whose first two rows are that
+//!    row and the edge blend's second row, on the triangle `(p_s, p_{s+1},
+//!    o_s)` with `o_s` where the lines `p_{s-1} p_s` and `p_{s+1} p_{s+2}`
+//!    cross (the Loop-DeRose C1 condition). Then the spring reach
+//!    ([`crate::tangents::reach_spring_curves`]) replaces some of them.
+//! 3. **Face sides** (Theorem 1, eq. 29-33): the points of `B_s` not fixed
+//!    by the edge sides take eq. 32 (or the recipe's
+//!    [`FaceSideRule`]) and are projected onto the face plane (onto the
+//!    contact line for the inner boundary points of a two-sided face).
+//! 4. **Free points** (no `B_s`): the fullness rule, eq. 34 for `m = 6`.
+//! 5. **The rest**: eq. 32-33.
+
+use crate::config::{EdgeFrame, FaceFrame, VertexConfig};
+use crate::edge::EdgeBlend;
+use crate::plan::{FacePart, Side, SidePlan};
+use crate::recipe::FaceSideRule;
+use crate::vertex::Rule;
+use glam::{DVec2, DVec3, DVec4};
+use setback_spatch::{
+    affine, homogeneous, ControlNet, DomainPolygon, MultiIndexSet, RationalSPatch, SPatchError,
+};
+
+/// What the rules read: the vertex, its sides and its edge blends.
+pub(crate) struct NetInput<'a> {
+    pub config: &'a VertexConfig,
+    pub edge_frames: &'a [EdgeFrame],
+    pub face_frames: &'a [FaceFrame],
+    pub plan: &'a SidePlan,
+    pub domain: &'a DomainPolygon,
+    pub edge_blends: &'a [EdgeBlend],
+    pub effective_mu: &'a [f64],
+}
+
+/// A control net being built, with the rule that set each point.
+///
+/// [`Self::set`] keeps the first rule's point and records how far a later
+/// rule's disagrees ([`Self::mismatch`]); [`Self::replace`] is the one way
+/// to move a point already set, and records the rule that moved it.
+pub(crate) struct NetBuilder {
+    set: MultiIndexSet,
+    net: ControlNet,
+    rules: Vec<Option<Rule>>,
+    mismatch: f64,
+}
+
+impl NetBuilder {
+    pub fn new(m: usize) -> Self {
+        let set = MultiIndexSet::new(m, 3);
+        let count = set.len();
+        NetBuilder {
+            set,
+            net: ControlNet::new(m, 3),
+            rules: vec![None; count],
+            mismatch: 0.0,
+        }
+    }
+
+    /// Sides of the domain.
+    pub fn sides(&self) -> usize {
+        self.set.sides()
+    }
+
+    /// The rank of a depth-3 multi-index given as `(corner, units)` parts.
+    pub fn rank(&self, parts: &[(usize, usize)]) -> usize {
+        self.set.rank_of(parts).expect("depth-3 index")
+    }
+
+    /// Sets point `r` by `rule`, unless a rule set it already: then the
+    /// first point stays and the disagreement is recorded.
+    pub fn set(&mut self, r: usize, h: DVec4, rule: Rule) {
+        match self.net.get(r) {
+            Some(old) => {
+                let (p, w) = affine(old);
+                let (q, u) = affine(h);
+                self.mismatch = self.mismatch.max((p - q).length()).max((w - u).abs());
+            }
+            None => {
+                self.net.set(r, h);
+                self.rules[r] = Some(rule);
+            }
+        }
+    }
+
+    /// Moves point `r`, already set, to `h`, now set by `rule`.
+    pub fn replace(&mut self, r: usize, h: DVec4, rule: Rule) {
+        debug_assert!(self.net.is_set(r), "replace a point that is set");
+        self.net.set(r, h);
+        self.rules[r] = Some(rule);
+    }
+
+    /// Records how far a point a rule would put on a plane is off it.
+    fn record_mismatch(&mut self, distance: f64) {
+        self.mismatch = self.mismatch.max(distance);
+    }
+
+    /// Point `r`, set before.
+    pub fn get(&self, r: usize) -> DVec4 {
+        self.net.get(r).expect("set before use")
+    }
+
+    /// The finished net: the patch on `domain`, the rule of every point,
+    /// and the largest disagreement of a later rule with an earlier one.
+    pub fn finish(
+        self,
+        domain: DomainPolygon,
+    ) -> Result<(RationalSPatch, Vec<Rule>, f64), SPatchError> {
+        let rules = self
+            .rules
+            .iter()
+            .map(|r| r.expect("every point set"))
+            .collect();
+        Ok((self.net.build(domain)?, rules, self.mismatch))
+    }
+}
+
+/// Rule 1: the corners.
+pub(crate) fn set_corners(b: &mut NetBuilder, input: &NetInput) {
+    for (c, side) in input.plan.sides.iter().enumerate() {
+        let corner = match *side {
+            Side::Edge(k) => input.edge_blends[k].control[2][0],
+            Side::Face {
+                face,
+                part: FacePart::Whole | FacePart::ToCrossing,
+            } => input.edge_blends[face].control[0][0],
+            Side::Face {
+                face,
+                part: FacePart::FromCrossing,
+            } => homogeneous(
+                input.face_frames[face]
+                    .crossing
+                    .expect("two-sided faces are reflex, so their contact lines cross"),
+                1.0,
+            ),
+        };
+        b.set(b.rank(&[(c, 3)]), corner, Rule::Corner);
+    }
+}
+
+/// Rule 2: every edge side's boundary row by degree elevation (eq. 26),
+/// then the C1 rule (eq. 28).
+pub(crate) fn set_edge_sides(b: &mut NetBuilder, input: &NetInput) {
+    let m = input.plan.len();
+    let domain = input.domain;
+    for (s, side) in input.plan.sides.iter().enumerate() {
+        let Side::Edge(k) = *side else { continue };
+        let e = &input.edge_blends[k];
+        let (r0, r1) = (e.row(0), e.row(1));
+        b.set(b.rank(&[(s, 3)]), r0[2], Rule::EdgeBoundary(s));
+        b.set(
+            b.rank(&[(s, 2), (s + 1, 1)]),
+            (r0[2] + r0[1] * 2.0) / 3.0,
+            Rule::EdgeBoundary(s),
+        );
+        b.set(
+            b.rank(&[(s, 1), (s + 1, 2)]),
+            (r0[0] + r0[1] * 2.0) / 3.0,
+            Rule::EdgeBoundary(s),
+        );
+        b.set(b.rank(&[(s + 1, 3)]), r0[0], Rule::EdgeBoundary(s));
+        let o = line_crossing(
+            domain.corner(s + m - 1),
+            domain.corner(s),
+            domain.corner(s + 1),
+            domain.corner(s + 2),
+        );
+        let (ps, ps1) = (domain.corner(s), domain.corner(s + 1));
+        // i0 = a e_s + b e_{s+1} with its second-row point R(i0).
+        for (a, row1) in [(2, r1[2]), (1, r1[1]), (0, r1[0])] {
+            let i0 = [(s, a), (s + 1, 2 - a)];
+            let at_s = b.get(b.rank(&[i0[0], i0[1], (s, 1)]));
+            let at_s1 = b.get(b.rank(&[i0[0], i0[1], (s + 1, 1)]));
+            for j in (0..m).filter(|&j| j != s && j != (s + 1) % m) {
+                let (u, vv, w) = barycentric(domain.corner(j), ps, ps1, o);
+                let h = at_s * u + at_s1 * vv + row1 * w;
+                b.set(b.rank(&[i0[0], i0[1], (j, 1)]), h, Rule::EdgeC1(s));
+            }
+        }
+    }
+}
+
+/// The points rules 3 to 5 aim at: the net's corners and the patch centre.
+pub(crate) struct Targets {
+    corners: Vec<DVec3>,
+    /// The patch centre the free points hold (eq. 34).
+    full: DVec3,
+}
+
+impl Targets {
+    pub fn new(b: &NetBuilder, config: &VertexConfig) -> Self {
+        let m = b.sides();
+        let corners = (0..m).map(|c| affine(b.get(b.rank(&[(c, 3)]))).0).collect();
+        let nbar = config
+            .faces
+            .iter()
+            .map(|f| f.normal.normalize())
+            .sum::<DVec3>()
+            .normalize_or_zero();
+        Targets {
+            corners,
+            full: config.vertex + nbar * config.fullness,
+        }
+    }
+
+    fn corner(&self, c: usize) -> DVec3 {
+        self.corners[c % self.corners.len()]
+    }
+
+    /// Eq. 32 with every corner weight 1 (contact points and crossings).
+    fn centroid(&self, index: &[u8]) -> DVec3 {
+        index
+            .iter()
+            .zip(&self.corners)
+            .map(|(&e, &p)| p * (e as f64 / 3.0))
+            .sum()
+    }
+
+    /// Eq. 32 with every corner but side `s`'s two ends replaced by the
+    /// centre ([`FaceSideRule::TowardCentre`]). The points this changes have
+    /// one unit at a corner at least two sides away: the others are the
+    /// edge sides'.
+    fn toward_centre(&self, index: &[u8], s: usize) -> DVec3 {
+        let m = self.corners.len();
+        index
+            .iter()
+            .enumerate()
+            .map(|(j, &e)| {
+                let end = j == s || j == (s + 1) % m;
+                (if end { self.corners[j] } else { self.full }) * (e as f64 / 3.0)
+            })
+            .sum()
+    }
+}
+
+/// Rule 3: the rest of every face side's `B_s` onto its plane (Theorem 1).
+pub(crate) fn set_face_sides(
+    b: &mut NetBuilder,
+    input: &NetInput,
+    targets: &Targets,
+    rule: FaceSideRule,
+) {
+    let config = input.config;
+    let (me, v) = (config.edges.len(), config.vertex);
+    let set = MultiIndexSet::new(input.plan.len(), 3);
+    for (s, side) in input.plan.sides.iter().enumerate() {
+        let Side::Face { face, part } = *side else {
+            continue;
+        };
+        let normal = config.faces[face].normal.normalize();
+        let on_plane = |p: DVec3| p - normal * (p - v).dot(normal);
+        // The contact line this side runs along, if it is straight.
+        let line = match part {
+            FacePart::Whole => None,
+            FacePart::ToCrossing => Some((targets.corner(s), input.edge_frames[face].t)),
+            FacePart::FromCrossing => {
+                Some((targets.corner(s + 1), input.edge_frames[(face + 1) % me].t))
+            }
+        };
+        for r in set.near_side(s) {
+            let index = set.get(r);
+            if let Some(old) = b.net.get(r) {
+                // Fixed by an edge side: it must already lie on the plane.
+                let p = affine(old).0;
+                b.record_mismatch((p - v).dot(normal).abs());
+                continue;
+            }
+            let on_boundary = set.distance_to_side(index, s) == 0;
+            let p = match rule {
+                FaceSideRule::TowardCentre if !on_boundary => targets.toward_centre(index, s),
+                _ => targets.centroid(index),
+            };
+            match line {
+                Some((origin, dir)) if on_boundary => {
+                    let q = origin + dir * (p - origin).dot(dir);
+                    b.set(r, homogeneous(q, 1.0), Rule::ContactLine(s));
+                }
+                _ => b.set(r, homogeneous(on_plane(p), 1.0), Rule::FacePlane(s)),
+            }
+        }
+    }
+}
+
+/// Rule 4: the free points, the fullness rule (eq. 34); then rule 5,
+/// everything else, eq. 32-33 (corner weights are 1).
+pub(crate) fn set_free_points_and_rest(b: &mut NetBuilder, targets: &Targets) {
+    let set = MultiIndexSet::new(b.sides(), 3);
+    for r in set.free() {
+        b.set(r, homogeneous(targets.full, 1.0), Rule::Fullness);
+    }
+    for r in 0..set.len() {
+        if !b.net.is_set(r) {
+            b.set(
+                r,
+                homogeneous(targets.centroid(set.get(r)), 1.0),
+                Rule::Centroid,
+            );
+        }
+    }
+}
+
+/// Where line `a0 a1` crosses line `b0 b1`.
+fn line_crossing(a0: DVec2, a1: DVec2, b0: DVec2, b1: DVec2) -> DVec2 {
+    let (da, db) = (a1 - a0, b1 - b0);
+    let t = (b0 - a0).perp_dot(db) / da.perp_dot(db);
+    a0 + da * t
+}
+
+/// Barycentric coordinates of `p` with respect to triangle `(a, b, c)` (eq. 24-25).
+fn barycentric(p: DVec2, a: DVec2, b: DVec2, c: DVec2) -> (f64, f64, f64) {
+    let area = (b - a).perp_dot(c - a);
+    let u = (b - p).perp_dot(c - p) / area;
+    let v = (c - p).perp_dot(a - p) / area;
+    (u, v, 1.0 - u - v)
+}

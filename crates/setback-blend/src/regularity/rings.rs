@@ -1,0 +1,86 @@
+//! Concentric rings of domain samples, and the regularity they show.
+
+use super::Regularity;
+use glam::{DVec2, DVec3};
+use setback_spatch::RationalSPatch;
+
+/// Domain samples on concentric polygons: ring `q` of `rings` is the
+/// domain polygon scaled by `q / rings` about its centre, with `q` points
+/// per side (ring 0 is the centre).
+pub fn ring_samples(patch: &RationalSPatch, rings: usize) -> Vec<Vec<DVec2>> {
+    let domain = patch.domain();
+    let m = domain.sides();
+    let centre = domain.centre();
+    (0..=rings)
+        .map(|q| {
+            if q == 0 {
+                return vec![centre];
+            }
+            (0..m * q)
+                .map(|i| {
+                    let (s, j) = (i / q, i % q);
+                    centre
+                        + (domain.side_point(s, j as f64 / q as f64) - centre)
+                            * (q as f64 / rings as f64)
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// Regularity on rings `from..=rings` of a sampling with `rings` rings,
+/// from batched first derivatives (cheap enough to run on every vertex of
+/// a large solid).
+pub fn on_rings(patch: &RationalSPatch, rings: usize, from: usize) -> Regularity {
+    let mut samples = ring_samples(patch, rings);
+    samples.drain(..from.min(rings));
+    let flat: Vec<DVec2> = samples.iter().flatten().copied().collect();
+    let (jets, dens) = patch.jets_and_denominators(&flat);
+    let mut it = jets.iter().map(|j| j.cross());
+    let jac: Vec<Vec<DVec3>> = samples
+        .iter()
+        .map(|ring| {
+            ring.iter()
+                .map(|_| it.next().expect("one jet per sample"))
+                .collect()
+        })
+        .collect();
+    assess(&jac, &dens)
+}
+
+/// Denominator range, smallest Jacobian relative to the median, and flips
+/// between neighbours along and across rings, from the Jacobians `jac`
+/// (one list a ring) and the denominators at the same samples.
+pub(crate) fn assess(jac: &[Vec<DVec3>], dens: &[f64]) -> Regularity {
+    let max_den = dens.iter().cloned().fold(f64::MIN, f64::max);
+    let min_den = dens.iter().cloned().fold(f64::MAX, f64::min);
+    let mut lengths: Vec<f64> = jac.iter().flatten().map(|c| c.length()).collect();
+    lengths.sort_by(|a, b| a.total_cmp(b));
+    let median = lengths[lengths.len() / 2];
+    let mut flips = 0;
+    let mut min_cosine: f64 = 1.0;
+    // A pair flips where its Jacobians point apart (or one vanishes).
+    let mut pair = |a: DVec3, b: DVec3| {
+        let cosine = a.dot(b) / (a.length() * b.length()).max(f64::MIN_POSITIVE);
+        min_cosine = min_cosine.min(cosine);
+        flips += usize::from(cosine <= 0.0);
+    };
+    for q in 1..jac.len() {
+        let count = jac[q].len();
+        let inner_count = jac[q - 1].len();
+        for i in 0..count {
+            pair(jac[q][i], jac[q][(i + 1) % count]);
+            // The nearest point of the ring inside.
+            let inner =
+                ((i as f64) * inner_count as f64 / count as f64).round() as usize % inner_count;
+            pair(jac[q][i], jac[q - 1][inner]);
+        }
+    }
+    Regularity {
+        min_denominator: min_den / max_den,
+        min_jacobian: lengths[0] / median,
+        flips,
+        min_cosine,
+        inward: 0,
+    }
+}
