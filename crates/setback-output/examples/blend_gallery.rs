@@ -24,8 +24,13 @@ fn main() {
             height: 400,
             ..Default::default()
         };
-        opts.view_direction = (b.config().faces.iter().map(|f| f.normal).sum::<glam::DVec3>())
-            .normalize_or_zero()
+        opts.view_direction = (b
+            .config()
+            .faces
+            .iter()
+            .map(|f| f.normal)
+            .sum::<glam::DVec3>())
+        .normalize_or_zero()
             + glam::DVec3::new(0.3, -0.2, 0.1);
         render(&mesh, &opts)
             .save_png(format!("{dir}/{}.png", ex.name))

@@ -144,7 +144,8 @@ pub fn edge_segments(rounded: &RoundedSolid, options: &SolidMeshOptions) -> Vec<
             Some(k) => k.max(1),
             None => {
                 let re = &rounded.edges[e];
-                let alpha = rounded.vertices[edge.a as usize].blend.edge_frames()[re.local[0]].alpha;
+                let alpha =
+                    rounded.vertices[edge.a as usize].blend.edge_frames()[re.local[0]].alpha;
                 let hi = hi.max(lo);
                 let mut n =
                     MeshOptions::segments_for(re.radius, PI - alpha, tolerance).clamp(lo, hi);
