@@ -1,4 +1,5 @@
-//! Builds many random vertices and counts what fails (exploration aid).
+//! Builds many random vertices and counts what fails, and which recipe
+//! (`setback_blend::RECIPES`) built each blend (exploration aid).
 use glam::DVec3;
 use setback_blend::{catalog, SetbackVertexBlend, VertexConfig};
 
@@ -12,6 +13,7 @@ fn main() {
         .unwrap_or(300);
     let mut rng = Lcg(7);
     let (mut ok, mut refused, mut bad) = (0, 0, 0);
+    let mut by_recipe = [0usize; setback_blend::RECIPES.len()];
     for case in 0..cases {
         let nmax: f64 = std::env::var("NMAX").map_or(24.0, |s| s.parse().unwrap());
         let n = 3 + (rng.next() * (nmax - 2.0)) as usize;
@@ -75,6 +77,7 @@ fn main() {
                 }
             }
             Ok(b) => {
+                by_recipe[b.recipe().0] += 1;
                 let b = if std::env::var("FAIR").is_ok() {
                     b.faired().unwrap_or(b)
                 } else {
@@ -104,5 +107,5 @@ fn main() {
         }
     }
     let _ = catalog::examples;
-    println!("ok {ok} refused {refused} bad {bad}");
+    println!("ok {ok} refused {refused} bad {bad}; blends by recipe {by_recipe:?}");
 }

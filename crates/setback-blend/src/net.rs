@@ -22,11 +22,32 @@ use crate::config::{EdgeFrame, FaceFrame, VertexConfig};
 use crate::edge::EdgeBlend;
 use crate::plan::{FacePart, Side, SidePlan};
 use crate::recipe::FaceSideRule;
-use crate::vertex::Rule;
 use glam::{DVec2, DVec3, DVec4};
 use setback_spatch::{
     affine, homogeneous, ControlNet, DomainPolygon, MultiIndexSet, RationalSPatch, SPatchError,
 };
+
+/// Which rule set a control point.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Rule {
+    /// A corner of the net.
+    Corner,
+    /// Boundary row of an edge side (degree elevation, eq. 26).
+    EdgeBoundary(usize),
+    /// Loop-DeRose C1 condition of an edge side (eq. 28).
+    EdgeC1(usize),
+    /// An edge side's C1 point moved along its edge to lengthen the spring
+    /// curve of face side `s` (the spring reach, [`crate::tangents`]).
+    SpringTangent(usize),
+    /// Face side: eq. 32 projected onto the face plane.
+    FacePlane(usize),
+    /// Two-sided face: eq. 32 projected onto a contact line.
+    ContactLine(usize),
+    /// Free point: the fullness rule (eq. 34).
+    Fullness,
+    /// Everything else: eq. 32-33.
+    Centroid,
+}
 
 /// What the rules read: the vertex, its sides and its edge blends.
 pub(crate) struct NetInput<'a> {
@@ -89,7 +110,7 @@ impl NetBuilder {
         }
     }
 
-    /// Moves point `r`, already set, to `h`, now set by `rule`.
+    /// Moves point `r`, already set, to `h`, and records `rule` as its rule.
     pub fn replace(&mut self, r: usize, h: DVec4, rule: Rule) {
         debug_assert!(self.net.is_set(r), "replace a point that is set");
         self.net.set(r, h);

@@ -90,29 +90,6 @@ impl Recipe {
             spring_reach: SpringReach::OwnWay,
         }
     }
-
-    /// The per-edge factors on mu that the tangent rule sets (1 where the
-    /// tangents are not scaled, with `config.scale_mu` off).
-    pub fn tangent_factors(&self, config: &VertexConfig, m: usize) -> Vec<f64> {
-        let me = config.edges.len();
-        let scale = if config.scale_mu {
-            crate::tangents::tangent_scale(m)
-        } else {
-            1.0
-        };
-        (0..me)
-            .map(|k| {
-                let easing = match self.tangents {
-                    TangentRule::Full => 0.0,
-                    TangentRule::EasedAtUnequal => tangent_easing(
-                        setback_spread(config, (k + me - 1) % me).max(setback_spread(config, k)),
-                    ),
-                    TangentRule::EveryEdge(easing) => easing,
-                };
-                scale.powf(-easing)
-            })
-            .collect()
-    }
 }
 
 /// The recipes in the order they are tried; the first is the paper's.

@@ -20,7 +20,7 @@
 //!    `tangent_scale(m)^-easing`, which spares an edge part of the scale.
 //!
 //! `mu` is the product, clamped to `(0, 1)` ([`effective_mu`]). Last,
-//! 5. **the spring reach** ([`reach_spring_tangents`]): on a convex face
+//! 5. **the spring reach** (`reach_spring_tangents`): on a convex face
 //!    whose two setbacks differ, the end tangents of the spring curve
 //!    are lengthened along the edges, which the C1 rule's tangent of step
 //!    1-4 does not do: at many edges it is tiny (2% of the spring curve at
@@ -31,10 +31,9 @@
 //! Any tangent length keeps every seam exactly G1.
 
 use crate::config::FaceFrame;
-use crate::net::{NetBuilder, NetInput};
+use crate::net::{NetBuilder, NetInput, Rule};
 use crate::plan::{FacePart, Side};
-use crate::recipe::SpringReach;
-use crate::vertex::Rule;
+use crate::recipe::{setback_spread, tangent_easing, SpringReach, TangentRule};
 use crate::VertexConfig;
 use glam::DVec3;
 use setback_spatch::{affine, homogeneous};
@@ -61,6 +60,29 @@ pub fn effective_mu(config: &VertexConfig, m: usize, factors: &[f64]) -> Vec<f64
         .iter()
         .zip(factors)
         .map(|(e, f)| (e.mu * scale * f).clamp(1e-6, 1.0 - 1e-6))
+        .collect()
+}
+
+/// The per-edge factors on mu that a tangent rule sets (step 4): 1 where the
+/// tangents are not scaled, and with `config.scale_mu` off.
+pub fn tangent_factors(rule: TangentRule, config: &VertexConfig, m: usize) -> Vec<f64> {
+    let me = config.edges.len();
+    let scale = if config.scale_mu {
+        tangent_scale(m)
+    } else {
+        1.0
+    };
+    (0..me)
+        .map(|k| {
+            let easing = match rule {
+                TangentRule::Full => 0.0,
+                TangentRule::EasedAtUnequal => tangent_easing(
+                    setback_spread(config, (k + me - 1) % me).max(setback_spread(config, k)),
+                ),
+                TangentRule::EveryEdge(easing) => easing,
+            };
+            scale.powf(-easing)
+        })
         .collect()
 }
 

@@ -4,12 +4,12 @@
 //!
 //! Three stages, each a function:
 //!
-//! 1. [`plan_sides`]: which faces get one side and which two, and how
+//! 1. `plan_sides`: which faces get one side and which two, and how
 //!    much the tangents next to an overshooting spring curve shrink, from
 //!    the paper's rules' patch;
-//! 2. [`build`]: the control net by the five rules ([`crate::net`]) with
+//! 2. `build`: the control net by the five rules (`net.rs`) with
 //!    the tangent lengths of [`crate::tangents`], for one recipe;
-//! 3. [`first_regular`]: the first recipe of [`RECIPES`] whose patch passes
+//! 3. `first_regular`: the first recipe of [`RECIPES`] whose patch passes
 //!    the regularity check ([`crate::regularity`]).
 //!
 //! A patch the check accepts for the paper's rules keeps their points bit
@@ -19,6 +19,7 @@
 use crate::config::{ConfigError, EdgeFrame, FaceFrame, FaceSides, VertexConfig};
 use crate::edge::EdgeBlend;
 use crate::exact::GeometryDocument;
+pub use crate::net::Rule;
 use crate::net::{self, NetBuilder, NetInput, Targets};
 use crate::plan::{FacePart, Side, SidePlan};
 use crate::recipe::{setback_spread, FaceSideRule, Recipe, SpringReach, RECIPES};
@@ -52,28 +53,6 @@ impl Default for BlendOptions {
 const MAX_SHAPE_STEPS: usize = 12;
 /// By how much each time.
 const SHRINK: f64 = 0.7;
-
-/// Which rule set a control point.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Rule {
-    /// A corner of the net.
-    Corner,
-    /// Boundary row of an edge side (degree elevation, eq. 26).
-    EdgeBoundary(usize),
-    /// Loop-DeRose C1 condition of an edge side (eq. 28).
-    EdgeC1(usize),
-    /// An edge side's C1 point moved along its edge to lengthen the spring
-    /// curve of face side `s` (the spring reach, [`crate::tangents`]).
-    SpringTangent(usize),
-    /// Face side: eq. 32 projected onto the face plane.
-    FacePlane(usize),
-    /// Two-sided face: eq. 32 projected onto a contact line.
-    ContactLine(usize),
-    /// Free point: the fullness rule (eq. 34).
-    Fullness,
-    /// Everything else: eq. 32-33.
-    Centroid,
-}
 
 /// Why a vertex cannot be blended.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -382,8 +361,7 @@ fn plan_sides(frames: &Frames) -> Result<Planned, BlendError> {
 /// The factors on mu of steps 3 and 4 of [`crate::tangents`]: the
 /// recipe's easing times the overshoot shrink.
 fn mu_factors(recipe: &Recipe, config: &VertexConfig, m: usize, shrink: &[f64]) -> Vec<f64> {
-    recipe
-        .tangent_factors(config, m)
+    tangents::tangent_factors(recipe.tangents, config, m)
         .iter()
         .zip(shrink)
         .map(|(e, f)| e * f)
@@ -467,7 +445,7 @@ pub fn refusal(config: &VertexConfig, regularity: &Regularity) -> BlendError {
 
 /// Stage 2: the blend of recipe `RECIPES[recipe]` on `plan`, with
 /// `factors` on each edge's mu: the edge blends, then the net by the five
-/// rules ([`crate::net`]) and the spring reach.
+/// rules (`net.rs`) and the spring reach.
 fn build(
     frames: &Frames,
     plan: SidePlan,

@@ -1,12 +1,15 @@
 //! Every catalog example, every corpus vertex and a fixed sample of the
 //! property tests' random apexes builds the same exact document, bit for
-//! bit, as `tests/documents.digest` records: a digest per vertex of its
-//! exact JSON, the recipe and rule of every control point, and its report.
+//! bit, as `tests/documents.digest` records: per vertex the recipe that
+//! built it (`-` for a refusal) and a digest of its exact JSON, the rule of
+//! every control point and its report.
 //!
-//! A change that is meant to move control points re-records the digests
-//! with `SETBACK_BLESS_DIGESTS=1 cargo test -p setback-blend --test
-//! documents`; `SETBACK_DUMP_DIR=DIR` also writes each vertex's text to
-//! `DIR/NAME.txt`, to compare two builds byte for byte. The digests hold
+//! The catalog runs with every test run; every vertex with `cargo test
+//! --release -p setback-blend --test documents -- --ignored`. A change that
+//! is meant to move control points re-records the digests with
+//! `SETBACK_BLESS_DIGESTS=1` and that command; `SETBACK_DUMP_DIR=DIR` also
+//! writes each vertex's text to `DIR/NAME.txt`, to compare two builds byte
+//! for byte. The digests hold
 //! for one platform's floating point (x86-64 here): `tan` and `powf`
 //! may round differently elsewhere.
 
@@ -16,18 +19,18 @@ mod apexes;
 use setback_blend::{catalog, BlendOptions, SetbackVertexBlend, VertexConfig};
 use std::fmt::Write;
 
-/// The file of digests, one `NAME HEX` a line.
+/// The file of digests, one `NAME recipe INDEX HEX` a line.
 const DIGESTS: &str = "tests/documents.digest";
 
 /// Random apexes per family in the sample.
 const RANDOM_APEXES: usize = 6;
 
-/// What is compared for one vertex: the exact JSON and the construction's
-/// record, or the refusal.
-fn describe(blend: Result<SetbackVertexBlend, setback_blend::BlendError>) -> String {
+/// What is compared for one vertex: the recipe's index, and the exact JSON
+/// and the construction's record, or the refusal.
+fn describe(blend: Result<SetbackVertexBlend, setback_blend::BlendError>) -> (String, String) {
     let b = match blend {
         Ok(b) => b,
-        Err(e) => return format!("refused: {e}\n"),
+        Err(e) => return ("-".into(), format!("refused: {e}\n")),
     };
     let mut text = String::new();
     writeln!(text, "face sides: {:?}", b.face_rule()).unwrap();
@@ -38,7 +41,7 @@ fn describe(blend: Result<SetbackVertexBlend, setback_blend::BlendError>) -> Str
     writeln!(text, "report: {:?}", b.report(16, 8)).unwrap();
     text.push_str(&b.to_document().to_json());
     text.push('\n');
-    text
+    (b.recipe().0.to_string(), text)
 }
 
 /// 64-bit FNV-1a: a digest that stays the same across Rust releases.
@@ -103,18 +106,24 @@ fn random_apexes() -> Vec<(String, VertexConfig)> {
     out
 }
 
-/// Every vertex of the comparison, by name, with its text.
-fn texts() -> Vec<(String, String)> {
+/// The catalog's examples, by name, with their recipes and texts.
+fn catalog_texts() -> Vec<(String, (String, String))> {
+    catalog::examples()
+        .into_iter()
+        .map(|ex| {
+            let name = format!("catalog-{}", ex.name);
+            (name, describe(SetbackVertexBlend::new(&ex.config)))
+        })
+        .collect()
+}
+
+/// The other vertices of the comparison: the corpus (as built, and with
+/// the paper's rules alone), the named apexes and the sampled random ones.
+fn other_texts() -> Vec<(String, (String, String))> {
     let unchecked = BlendOptions {
         check_regularity: false,
     };
     let mut out = Vec::new();
-    for ex in catalog::examples() {
-        out.push((
-            format!("catalog-{}", ex.name),
-            describe(SetbackVertexBlend::new(&ex.config)),
-        ));
-    }
     for name in apexes::corpus_names() {
         let c = apexes::corpus_vertex(&name);
         let stem = name.trim_end_matches(".json");
@@ -139,35 +148,69 @@ fn texts() -> Vec<(String, String)> {
     out
 }
 
-#[test]
-fn every_vertex_builds_the_recorded_document() {
-    let texts = texts();
+/// One `NAME recipe INDEX HEX` line per vertex.
+fn digest_lines(texts: &[(String, (String, String))]) -> Vec<String> {
+    texts
+        .iter()
+        .map(|(name, (recipe, text))| format!("{name} recipe {recipe} {:016x}", fnv1a(text)))
+        .collect()
+}
+
+/// Writes the texts to `SETBACK_DUMP_DIR`, if set.
+fn dump(texts: &[(String, (String, String))]) {
     if let Ok(dir) = std::env::var("SETBACK_DUMP_DIR") {
         std::fs::create_dir_all(&dir).unwrap();
-        for (name, text) in &texts {
+        for (name, (_, text)) in texts {
             std::fs::write(std::path::Path::new(&dir).join(format!("{name}.txt")), text).unwrap();
         }
     }
-    let digests: String = texts
-        .iter()
-        .map(|(name, text)| format!("{name} {:016x}\n", fnv1a(text)))
-        .collect();
+}
+
+/// The recorded lines.
+fn recorded() -> Vec<String> {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(DIGESTS);
+    let text = std::fs::read_to_string(path).expect("tests/documents.digest");
+    text.lines().map(str::to_owned).collect()
+}
+
+/// The catalog alone, quick enough for every test run.
+#[test]
+fn catalog_examples_build_the_recorded_documents() {
+    let texts = catalog_texts();
+    dump(&texts);
+    let recorded = recorded();
+    let changed: Vec<String> = digest_lines(&texts)
+        .into_iter()
+        .filter(|line| !recorded.contains(line))
+        .collect();
+    assert!(changed.is_empty(), "changed documents: {changed:?}");
+}
+
+/// Every vertex: `cargo test --release -p setback-blend --test documents
+/// -- --ignored` (a few minutes; `SETBACK_BLESS_DIGESTS=1` re-records).
+#[test]
+#[ignore]
+fn every_vertex_builds_the_recorded_document() {
+    let mut texts = catalog_texts();
+    texts.extend(other_texts());
+    dump(&texts);
+    let lines = digest_lines(&texts);
     if std::env::var_os("SETBACK_BLESS_DIGESTS").is_some() {
-        std::fs::write(&path, &digests).unwrap();
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(DIGESTS);
+        std::fs::write(path, lines.join("\n") + "\n").unwrap();
         return;
     }
-    let recorded = std::fs::read_to_string(&path).expect("tests/documents.digest");
-    let changed: Vec<&str> = digests
-        .lines()
-        .zip(recorded.lines())
+    let recorded = recorded();
+    assert_eq!(
+        lines.len(),
+        recorded.len(),
+        "a vertex was added or removed; re-record the digests"
+    );
+    let changed: Vec<&String> = lines
+        .iter()
+        .zip(&recorded)
         .filter(|(a, b)| a != b)
         .map(|(a, _)| a)
         .collect();
-    assert_eq!(
-        digests.lines().count(),
-        recorded.lines().count(),
-        "a vertex was added or removed; re-record the digests"
-    );
     assert!(changed.is_empty(), "changed documents: {changed:?}");
 }

@@ -184,6 +184,7 @@ fn folded_mixed_apex_blends_toward_centre() {
     assert!(confirmed.flips > 0, "{confirmed:?}");
     let b = SetbackVertexBlend::new(&c).unwrap();
     assert_eq!(b.face_rule(), FaceSideRule::TowardCentre);
+    assert_eq!(b.recipe().0, 2);
     assert!(b.regularity(&Sampling::rings(64)).is_regular());
     check_blend(&c, &b).unwrap();
 }
@@ -215,6 +216,7 @@ fn convex_apex_with_unequal_radii_blends_toward_centre() {
     assert!(fixed.report(32, 12).regularity.flips > 0);
     let b = SetbackVertexBlend::new(&c).unwrap();
     assert_eq!(b.face_rule(), FaceSideRule::TowardCentre);
+    assert_eq!(b.recipe().0, 2);
     check_blend(&c, &b).unwrap();
 }
 
@@ -230,6 +232,7 @@ fn eight_edge_convex_apex_with_tight_setbacks_blends() {
     let c = apexes::eight_edge_convex_apex_with_tight_setbacks();
     let b = SetbackVertexBlend::new(&c).unwrap();
     assert_eq!(b.spring_reach(), SpringReach::Level);
+    assert_eq!(b.recipe().0, 5);
     check_blend(&c, &b).unwrap();
 }
 
@@ -242,6 +245,7 @@ fn narrow_faced_24_edge_apex_blends() {
     let c = corpus_vertex("narrow-faces-24-edges.json");
     let b = SetbackVertexBlend::new(&c).unwrap();
     assert_eq!(b.face_rule(), FaceSideRule::TowardCentre);
+    assert_eq!(b.recipe().0, 6);
     check_blend(&c, &b).unwrap();
 }
 
@@ -250,12 +254,13 @@ fn narrow_faced_24_edge_apex_blends() {
 /// toward the centre with the full tangents: 1/30 of the apothem inside
 /// edge 14's side, near its end (t 0.70 to 0.88), where `|J|` climbs from
 /// 52 at `rho = 0.8` to 3637 at the side, a boundary layer at an edge
-/// side. The eased tangents toward the centre blend it.
+/// side. Every edge's tangent eased by 0.4, toward the centre, blends it.
 #[test]
 fn eighteen_edge_star_apex_with_a_ridge_blends() {
     let c = apexes::eighteen_edge_star_apex_with_a_ridge();
     let b = SetbackVertexBlend::new(&c).unwrap();
     assert_eq!(b.face_rule(), FaceSideRule::TowardCentre);
+    assert_eq!(b.recipe().0, 4);
     check_blend(&c, &b).unwrap();
 }
 
@@ -337,5 +342,6 @@ fn twenty_two_edge_star_apex_with_two_ridges_blends() {
     let c = apexes::twenty_two_edge_star_apex_with_two_ridges();
     let b = SetbackVertexBlend::new(&c).unwrap();
     assert_eq!(b.face_rule(), FaceSideRule::TowardCentre);
+    assert_eq!(b.recipe().0, 8);
     check_blend(&c, &b).unwrap();
 }

@@ -85,7 +85,7 @@ pub fn mesh_vertex_blend(
     let me = blend.edge_blends().len();
 
     // The S-patch.
-    let t = tessellate(&blend.patch(), k);
+    let t = tessellate(blend.patch(), k);
     let base = b.mesh.positions.len() as u32;
     for (&p, &n) in t.positions.iter().zip(&t.normals) {
         b.vertex(p, n);

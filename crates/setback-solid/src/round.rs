@@ -810,7 +810,7 @@ impl<'a> Planner<'a> {
         f: u32,
         blend_of: &dyn Fn(u32) -> &'b SetbackVertexBlend,
     ) -> Result<(), (String, DVec3)> {
-        let loops = face_walk(self.solid, f, &|v| &blend_of(v).plan());
+        let loops = face_walk(self.solid, f, &|v| blend_of(v).plan());
         let face = &self.solid.faces()[f as usize];
         let piece = |e: u32, v: u32| -> &'b EdgeBlend {
             let edge = self.solid.edges()[e as usize];
@@ -1174,7 +1174,7 @@ impl RoundedSolid {
     /// Face `f`'s trimmed boundary: one list of pieces per loop (outer loop
     /// first), in the loop's direction.
     pub fn face_boundary(&self, f: u32) -> Vec<Vec<BoundaryPiece>> {
-        face_walk(&self.solid, f, &|v| &self.vertices[v as usize].blend.plan())
+        face_walk(&self.solid, f, &|v| self.vertices[v as usize].blend.plan())
     }
 
     /// Face `f`'s trimmed boundary as closed polylines (S-patch sides
@@ -1233,7 +1233,7 @@ impl RoundedSolid {
         };
         let fid = |f: u32| format!("f{f}");
         for (v, rv) in self.vertices.iter().enumerate() {
-            doc.push_spatch(&vid(v as u32), &rv.blend.patch());
+            doc.push_spatch(&vid(v as u32), rv.blend.patch());
         }
         for (e, edge) in self.solid.edges().iter().enumerate() {
             for v in [edge.a, edge.b] {

@@ -56,7 +56,7 @@ pub struct FoldSearch {
 
 impl FoldSearch {
     /// The band along the sides, `rho >= 7/8`, in 16 rows of 16 cells per
-    /// side, 1/128 of the apothem deep (folds 1/100 thin were found there),
+    /// side, 1/128 of the apothem deep (folds 1/100 thin lie there),
     /// each halved up to 4 times (to 1/256 of the side by 1/2048 of the
     /// apothem) where its corners' normals turn by more than about 18
     /// degrees, the Jacobian's length changes 4 times (slivers 1/500
