@@ -58,7 +58,7 @@ fn main() {
 /// The neighbouring samples (as the regularity check pairs them, on
 /// `rings` rings) whose Jacobians turn furthest apart.
 fn worst_pairs(blend: &SetbackVertexBlend, rings: usize) {
-    let patch = &blend.patch();
+    let patch = blend.patch();
     let domain = patch.domain();
     let m = domain.sides();
     let centre = domain.centre();

@@ -191,7 +191,7 @@ pub fn mesh_vertex_blend(
 /// every pair of indices that differ by moving one unit between
 /// neighbouring parts.
 pub fn control_net_lines(blend: &SetbackVertexBlend) -> Vec<[DVec3; 2]> {
-    let patch = &blend.patch();
+    let patch = blend.patch();
     let set = patch.indices();
     let m = set.sides();
     let mut lines = Vec::new();

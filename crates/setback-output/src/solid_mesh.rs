@@ -303,7 +303,7 @@ fn build(
         .par_iter()
         .map(|vs| {
             let (_, inner, sides) = &keys[vs[0]];
-            let patch = &rounded.vertices[vs[0]].blend.patch();
+            let patch = rounded.vertices[vs[0]].blend.patch();
             let ring = DomainSampling::with_side_counts(patch.domain(), *inner, sides);
             let uniform = sides.iter().all(|n| n == inner);
             let table = (uniform && vs.len() >= 4)
@@ -591,7 +591,7 @@ pub fn mesh_deviation(
                         .fold(0.0, f64::max)
                 }
                 PatchKind::VertexBlend => {
-                    let patch = &rounded.vertices[id].blend.patch();
+                    let patch = rounded.vertices[id].blend.patch();
                     let mut worst = 0.0f64;
                     for t in tris {
                         let d = t.map(|i| domain[i as usize]);

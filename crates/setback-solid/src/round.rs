@@ -1006,7 +1006,7 @@ fn boundary_polyline<'b>(
                 pts.push(affine(piece(*edge, *from).control[0][0]).0);
             }
             BoundaryPiece::Spring { vertex, sides } => {
-                let patch = &blend_of(*vertex).patch();
+                let patch = blend_of(*vertex).patch();
                 for &s in sides {
                     let curve = patch.boundary_curve(s);
                     for j in (1..=samples).rev() {
