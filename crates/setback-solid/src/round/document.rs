@@ -42,7 +42,7 @@ impl RoundedSolid {
         };
         let fid = |f: u32| format!("f{f}");
         for (v, rv) in self.vertices.iter().enumerate() {
-            doc.push_spatch(&vid(v as u32), &rv.blend.patch);
+            doc.push_spatch(&vid(v as u32), rv.blend.patch());
         }
         for (e, edge) in self.solid.edges().iter().enumerate() {
             for v in [edge.a, edge.b] {
@@ -89,7 +89,7 @@ impl RoundedSolid {
         for (v, rv) in self.vertices.iter().enumerate() {
             let v = v as u32;
             let blend = &rv.blend;
-            for (s, side) in blend.plan.sides.iter().enumerate() {
+            for (s, side) in blend.plan().sides.iter().enumerate() {
                 match *side {
                     Side::Edge(k) => doc.push_seam(
                         SeamEnd::side(&vid(v), s),

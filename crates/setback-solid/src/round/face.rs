@@ -89,7 +89,7 @@ pub(super) fn boundary_polyline<'b>(
                 pts.push(affine(piece(*edge, *from).control[0][0]).0);
             }
             BoundaryPiece::Spring { vertex, sides } => {
-                let patch = &blend_of(*vertex).patch;
+                let patch = blend_of(*vertex).patch();
                 for &s in sides {
                     let curve = patch.boundary_curve(s);
                     for j in (1..=samples).rev() {
@@ -153,12 +153,12 @@ impl Planner<'_> {
         f: u32,
         blend_of: &dyn Fn(u32) -> &'b SetbackVertexBlend,
     ) -> Result<(), FaceFault> {
-        let loops = face_walk(self.solid, f, &|v| &blend_of(v).plan);
+        let loops = face_walk(self.solid, f, &|v| blend_of(v).plan());
         let face = &self.solid.faces()[f as usize];
         let piece = |e: u32, v: u32| -> &'b EdgeBlend {
             let edge = self.solid.edges()[e as usize];
             let end = usize::from(edge.a != v);
-            &blend_of(v).edge_blends[self.local[e as usize][end]]
+            &blend_of(v).edge_blends()[self.local[e as usize][end]]
         };
         let samples = FACE_CHECK_SAMPLES;
         let polylines: Vec<Vec<DVec3>> = loops

@@ -289,13 +289,13 @@ impl RoundedSolid {
             "vertex {v} is not an end of edge {e}"
         );
         let end = usize::from(edge.a != v);
-        &self.vertices[v as usize].blend.edge_blends[self.edges[e as usize].local[end]]
+        &self.vertices[v as usize].blend.edge_blends()[self.edges[e as usize].local[end]]
     }
 
     /// Face `f`'s trimmed boundary: one list of pieces per loop (outer loop
     /// first), in the loop's direction.
     pub fn face_boundary(&self, f: u32) -> Vec<Vec<BoundaryPiece>> {
-        face_walk(&self.solid, f, &|v| &self.vertices[v as usize].blend.plan)
+        face_walk(&self.solid, f, &|v| self.vertices[v as usize].blend.plan())
     }
 
     /// Face `f`'s trimmed boundary as closed polylines (S-patch sides
