@@ -1,15 +1,16 @@
 #!/usr/bin/env node
 // Validates glTF 2.0 files (.gltf, .glb) with the Khronos glTF-Validator and
 // exits non-zero if any file has an error (warnings, infos and hints are
-// printed but pass).
+// printed but pass; with --strict a warning fails too).
 //
 // The validator is not a dependency of the repository; install it anywhere:
 //   npm install --prefix /tmp/gv gltf-validator
 // and tell the script where it is, either way:
-//   GLTF_VALIDATOR=/tmp/gv/node_modules/gltf-validator node scripts/validate-gltf.mjs a.glb b.gltf
+//   GLTF_VALIDATOR=/tmp/gv/node_modules/gltf-validator node scripts/validate-gltf.mjs [--strict] a.glb b.gltf
 //   NODE_PATH=/tmp/gv/node_modules node scripts/validate-gltf.mjs a.glb b.gltf
 //
-// Exit status: 0 no errors, 1 some file has errors, 2 usage, unreadable
+// Exit status: 0 no errors (nor warnings, with --strict), 1 some file has
+// errors (or warnings, with --strict), 2 usage, unreadable
 // file or validator not found.
 
 import { createRequire } from "node:module";
@@ -32,9 +33,10 @@ function loadValidator() {
   }
 }
 
-const files = process.argv.slice(2);
+const strict = process.argv.includes("--strict");
+const files = process.argv.slice(2).filter((a) => a !== "--strict");
 if (files.length === 0) {
-  console.error("usage: node scripts/validate-gltf.mjs FILE.glb|FILE.gltf ...");
+  console.error("usage: node scripts/validate-gltf.mjs [--strict] FILE.glb|FILE.gltf ...");
   process.exit(2);
 }
 const validator = loadValidator();
@@ -63,9 +65,10 @@ for (const file of files) {
     const severity = ["error", "warning", "info", "hint"][m.severity] ?? m.severity;
     console.log(`  ${severity} ${m.code}: ${m.message}${m.pointer ? ` at ${m.pointer}` : ""}`);
   }
-  if (i.numErrors > 0) failed += 1;
+  if (i.numErrors > 0 || (strict && i.numWarnings > 0)) failed += 1;
 }
 if (failed > 0) {
-  console.error(`validate-gltf: ${failed} of ${files.length} files have errors`);
+  const what = strict ? "errors or warnings" : "errors";
+  console.error(`validate-gltf: ${failed} of ${files.length} files have ${what}`);
   process.exit(1);
 }

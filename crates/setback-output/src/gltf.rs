@@ -1,16 +1,23 @@
 //! glTF 2.0 files: `.gltf` (JSON with the buffer as a base64 data URI) and
 //! `.glb` (the binary container).
 //!
-//! The document holds one node with one mesh; each patch is one triangle
-//! primitive (its name in `extras.name`) sharing the mesh-wide `POSITION` and
-//! `NORMAL` accessors (`f32`, unit normals) and having its own `u32` index
-//! accessor. There is one material per patch kind present, coloured with
-//! [`kind_colour`]. The single buffer holds positions, then normals, then all
-//! indices, each in its own buffer view.
+//! The document holds one node with one mesh of one triangle primitive per
+//! patch kind present (faces, edge blends, vertex blends), each with its own
+//! `POSITION` (with exact `min`/`max`), `NORMAL` (`f32`, unit) and `u32`
+//! index accessors over only the vertices it uses, so that importers that
+//! read primitives separately load each vertex once per kind. The patches
+//! are listed in the primitive's `extras.patches` as `name` and
+//! `triangles: [first, count]`. One material per kind, coloured with
+//! [`kind_colour`]. The single buffer holds every primitive's positions,
+//! then normals, then indices, in three buffer views (the vertex views
+//! with a `byteStride` of 12).
 //!
-//! Both forms of the test sphere ([`shapes::sphere`](crate::shapes::sphere))
-//! pass the Khronos glTF validator (npm `gltf-validator` 2.0.0-dev.3.10,
-//! `validateBytes`) with no errors, warnings, infos or hints.
+//! glTF's up axis is +Y: the model's +Z is written as +Y, every position and
+//! normal `(x, y, z)` as `(x, z, -y)` ([`y_up`], a rotation, so triangles
+//! keep their winding), and `asset.generator` names this crate.
+//!
+//! Both forms pass the Khronos glTF validator (npm `gltf-validator`,
+//! `scripts/validate-gltf.mjs`) with no errors or warnings.
 
 use crate::colour::{kind_colour, srgb_to_linear};
 use crate::mesh::{Mesh, PatchKind};
@@ -83,74 +90,130 @@ fn pad(mut data: Vec<u8>, byte: u8) -> Vec<u8> {
     data
 }
 
-/// The glTF JSON (buffer without `uri`) and the binary buffer it describes.
+/// The model's axes in glTF's: +Z up becomes +Y up, `(x, y, z)` to
+/// `(x, z, -y)` (a rotation of -90 degrees about X, so windings are kept).
+pub fn y_up(v: Vec3) -> Vec3 {
+    Vec3::new(v.x, v.z, -v.y)
+}
+
+/// The triangles of one patch kind with their own vertices: the mesh's
+/// vertices they use, renumbered in first use, and each patch's range of
+/// triangles.
+struct KindPart {
+    kind: PatchKind,
+    positions: Vec<Vec3>,
+    normals: Vec<Vec3>,
+    indices: Vec<u32>,
+    patches: Vec<(String, std::ops::Range<usize>)>,
+}
+
+/// One [`KindPart`] per patch kind present, in [`PatchKind::ALL`] order.
+fn kind_parts(mesh: &Mesh) -> Vec<KindPart> {
+    let groups = mesh.covering_groups();
+    let normals = unit_normals(mesh);
+    PatchKind::ALL
+        .into_iter()
+        .filter_map(|kind| {
+            let mut part = KindPart {
+                kind,
+                positions: Vec::new(),
+                normals: Vec::new(),
+                indices: Vec::new(),
+                patches: Vec::new(),
+            };
+            let mut local = vec![u32::MAX; mesh.positions.len()];
+            for g in groups.iter().filter(|g| g.kind == kind) {
+                let first = part.indices.len() / 3;
+                for &i in mesh.triangles[g.triangles.clone()].iter().flatten() {
+                    let slot = &mut local[i as usize];
+                    if *slot == u32::MAX {
+                        *slot = part.positions.len() as u32;
+                        part.positions
+                            .push(y_up(mesh.positions[i as usize].as_vec3()));
+                        part.normals.push(y_up(normals[i as usize]));
+                    }
+                    part.indices.push(*slot);
+                }
+                part.patches
+                    .push((g.name.clone(), first..part.indices.len() / 3));
+            }
+            (!part.indices.is_empty()).then_some(part)
+        })
+        .collect()
+}
+
+/// The glTF JSON (buffer without `uri`) and the binary buffer it describes:
+/// one triangle primitive per patch kind, whose accessors hold only its own
+/// vertices (seam vertices are repeated in each kind that uses them), and
+/// whose `extras.patches` name each patch's triangles (`[first, count]`).
 fn document(mesh: &Mesh) -> io::Result<(Value, Vec<u8>)> {
     mesh.validate()?;
     let asset = json!({
         "version": "2.0",
         "generator": concat!("setback-output ", env!("CARGO_PKG_VERSION")),
+        "extras": { "up": "+Y; the model's (x, y, z) is written as (x, z, -y)" },
     });
     if mesh.triangles.is_empty() {
         let doc = json!({ "asset": asset, "scene": 0, "scenes": [{ "name": "setback" }] });
         return Ok((doc, Vec::new()));
     }
-
-    let positions: Vec<Vec3> = mesh.positions.iter().map(|p| p.as_vec3()).collect();
-    let normals = unit_normals(mesh);
-    let (lo, hi) = positions
-        .iter()
-        .fold((positions[0], positions[0]), |(lo, hi), &p| {
-            (lo.min(p), hi.max(p))
-        });
-
-    let mut bin = Vec::with_capacity(24 * positions.len() + 12 * mesh.triangles.len());
-    for v in positions.iter().chain(&normals) {
-        for x in v.to_array() {
-            bin.extend_from_slice(&x.to_le_bytes());
+    let parts = kind_parts(mesh);
+    // Three buffer views: every part's positions, normals, indices.
+    let mut views: [Vec<u8>; 3] = Default::default();
+    let mut accessors = Vec::with_capacity(3 * parts.len());
+    let mut primitives = Vec::with_capacity(parts.len());
+    for (material, part) in parts.iter().enumerate() {
+        let (lo, hi) = part
+            .positions
+            .iter()
+            .fold((part.positions[0], part.positions[0]), |(lo, hi), &p| {
+                (lo.min(p), hi.max(p))
+            });
+        let base = accessors.len();
+        accessors.push(json!({ "bufferView": 0, "byteOffset": views[0].len(),
+            "componentType": FLOAT, "count": part.positions.len(), "type": "VEC3",
+            "min": lo.to_array(), "max": hi.to_array() }));
+        accessors.push(json!({ "bufferView": 1, "byteOffset": views[1].len(),
+            "componentType": FLOAT, "count": part.normals.len(), "type": "VEC3" }));
+        accessors.push(json!({ "bufferView": 2, "byteOffset": views[2].len(),
+            "componentType": UNSIGNED_INT, "count": part.indices.len(), "type": "SCALAR" }));
+        for (view, v) in [(0, &part.positions), (1, &part.normals)] {
+            for x in v.iter().flat_map(|p| p.to_array()) {
+                views[view].extend_from_slice(&x.to_le_bytes());
+            }
         }
-    }
-    let index_start = bin.len();
-    for i in mesh.triangles.iter().flatten() {
-        bin.extend_from_slice(&i.to_le_bytes());
-    }
-    let vertex_bytes = 12 * positions.len();
-    let buffer_views = json!([
-        { "buffer": 0, "byteOffset": 0, "byteLength": vertex_bytes, "target": ARRAY_BUFFER },
-        { "buffer": 0, "byteOffset": vertex_bytes, "byteLength": vertex_bytes, "target": ARRAY_BUFFER },
-        { "buffer": 0, "byteOffset": index_start, "byteLength": bin.len() - index_start,
-          "target": ELEMENT_ARRAY_BUFFER },
-    ]);
-
-    let groups = mesh.covering_groups();
-    let kinds: Vec<PatchKind> = PatchKind::ALL
-        .into_iter()
-        .filter(|k| groups.iter().any(|g| g.kind == *k))
-        .collect();
-    let materials: Vec<Value> = kinds.iter().map(|&k| material(k)).collect();
-
-    let mut accessors = vec![
-        json!({ "bufferView": 0, "componentType": FLOAT, "count": positions.len(), "type": "VEC3",
-                "min": lo.to_array(), "max": hi.to_array() }),
-        json!({ "bufferView": 1, "componentType": FLOAT, "count": normals.len(), "type": "VEC3" }),
-    ];
-    let mut primitives = Vec::with_capacity(groups.len());
-    for g in &groups {
+        for i in &part.indices {
+            views[2].extend_from_slice(&i.to_le_bytes());
+        }
+        let patches: Vec<Value> = part
+            .patches
+            .iter()
+            .map(|(name, r)| json!({ "name": name, "triangles": [r.start, r.len()] }))
+            .collect();
         primitives.push(json!({
-            "attributes": { "POSITION": 0, "NORMAL": 1 },
-            "indices": accessors.len(),
-            "material": kinds.iter().position(|&k| k == g.kind),
+            "attributes": { "POSITION": base, "NORMAL": base + 1 },
+            "indices": base + 2,
+            "material": material,
             "mode": TRIANGLES,
-            "extras": { "name": g.name, "kind": g.kind.name() },
-        }));
-        accessors.push(json!({
-            "bufferView": 2,
-            "byteOffset": 12 * g.triangles.start,
-            "componentType": UNSIGNED_INT,
-            "count": 3 * g.triangles.len(),
-            "type": "SCALAR",
+            "extras": { "kind": part.kind.name(), "patches": patches },
         }));
     }
-
+    let mut bin = Vec::with_capacity(views.iter().map(Vec::len).sum());
+    let mut buffer_views = Vec::with_capacity(3);
+    for (k, view) in views.iter().enumerate() {
+        let mut v = json!({ "buffer": 0, "byteOffset": bin.len(), "byteLength": view.len() });
+        // Vertex views are shared by the primitives' accessors: the stride
+        // must be given then.
+        if k < 2 {
+            v["byteStride"] = json!(12);
+            v["target"] = json!(ARRAY_BUFFER);
+        } else {
+            v["target"] = json!(ELEMENT_ARRAY_BUFFER);
+        }
+        buffer_views.push(v);
+        bin.extend_from_slice(view);
+    }
+    let materials: Vec<Value> = parts.iter().map(|p| material(p.kind)).collect();
     let doc = json!({
         "asset": asset,
         "scene": 0,
@@ -255,55 +318,96 @@ mod tests {
         doc.pointer(pointer).and_then(Value::as_u64).unwrap() as usize
     }
 
-    /// Checks accessors against the buffer and the source mesh.
+    fn u32s(bin: &[u8], offset: usize, count: usize) -> Vec<u32> {
+        (0..count)
+            .map(|k| {
+                u32::from_le_bytes(bin[offset + 4 * k..offset + 4 * k + 4].try_into().unwrap())
+            })
+            .collect()
+    }
+
+    /// Where accessor `a`'s data starts in `bin`, and its count.
+    fn accessor(doc: &Value, a: usize) -> (usize, usize) {
+        let acc = &doc["accessors"][a];
+        let view = acc["bufferView"].as_u64().unwrap() as usize;
+        let start = u64_at(doc, &format!("/bufferViews/{view}/byteOffset"))
+            + acc["byteOffset"].as_u64().unwrap_or(0) as usize;
+        (start, acc["count"].as_u64().unwrap() as usize)
+    }
+
+    /// Checks the accessors against the buffer and the source mesh: per
+    /// kind, the triangles (as rotated positions) are the mesh's, the
+    /// vertices are exactly those the kind uses, min/max are the data's.
     fn check_document(mesh: &Mesh, doc: &Value, bin: &[u8]) {
         assert_eq!(doc["asset"]["version"], "2.0");
+        assert!(doc["asset"]["generator"]
+            .as_str()
+            .unwrap()
+            .starts_with("setback"));
         assert!(u64_at(doc, "/buffers/0/byteLength") <= bin.len());
-        let n = mesh.positions.len();
-        assert_eq!(u64_at(doc, "/accessors/0/count"), n);
-        assert_eq!(u64_at(doc, "/accessors/1/count"), n);
-        // POSITION bounds are exactly the f32 data's bounds.
-        let pos_offset = u64_at(doc, "/bufferViews/0/byteOffset");
-        let pos = f32s(bin, pos_offset, 3 * n);
-        for k in 0..3 {
-            let column = pos.iter().skip(k).step_by(3);
-            let lo = column.clone().copied().fold(f32::INFINITY, f32::min);
-            let hi = column.copied().fold(f32::NEG_INFINITY, f32::max);
-            assert_eq!(doc["accessors"][0]["min"][k].as_f64().unwrap() as f32, lo);
-            assert_eq!(doc["accessors"][0]["max"][k].as_f64().unwrap() as f32, hi);
-        }
-        for (p, q) in pos.chunks(3).zip(&mesh.positions) {
-            assert_eq!(p, q.as_vec3().to_array());
-        }
-        let nrm_offset = u64_at(doc, "/bufferViews/1/byteOffset");
-        for v in f32s(bin, nrm_offset, 3 * n).chunks(3) {
-            assert!((Vec3::from_slice(v).length() - 1.0).abs() < 1e-6);
-        }
-        // One primitive per group; its indices are the group's triangles.
         let primitives = doc["meshes"][0]["primitives"].as_array().unwrap();
-        assert_eq!(primitives.len(), mesh.groups.len());
-        let index_view = u64_at(doc, "/bufferViews/2/byteOffset");
-        for (prim, g) in primitives.iter().zip(&mesh.groups) {
-            assert_eq!(prim["extras"]["name"], g.name.as_str());
+        let kinds: Vec<PatchKind> = PatchKind::ALL
+            .into_iter()
+            .filter(|k| mesh.groups.iter().any(|g| g.kind == *k))
+            .collect();
+        assert_eq!(primitives.len(), kinds.len());
+        for (prim, &kind) in primitives.iter().zip(&kinds) {
+            assert_eq!(prim["extras"]["kind"], kind.name());
             let material = prim["material"].as_u64().unwrap() as usize;
-            assert_eq!(doc["materials"][material]["name"], g.kind.name());
-            let acc = &doc["accessors"][prim["indices"].as_u64().unwrap() as usize];
-            assert_eq!(acc["componentType"], UNSIGNED_INT);
-            let count = acc["count"].as_u64().unwrap() as usize;
-            assert_eq!(count, 3 * g.triangles.len());
-            let offset = index_view + acc["byteOffset"].as_u64().unwrap() as usize;
-            let indices: Vec<u32> = (0..count)
-                .map(|k| {
-                    u32::from_le_bytes(bin[offset + 4 * k..offset + 4 * k + 4].try_into().unwrap())
-                })
-                .collect();
-            let expect: Vec<u32> = mesh.triangles[g.triangles.clone()]
+            assert_eq!(doc["materials"][material]["name"], kind.name());
+            let pa = prim["attributes"]["POSITION"].as_u64().unwrap() as usize;
+            let na = prim["attributes"]["NORMAL"].as_u64().unwrap() as usize;
+            let (p_at, n) = accessor(doc, pa);
+            let pos = f32s(bin, p_at, 3 * n);
+            for k in 0..3 {
+                let column = pos.iter().skip(k).step_by(3);
+                let lo = column.clone().copied().fold(f32::INFINITY, f32::min);
+                let hi = column.copied().fold(f32::NEG_INFINITY, f32::max);
+                assert_eq!(doc["accessors"][pa]["min"][k].as_f64().unwrap() as f32, lo);
+                assert_eq!(doc["accessors"][pa]["max"][k].as_f64().unwrap() as f32, hi);
+            }
+            let (n_at, nn) = accessor(doc, na);
+            assert_eq!(nn, n);
+            for v in f32s(bin, n_at, 3 * n).chunks(3) {
+                assert!((Vec3::from_slice(v).length() - 1.0).abs() < 1e-6);
+            }
+            let (i_at, ni) = accessor(doc, prim["indices"].as_u64().unwrap() as usize);
+            let indices = u32s(bin, i_at, ni);
+            let groups: Vec<_> = mesh.groups.iter().filter(|g| g.kind == kind).collect();
+            let expect: Vec<u32> = groups
                 .iter()
-                .flatten()
+                .flat_map(|g| mesh.triangles[g.triangles.clone()].iter().flatten())
                 .copied()
                 .collect();
-            assert_eq!(indices, expect);
+            assert_eq!(indices.len(), expect.len());
+            let used: std::collections::HashSet<u32> = expect.iter().copied().collect();
+            assert_eq!(n, used.len(), "{kind}: only its own vertices");
+            for (&i, &j) in indices.iter().zip(&expect) {
+                let p = &pos[3 * i as usize..3 * i as usize + 3];
+                assert_eq!(p, y_up(mesh.positions[j as usize].as_vec3()).to_array());
+            }
+            let patches = prim["extras"]["patches"].as_array().unwrap();
+            assert_eq!(patches.len(), groups.len());
+            let mut first = 0;
+            for (p, g) in patches.iter().zip(&groups) {
+                assert_eq!(p["name"], g.name.as_str());
+                assert_eq!(p["triangles"][0].as_u64().unwrap() as usize, first);
+                assert_eq!(
+                    p["triangles"][1].as_u64().unwrap() as usize,
+                    g.triangles.len()
+                );
+                first += g.triangles.len();
+            }
         }
+    }
+
+    #[test]
+    fn y_up_is_a_rotation_taking_z_to_y() {
+        assert_eq!(y_up(Vec3::Z), Vec3::Y);
+        assert_eq!(y_up(Vec3::Y), -Vec3::Z);
+        assert_eq!(y_up(Vec3::X), Vec3::X);
+        // Right-handed: X x Y = Z is kept.
+        assert_eq!(y_up(Vec3::X).cross(y_up(Vec3::Y)), y_up(Vec3::Z));
     }
 
     #[test]
