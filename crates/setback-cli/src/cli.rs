@@ -237,6 +237,20 @@ pub struct RoundArgs {
     /// deriving them from the tolerance).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=256))]
     pub segments: Option<u32>,
+    /// Mesh quality: longest side of an edge blend triangle along the edge
+    /// over its side across (> 0) [default: none, one segment along each
+    /// straight half of an edge blend].
+    #[arg(long, value_name = "A", value_parser = parse_positive)]
+    pub max_aspect: Option<f64>,
+    /// Mesh quality: add interior points to the flat faces where a
+    /// triangle's smallest angle is below this, in degrees, in (0, 30]
+    /// [default: none, faces triangulated from their boundary alone].
+    #[arg(long, value_name = "DEG", value_parser = parse_face_angle)]
+    pub face_min_angle: Option<f64>,
+    /// Refuse a mesh estimated to take more triangles than this (> 0),
+    /// before meshing [default: 1e8].
+    #[arg(long, value_name = "N", value_parser = parse_positive)]
+    pub max_triangles: Option<f64>,
     /// Check every S-patch for regularity (no pole, no fold); notes name the
     /// irregular ones.
     #[arg(long)]
@@ -415,7 +429,8 @@ pub struct CheckArgs {
 /// `setback render`.
 #[derive(Debug, Args)]
 pub struct RenderArgs {
-    /// An exact-geometry .json file, or a mesh: .stl, .obj or .off.
+    /// An exact-geometry .json file, or a mesh: .stl, .obj, .off, .ply, .glb
+    /// or .gltf (every format setback writes).
     #[arg(value_name = "FILE")]
     pub file: PathBuf,
     /// The picture (.png).
@@ -442,6 +457,18 @@ pub struct RenderArgs {
 
 /// The largest picture side accepted.
 pub const MAX_SIDE: u32 = 8192;
+
+/// The largest smallest angle Delaunay refinement is asked for (degrees):
+/// beyond about 30 degrees it need not end.
+pub const MAX_FACE_ANGLE: f64 = 30.0;
+
+fn parse_face_angle(text: &str) -> Result<f64, String> {
+    let value = parse_positive(text)?;
+    if value > MAX_FACE_ANGLE {
+        return Err(format!("{value} is more than {MAX_FACE_ANGLE} degrees"));
+    }
+    Ok(value)
+}
 
 fn parse_number(text: &str) -> Result<f64, String> {
     let value: f64 = text

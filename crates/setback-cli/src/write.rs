@@ -16,9 +16,10 @@ pub struct Target {
     pub format: OutputFormat,
 }
 
-/// The formats of `paths`, checked before anything is computed.
+/// The formats of `paths`, and that each can be written
+/// ([`check_writable`]), checked before anything is computed.
 pub fn targets(paths: &[PathBuf]) -> Result<Vec<Target>, Failure> {
-    paths
+    let targets = paths
         .iter()
         .map(|path| {
             OutputFormat::from_path(path)
@@ -28,34 +29,63 @@ pub fn targets(paths: &[PathBuf]) -> Result<Vec<Target>, Failure> {
                 })
                 .map_err(Failure::input)
         })
-        .collect()
-}
-
-/// Fails (exit 4) unless every target's folder exists, so that a long
-/// computation does not end in a typo.
-pub fn folders_exist(targets: &[Target]) -> Result<(), Failure> {
-    for t in targets {
-        match t.path.parent() {
-            Some(dir) if !dir.as_os_str().is_empty() && !dir.is_dir() => {
-                return Err(Failure::new(
-                    Exit::WriteFailed,
-                    format!(
-                        "cannot write {}: no folder {}",
-                        t.path.display(),
-                        dir.display()
-                    ),
-                ))
-            }
-            _ => {}
-        }
+        .collect::<Result<Vec<_>, _>>()?;
+    for t in &targets {
+        check_writable(&t.path)?;
     }
-    Ok(())
+    Ok(targets)
 }
 
-/// A PNG path, or a usage error.
+/// Fails (exit 4) unless `path` can be written, so that a long computation
+/// does not end in a typo: its folder exists and takes a new file (a probe
+/// file is created there and removed at once), and `path` is neither a
+/// folder nor a read-only file. The CLI tests `outputs_are_checked_first`
+/// and `outputs_are_written_all_or_none` hold the evidence.
+pub fn check_writable(path: &Path) -> Result<(), Failure> {
+    use std::io::{Error, ErrorKind};
+    let fail = |e: Error| Err(Failure::unwritable(path, e));
+    let destination = destination(path);
+    match std::fs::metadata(&destination) {
+        Ok(m) if m.is_dir() => return fail(Error::other("it is a folder")),
+        Ok(m) if m.permissions().readonly() => {
+            return fail(Error::new(ErrorKind::PermissionDenied, "it is read-only"))
+        }
+        _ => {}
+    }
+    let dir = match destination.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() => dir,
+        _ => Path::new("."),
+    };
+    if !dir.is_dir() {
+        let what = if dir.exists() {
+            "not a folder:"
+        } else {
+            "no folder"
+        };
+        return fail(Error::other(format!("{what} {}", dir.display())));
+    }
+    let probe = dir.join(format!(".setback-probe-{}", std::process::id()));
+    match std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&probe)
+    {
+        Ok(_) => {
+            let _ = std::fs::remove_file(&probe);
+            Ok(())
+        }
+        Err(e) if e.kind() == ErrorKind::AlreadyExists => Ok(()),
+        Err(e) => fail(Error::new(
+            e.kind(),
+            format!("the folder {} does not take new files", dir.display()),
+        )),
+    }
+}
+
+/// A PNG path that can be written ([`check_writable`]), or a usage error.
 pub fn png_target(path: &Path) -> Result<(), Failure> {
     match OutputFormat::from_path(path) {
-        Ok(OutputFormat::Png) => Ok(()),
+        Ok(OutputFormat::Png) => check_writable(path),
         _ => Err(Failure::input(format!(
             "{}: the picture must be a .png file",
             path.display()

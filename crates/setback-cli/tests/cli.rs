@@ -15,6 +15,18 @@ fn png_size(path: impl AsRef<Path>) -> (u32, u32) {
     (info.width, info.height)
 }
 
+/// Which pixels of a PNG differ from its top-left one (the background).
+fn png_silhouette(path: impl AsRef<Path>) -> Vec<bool> {
+    let decoder = png::Decoder::new(std::io::Cursor::new(read(path)));
+    let mut reader = decoder.read_info().expect("a PNG");
+    let mut pixels = vec![0; reader.output_buffer_size()];
+    let frame = reader.next_frame(&mut pixels).expect("a frame");
+    let step = frame.line_size / frame.width as usize;
+    let pixels = &pixels[..frame.buffer_size()];
+    let background = &pixels[..step];
+    pixels.chunks(step).map(|p| p != background).collect()
+}
+
 /// Parses an exact-geometry file and checks every seam at the default tolerances.
 fn check_exact(path: &Path) -> usize {
     let text = String::from_utf8(read(path)).unwrap();
@@ -497,20 +509,47 @@ fn render_exact_files_and_meshes() {
             "t.stl",
             "-o",
             "t.obj",
+            "-o",
+            "t.ply",
+            "-o",
+            "t.glb",
+            "-o",
+            "t.gltf",
         ],
     );
+    let stl_triangle_count = stl_triangles(&read(d.join("t.stl")));
     for (input, extra) in [
         ("t.json", &["--zebra"][..]),
         ("t.json", &["--net"]),
         ("t.stl", &[]),
         ("t.obj", &[]),
+        ("t.ply", &[]),
+        ("t.glb", &[]),
+        ("t.gltf", &["--zebra"]),
     ] {
         let mut args = vec!["render", input, "-o", "r.png", "--size", "240x180"];
         args.extend(extra);
         let r = ok(d, &args);
         assert!(r.stdout.starts_with("wrote r.png"), "{}", r.stdout);
         assert_eq!(png_size(d.join("r.png")), (240, 180));
+        // Every mesh format setback writes is read whole.
+        if input != "t.json" {
+            let count = format!(" {stl_triangle_count} triangles)");
+            assert!(r.stdout.contains(&count), "{input}: {}", r.stdout);
+        }
     }
+    // The GLB, read back from +Y up into the model's +Z up, has the
+    // outline of the PLY (written in the model's axes).
+    ok(d, &["render", "t.glb", "-o", "g.png", "--size", "120x90"]);
+    ok(d, &["render", "t.ply", "-o", "p.png", "--size", "120x90"]);
+    let (glb, ply) = (
+        png_silhouette(d.join("g.png")),
+        png_silhouette(d.join("p.png")),
+    );
+    let differ = glb.iter().zip(&ply).filter(|(a, b)| a != b).count();
+    let covered = ply.iter().filter(|&&p| p).count();
+    assert!(covered > 1000, "{covered} pixels drawn");
+    assert!(differ < covered / 50, "{differ} of {covered} pixels differ");
     write(
         d,
         "cube.off",
@@ -570,7 +609,12 @@ fn render_exact_files_and_meshes() {
         2,
         &["x.jpg", ".png"],
     );
-    fails(d, &["render", "t.glb", "-o", "x.png"], 2, &["t.glb"]);
+    fails(
+        d,
+        &["render", "t.step", "-o", "x.png"],
+        2,
+        &["t.step", ".glb"],
+    );
 }
 
 #[test]

@@ -478,8 +478,8 @@ fn outputs_are_written_all_or_none() {
         4,
         &["no/b.json"],
     );
-    // A folder in the way of the last output: found when writing, and the
-    // first output is not written either.
+    // A folder in the way of the last output: found before anything is
+    // computed, and the first output is not written either.
     std::fs::create_dir(d.join("b.json")).unwrap();
     let args = ["round", "cube", "-r", "0.1", "-o", "a.stl", "-o", "b.json"];
     fails(d, &args, 4, &["b.json"]);
@@ -488,6 +488,87 @@ fn outputs_are_written_all_or_none() {
     fails(d, &args, 4, &["b.json"]);
     assert_eq!(read(d.join("a.stl")), b"old");
     assert_eq!(files(d), ["a.stl", "b.json"], "no temporaries left");
+}
+
+/// Every output path is checked before the rounding starts: a folder in
+/// the way, a file where a folder should be, a missing folder and an
+/// unknown extension each fail at once on a model that takes seconds to
+/// round and mesh (menger:3), naming the path.
+#[test]
+fn outputs_are_checked_first() {
+    let dir = tmp();
+    let d = dir.path();
+    std::fs::create_dir(d.join("x.stl")).unwrap();
+    std::fs::write(d.join("plain"), "").unwrap();
+    let cases: [(&str, i32, &str); 4] = [
+        ("x.stl", 4, "folder"),
+        ("plain/y.stl", 4, "not a folder"),
+        ("missing/y.glb", 4, "no folder"),
+        ("y.step", 2, "y.step"),
+    ];
+    for (path, code, why) in cases {
+        let start = std::time::Instant::now();
+        let args = ["round", "menger:3", "-r", "0.1", "-o", "ok.glb", "-o", path];
+        fails(d, &args, code, &[path, why]);
+        let took = start.elapsed().as_secs_f64();
+        assert!(took < 1.0, "{path}: refused after {took:.2} s");
+    }
+}
+
+/// A tolerance that would take more than 10^8 triangles is refused before
+/// meshing, saying how many; the mesh quality options are taken.
+#[test]
+fn mesh_options_and_an_unreasonable_tolerance() {
+    let dir = tmp();
+    let d = dir.path();
+    let args = [
+        "round",
+        "cube",
+        "-r",
+        "0.1",
+        "--tolerance",
+        "1e-12",
+        "-o",
+        "c.stl",
+    ];
+    fails(d, &args, 2, &["triangles", "1e8", "larger tolerance"]);
+    let lean = ok(d, &["round", "cube", "-r", "0.01", "-o", "a.stl"]);
+    let dense = ok(
+        d,
+        &[
+            "round",
+            "cube",
+            "-r",
+            "0.01",
+            "--max-aspect",
+            "4",
+            "--face-min-angle",
+            "20",
+            "-o",
+            "b.stl",
+        ],
+    );
+    let (a, b) = (
+        number_after(&lean.stdout, "mesh: "),
+        number_after(&dense.stdout, "mesh: "),
+    );
+    assert!(b > 2 * a, "{a} and {b} triangles");
+    assert_closed(&d.join("b.stl"), 2);
+    fails(
+        d,
+        &[
+            "round",
+            "cube",
+            "-r",
+            "0.1",
+            "--face-min-angle",
+            "40",
+            "-o",
+            "c.stl",
+        ],
+        2,
+        &["40"],
+    );
 }
 
 /// A unit cube with its corner at `(at, at, at)`, as OBJ.

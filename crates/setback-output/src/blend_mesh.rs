@@ -177,6 +177,7 @@ pub fn mesh_vertex_blend(
             normal,
             loops: std::slice::from_ref(&lp),
             max_area: options.face_area.map(|a| a * mean_radius * mean_radius),
+            min_angle: None,
         };
         let (tris, added) = triangulate_region(&region, &b.mesh.positions)?;
         for p in added {

@@ -112,6 +112,7 @@ fn plane_boundaries(
             normal,
             loops: &ids,
             max_area: None,
+            min_angle: None,
         };
         let (triangles, added) =
             triangulate_region(&region, &piece.positions).map_err(|e| err(planar_what(e)))?;

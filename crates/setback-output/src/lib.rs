@@ -43,6 +43,7 @@ pub mod mesh;
 pub mod obj;
 pub mod planar;
 pub mod ply;
+pub mod read;
 pub mod render;
 pub mod shapes;
 pub mod sheet;
@@ -60,6 +61,7 @@ pub use mesh::{EdgeUse, ManifoldReport, Mesh, MeshError, MeshGroup, PatchKind};
 pub use obj::write_obj;
 pub use planar::{triangulate_region, PlanarError, PlanarRegion};
 pub use ply::{write_ply, PlyEncoding};
+pub use read::{read_gltf, read_ply, ReadMeshError};
 pub use render::{render, RenderOptions, ZebraOptions};
 pub use sheet::{caption, sheet};
 pub use solid_mesh::{

@@ -42,7 +42,15 @@ pub struct PlanarRegion<'a> {
     pub loops: &'a [Vec<u32>],
     /// Add interior points for well-shaped triangles no larger than this area.
     pub max_area: Option<f64>,
+    /// Add interior points where a triangle's smallest angle is below this
+    /// (degrees; spade's refinement, which keeps the boundary edges whole,
+    /// so small angles between boundary edges stay). `None` with `max_area`
+    /// `None`: the boundary's vertices only.
+    pub min_angle: Option<f64>,
 }
+
+/// The smallest angle refinement aims for when only an area is given (degrees).
+pub const DEFAULT_MIN_ANGLE: f64 = 25.0;
 
 /// The triangles of the region, plus the interior points it added (their
 /// ids continue from `positions.len()`).
@@ -96,12 +104,15 @@ pub fn triangulate_region(
             }
         }
     }
-    if let Some(max_area) = region.max_area {
-        let params = RefinementParameters::<f64>::new()
+    if region.max_area.is_some() || region.min_angle.is_some() {
+        let angle = region.min_angle.unwrap_or(DEFAULT_MIN_ANGLE);
+        let mut params = RefinementParameters::<f64>::new()
             .exclude_outer_faces(true)
             .keep_constraint_edges()
-            .with_angle_limit(AngleLimit::from_deg(25.0))
-            .with_max_allowed_area(max_area);
+            .with_angle_limit(AngleLimit::from_deg(angle));
+        if let Some(max_area) = region.max_area {
+            params = params.with_max_allowed_area(max_area);
+        }
         cdt.refine(params);
     }
     let mut added = Vec::new();
@@ -231,6 +242,7 @@ mod tests {
                 normal: DVec3::Z,
                 loops: &loops,
                 max_area,
+                min_angle: None,
             };
             let (tris, added) = triangulate_region(&region, &positions).unwrap();
             let mut all = positions.clone();
@@ -263,6 +275,7 @@ mod tests {
             normal: DVec3::Z,
             loops: &loops,
             max_area: None,
+            min_angle: None,
         };
         assert!(matches!(
             triangulate_region(&region, &positions),

@@ -19,15 +19,18 @@
 //!   `v = 1` row (the middle of the edge) is the other piece's, reversed;
 //! - each face is the planar region bounded by its loops of contact-line
 //!   columns (`u0`/`u1` of the pieces) and S-patch face sides, triangulated
-//!   by [`triangulate_region`] with interior points only.
+//!   by [`triangulate_region`] from these vertices alone (interior points
+//!   only if [`SolidMeshOptions::face_min_angle`] asks for them).
 //!
-//! `along` keeps the edge blend triangles at most `max_aspect` times longer
-//! than wide. [`mesh_deviation`] measures the result against the exact
-//! patches.
+//! `along` is one segment per piece (the blend is straight along the edge)
+//! unless [`SolidMeshOptions::max_aspect`] bounds the edge blend triangles'
+//! length over width. So the triangle count grows with the curvature over
+//! the tolerance, not with the size over the radius. [`estimate_triangles`]
+//! refuses an unreasonable request before meshing; [`mesh_deviation`]
+//! measures the result against the exact patches.
 
 use crate::mesh::{Mesh, MeshGroup, PatchKind};
 use crate::planar::{triangulate_region, PlanarError, PlanarRegion};
-use crate::MeshOptions;
 use glam::{DVec2, DVec3};
 use rayon::prelude::*;
 use setback_solid::{BoundaryPiece, Progress, RoundedSolid};
@@ -40,47 +43,64 @@ use std::f64::consts::PI;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// How finely to mesh a rounded solid.
+///
+/// The chordal tolerance alone decides the density across the curved
+/// patches; the flat faces take only their boundary's vertices and each
+/// straight edge blend piece one segment along, unless the quality options
+/// (`max_aspect`, `face_min_angle`) ask for more.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SolidMeshOptions {
     /// Chordal tolerance (a length); `None` takes [`RoundedSolid::tolerance`].
     pub tolerance: Option<f64>,
     /// Segments per S-patch side and across every edge blend, exactly (the
     /// S-patches are then not refined); `None` derives them per edge from
-    /// the tolerance.
+    /// the tolerance, with no upper bound.
     pub segments: Option<usize>,
-    /// Least segments per side when derived from the tolerance (default 2).
+    /// Least segments per side when derived from the tolerance
+    /// (default [`DEFAULT_MIN_SEGMENTS`]).
     pub min_segments: usize,
-    /// Largest segments per side when derived from the tolerance (default 64).
-    pub max_segments: usize,
     /// Longest side of an edge blend triangle along the edge relative to
-    /// its side across (default 32). An edge blend is a circular cylinder,
-    /// straight along the edge: cutting it along the edge changes neither
-    /// the chordal error nor the facet normals (the angle between a facet's
-    /// normal and its vertices' exact normals is half the step across), so
-    /// this bounds only the triangles' shape (32: smallest angle about 1.8
-    /// degrees, where the default of 4 cut a 20-point hull rounded at 0.1
-    /// of its shortest edge into 1.66 million triangles).
+    /// its side across (default [`DEFAULT_MAX_ASPECT`]: unbounded, one
+    /// segment along each straight piece). An edge blend is a circular
+    /// cylinder, straight along the edge: cutting it along the edge changes
+    /// neither the chordal error nor the facet normals, so this bounds only
+    /// the triangles' shape.
     pub max_aspect: f64,
-    /// Add interior points to the faces (triangles no larger than those of
-    /// the edge blends' ends); `false` keeps only their boundary vertices.
-    pub refine_faces: bool,
+    /// Add interior points to the faces where a triangle's smallest angle
+    /// is below this many degrees (spade's Delaunay refinement; boundary
+    /// edges stay whole, so the seams stay conforming). Default `None`: the
+    /// faces are triangulated from their boundary's vertices alone.
+    pub face_min_angle: Option<f64>,
     /// Refine each S-patch's triangles, and the chords of its face sides,
     /// until they are within the tolerance (the test of
     /// [`setback_spatch::refine`]) when the segments are derived from it;
     /// `false` keeps the ring sampling.
     pub refine_vertex_blends: bool,
+    /// Refuse to mesh when the estimate of the triangles
+    /// ([`estimate_triangles`]) exceeds this (default [`MAX_TRIANGLES`]).
+    pub max_triangles: f64,
 }
+
+/// The default of [`SolidMeshOptions::min_segments`].
+pub const DEFAULT_MIN_SEGMENTS: usize = 2;
+
+/// The default of [`SolidMeshOptions::max_aspect`]: no bound.
+pub const DEFAULT_MAX_ASPECT: f64 = f64::INFINITY;
+
+/// The default of [`SolidMeshOptions::max_triangles`]: 10^8 triangles, a
+/// 5 GB binary STL.
+pub const MAX_TRIANGLES: f64 = 1e8;
 
 impl Default for SolidMeshOptions {
     fn default() -> Self {
         SolidMeshOptions {
             tolerance: None,
             segments: None,
-            min_segments: 2,
-            max_segments: 64,
-            max_aspect: 32.0,
-            refine_faces: true,
+            min_segments: DEFAULT_MIN_SEGMENTS,
+            max_aspect: DEFAULT_MAX_ASPECT,
+            face_min_angle: None,
             refine_vertex_blends: true,
+            max_triangles: MAX_TRIANGLES,
         }
     }
 }
@@ -98,6 +118,19 @@ pub enum SolidMeshError {
         #[source]
         source: PlanarError,
     },
+    /// The mesh asked for would be too large; found before meshing.
+    #[error(
+        "a mesh within tolerance {tolerance:e} would take about {estimate:.3e} triangles, \
+         more than the limit of {limit:.0e}: ask for a larger tolerance"
+    )]
+    TooManyTriangles {
+        /// The tolerance asked for.
+        tolerance: f64,
+        /// [`estimate_triangles`].
+        estimate: f64,
+        /// [`SolidMeshOptions::max_triangles`].
+        limit: f64,
+    },
 }
 
 /// The segment counts a mesh uses.
@@ -109,19 +142,16 @@ pub struct SolidMeshResolution {
     pub tolerance: f64,
 }
 
-/// The most segments any edge blend's arc needs for the tolerance, clamped
-/// to `[min_segments, max_segments]`, unless given (each edge uses its own,
+/// The most segments any edge blend's arc needs for the tolerance (at
+/// least `min_segments`), unless given (each edge uses its own,
 /// [`edge_segments`]).
 pub fn resolution(rounded: &RoundedSolid, options: &SolidMeshOptions) -> SolidMeshResolution {
     let tolerance = options.tolerance.unwrap_or_else(|| rounded.tolerance());
     let segments = options.segments.unwrap_or_else(|| {
-        let mut k = 1;
-        for (e, edge) in rounded.solid().edges().iter().enumerate() {
-            let re = &rounded.edges[e];
-            let alpha = rounded.vertices[edge.a as usize].blend.edge_frames[re.local[0]].alpha;
-            k = k.max(MeshOptions::segments_for(re.radius, PI - alpha, tolerance));
-        }
-        k.clamp(options.min_segments.max(1), options.max_segments.max(1))
+        let most = (0..rounded.edges.len())
+            .map(|e| arc_segments(rounded, e, tolerance))
+            .fold(1.0, f64::max);
+        (most.min(u32::MAX as f64) as usize).max(options.min_segments.max(1))
     });
     SolidMeshResolution {
         segments: segments.max(1),
@@ -129,30 +159,87 @@ pub fn resolution(rounded: &RoundedSolid, options: &SolidMeshOptions) -> SolidMe
     }
 }
 
+/// Segments edge `e`'s arc needs for `tolerance`, as a real number (not
+/// rounded, not bounded): the arc's angle over the angle of a chord whose
+/// sagitta is the tolerance.
+fn arc_segments(rounded: &RoundedSolid, e: usize, tolerance: f64) -> f64 {
+    let re = &rounded.edges[e];
+    let a = rounded.solid().edges()[e].a as usize;
+    let alpha = rounded.vertices[a].blend.edge_frames[re.local[0]].alpha;
+    let step = 2.0 * (1.0 - tolerance / re.radius).clamp(-1.0, 1.0).acos();
+    if step > 0.0 {
+        ((PI - alpha) / step).ceil()
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// About how many triangles [`mesh_rounded_solid`] makes (before the
+/// S-patches' refinement): per edge blend piece `2 k_e` per segment along,
+/// per S-patch `sides * K^2`, per face about one per boundary vertex.
+/// Cheap: no patch is evaluated.
+pub fn estimate_triangles(rounded: &RoundedSolid, options: &SolidMeshOptions) -> f64 {
+    let tolerance = options.tolerance.unwrap_or_else(|| rounded.tolerance());
+    let least = options.min_segments.max(1) as f64;
+    let across: Vec<f64> = (0..rounded.edges.len())
+        .map(|e| match options.segments {
+            Some(k) => k.max(1) as f64,
+            None => arc_segments(rounded, e, tolerance).max(least),
+        })
+        .collect();
+    let mut total = 0.0;
+    for (e, &k) in across.iter().enumerate() {
+        let along = along_segments(rounded, e, k, options.max_aspect);
+        // Two pieces, 2k triangles per segment along; the faces' boundary
+        // points on the two contact lines.
+        total += 4.0 * k * along + 4.0 * along;
+    }
+    for rv in &rounded.vertices {
+        let inner = rv
+            .edges
+            .iter()
+            .map(|&e| across[e as usize])
+            .fold(least, f64::max);
+        let sides = rv.blend.patch.sides() as f64;
+        // The S-patch, and the faces' boundary points on its face sides.
+        total += sides * inner * inner + sides * inner;
+    }
+    total
+}
+
+/// Segments along each piece of edge `e` for `k` across: the arc's
+/// segment length times `max_aspect` ([`SolidMeshOptions::max_aspect`]),
+/// at least one.
+fn along_segments(rounded: &RoundedSolid, e: usize, k: f64, max_aspect: f64) -> f64 {
+    let re = &rounded.edges[e];
+    let a = rounded.solid().edges()[e].a as usize;
+    let alpha = rounded.vertices[a].blend.edge_frames[re.local[0]].alpha;
+    let across = re.radius * (PI - alpha) / k;
+    (re.run / (max_aspect.max(0.1) * across)).ceil().max(1.0)
+}
+
 /// Segments across each edge blend: as many as its own arc needs for the
-/// tolerance, clamped to `[min_segments, max_segments]`, or the given
+/// tolerance (at least `min_segments`, with no upper bound), or the given
 /// `segments` for all.
 pub fn edge_segments(rounded: &RoundedSolid, options: &SolidMeshOptions) -> Vec<usize> {
     let tolerance = options.tolerance.unwrap_or_else(|| rounded.tolerance());
-    let (lo, hi) = (options.min_segments.max(1), options.max_segments.max(1));
-    rounded
-        .solid()
-        .edges()
-        .iter()
-        .enumerate()
-        .map(|(e, edge)| match options.segments {
+    let lo = options.min_segments.max(1);
+    (0..rounded.edges.len())
+        .map(|e| match options.segments {
             Some(k) => k.max(1),
             None => {
                 let re = &rounded.edges[e];
-                let alpha = rounded.vertices[edge.a as usize].blend.edge_frames[re.local[0]].alpha;
-                let hi = hi.max(lo);
-                let mut n =
-                    MeshOptions::segments_for(re.radius, PI - alpha, tolerance).clamp(lo, hi);
+                let v = rounded.solid().edges()[e].a;
+                let first = arc_segments(rounded, e, tolerance);
+                let mut n = (first.min(u32::MAX as f64) as usize).max(lo);
                 // The grid is uniform in the rational arc's parameter, whose
                 // steps are not quite equal in angle: add segments until
-                // every chord's sagitta is within the tolerance.
-                let section = rounded.edge_piece(e as u32, edge.a).patch();
-                while n < hi && arc_sagitta(&section, re.radius, n) > tolerance {
+                // every chord's sagitta is within the tolerance (the steps
+                // differ by a bounded factor, so this ends long before the
+                // bound, which only guards against a NaN).
+                let section = rounded.edge_piece(e as u32, v).patch();
+                let most = 16 * n + 64;
+                while n < most && arc_sagitta(&section, re.radius, n) > tolerance {
                     n += 1;
                 }
                 n
@@ -182,6 +269,9 @@ struct Sampling {
     ring: DomainSampling,
     table: Option<BasisTable>,
 }
+
+/// Most segments along one edge blend piece.
+const MAX_ALONG: usize = 4096;
 
 /// Most points one S-patch's refinement may add up to.
 const MAX_SPATCH_POINTS: usize = 1 << 18;
@@ -232,6 +322,14 @@ fn build(
 ) -> Result<(Mesh, Vec<DVec2>), SolidMeshError> {
     let solid = rounded.solid();
     let res = resolution(rounded, options);
+    let estimate = estimate_triangles(rounded, options);
+    if estimate.is_nan() || estimate > options.max_triangles {
+        return Err(SolidMeshError::TooManyTriangles {
+            tolerance: res.tolerance,
+            estimate,
+            limit: options.max_triangles,
+        });
+    }
     let k = res.segments;
     let (nv, ne, nf) = (
         solid.vertices().len(),
@@ -357,12 +455,8 @@ fn build(
     // Along counts: the arc's segment length times the aspect.
     let along: Vec<usize> = (0..ne)
         .map(|e| {
-            let re = &rounded.edges[e];
-            let a = solid.edges()[e].a as usize;
-            let alpha = rounded.vertices[a].blend.edge_frames[re.local[0]].alpha;
-            let across = re.radius * (PI - alpha) / counts[e] as f64;
-            let n = (re.run / (options.max_aspect.max(0.1) * across)).ceil();
-            (n as usize).clamp(1, 4096)
+            let n = along_segments(rounded, e, counts[e] as f64, options.max_aspect);
+            (n as usize).clamp(1, MAX_ALONG)
         })
         .collect();
 
@@ -429,16 +523,10 @@ fn build(
     };
 
     // Faces: loops of existing ids, triangulated in parallel.
-    let max_area = options.refine_faces.then(|| {
-        // Triangles about as large as the edge blends' (aspect-limited) cells.
-        let (_, r_max) = rounded.radius_range();
-        let h = options.max_aspect.max(1.0) * r_max * (PI / 2.0) / k as f64;
-        h * h * 3f64.sqrt() / 4.0
-    });
     let face_results: Vec<Result<FaceMesh, SolidMeshError>> = (0..nf as u32)
         .into_par_iter()
         .map(|f| {
-            let r = mesh_face(&grids, f, &positions, max_area);
+            let r = mesh_face(&grids, f, &positions, options.face_min_angle);
             tick(1);
             r
         })
@@ -739,7 +827,7 @@ fn mesh_face(
     grids: &Grids,
     f: u32,
     positions: &[DVec3],
-    max_area: Option<f64>,
+    min_angle: Option<f64>,
 ) -> Result<FaceMesh, SolidMeshError> {
     let loops = grids.face_loops(f);
     // Local numbering of the loop vertices.
@@ -765,7 +853,8 @@ fn mesh_face(
         origin: points[0],
         normal: face.normal,
         loops: &local_loops,
-        max_area,
+        max_area: None,
+        min_angle,
     };
     let (tris, added) = triangulate_region(&region, &points)
         .map_err(|source| SolidMeshError::Face { face: f, source })?;

@@ -34,7 +34,6 @@ fn measure(name: &str, soup: &PolygonSoup, radius: f64) -> Result<Measured, Roun
     let options = SolidMeshOptions {
         segments: Some(8),
         max_aspect: 1e3,
-        refine_faces: false,
         ..SolidMeshOptions::default()
     };
     let mesh = mesh_rounded_solid(&rounded, &options).unwrap_or_else(|e| panic!("{name}: {e}"));

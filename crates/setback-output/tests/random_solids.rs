@@ -277,7 +277,6 @@ fn exercise(family: &Family) -> Result<String, TestCaseError> {
     let coarse = SolidMeshOptions {
         segments: Some(8),
         max_aspect: 1e3,
-        refine_faces: false,
         ..SolidMeshOptions::default()
     };
     let mesh = mesh_rounded_solid(&rounded, &coarse)

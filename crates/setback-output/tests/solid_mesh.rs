@@ -295,3 +295,80 @@ fn small_radius_hull_is_coarse_and_within_tolerance() {
     let tol = r.tolerance();
     assert!(dev.max() <= tol * (1.0 + 1e-9), "{dev:?} vs {tol:e}");
 }
+
+/// The tolerance is a promise: below the arc counts a fixed cap of segments
+/// would give (64 across a quarter circle of radius 0.1 is 7.5e-6 off the
+/// cylinder), every patch is still within it.
+#[test]
+fn a_small_tolerance_is_met_on_every_patch() {
+    let s = solid(&shapes::cube(1.0));
+    let r = rounded("cube", &s, 0.1);
+    let tolerance = 6e-6;
+    let options = SolidMeshOptions {
+        tolerance: Some(tolerance),
+        ..SolidMeshOptions::default()
+    };
+    let dev = setback_output::solid_mesh::mesh_deviation(&r, &options).unwrap();
+    assert!(dev.max() <= tolerance * (1.0 + 1e-9), "{dev:?}");
+    let k = setback_output::solid_mesh::resolution(&r, &options).segments;
+    assert!(k > 64, "{k} segments across");
+}
+
+/// An unreasonable request is refused before meshing, saying how many
+/// triangles it would take.
+#[test]
+fn an_unreasonable_tolerance_is_refused_before_meshing() {
+    let s = solid(&shapes::cube(1.0));
+    let r = rounded("cube", &s, 0.1);
+    let options = SolidMeshOptions {
+        tolerance: Some(1e-12),
+        ..SolidMeshOptions::default()
+    };
+    let start = std::time::Instant::now();
+    let err = mesh_rounded_solid(&r, &options).unwrap_err();
+    assert!(start.elapsed().as_secs_f64() < 1.0);
+    match err {
+        setback_output::SolidMeshError::TooManyTriangles {
+            estimate, limit, ..
+        } => assert!(estimate > limit && limit == 1e8, "{estimate:e}"),
+        e => panic!("{e}"),
+    }
+}
+
+/// Lean: flat faces take only their boundary's vertices, each straight
+/// edge blend piece one segment along, so the cube rounded at 0.001 (the
+/// default tolerance, 1e-5) has fewer than twice the 1,236 triangles Open
+/// CASCADE makes at the same deflection (`scripts/occ_fillet.py`), and is
+/// still closed and within the tolerance.
+#[test]
+fn flat_and_straight_regions_are_not_refined() {
+    let s = solid(&shapes::cube(1.0));
+    let r = rounded("cube", &s, 0.001);
+    let options = SolidMeshOptions::default();
+    let m = mesh_rounded_solid(&r, &options).unwrap();
+    assert!(m.manifold_report().is_closed_manifold());
+    assert!(
+        m.triangles.len() < 2 * 1236,
+        "{} triangles",
+        m.triangles.len()
+    );
+    // Every vertex a face uses is shared with a curved patch.
+    let kinds = m.triangle_kinds();
+    let mut curved = vec![false; m.positions.len()];
+    for (t, tri) in m.triangles.iter().enumerate() {
+        if kinds[t] != PatchKind::Face {
+            tri.iter().for_each(|&i| curved[i as usize] = true);
+        }
+    }
+    for (t, tri) in m.triangles.iter().enumerate() {
+        if kinds[t] == PatchKind::Face {
+            assert!(tri.iter().all(|&i| curved[i as usize]), "face triangle {t}");
+        }
+    }
+    // Edge blend pieces: one segment along, 2 triangles per segment across.
+    let k = setback_output::solid_mesh::edge_segments(&r, &options);
+    let edge_triangles = kinds.iter().filter(|&&k| k == PatchKind::EdgeBlend).count();
+    assert_eq!(edge_triangles, k.iter().map(|k| 4 * k).sum::<usize>());
+    let dev = setback_output::solid_mesh::mesh_deviation(&r, &options).unwrap();
+    assert!(dev.max() <= r.tolerance() * (1.0 + 1e-9), "{dev:?}");
+}

@@ -8,8 +8,8 @@ use crate::write::{png_target, write_file};
 use glam::DVec3;
 use setback_blend::ExactPatch;
 use setback_output::{
-    exact_control_net_lines, mesh_document, triangulate_region, Mesh, MeshGroup, PatchKind,
-    PlanarRegion,
+    exact_control_net_lines, mesh_document, read_gltf, read_ply, triangulate_region, Mesh,
+    MeshGroup, PatchKind, PlanarRegion, ReadMeshError,
 };
 use setback_solid::{read_path, Format, PolygonSoup, ReadError};
 use std::path::Path;
@@ -39,6 +39,17 @@ pub fn run(args: &RenderArgs) -> Outcome {
         });
         let what = format!("{} patches", model.patches.len());
         (mesh, overlay, vertex_view(planes), what)
+    } else if let Some(read) = mesh_reader(&extension) {
+        let bytes = std::fs::read(&args.file).map_err(|e| Failure::unreadable(&args.file, e))?;
+        let mesh =
+            read(&bytes).map_err(|e| Failure::input(format!("{}: {e}", args.file.display())))?;
+        let what = format!("a {} mesh", extension.to_ascii_uppercase());
+        (
+            mesh,
+            Vec::new(),
+            setback_output::RenderOptions::default().view_direction,
+            what,
+        )
     } else if Format::from_extension(&extension).is_some() {
         let soup = read_path(&args.file).map_err(|e| read_failure(&args.file, e))?;
         let mesh = soup_mesh(&soup);
@@ -51,7 +62,7 @@ pub fn run(args: &RenderArgs) -> Outcome {
         )
     } else {
         return Err(Failure::input(format!(
-            "{}: cannot tell what this is: use an exact-geometry .json or a .stl, .obj or .off mesh",
+            "{}: cannot tell what this is: use an exact-geometry .json or a .stl, .obj, .off, .ply, .glb or .gltf mesh",
             args.file.display()
         )));
     };
@@ -81,6 +92,19 @@ pub fn run(args: &RenderArgs) -> Outcome {
         mesh.triangles.len()
     );
     Ok(())
+}
+
+/// A mesh file reader of this crate's for `extension` (lower case): the
+/// formats `setback` writes that the polygon-soup readers do not take.
+type MeshReader = fn(&[u8]) -> Result<Mesh, ReadMeshError>;
+
+fn mesh_reader(extension: &str) -> Option<MeshReader> {
+    const READERS: [(&str, MeshReader); 3] =
+        [("ply", read_ply), ("glb", read_gltf), ("gltf", read_gltf)];
+    READERS
+        .iter()
+        .find(|(e, _)| *e == extension)
+        .map(|&(_, read)| read)
 }
 
 /// A mesh file that cannot be read: bad input naming the file (and the line).
@@ -116,6 +140,7 @@ pub fn soup_mesh(soup: &PolygonSoup) -> Mesh {
                 normal,
                 loops: std::slice::from_ref(&local),
                 max_area: None,
+                min_angle: None,
             };
             match triangulate_region(&region, &points) {
                 Ok((triangles, added)) if added.is_empty() => triangles,

@@ -10,14 +10,14 @@ use crate::cli::{RoundArgs, CHECK_LIMIT};
 use crate::cmd::render::read_failure;
 use crate::failure::{Exit, Failure, Outcome};
 use crate::picture::{draw, Look};
-use crate::write::{describe, folders_exist, targets, write_targets};
+use crate::write::{describe, targets, write_targets};
 use glam::DVec3;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use setback_blend::{ExactModel, GeometryDocument, Tolerances};
 use setback_output::{
     mesh_rounded_solid_with_progress,
     solid_mesh::{resolution, SolidMeshResolution},
-    write_mesh, Mesh, OutputFormat, RenderOptions, SolidMeshOptions,
+    write_mesh, Mesh, OutputFormat, RenderOptions, SolidMeshError, SolidMeshOptions,
 };
 use setback_solid::{
     read_path, round_with_progress, shapes, Format, Params, PolygonSoup, RoundError, RoundOptions,
@@ -89,7 +89,13 @@ pub fn compute(
             b.set_position(done as u64)
         });
         b.finish_and_clear();
-        mesh.map_err(|e| Failure::new(Exit::Infeasible, format!("{label}: {e}")))?
+        mesh.map_err(|e| {
+            let exit = match e {
+                SolidMeshError::TooManyTriangles { .. } => Exit::BadInput,
+                SolidMeshError::Face { .. } => Exit::Infeasible,
+            };
+            Failure::new(exit, format!("{label}: {e}"))
+        })?
     } else {
         Mesh::default()
     };
@@ -165,14 +171,17 @@ pub fn solid_bytes(r: &Rounding, format: OutputFormat, look: &Look) -> Result<Ve
 /// Runs the subcommand.
 pub fn run(args: &RoundArgs) -> Outcome {
     let targets = targets(&args.outputs)?;
-    folders_exist(&targets)?;
     let options = options(args)?;
     let soup = model(&args.model)?;
     let label = args.model.as_str();
+    let defaults = SolidMeshOptions::default();
     let mesh_options = SolidMeshOptions {
         tolerance: options.tolerance,
         segments: args.segments.map(|k| k as usize),
-        ..SolidMeshOptions::default()
+        max_aspect: args.max_aspect.unwrap_or(defaults.max_aspect),
+        face_min_angle: args.face_min_angle,
+        max_triangles: args.max_triangles.unwrap_or(defaults.max_triangles),
+        ..defaults
     };
     let want = Want {
         mesh: targets.iter().any(|t| t.format != OutputFormat::Json),
@@ -263,8 +272,13 @@ pub fn run(args: &RoundArgs) -> Outcome {
             say!("  ... and {} more", rounded.notes.len() - NOTES_SHOWN);
         }
         if needs_mesh {
+            let segments = if args.segments.is_some() {
+                "per S-patch side and across each edge blend"
+            } else {
+                "across the most curved edge blend"
+            };
             say!(
-                "mesh: {} triangles, {} vertices ({} segments per S-patch side and across each edge blend, tolerance {:.1e})",
+                "mesh: {} triangles, {} vertices ({} segments {segments}, tolerance {:.1e})",
                 mesh.triangles.len(),
                 mesh.positions.len(),
                 res.segments,
