@@ -9,7 +9,7 @@ BRepFilletAPI_MakeFillet, then meshed by BRepMesh_IncrementalMesh with the
 same chordal deflection. Prints a Markdown table.
 
     python3 -m venv /tmp/occ && /tmp/occ/bin/pip install cadquery-ocp-novtk
-    /tmp/occ/bin/python scripts/occ_fillet.py [--radius 0.1] [--tolerance 0.01] [--max-level 2]
+    /tmp/occ/bin/python scripts/occ_fillet.py [--radius 0.1] [--tolerance 0.01] [--max-level 2] [--models cube,menger:2]
 """
 
 import argparse
@@ -183,7 +183,9 @@ def main():
     ap.add_argument("--radius", type=float, default=0.1)
     ap.add_argument("--tolerance", type=float, default=0.01)
     ap.add_argument("--max-level", type=int, default=2)
+    ap.add_argument("--models", help="comma-separated names to run (default: all)")
     args = ap.parse_args()
+    wanted = set(args.models.split(",")) if args.models else None
     models = [("cube", box(0, 0, 0, 1, 1, 1))]
     models += [(f"pyramid{n}", pyramid(n)) for n in (4, 6, 8, 12)]
     models += [(f"menger:{l}", menger(l)) for l in range(1, args.max_level + 1)]
@@ -191,6 +193,8 @@ def main():
     print("| model | vertices | edges | faces | radius | fillet (s) | mesh (s) | faces after | triangles | volume |")
     print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---|")
     for name, shape in models:
+        if wanted is not None and name not in wanted:
+            continue
         r = args.radius if not name.startswith("pyramid") else 0.04
         print(run(name, shape, r, args.tolerance), flush=True)
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
