@@ -5,7 +5,8 @@ For every GLB file: trimesh (under an address-space limit, 2000 MB unless
 --limit-mb says otherwise, as `ulimit -v` would set) loads as many vertices and
 triangles as the file's own accessors state (one primitive per patch kind,
 each holding only its own vertices), and once coincident vertices are merged
-the surface is closed and winding-consistent.
+the surface is winding-consistent (and closed, with --watertight: a single
+vertex blend is an open surface, a rounded solid is closed).
 
 With --setback BIN the script first makes its own files with that binary, in a
 temporary folder, and checks two things more:
@@ -17,7 +18,7 @@ temporary folder, and checks two things more:
 
 Needs trimesh, which is not a dependency of the repository:
     python3 -m venv /tmp/tmvenv && /tmp/tmvenv/bin/pip install trimesh numpy
-    /tmp/tmvenv/bin/python scripts/check_glb.py --setback target/release/setback [FILE.glb ...]
+    /tmp/tmvenv/bin/python scripts/check_glb.py --setback target/release/setback [--watertight] [FILE.glb ...]
 
 Exit status: 0 every check passes, 1 some check fails, 2 usage or trimesh missing.
 """
@@ -61,7 +62,7 @@ def load(path, trimesh):
     return trimesh.load(path, force="mesh", process=False)
 
 
-def check_file(path, trimesh, merged_vertices=None, triangles=None):
+def check_file(path, trimesh, watertight, merged_vertices=None, triangles=None):
     """Checks one GLB file; returns (passed, mesh)."""
     problems = []
     try:
@@ -83,7 +84,7 @@ def check_file(path, trimesh, merged_vertices=None, triangles=None):
     merged.merge_vertices(merge_norm=True, merge_tex=True)
     if merged_vertices is not None and len(merged.vertices) != merged_vertices:
         problems.append(f"{len(merged.vertices)} vertices after merging, setback reported {merged_vertices}")
-    if not merged.is_watertight:
+    if watertight and not merged.is_watertight:
         problems.append("not watertight after merging")
     if not merged.is_winding_consistent:
         problems.append("winding is not consistent")
@@ -128,12 +129,12 @@ def check_built(binary, trimesh):
     ok = True
     with tempfile.TemporaryDirectory() as folder:
         triangles, vertices = run_setback(binary, folder, ["round", "menger:2", "--radius", "0.1", "-o", "m2.glb"])
-        passed, _ = check_file(os.path.join(folder, "m2.glb"), trimesh, vertices, triangles)
+        passed, _ = check_file(os.path.join(folder, "m2.glb"), trimesh, True, vertices, triangles)
         ok &= passed
         with open(os.path.join(folder, "tall.obj"), "w") as f:
             f.write(TALL_BOX_OBJ)
         run_setback(binary, folder, ["round", "tall.obj", "--radius", "0.1", "-o", "tall.glb"])
-        passed, mesh = check_file(os.path.join(folder, "tall.glb"), trimesh)
+        passed, mesh = check_file(os.path.join(folder, "tall.glb"), trimesh, True)
         ok &= passed
         if mesh is not None:
             lo, hi = mesh.bounds
@@ -153,6 +154,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("files", nargs="*", help="GLB files to check")
     parser.add_argument("--setback", help="the setback binary: make and check m2.glb and tall.glb too")
+    parser.add_argument("--watertight", action="store_true", help="require the given files to be closed")
     parser.add_argument("--limit-mb", type=int, default=2000, help="address-space limit (default 2000)")
     args = parser.parse_args()
     if not args.files and not args.setback:
@@ -164,7 +166,7 @@ def main():
     except ImportError:
         print("check_glb: trimesh is not installed (pip install trimesh numpy)", file=sys.stderr)
         return 2
-    results = [check_file(p, trimesh)[0] for p in args.files]
+    results = [check_file(p, trimesh, args.watertight)[0] for p in args.files]
     if args.setback:
         results.append(check_built(os.path.abspath(args.setback), trimesh))
     failed = results.count(False)

@@ -27,7 +27,10 @@ fn model(name: &str) -> PolygonSoup {
 fn list<T: std::str::FromStr>(arg: Option<&String>, default: &str) -> Vec<T> {
     arg.map_or(default, |s| s.as_str())
         .split(',')
-        .map(|s| s.parse().ok().expect("a list of numbers"))
+        .map(|s| {
+            s.parse()
+                .unwrap_or_else(|_| panic!("{s:?} is not a number"))
+        })
         .collect()
 }
 
