@@ -6,7 +6,8 @@
 //!   fast paths ([`RationalSPatch::points_into`], [`RationalSPatch::jets_into`]).
 //! * [`RationalTriangularPatch`], [`RationalTensorPatch`], [`RationalBezierCurve`],
 //!   and the exact conversions of 3- and 4-sided S-patches to them
-//!   ([`convert`]: paper section 2).
+//!   ([`convert`]: paper section 2), and of any S-patch to m rational
+//!   tensor-product pieces of bidegree `(n (m - 2), n (m - 2))` ([`tensor_pieces`]).
 //! * [`mod@tessellate`]: ring samplings of the domain with exact shared seams,
 //!   one patch at a time or many at once through a [`BasisTable`] (one matrix product).
 //! * [`naive`]: the textbook term-by-term evaluator, the baseline of the benchmarks.
@@ -46,6 +47,7 @@ pub mod rect;
 pub mod refine;
 pub mod spatch;
 pub mod surface;
+pub mod tensor_pieces;
 pub mod tessellate;
 #[cfg(test)]
 mod testing;
@@ -62,5 +64,6 @@ pub use rect::RationalTensorPatch;
 pub use refine::{RefineOptions, Refinement};
 pub use spatch::{position_flops, ControlNet, RationalSPatch, SPatchError};
 pub use surface::{PatchError, Surface, SurfaceJet, SurfaceJet2};
+pub use tensor_pieces::{piece_degree, TensorPiece};
 pub use tessellate::{tessellate, tessellate_with, BasisTable, DomainSampling, PatchTessellation};
 pub use triangle::RationalTriangularPatch;
