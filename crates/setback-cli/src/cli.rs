@@ -247,6 +247,10 @@ pub struct RoundArgs {
     /// Do not check the seams (the default for models of 2000 vertices or more).
     #[arg(long)]
     pub no_check: bool,
+    /// Largest B-spline degree in STEP output: a vertex blend whose exact
+    /// pieces are of higher degree (n (m - 2) for m sides) is refused.
+    #[arg(long, value_name = "N", default_value_t = setback_step::DEFAULT_MAX_DEGREE)]
+    pub step_max_degree: usize,
     /// Output file; the extension picks the format (repeat for several).
     #[arg(short, long = "output", value_name = "FILE", required = true)]
     pub outputs: Vec<PathBuf>,
@@ -350,6 +354,10 @@ pub struct VertexArgs {
     /// Output file; the extension picks the format (repeat for several).
     #[arg(short, long = "output", value_name = "FILE", required = true)]
     pub outputs: Vec<PathBuf>,
+    /// Largest B-spline degree in STEP output: a blend whose exact pieces
+    /// are of higher degree (n (m - 2) for m sides) is refused.
+    #[arg(long, value_name = "N", default_value_t = setback_step::DEFAULT_MAX_DEGREE)]
+    pub step_max_degree: usize,
     /// Mesh segments per S-patch side and across each edge blend.
     #[arg(long, value_name = "N", default_value_t = 16, value_parser = clap::value_parser!(u32).range(1..=256))]
     pub segments: u32,

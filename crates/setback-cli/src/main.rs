@@ -39,6 +39,7 @@ mod par;
 mod picture;
 mod report;
 mod source;
+mod step;
 mod write;
 
 use clap::{CommandFactory, Parser};

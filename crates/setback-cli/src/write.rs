@@ -5,6 +5,7 @@ use crate::failure::{Exit, Failure};
 use crate::picture::{draw, Look};
 use setback_blend::SetbackVertexBlend;
 use setback_output::{mesh_vertex_blend, write_mesh, Mesh, MeshOptions, OutputFormat};
+use setback_step::StepOptions;
 use std::path::{Path, PathBuf};
 
 /// An output file and its format.
@@ -93,6 +94,12 @@ pub fn blend_bytes(
     let mut bytes = Vec::new();
     match format {
         OutputFormat::Json => bytes = blend.to_document().to_json().into_bytes(),
+        OutputFormat::Step => {
+            let name = "vertex blend";
+            bytes = crate::step::blend_step(name, blend, &StepOptions::default())?
+                .text
+                .into_bytes()
+        }
         OutputFormat::Png => draw(mesh, look)
             .write_png(&mut bytes)
             .map_err(|e| Failure::new(Exit::Internal, format!("PNG encoding failed: {e}")))?,
@@ -232,6 +239,7 @@ pub fn describe(format: OutputFormat, mesh: &Mesh, look: &Look) -> String {
     let triangles = mesh.triangles.len();
     match format {
         OutputFormat::Json => "exact geometry".into(),
+        OutputFormat::Step => "exact B-rep, STEP AP214".into(),
         OutputFormat::Glb => format!("binary glTF, {triangles} triangles"),
         OutputFormat::Gltf => format!("glTF, {triangles} triangles"),
         OutputFormat::Obj => format!("OBJ, {triangles} triangles"),

@@ -88,11 +88,13 @@ pub enum OutputFormat {
     Ply,
     /// A picture (`.png`), rendered with [`RenderOptions::default`].
     Png,
+    /// Exact B-rep as STEP (`.step`, `.stp`); written elsewhere, not by [`write_mesh`].
+    Step,
 }
 
 /// A path whose extension names no [`OutputFormat`].
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("cannot tell the output format of {}: use .json, .glb, .gltf, .obj, .stl, .ply or .png", .path.display())]
+#[error("cannot tell the output format of {}: use .json, .glb, .gltf, .obj, .stl, .ply, .png or .step", .path.display())]
 pub struct UnknownFormat {
     /// The path as given.
     pub path: PathBuf,
@@ -100,7 +102,7 @@ pub struct UnknownFormat {
 
 impl OutputFormat {
     /// Every format, in declaration order.
-    pub const ALL: [OutputFormat; 7] = [
+    pub const ALL: [OutputFormat; 8] = [
         OutputFormat::Json,
         OutputFormat::Glb,
         OutputFormat::Gltf,
@@ -108,6 +110,7 @@ impl OutputFormat {
         OutputFormat::Stl,
         OutputFormat::Ply,
         OutputFormat::Png,
+        OutputFormat::Step,
     ];
 
     /// The format named by the extension of `path`, in any letter case.
@@ -115,7 +118,10 @@ impl OutputFormat {
         let extension = path.extension().and_then(|e| e.to_str()).unwrap_or("");
         OutputFormat::ALL
             .into_iter()
-            .find(|f| f.extension().eq_ignore_ascii_case(extension))
+            .find(|f| {
+                f.extension().eq_ignore_ascii_case(extension)
+                    || (*f == OutputFormat::Step && extension.eq_ignore_ascii_case("stp"))
+            })
             .ok_or_else(|| UnknownFormat {
                 path: path.to_owned(),
             })
@@ -131,6 +137,7 @@ impl OutputFormat {
             OutputFormat::Stl => "stl",
             OutputFormat::Ply => "ply",
             OutputFormat::Png => "png",
+            OutputFormat::Step => "step",
         }
     }
 }
@@ -146,6 +153,10 @@ pub fn write_mesh(mesh: &Mesh, format: OutputFormat, w: impl Write) -> io::Resul
         OutputFormat::Json => Err(io::Error::new(
             io::ErrorKind::Unsupported,
             "JSON output holds exact geometry, not a mesh",
+        )),
+        OutputFormat::Step => Err(io::Error::new(
+            io::ErrorKind::Unsupported,
+            "STEP output holds exact geometry, not a mesh",
         )),
         OutputFormat::Glb => write_glb(mesh, w),
         OutputFormat::Gltf => write_gltf(mesh, w),
@@ -166,8 +177,12 @@ mod tests {
             let name = format!("out/blend.{}", f.extension().to_uppercase());
             assert_eq!(OutputFormat::from_path(Path::new(&name)), Ok(f));
         }
-        let err = OutputFormat::from_path(Path::new("blend.step")).unwrap_err();
-        assert!(err.to_string().contains("blend.step"));
+        assert_eq!(
+            OutputFormat::from_path(Path::new("blend.STP")),
+            Ok(OutputFormat::Step)
+        );
+        let err = OutputFormat::from_path(Path::new("blend.iges")).unwrap_err();
+        assert!(err.to_string().contains("blend.iges"));
         assert!(OutputFormat::from_path(Path::new("noext")).is_err());
     }
 
@@ -186,15 +201,17 @@ mod tests {
         out.clear();
         write_mesh(&mesh, OutputFormat::Png, &mut out).unwrap();
         assert!(out.starts_with(b"\x89PNG"));
-        let err = write_mesh(&mesh, OutputFormat::Json, Vec::new()).unwrap_err();
-        assert_eq!(err.kind(), io::ErrorKind::Unsupported);
+        for exact in [OutputFormat::Json, OutputFormat::Step] {
+            let err = write_mesh(&mesh, exact, Vec::new()).unwrap_err();
+            assert_eq!(err.kind(), io::ErrorKind::Unsupported);
+        }
     }
 
     #[test]
     fn empty_mesh_in_every_format() {
         for f in OutputFormat::ALL
             .into_iter()
-            .filter(|&f| f != OutputFormat::Json)
+            .filter(|&f| f != OutputFormat::Json && f != OutputFormat::Step)
         {
             let mut out = Vec::new();
             write_mesh(&Mesh::default(), f, &mut out).unwrap();

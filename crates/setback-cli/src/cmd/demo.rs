@@ -188,6 +188,7 @@ fn solid(
         document: true,
         check_below: usize::MAX,
         progress: false,
+        step: None,
     };
     let r = compute(
         shape,

@@ -10,6 +10,7 @@ use crate::cli::{RoundArgs, CHECK_LIMIT};
 use crate::cmd::render::read_failure;
 use crate::failure::{Exit, Failure, Outcome};
 use crate::picture::{draw, Look};
+use crate::step::{solid_step, StepOutput};
 use crate::write::{describe, folders_exist, targets, write_targets};
 use glam::DVec3;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -23,6 +24,7 @@ use setback_solid::{
     read_path, round_with_progress, shapes, Format, Params, PolygonSoup, RoundError, RoundOptions,
     RoundedSolid, Setback, Solid,
 };
+use setback_step::StepOptions;
 use std::io::IsTerminal;
 use std::path::Path;
 
@@ -44,6 +46,8 @@ pub struct Want {
     pub check_below: usize,
     /// Progress bars on stderr.
     pub progress: bool,
+    /// The STEP B-rep, with these options.
+    pub step: Option<StepOptions>,
 }
 
 /// A solid rounded, with what [`Want`] asked for.
@@ -60,6 +64,8 @@ pub struct Rounding {
     pub document: Option<GeometryDocument>,
     /// The seam check, if wanted.
     pub seams: Option<SeamSummary>,
+    /// The STEP file, if wanted.
+    pub step: Option<StepOutput>,
 }
 
 /// Builds, rounds, meshes and checks `soup` (called `label` in messages;
@@ -119,6 +125,10 @@ pub fn compute(
         }
         _ => None,
     };
+    let step = want
+        .step
+        .map(|o| solid_step(label, &rounded, &o))
+        .transpose()?;
     Ok(Rounding {
         solid,
         rounded,
@@ -126,6 +136,7 @@ pub fn compute(
         resolution,
         document,
         seams,
+        step,
     })
 }
 
@@ -153,6 +164,15 @@ pub fn solid_bytes(r: &Rounding, format: OutputFormat, look: &Look) -> Result<Ve
                 .to_json()
                 .into_bytes()
         }
+        OutputFormat::Step => {
+            bytes = r
+                .step
+                .as_ref()
+                .expect("made for .step outputs")
+                .text
+                .clone()
+                .into_bytes()
+        }
         OutputFormat::Png => draw(&r.mesh, look)
             .write_png(&mut bytes)
             .map_err(|e| Failure::new(Exit::Internal, format!("PNG encoding failed: {e}")))?,
@@ -175,7 +195,9 @@ pub fn run(args: &RoundArgs) -> Outcome {
         ..SolidMeshOptions::default()
     };
     let want = Want {
-        mesh: targets.iter().any(|t| t.format != OutputFormat::Json),
+        mesh: targets
+            .iter()
+            .any(|t| !matches!(t.format, OutputFormat::Json | OutputFormat::Step)),
         document: targets.iter().any(|t| t.format == OutputFormat::Json),
         check_below: match (args.check, args.no_check) {
             (true, _) => usize::MAX,
@@ -183,6 +205,12 @@ pub fn run(args: &RoundArgs) -> Outcome {
             _ => CHECK_LIMIT,
         },
         progress: !args.quiet && std::io::stderr().is_terminal(),
+        step: targets
+            .iter()
+            .any(|t| t.format == OutputFormat::Step)
+            .then_some(StepOptions {
+                max_degree: args.step_max_degree,
+            }),
     };
     let r = compute(
         label,
@@ -203,6 +231,7 @@ pub fn run(args: &RoundArgs) -> Outcome {
         mesh,
         resolution: res,
         seams,
+        step,
         ..
     } = &r;
     let (nv, nf) = (solid.vertices().len(), solid.faces().len());
@@ -270,6 +299,9 @@ pub fn run(args: &RoundArgs) -> Outcome {
                 res.segments,
                 res.tolerance
             );
+        }
+        if let Some(step) = step {
+            say!("{}", step.summary);
         }
         match &seams {
             Some(s) => say!(

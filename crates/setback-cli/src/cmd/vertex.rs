@@ -5,8 +5,10 @@ use crate::failure::{Failure, Outcome};
 use crate::picture::blend_look;
 use crate::report::{full_report, report, summary_line};
 use crate::source;
+use crate::step::blend_step;
 use crate::write::{blend_bytes, blend_mesh, describe, targets, write_targets, Target};
 use setback_output::{Mesh, OutputFormat};
+use setback_step::StepOptions;
 use std::path::Path;
 
 /// Runs the subcommand.
@@ -17,16 +19,37 @@ pub fn run(args: &VertexArgs) -> Outcome {
     }
     let named = source::load(&args.source, &args.overrides)?;
     let blend = &named.blend;
-    let mesh = if targets.iter().any(|t| t.format != OutputFormat::Json) {
+    let mesh = if targets
+        .iter()
+        .any(|t| !matches!(t.format, OutputFormat::Json | OutputFormat::Step))
+    {
         blend_mesh(&named.name, blend, args.segments)?
     } else {
         Mesh::default()
     };
     let look = blend_look(blend, &args.picture, args.size);
+    let step = targets
+        .iter()
+        .any(|t| t.format == OutputFormat::Step)
+        .then(|| {
+            let options = StepOptions {
+                max_degree: args.step_max_degree,
+            };
+            blend_step(&named.name, blend, &options)
+        })
+        .transpose()?;
     // Every file's bytes, then all files or none.
     let files = targets
         .iter()
-        .map(|t| blend_bytes(blend, &mesh, t.format, &look))
+        .map(|t| match t.format {
+            OutputFormat::Step => Ok(step
+                .as_ref()
+                .expect("made for .step outputs")
+                .text
+                .clone()
+                .into_bytes()),
+            format => blend_bytes(blend, &mesh, format, &look),
+        })
         .collect::<Result<Vec<_>, _>>()?;
     write_targets(&targets, &files)?;
     for t in &targets {
@@ -35,6 +58,9 @@ pub fn run(args: &VertexArgs) -> Outcome {
             t.path.display(),
             describe(t.format, &mesh, &look)
         );
+    }
+    if let Some(step) = &step {
+        say!("{}", step.summary);
     }
     let r = report(blend);
     if args.report {
