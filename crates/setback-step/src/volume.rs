@@ -9,19 +9,21 @@
 //!   same rule.
 //!
 //! The face's loops are walked as the shell uses its edges. The result is
-//! independent of any mesh; `tests/volume.rs` checks it on solids of known
+//! independent of any mesh; `tests/brep.rs` checks it on solids of known
 //! volume (a cube of Bezier faces, a quarter cylinder).
 
 use crate::brep::{Curve, Face, Shell, Surface};
 use glam::DVec2;
+use rayon::prelude::*;
 
-/// Gauss-Legendre points per cell and cells per parameter direction: the
-/// rule integrates polynomials of degree 2 x 24 - 1 exactly on each of the
-/// cells, and the rational integrands of the pieces to rounding
-/// (`tests/volume.rs` compares it with twice as many cells).
-pub const GAUSS_POINTS: usize = 24;
+/// Gauss-Legendre points per cell: the rule integrates polynomials of
+/// degree 2 x 12 - 1 exactly on each cell, and the smooth rational
+/// integrands of the pieces to rounding (`volume_rule_has_converged` in
+/// `tests/solids.rs` compares it with 24 points on each of 4 cells: the
+/// rounded cube's and pyramid's volumes agree to 2e-15).
+pub const GAUSS_POINTS: usize = 12;
 /// Cells per parameter direction (see [`GAUSS_POINTS`]).
-pub const CELLS: usize = 4;
+pub const CELLS: usize = 2;
 
 /// The Gauss-Legendre nodes and weights of `n` points on `[0, 1]`, by
 /// Newton's method on the Legendre polynomial `P_n`.
@@ -82,7 +84,7 @@ pub fn volume_with(shell: &Shell, points: usize, cells: usize) -> f64 {
     let rule = composite(points, cells);
     shell
         .faces
-        .iter()
+        .par_iter()
         .map(|f| flux(shell, f, &rule))
         .sum::<f64>()
         / 3.0

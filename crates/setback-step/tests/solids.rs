@@ -26,3 +26,17 @@ fn rounded_cube_is_one_closed_shell() {
     assert!(text.contains("MANIFOLD_SOLID_BREP") && text.contains("CLOSED_SHELL"));
     assert!(model.vertices.iter().all(|p| p.degree == 12));
 }
+
+#[test]
+fn volume_rule_has_converged() {
+    for (name, radius) in [("cube", 0.1), ("pyramid:4", 0.1)] {
+        let r = rounded(name, radius);
+        let model = StepModel::rounded_solid(&r, &StepOptions::default()).unwrap();
+        let fine = setback_step::volume::volume_with(&model.shell, 24, 4);
+        let default = model.volume.unwrap();
+        assert!(
+            ((default - fine) / fine).abs() < 1e-12,
+            "{name}: {default} vs {fine}"
+        );
+    }
+}
