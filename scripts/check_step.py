@@ -2,7 +2,9 @@
 """Open CASCADE's verdict on STEP files written by setback.
 
 For each file: the reader transfers it; a rounded solid (header says
-"setback exact rounded solid") must be exactly one solid, valid by
+"setback exact rounded solid") must be as many solids as the header's
+"setback solids K" (one per connected piece of the rounded solid; a void
+stays in its solid), valid by
 BRepCheck_Analyzer, with no free edges, and its volume (GProp) must agree
 with the volume setback computed from its exact patches (the header's
 "setback volume V") to --volume-tol relative; a vertex blend (an open
@@ -48,8 +50,13 @@ def header(path):
     with open(path, encoding="ascii", errors="replace") as f:
         head = f.read(4096)
     kind = "solid" if "setback exact rounded solid" in head else "blend"
-    m = re.search(r"setback volume ([-+0-9.Ee]+)", head)
-    return kind, (float(m.group(1)) if m else None)
+    volume = re.search(r"setback volume ([-+0-9.Ee]+)", head)
+    solids = re.search(r"setback solids ([0-9]+)", head)
+    return (
+        kind,
+        float(volume.group(1)) if volume else None,
+        int(solids.group(1)) if solids else 1,
+    )
 
 
 def unit_normal(face, point):
@@ -112,7 +119,7 @@ def g1(shape, samples):
 
 
 def check(path, args):
-    kind, expected = header(path)
+    kind, expected, expected_solids = header(path)
     reader = STEPControl_Reader()
     if reader.ReadFile(path) != IFSelect_RetDone:
         return False, f"{path}: Open CASCADE cannot read it"
@@ -129,7 +136,7 @@ def check(path, args):
         f"G1 max {angle:.1e} rad over {shared} edges",
     ]
     if kind == "solid":
-        ok = ok and solids == 1 and free == 0
+        ok = ok and solids == expected_solids and free == 0
         props = GProp_GProps()
         BRepGProp.VolumeProperties_s(shape, props, args.volume_eps)
         volume = props.Mass()

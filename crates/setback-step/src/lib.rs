@@ -10,7 +10,8 @@
 //! curve: lines, circular arcs, S-patch sides as rational Bezier curves.
 //!
 //! Modules, one concept each: [`part21`] (the file's text), [`brep`] (faces,
-//! welded vertices and shared edges, topology checks), [`model`] (setback's
+//! welded vertices and shared edges, topology checks), [`solids`] (a
+//! closed shell's solids and voids), [`model`] (setback's
 //! geometry as faces), [`writer`] (the entities), [`volume`] (the enclosed
 //! volume from the exact surfaces), [`error`].
 
@@ -20,12 +21,14 @@ pub mod brep;
 pub mod error;
 pub mod model;
 pub mod part21;
+pub mod solids;
 pub mod volume;
 pub mod writer;
 
 pub use brep::{Curve, FaceSpec, Shell, ShellBuilder, Surface};
 pub use error::StepError;
 pub use model::{StepOptions, VertexPieces, DEFAULT_MAX_DEGREE};
+pub use solids::SolidShells;
 pub use volume::volume;
 pub use writer::write_step;
 
@@ -50,6 +53,8 @@ pub struct StepModel {
     /// The enclosed volume from the exact surfaces ([`volume()`]), for a
     /// closed shell.
     pub volume: Option<f64>,
+    /// The solids of a closed shell: connected pieces, voids in their solid.
+    pub solids: Option<Vec<SolidShells>>,
 }
 
 impl StepModel {
@@ -75,12 +80,18 @@ impl StepModel {
     ) -> Result<Self, StepError> {
         let size = faces_size(&faces);
         let shell = model::build_shell(faces, WELD_FRACTION * size, closed)?;
-        let volume = shell.closed.then(|| volume(&shell));
+        let solids = if closed {
+            Some(solids::solids(&shell)?)
+        } else {
+            None
+        };
+        let volume = solids.as_ref().map(|s| s.iter().map(|s| s.volume).sum());
         Ok(StepModel {
             shell,
             vertices,
             size,
             volume,
+            solids,
         })
     }
 
@@ -94,11 +105,13 @@ impl StepModel {
         } else {
             "setback exact vertex blend".to_string()
         }];
-        if let Some(v) = self.volume {
+        if let (Some(v), Some(s)) = (self.volume, &self.solids) {
             description.push(format!("setback volume {}", part21::real(v)));
+            description.push(format!("setback solids {}", s.len()));
         }
         write_step(
             &self.shell,
+            self.solids.as_deref(),
             name,
             &description,
             UNCERTAINTY_FRACTION * self.size,

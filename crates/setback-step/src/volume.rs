@@ -81,13 +81,21 @@ pub fn volume(shell: &Shell) -> f64 {
 
 /// The enclosed volume with `points` Gauss points on each of `cells` cells.
 pub fn volume_with(shell: &Shell, points: usize, cells: usize) -> f64 {
+    fluxes(shell, points, cells).iter().sum()
+}
+
+/// Each face's share `1/3 int p . n dA` of the volume, by the default rule.
+pub fn face_fluxes(shell: &Shell) -> Vec<f64> {
+    fluxes(shell, GAUSS_POINTS, CELLS)
+}
+
+fn fluxes(shell: &Shell, points: usize, cells: usize) -> Vec<f64> {
     let rule = composite(points, cells);
     shell
         .faces
         .par_iter()
-        .map(|f| flux(shell, f, &rule))
-        .sum::<f64>()
-        / 3.0
+        .map(|f| flux(shell, f, &rule) / 3.0)
+        .collect()
 }
 
 /// `int p . n dA` over one face.

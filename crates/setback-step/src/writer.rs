@@ -1,8 +1,9 @@
 //! A [`Shell`] as an AP214 exchange file: the product structure, units and
 //! context, then the geometry (points, lines, rational B-spline curves and
 //! surfaces, planes) and the topology (vertices, edges, oriented edges,
-//! loops, faces, a closed shell in a `MANIFOLD_SOLID_BREP` or an open shell
-//! in a `SHELL_BASED_SURFACE_MODEL`).
+//! loops, faces; closed shells in a `MANIFOLD_SOLID_BREP` or a
+//! `BREP_WITH_VOIDS` per solid, or an open shell in a
+//! `SHELL_BASED_SURFACE_MODEL`).
 //!
 //! A rational Bezier curve or patch is written as the rational B-spline
 //! with one span: knots `0, 1`, each of multiplicity degree + 1. Weights
@@ -10,6 +11,7 @@
 
 use crate::brep::{Curve, Shell, Surface};
 use crate::part21::{boolean, ids, list, real, reals, string, triple, Id, Part21};
+use crate::solids::SolidShells;
 use glam::{DVec3, DVec4};
 use setback_spatch::affine;
 
@@ -18,31 +20,99 @@ pub const LENGTH_UNIT: &str = "(LENGTH_UNIT()NAMED_UNIT(*)SI_UNIT(.MILLI.,.METRE
 
 /// Writes `shell` (named `name` in the product structure, `description`
 /// in the header) with geometric uncertainty `uncertainty` (model units)
-/// as a complete exchange file.
-pub fn write_step(shell: &Shell, name: &str, description: &[String], uncertainty: f64) -> String {
+/// as a complete exchange file: with `solids`, one `MANIFOLD_SOLID_BREP`
+/// (or `BREP_WITH_VOIDS`) per solid; without, one open shell.
+pub fn write_step(
+    shell: &Shell,
+    solids: Option<&[SolidShells]>,
+    name: &str,
+    description: &[String],
+    uncertainty: f64,
+) -> String {
     let mut p = Part21::new();
     let context = context(&mut p, uncertainty);
+    let edges = edges(&mut p, shell);
+    let origin = placement(&mut p, DVec3::ZERO, DVec3::Z, DVec3::X);
+    let mut items = vec![origin];
+    let kind = match solids {
+        Some(solids) => {
+            for solid in solids {
+                items.push(solid_brep(&mut p, shell, &edges, solid, name));
+            }
+            "ADVANCED_BREP_SHAPE_REPRESENTATION"
+        }
+        None => {
+            let all: Vec<usize> = (0..shell.faces.len()).collect();
+            let faces = faces(&mut p, shell, &edges, &all, false);
+            let s = p.add(&format!("OPEN_SHELL('',{})", ids(&faces)));
+            items.push(p.add(&format!(
+                "SHELL_BASED_SURFACE_MODEL({},({s}))",
+                string(name)
+            )));
+            "MANIFOLD_SURFACE_SHAPE_REPRESENTATION"
+        }
+    };
+    let representation = p.add(&format!(
+        "{kind}({},{},{context})",
+        string(name),
+        ids(&items)
+    ));
+    product(&mut p, name, representation);
+    p.finish(name, description)
+}
+
+/// Vertex points and edge curves, one per edge of the shell.
+fn edges(p: &mut Part21, shell: &Shell) -> Vec<Id> {
     let vertices: Vec<Id> = shell
         .vertices
         .iter()
         .map(|&v| {
-            let point = point(&mut p, v);
+            let point = point(p, v);
             p.add(&format!("VERTEX_POINT('',{point})"))
         })
         .collect();
-    let edges: Vec<Id> = shell
+    shell
         .edges
         .iter()
         .map(|e| {
-            let curve = curve(&mut p, &e.curve);
+            let curve = curve(p, &e.curve);
             let (a, b) = (vertices[e.start], vertices[e.end]);
             p.add(&format!("EDGE_CURVE('',{a},{b},{curve},.T.)"))
         })
-        .collect();
-    let faces: Vec<Id> = shell
-        .faces
+        .collect()
+}
+
+/// One solid: its outer closed shell and its voids, each void's faces
+/// written turned over (normals out of the void) in a closed shell that
+/// an `ORIENTED_CLOSED_SHELL` turns back.
+fn solid_brep(p: &mut Part21, shell: &Shell, edges: &[Id], solid: &SolidShells, name: &str) -> Id {
+    let outer = faces(p, shell, edges, &solid.outer, false);
+    let outer = p.add(&format!("CLOSED_SHELL('',{})", ids(&outer)));
+    if solid.voids.is_empty() {
+        return p.add(&format!("MANIFOLD_SOLID_BREP({},{outer})", string(name)));
+    }
+    let voids: Vec<Id> = solid
+        .voids
         .iter()
-        .map(|f| {
+        .map(|v| {
+            let faces = faces(p, shell, edges, v, true);
+            let closed = p.add(&format!("CLOSED_SHELL('',{})", ids(&faces)));
+            p.add(&format!("ORIENTED_CLOSED_SHELL('',*,{closed},.F.)"))
+        })
+        .collect();
+    p.add(&format!(
+        "BREP_WITH_VOIDS({},{outer},{})",
+        string(name),
+        ids(&voids)
+    ))
+}
+
+/// The faces `which`, turned over (surface and loops reversed) with `flip`.
+fn faces(p: &mut Part21, shell: &Shell, edges: &[Id], which: &[usize], flip: bool) -> Vec<Id> {
+    which
+        .iter()
+        .map(|&f| {
+            let f = &shell.faces[f];
             let bounds: Vec<Id> = f
                 .loops
                 .iter()
@@ -61,34 +131,17 @@ pub fn write_step(shell: &Shell, name: &str, description: &[String], uncertainty
                     } else {
                         "FACE_BOUND"
                     };
-                    p.add(&format!("{kind}('',{lp},.T.)"))
+                    p.add(&format!("{kind}('',{lp},{})", boolean(!flip)))
                 })
                 .collect();
-            let surface = surface(&mut p, &f.surface);
-            p.add(&format!("ADVANCED_FACE('',{},{surface},.T.)", ids(&bounds)))
+            let surface = surface(p, &f.surface);
+            p.add(&format!(
+                "ADVANCED_FACE('',{},{surface},{})",
+                ids(&bounds),
+                boolean(!flip)
+            ))
         })
-        .collect();
-    let origin = placement(&mut p, DVec3::ZERO, DVec3::Z, DVec3::X);
-    let representation = if shell.closed {
-        let s = p.add(&format!("CLOSED_SHELL('',{})", ids(&faces)));
-        let brep = p.add(&format!("MANIFOLD_SOLID_BREP({},{s})", string(name)));
-        p.add(&format!(
-            "ADVANCED_BREP_SHAPE_REPRESENTATION({},({origin},{brep}),{context})",
-            string(name)
-        ))
-    } else {
-        let s = p.add(&format!("OPEN_SHELL('',{})", ids(&faces)));
-        let model = p.add(&format!(
-            "SHELL_BASED_SURFACE_MODEL({},({s}))",
-            string(name)
-        ));
-        p.add(&format!(
-            "MANIFOLD_SURFACE_SHAPE_REPRESENTATION({},({origin},{model}),{context})",
-            string(name)
-        ))
-    };
-    product(&mut p, name, representation);
-    p.finish(name, description)
+        .collect()
 }
 
 /// Units (millimetre, radian, steradian), the uncertainty and the 3D context.

@@ -48,7 +48,13 @@ fn cube_of_bezier_faces_closes_with_volume_one() {
         (8, 12, 6)
     );
     assert!((volume(&shell) - 1.0).abs() < 1e-14);
-    let text = write_step(&shell, "cube", &[], 1e-7);
+    let text = write_step(
+        &shell,
+        Some(&setback_step::solids::solids(&shell).unwrap()),
+        "cube",
+        &[],
+        1e-7,
+    );
     assert_eq!(text.matches("EDGE_CURVE(").count(), 12);
     assert_eq!(text.matches("ORIENTED_EDGE(").count(), 24);
     assert_eq!(text.matches("ADVANCED_FACE(").count(), 6);
@@ -76,7 +82,7 @@ fn a_missing_or_flipped_face_is_refused() {
     // Open, five faces are a valid shell; written as an open shell.
     let open = build(faces.clone(), false).unwrap();
     assert!(!open.closed);
-    let text = write_step(&open, "box", &[], 1e-7);
+    let text = write_step(&open, None, "box", &[], 1e-7);
     assert!(text.contains("OPEN_SHELL(") && text.contains("SHELL_BASED_SURFACE_MODEL("));
     // A face walked the wrong way uses its edges in the same direction as its neighbours.
     let mut flipped = cube_faces();
@@ -162,8 +168,79 @@ fn quarter_cylinder_volume_is_exact() {
     let shell = build(faces, true).unwrap();
     let v = volume(&shell);
     assert!((v - std::f64::consts::FRAC_PI_2).abs() < 1e-14, "{v}");
-    let text = write_step(&shell, "quarter", &[], 1e-7);
+    let text = write_step(
+        &shell,
+        Some(&setback_step::solids::solids(&shell).unwrap()),
+        "quarter",
+        &[],
+        1e-7,
+    );
     assert_eq!(text.matches("RATIONAL_B_SPLINE_CURVE(").count(), 2);
     assert_eq!(text.matches("PLANE(").count(), 4);
     assert_eq!(text.matches("=LINE(").count(), 7);
+}
+
+/// Two unit cubes apart, and a cube with a cube-shaped void: two solids;
+/// one solid with a void written as `BREP_WITH_VOIDS`.
+#[test]
+fn boxes_and_voids() {
+    let shifted = |faces: Vec<FaceSpec>, by: DVec3, scale: f64, flip: bool| -> Vec<FaceSpec> {
+        faces
+            .into_iter()
+            .map(|f| {
+                let Surface::Bezier(patch) = f.surface else {
+                    unreachable!()
+                };
+                let mut control: Vec<Vec<DVec4>> = patch
+                    .control()
+                    .iter()
+                    .map(|row| {
+                        row.iter()
+                            .map(|h| homogeneous(h.truncate() * scale + by, 1.0))
+                            .collect()
+                    })
+                    .collect();
+                let mut loop_: Vec<Curve> = f.loops[0]
+                    .iter()
+                    .map(|c| match c {
+                        Curve::Line(a, b) => Curve::Line(*a * scale + by, *b * scale + by),
+                        other => other.clone(),
+                    })
+                    .collect();
+                if flip {
+                    // Swap u and v: the normal turns over; walk the loop backwards.
+                    control = (0..2)
+                        .map(|j| (0..2).map(|i| control[i][j]).collect())
+                        .collect();
+                    loop_ = loop_.iter().rev().map(Curve::reversed).collect();
+                }
+                FaceSpec {
+                    surface: Surface::Bezier(RationalTensorPatch::new(control).unwrap()),
+                    loops: vec![loop_],
+                }
+            })
+            .collect()
+    };
+    let mut two = cube_faces();
+    two.extend(shifted(cube_faces(), DVec3::X * 3.0, 1.0, false));
+    let shell = build(two, true).unwrap();
+    let solids = setback_step::solids::solids(&shell).unwrap();
+    assert_eq!(solids.len(), 2);
+    assert!(solids
+        .iter()
+        .all(|s| (s.volume - 1.0).abs() < 1e-14 && s.voids.is_empty()));
+
+    let mut hollow = shifted(cube_faces(), DVec3::ZERO, 3.0, false);
+    hollow.extend(shifted(cube_faces(), DVec3::ONE, 1.0, true));
+    let shell = build(hollow, true).unwrap();
+    let solids = setback_step::solids::solids(&shell).unwrap();
+    assert_eq!(solids.len(), 1);
+    assert_eq!(solids[0].voids.len(), 1);
+    assert!(
+        (solids[0].volume - 26.0).abs() < 1e-12,
+        "{}",
+        solids[0].volume
+    );
+    let text = write_step(&shell, Some(&solids), "hollow", &[], 1e-7);
+    assert!(text.contains("BREP_WITH_VOIDS(") && text.contains("ORIENTED_CLOSED_SHELL('',*,"));
 }
