@@ -92,6 +92,8 @@ Output formats, by extension (give -o as often as you like):
   .json  exact geometry: S-patch, edge blends, face planes and seams
   .glb .gltf .obj .stl .ply   triangle mesh, normals from the exact surfaces
   .png   picture (--zebra, --net, --size, --view)
+  .step .stp   exact B-rep (AP214): an open shell of the S-patch's exact
+         rational pieces and the edge blends (--step-max-degree)
 The files are written all or none (an existing file keeps its contents on
 failure).
 
@@ -166,6 +168,8 @@ Output formats, by extension (give -o as often as you like):
   .json  exact geometry: every S-patch, edge blend, trimmed face and seam
   .glb .gltf .obj .stl .ply   closed triangle mesh, normals from the surfaces
   .png   picture (--zebra, --size, --view)
+  .step .stp   exact B-rep (AP214): one closed solid per piece, every
+         S-patch as exact rational pieces (--step-max-degree)
 Everything is computed before the first file is written, and the files are
 written all or none (an existing file keeps its contents on failure).
 
