@@ -93,7 +93,7 @@ Output formats, by extension (give -o as often as you like):
   .glb .gltf .obj .stl .ply   triangle mesh, normals from the exact surfaces
   .png   picture (--zebra, --net, --size, --view)
   .step .stp   exact B-rep (AP214): an open shell of the S-patch's exact
-         rational pieces and the edge blends (--step-max-degree)
+         rational pieces (fitted above --step-max-degree) and the edge blends
 The files are written all or none (an existing file keeps its contents on
 failure).
 
@@ -169,7 +169,7 @@ Output formats, by extension (give -o as often as you like):
   .glb .gltf .obj .stl .ply   closed triangle mesh, normals from the surfaces
   .png   picture (--zebra, --size, --view)
   .step .stp   exact B-rep (AP214): one closed solid per piece, every
-         S-patch as exact rational pieces (--step-max-degree)
+         S-patch as exact rational pieces (fitted above --step-max-degree)
 Everything is computed before the first file is written, and the files are
 written all or none (an existing file keeps its contents on failure).
 
@@ -252,9 +252,13 @@ pub struct RoundArgs {
     #[arg(long)]
     pub no_check: bool,
     /// Largest B-spline degree in STEP output: a vertex blend whose exact
-    /// pieces are of higher degree (n (m - 2) for m sides) is refused.
-    #[arg(long, value_name = "N", default_value_t = setback_step::DEFAULT_MAX_DEGREE)]
-    pub step_max_degree: usize,
+    /// pieces are of higher degree (n (m - 2) for m sides) is fitted within it.
+    #[arg(long, value_name = "N", default_value_t = setback_step::DEFAULT_MAX_DEGREE as u32, value_parser = clap::value_parser!(u32).range(2..=64))]
+    pub step_max_degree: u32,
+    /// Largest distance of a STEP piece fitted within --step-max-degree
+    /// from the exact piece, as a fraction of the model's size.
+    #[arg(long, value_name = "T", default_value_t = setback_step::DEFAULT_TOLERANCE)]
+    pub step_tolerance: f64,
     /// Output file; the extension picks the format (repeat for several).
     #[arg(short, long = "output", value_name = "FILE", required = true)]
     pub outputs: Vec<PathBuf>,
@@ -359,9 +363,13 @@ pub struct VertexArgs {
     #[arg(short, long = "output", value_name = "FILE", required = true)]
     pub outputs: Vec<PathBuf>,
     /// Largest B-spline degree in STEP output: a blend whose exact pieces
-    /// are of higher degree (n (m - 2) for m sides) is refused.
-    #[arg(long, value_name = "N", default_value_t = setback_step::DEFAULT_MAX_DEGREE)]
-    pub step_max_degree: usize,
+    /// are of higher degree (n (m - 2) for m sides) is fitted within it.
+    #[arg(long, value_name = "N", default_value_t = setback_step::DEFAULT_MAX_DEGREE as u32, value_parser = clap::value_parser!(u32).range(2..=64))]
+    pub step_max_degree: u32,
+    /// Largest distance of a STEP piece fitted within --step-max-degree
+    /// from the exact piece, as a fraction of the model's size.
+    #[arg(long, value_name = "T", default_value_t = setback_step::DEFAULT_TOLERANCE)]
+    pub step_tolerance: f64,
     /// Mesh segments per S-patch side and across each edge blend.
     #[arg(long, value_name = "N", default_value_t = 16, value_parser = clap::value_parser!(u32).range(1..=256))]
     pub segments: u32,

@@ -3,19 +3,20 @@
 /// A refusal: what and where, in the model's own numbering.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum StepError {
-    /// A vertex blend's exact pieces are of higher degree than the cap.
-    #[error("vertex {vertex}: its {sides}-sided S-patch of depth {depth} converts exactly to pieces of degree {degree} = {depth} x ({sides} - 2), above the STEP degree cap {cap} (--step-max-degree); approximation within the cap is not implemented")]
-    DegreeAboveCap {
+    /// A vertex blend's exact pieces are of higher degree than the cap,
+    /// and their fit within it is further off than allowed.
+    #[error("vertex {vertex}: its exact pieces are of degree {degree}, above the STEP degree cap {cap} (--step-max-degree), and their fit within it is {deviation:.1e} off, more than the {allowed:.1e} allowed (--step-tolerance x model size)")]
+    FitTooCoarse {
         /// The solid's vertex (0-based).
         vertex: usize,
-        /// Sides m of its S-patch.
-        sides: usize,
-        /// Depth n.
-        depth: usize,
         /// n (m - 2).
         degree: usize,
         /// The cap.
         cap: usize,
+        /// The fit's measured largest distance.
+        deviation: f64,
+        /// The tolerance.
+        allowed: f64,
     },
     /// A converted piece has a Bernstein weight that is not positive.
     #[error("vertex {vertex}: piece {piece} of its S-patch has a Bernstein weight {weight:e}, not positive")]

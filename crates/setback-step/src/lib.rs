@@ -5,8 +5,8 @@
 //! single vertex blend an open shell of its pieces. Every surface is exact:
 //! planes; the edge blends as rational B-splines of bidegree (2, 2)
 //! (circular cylinders); every S-patch as its m rational tensor pieces of
-//! bidegree `n (m - 2)` ([`setback_spatch::tensor_pieces`]), refused above
-//! a degree cap ([`StepOptions::max_degree`]). Every edge has its exact
+//! bidegree `n (m - 2)` ([`setback_spatch::tensor_pieces`]) up to a degree
+//! cap ([`StepOptions::max_degree`]), fitted within it above ([`approx`]). Every edge has its exact
 //! curve: lines, circular arcs, S-patch sides as rational Bezier curves.
 //!
 //! Modules, one concept each: [`part21`] (the file's text), [`brep`] (faces,
@@ -17,6 +17,7 @@
 
 #![warn(missing_docs)]
 
+pub mod approx;
 pub mod brep;
 pub mod error;
 pub mod model;
@@ -25,9 +26,10 @@ pub mod solids;
 pub mod volume;
 pub mod writer;
 
+pub use approx::Deviation;
 pub use brep::{Curve, FaceSpec, Shell, ShellBuilder, Surface};
 pub use error::StepError;
-pub use model::{StepOptions, VertexPieces, DEFAULT_MAX_DEGREE};
+pub use model::{StepOptions, VertexPieces, DEFAULT_MAX_DEGREE, DEFAULT_TOLERANCE};
 pub use solids::SolidShells;
 pub use volume::volume;
 pub use writer::write_step;
@@ -95,6 +97,16 @@ impl StepModel {
         })
     }
 
+    /// The largest normal angle a seam may have: 0 where every piece is
+    /// exact (rounding only), else twice the largest normal deviation of a
+    /// fit (a seam between two fitted pieces).
+    pub fn g1_bound(&self) -> f64 {
+        self.vertices
+            .iter()
+            .filter_map(|v| v.fitted.map(|(_, d)| 2.0 * d.normal))
+            .fold(0.0, f64::max)
+    }
+
     /// The exchange file, the product named `name`. The header's
     /// description says what it is and, for a closed shell, gives the
     /// volume computed from the exact surfaces (`setback volume V`), which
@@ -105,6 +117,10 @@ impl StepModel {
         } else {
             "setback exact vertex blend".to_string()
         }];
+        description.push(format!(
+            "setback g1 bound {}",
+            part21::real(self.g1_bound())
+        ));
         if let (Some(v), Some(s)) = (self.volume, &self.solids) {
             description.push(format!("setback volume {}", part21::real(v)));
             description.push(format!("setback solids {}", s.len()));

@@ -16,35 +16,56 @@
 //! halves of the degree-n side curve) by every face that meets it, so the
 //! two faces of each edge give the same curve and the builder stores it once.
 
+use crate::approx::{measure, Deviation, Fitter};
 use crate::brep::{Curve, FaceSpec, ShellBuilder, Surface};
 use crate::error::StepError;
 use glam::DVec4;
+use rayon::prelude::*;
 use setback_blend::{EdgeBlend, SetbackVertexBlend};
 use setback_solid::{BoundaryPiece, RoundedSolid};
-use setback_spatch::{piece_degree, RationalBezierCurve, RationalSPatch, TensorPiece};
+use setback_spatch::{
+    piece_degree, RationalBezierCurve, RationalSPatch, RationalTensorPatch, TensorPiece,
+};
 
 /// Open CASCADE's largest B-spline degree (`Geom_BSplineSurface::MaxDegree`).
 pub const DEFAULT_MAX_DEGREE: usize = 25;
 
+/// The highest degree a fit is made of, even under a higher cap: Open
+/// CASCADE evaluates fitted nets of degree 25 about 1000 times less
+/// accurately than we do (the least-squares nets carry small oscillating
+/// parts that its polynomial evaluation amplifies: normals 2.3e-5 rad off
+/// where ours are 2.8e-8 off, docs/step.md), while at degree 22 its normals
+/// agree with our measurement.
+pub const FIT_DEGREE: usize = 22;
+
+/// The default fit tolerance above the degree cap, as a fraction of the
+/// model's size (its bounding-box diagonal).
+pub const DEFAULT_TOLERANCE: f64 = 1e-7;
+
 /// What the STEP writer does with the vertex blends.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StepOptions {
-    /// The largest degree written; a vertex blend whose exact pieces are
-    /// of higher degree is refused ([`StepError::DegreeAboveCap`]).
+    /// The largest degree written, at least 2. A vertex blend whose exact
+    /// pieces are of higher degree is fitted within it ([`crate::approx`]).
     /// Default [`DEFAULT_MAX_DEGREE`].
     pub max_degree: usize,
+    /// The largest distance allowed between a fitted piece and the exact
+    /// one, as a fraction of the model's size; a fit further off is
+    /// refused ([`StepError::FitTooCoarse`]). Default [`DEFAULT_TOLERANCE`].
+    pub tolerance: f64,
 }
 
 impl Default for StepOptions {
     fn default() -> Self {
         StepOptions {
             max_degree: DEFAULT_MAX_DEGREE,
+            tolerance: DEFAULT_TOLERANCE,
         }
     }
 }
 
 /// How one vertex blend was written.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct VertexPieces {
     /// The vertex (0-based; 0 for a single blend).
     pub vertex: usize,
@@ -52,6 +73,25 @@ pub struct VertexPieces {
     pub sides: usize,
     /// Bidegree N = n (m - 2) of its exact pieces.
     pub degree: usize,
+    /// For pieces fitted within the cap: the degree written
+    /// (`min(cap, FIT_DEGREE)`) and the
+    /// largest deviation measured over its pieces. `None`: exact.
+    pub fitted: Option<(usize, Deviation)>,
+}
+
+/// One piece as written: the exact piece, and its fit if above the cap.
+pub struct WrittenPiece {
+    /// The exact piece.
+    pub exact: TensorPiece,
+    /// The polynomial fit within the cap, if the exact degree is above it.
+    pub fit: Option<RationalTensorPatch>,
+}
+
+impl WrittenPiece {
+    /// The surface written.
+    pub fn surface(&self) -> &RationalTensorPatch {
+        self.fit.as_ref().unwrap_or(&self.exact.patch)
+    }
 }
 
 /// The S-patch side `s` as its two halves, `[0, 1/2]` and `[1/2, 1]`.
@@ -87,24 +127,66 @@ fn side_backwards(patch: &RationalSPatch, s: usize) -> [Curve; 2] {
     [b.reversed(), a.reversed()]
 }
 
-/// The exact pieces of `patch`, checked against the degree cap and for
-/// positive weights.
-pub fn checked_pieces(
+/// The pieces of `patch` as written: exact (positive weights checked) up
+/// to the degree cap, fitted above it and measured, refused if a fit is
+/// further than `options.tolerance * size` from the exact piece.
+pub fn written_pieces(
     vertex: usize,
     patch: &RationalSPatch,
     options: &StepOptions,
-) -> Result<Vec<TensorPiece>, StepError> {
+    size: f64,
+) -> Result<(Vec<WrittenPiece>, VertexPieces), StepError> {
     let (m, n) = (patch.sides(), patch.depth());
     let degree = piece_degree(m, n);
-    if degree > options.max_degree {
-        return Err(StepError::DegreeAboveCap {
+    let exact = exact_pieces(vertex, patch)?;
+    let mut report = VertexPieces {
+        vertex,
+        sides: m,
+        degree,
+        fitted: None,
+    };
+    if degree <= options.max_degree {
+        let pieces = exact
+            .into_iter()
+            .map(|exact| WrittenPiece { exact, fit: None });
+        return Ok((pieces.collect(), report));
+    }
+    if options.max_degree < 2 {
+        return Err(StepError::Geometry(format!(
+            "the STEP degree cap {} is below 2",
+            options.max_degree
+        )));
+    }
+    let fit_degree = options.max_degree.min(FIT_DEGREE);
+    let fitter = Fitter::new(fit_degree);
+    let mut worst = Deviation::default();
+    let pieces: Vec<WrittenPiece> = exact
+        .into_iter()
+        .map(|exact| {
+            let fit = fitter.fit(&exact.patch);
+            worst = worst.max(measure(&fit, &exact.patch));
+            WrittenPiece {
+                exact,
+                fit: Some(fit),
+            }
+        })
+        .collect();
+    let allowed = options.tolerance * size;
+    if !(worst.position <= allowed) {
+        return Err(StepError::FitTooCoarse {
             vertex,
-            sides: m,
-            depth: n,
             degree,
             cap: options.max_degree,
+            deviation: worst.position,
+            allowed,
         });
     }
+    report.fitted = Some((fit_degree, worst));
+    Ok((pieces, report))
+}
+
+/// The exact pieces of `patch`, checked for positive weights.
+fn exact_pieces(vertex: usize, patch: &RationalSPatch) -> Result<Vec<TensorPiece>, StepError> {
     let pieces = patch
         .tensor_pieces()
         .map_err(|e| StepError::Geometry(format!("vertex {vertex}: {e}")))?;
@@ -123,22 +205,26 @@ pub fn checked_pieces(
 /// seam with piece `k - 1`), `s = 1` (second half of side `k - 1`, to
 /// corner `k`), `t = 1` backwards (first half of side `k`, from corner `k`
 /// to its middle), `s = 0` backwards (the seam with piece `k + 1`).
-pub fn spatch_faces(patch: &RationalSPatch, pieces: Vec<TensorPiece>) -> Vec<FaceSpec> {
+///
+/// The seams are the written surface's own boundaries (a fit's fitted
+/// boundary curves, the same for both pieces); the sides are exact.
+pub fn spatch_faces(patch: &RationalSPatch, pieces: Vec<WrittenPiece>) -> Vec<FaceSpec> {
     let m = patch.sides();
     pieces
         .into_iter()
         .map(|piece| {
-            let k = piece.corner;
+            let k = piece.exact.corner;
             let [_, before] = side_halves(patch, (k + m - 1) % m);
             let [after, _] = side_halves(patch, k);
+            let surface = piece.surface().clone();
             let loop_ = vec![
-                Curve::Bezier(piece.patch.boundary_v0()),
+                Curve::Bezier(surface.boundary_v0()),
                 before,
                 after,
-                Curve::Bezier(piece.patch.boundary_u0().reversed()),
+                Curve::Bezier(surface.boundary_u0().reversed()),
             ];
             FaceSpec {
-                surface: Surface::Bezier(piece.patch),
+                surface: Surface::Bezier(surface),
                 loops: vec![loop_],
             }
         })
@@ -179,20 +265,30 @@ pub fn vertex_blend_faces(
     options: &StepOptions,
 ) -> Result<(Vec<FaceSpec>, Vec<VertexPieces>), StepError> {
     let (patch, edge_blends) = blend_parts(blend);
-    let pieces = checked_pieces(0, patch, options)?;
+    let size = net_size(patch);
+    let (pieces, report) = written_pieces(0, patch, options, size)?;
     let mut faces = spatch_faces(patch, pieces);
     for (k, piece) in edge_blends.iter().enumerate() {
         faces.push(edge_face(piece, patch, blend.edge_side(k)));
     }
-    Ok((faces, vec![pieces_report(0, patch)]))
+    Ok((faces, vec![report]))
 }
 
-fn pieces_report(vertex: usize, patch: &RationalSPatch) -> VertexPieces {
-    VertexPieces {
-        vertex,
-        sides: patch.sides(),
-        degree: piece_degree(patch.sides(), patch.depth()),
-    }
+/// The bounding-box diagonal of a net's affine points.
+fn net_size(patch: &RationalSPatch) -> f64 {
+    let points = (0..patch.control().len()).map(|r| patch.point_weight(r).0);
+    diagonal(points)
+}
+
+fn diagonal(points: impl Iterator<Item = glam::DVec3>) -> f64 {
+    let (lo, hi) = points.fold(
+        (
+            glam::DVec3::splat(f64::INFINITY),
+            glam::DVec3::splat(f64::NEG_INFINITY),
+        ),
+        |(lo, hi), p| (lo.min(p), hi.max(p)),
+    );
+    (hi - lo).length()
 }
 
 /// Every face of a rounded solid: S-patch pieces, edge blend pieces and
@@ -201,17 +297,27 @@ pub fn rounded_solid_faces(
     solid: &RoundedSolid,
     options: &StepOptions,
 ) -> Result<(Vec<FaceSpec>, Vec<VertexPieces>), StepError> {
+    let size = diagonal(solid.solid().vertices().iter().copied());
+    let per_vertex = solid
+        .vertices
+        .par_iter()
+        .enumerate()
+        .map(|(v, rv)| {
+            let (patch, _) = blend_parts(&rv.blend);
+            let (pieces, report) = written_pieces(v, patch, options, size)?;
+            let mut faces = spatch_faces(patch, pieces);
+            for (k, &e) in rv.edges.iter().enumerate() {
+                let piece = solid.edge_piece(e, v as u32);
+                faces.push(edge_face(piece, patch, rv.blend.edge_side(k)));
+            }
+            Ok((faces, report))
+        })
+        .collect::<Result<Vec<_>, StepError>>()?;
     let mut faces = Vec::new();
-    let mut reports = Vec::with_capacity(solid.vertices.len());
-    for (v, rv) in solid.vertices.iter().enumerate() {
-        let (patch, _) = blend_parts(&rv.blend);
-        let pieces = checked_pieces(v, patch, options)?;
-        faces.extend(spatch_faces(patch, pieces));
-        for (k, &e) in rv.edges.iter().enumerate() {
-            let piece = solid.edge_piece(e, v as u32);
-            faces.push(edge_face(piece, patch, rv.blend.edge_side(k)));
-        }
-        reports.push(pieces_report(v, patch));
+    let mut reports = Vec::with_capacity(per_vertex.len());
+    for (f, r) in per_vertex {
+        faces.extend(f);
+        reports.push(r);
     }
     for (f, face) in solid.solid().faces().iter().enumerate() {
         let loops = solid

@@ -209,7 +209,8 @@ pub fn run(args: &RoundArgs) -> Outcome {
             .iter()
             .any(|t| t.format == OutputFormat::Step)
             .then_some(StepOptions {
-                max_degree: args.step_max_degree,
+                max_degree: args.step_max_degree as usize,
+                tolerance: args.step_tolerance,
             }),
     };
     let r = compute(

@@ -33,7 +33,8 @@ pub fn run(args: &VertexArgs) -> Outcome {
         .any(|t| t.format == OutputFormat::Step)
         .then(|| {
             let options = StepOptions {
-                max_degree: args.step_max_degree,
+                max_degree: args.step_max_degree as usize,
+                tolerance: args.step_tolerance,
             };
             blend_step(&named.name, blend, &options)
         })
