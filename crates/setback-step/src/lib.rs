@@ -40,7 +40,7 @@ use setback_solid::RoundedSolid;
 /// Points closer than this fraction of the model's size are one vertex.
 pub const WELD_FRACTION: f64 = 1e-9;
 /// The geometric uncertainty written, as a fraction of the model's size.
-pub const UNCERTAINTY_FRACTION: f64 = 1e-7;
+pub const UNCERTAINTY_FRACTION: f64 = 1e-6;
 
 /// A model ready to write: its shell, how its vertex blends were written,
 /// its size (bounding-box diagonal) and volume.
