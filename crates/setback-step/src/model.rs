@@ -172,7 +172,9 @@ pub fn written_pieces(
         })
         .collect();
     let allowed = options.tolerance * size;
-    if !(worst.position <= allowed) {
+    // Written so that a NaN deviation is refused too.
+    let within = worst.position <= allowed;
+    if !within {
         return Err(StepError::FitTooCoarse {
             vertex,
             degree,

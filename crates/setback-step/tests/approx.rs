@@ -22,7 +22,13 @@ fn a_degree_30_piece_fits_within_degree_25() {
         // Measured: 2.7e-10 and 2.8e-8 rad at most on a patch of size about 10.
         assert!(d.position < 1e-9 && d.normal < 1e-7, "{d:?}");
         // The boundaries of the fit interpolate the exact corners.
-        for (a, b) in [(fit.boundary_v0(), piece.patch.boundary_v0())] {
+        let e = &piece.patch;
+        for (a, b) in [
+            (fit.boundary_v0(), e.boundary_v0()),
+            (fit.boundary_v1(), e.boundary_v1()),
+            (fit.boundary_u0(), e.boundary_u0()),
+            (fit.boundary_u1(), e.boundary_u1()),
+        ] {
             assert!((a.point(0.0) - b.point(0.0)).length() < 1e-14);
             assert!((a.point(1.0) - b.point(1.0)).length() < 1e-14);
         }
