@@ -8,6 +8,7 @@
 //! every seam with exact derivatives.
 
 use glam::{DVec2, DVec3, DVec4};
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use setback_spatch::{
     homogeneous, DomainPolygon, MultiIndexSet, RationalSPatch, RationalTensorPatch, Surface,
@@ -585,11 +586,13 @@ impl ExactModel {
         }
     }
 
-    /// Samples every seam at `samples + 1` parameters.
+    /// Samples every seam at `samples + 1` parameters, the seams in
+    /// parallel (each seam's result depends on that seam alone, so the
+    /// report is the same on any number of threads).
     pub fn check(&self, samples: usize) -> Vec<SeamCheck> {
         let samples = samples.max(1);
         self.seams
-            .iter()
+            .par_iter()
             .enumerate()
             .map(|(index, seam)| {
                 let a = self.curved(&seam.a).expect("validated");
