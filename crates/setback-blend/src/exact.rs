@@ -441,18 +441,21 @@ enum Boundary {
 }
 
 impl Curved<'_> {
-    fn at(&self, t: f64) -> SurfaceJet {
+    /// The exact jets at the boundary parameters `ts`.
+    fn jets(&self, ts: &[f64]) -> Vec<SurfaceJet> {
         match self {
-            Curved::S(p, s) => p.jet(p.domain().side_point(*s, t)),
-            Curved::R(p, b) => {
-                let uv = match b {
-                    Boundary::U0 => DVec2::new(0.0, t),
-                    Boundary::U1 => DVec2::new(1.0, t),
-                    Boundary::V0 => DVec2::new(t, 0.0),
-                    Boundary::V1 => DVec2::new(t, 1.0),
-                };
-                p.jet(uv)
-            }
+            Curved::S(p, s) => p.side_jets(*s, ts),
+            Curved::R(p, b) => ts
+                .iter()
+                .map(|&t| {
+                    p.jet(match b {
+                        Boundary::U0 => DVec2::new(0.0, t),
+                        Boundary::U1 => DVec2::new(1.0, t),
+                        Boundary::V0 => DVec2::new(t, 0.0),
+                        Boundary::V1 => DVec2::new(t, 1.0),
+                    })
+                })
+                .collect(),
         }
     }
 }
@@ -616,15 +619,20 @@ impl ExactModel {
                 } else {
                     None
                 };
-                for j in 0..=samples {
-                    let t = j as f64 / samples as f64;
-                    let ja = a.at(t);
-                    let (gap, nb) = match (&plane, &b) {
+                let ts: Vec<f64> = (0..=samples).map(|j| j as f64 / samples as f64).collect();
+                let jets_a = a.jets(&ts);
+                let jets_b = b.map(|b| {
+                    let tb: Vec<f64> = if seam.reversed {
+                        ts.iter().map(|t| 1.0 - t).collect()
+                    } else {
+                        ts.clone()
+                    };
+                    b.jets(&tb)
+                });
+                for (j, ja) in jets_a.iter().enumerate() {
+                    let (gap, nb) = match (&plane, &jets_b) {
                         (Some((o, n)), _) => ((ja.point - *o).dot(*n).abs(), *n),
-                        (None, Some(b)) => {
-                            let jb = b.at(if seam.reversed { 1.0 - t } else { t });
-                            ((ja.point - jb.point).length(), jb.normal())
-                        }
+                        (None, Some(jb)) => ((ja.point - jb[j].point).length(), jb[j].normal()),
                         (None, None) => unreachable!(),
                     };
                     let na = ja.normal();

@@ -306,6 +306,40 @@ impl RationalSPatch {
         }))
     }
 
+    /// Points and exact first partials along side `k` (0-based, from corner
+    /// `k` to `k + 1`) at the side parameters `ts`: `out[j]` is
+    /// [`Self::jet`] at `domain().side_point(k, ts[j])`, summed over the
+    /// control points within distance 1 of the side alone
+    /// ([`MultiIndexSet::near_side`], paper eq. 21). The other terms and their
+    /// first partials vanish on the side, so this is the same jet with less
+    /// rounding, at `(n + 1) + (m - 2) n` terms instead of all of them
+    /// (16 of 56 at m = 6, n = 3). Test: `side_jets_are_the_jets_on_the_side`.
+    pub fn side_jets(&self, k: usize, ts: &[f64]) -> Vec<SurfaceJet> {
+        let rows = self.indices.near_side(k % self.sides());
+        let mut powers = smallvec::SmallVec::new();
+        ts.iter()
+            .map(|&t| {
+                let p = self.domain.side_point(k, t);
+                let (x, y) = (Dual2::var_x(p.x), Dual2::var_y(p.y));
+                self.monomials.powers_into(&self.domain, x, y, &mut powers);
+                let mut acc = [[Dot2::<f64>::zero(); 3]; 4];
+                for &r in &rows {
+                    let term = self.monomials.term(r, &powers);
+                    for (sums, ck) in acc.iter_mut().zip(self.scaled[r].to_array()) {
+                        sums[0] = sums[0] + (term.v, ck);
+                        sums[1] = sums[1] + (term.x, ck);
+                        sums[2] = sums[2] + (term.y, ck);
+                    }
+                }
+                jet_from_homogeneous(acc.map(|[v, x, y]| Dual2 {
+                    v: v.dot(),
+                    x: x.dot(),
+                    y: y.dot(),
+                }))
+            })
+            .collect()
+    }
+
     /// Points and exact first partials at many domain points:
     /// `out[j] = self.jet(ps[j])` to rounding, several points at a time by
     /// the `f64` fast path (dual-number arithmetic vectorised across points).

@@ -282,6 +282,37 @@ mod tests {
     }
 
     #[test]
+    fn side_jets_are_the_jets_on_the_side() {
+        let mut rng = TestRng::new(7);
+        for m in 3..=12 {
+            for depth in 1..=4 {
+                let patch = random_patch(random_domain(m, &mut rng), depth, &mut rng);
+                let size = net_size(&patch);
+                let ts = [0.0, rng.unit(), 0.5, rng.unit(), 1.0];
+                for k in 0..m {
+                    let side = patch.side_jets(k, &ts);
+                    for (&t, s) in ts.iter().zip(&side) {
+                        let full = patch.jet(patch.domain().side_point(k, t));
+                        let off = |a: DVec3, b: DVec3| (a - b).length() / b.length().max(size);
+                        assert!(
+                            off(s.point, full.point) < 1e-12,
+                            "m {m} n {depth} side {k} t {t}"
+                        );
+                        assert!(
+                            off(s.du, full.du) < 1e-10,
+                            "m {m} n {depth} side {k} t {t}: du"
+                        );
+                        assert!(
+                            off(s.dv, full.dv) < 1e-10,
+                            "m {m} n {depth} side {k} t {t}: dv"
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
     fn boundary_curves_are_the_patch_on_its_sides() {
         let mut rng = TestRng::new(2);
         for m in 3..=12 {
