@@ -276,6 +276,10 @@ const MAX_ALONG: usize = 4096;
 /// Most points one S-patch's refinement may add up to.
 const MAX_SPATCH_POINTS: usize = 1 << 18;
 
+/// Or this many times its ring sampling's points, if more (the ring alone
+/// can be more than the bound above at small tolerances).
+const REFINE_GROWTH: usize = 4;
+
 /// Largest angle between an S-patch facet's normal and the exact normals at
 /// its vertices that the refinement accepts (45 degrees, in radians).
 const MAX_NORMAL_ANGLE: f64 = std::f64::consts::FRAC_PI_4;
@@ -435,7 +439,13 @@ fn build(
             };
             if refining {
                 for ((t, patch), &v) in tess.iter_mut().zip(&patches).zip(vs) {
-                    t.refine_to_tolerance(patch, &refine, &edge_sides(v));
+                    // A fine ring keeps room to refine: its own points
+                    // count against the budget.
+                    let budget = RefineOptions {
+                        max_points: refine.max_points.max(REFINE_GROWTH * t.domain_points.len()),
+                        ..refine
+                    };
+                    t.refine_to_tolerance(patch, &budget, &edge_sides(v));
                 }
             }
             tick(vs.len());
