@@ -270,9 +270,9 @@ fn bad_numbers_and_names_are_usage_errors() {
     );
     fails(
         d,
-        &["vertex", "--example", "suitcase", "-o", "x.step"],
+        &["vertex", "--example", "suitcase", "-o", "x.iges"],
         2,
-        &["x.step"],
+        &["x.iges"],
     );
     fails(d, &["vertex", "-o", "x.png"], 2, &["--example"]);
     fails(d, &["vertex", "--example", "suitcase"], 2, &["--output"]);
