@@ -56,7 +56,7 @@
 //! random points, m = 3..8), `seams_share_control_points`,
 //! `sides_are_the_s_patch_boundary_curves`, `weights_are_positive`.
 
-use crate::multi_index::{binomial, multinomial};
+use crate::multi_index::multinomial;
 use crate::rect::RationalTensorPatch;
 use crate::spatch::RationalSPatch;
 use crate::surface::PatchError;
@@ -111,6 +111,11 @@ pub fn min_weight(patch: &RationalTensorPatch) -> f64 {
         .flatten()
         .map(|h| h.w)
         .fold(f64::INFINITY, f64::min)
+}
+
+/// `C(n, k)` in floating point (no overflow at the degrees of many-sided pieces).
+fn binomial_f64(n: usize, k: usize) -> f64 {
+    (0..k.min(n - k)).fold(1.0, |acc, j| acc * (n - j) as f64 / (j + 1) as f64)
 }
 
 fn bilinear(quad: &[DVec2; 4], st: DVec2) -> DVec2 {
@@ -243,7 +248,7 @@ impl RationalSPatch {
             .map(|a| {
                 (0..=degree)
                     .map(|b| {
-                        let scale = binomial(degree, a) as f64 * binomial(degree, b) as f64;
+                        let scale = binomial_f64(degree, a) * binomial_f64(degree, b);
                         sum[a * (degree + 1) + b] / scale
                     })
                     .collect()
