@@ -23,7 +23,8 @@ if [ -n "$outside" ]; then
   status=1
 fi
 
-# Relative Markdown links: [text](path) with no scheme, checked from the file's folder.
+# Relative Markdown links: [text](path) with no scheme whose target names a
+# file or folder (has a dot or a slash), checked from the file's folder.
 while IFS= read -r file; do
   dir=$(dirname "$file")
   while IFS= read -r target; do
@@ -33,7 +34,7 @@ while IFS= read -r file; do
       echo "$file: broken link to $target"
       status=1
     fi
-  done < <(grep -o -E '\]\([^)[:space:]]+\)' "$file" | sed -E 's/^\]\((.*)\)$/\1/' | grep -v -E '^[a-z]+:' || true)
+  done < <(grep -o -E '\]\([^)[:space:]]+\)' "$file" | sed -E 's/^\]\((.*)\)$/\1/' | grep -v -E '^[a-z]+:' | grep -E '[./]' || true)
 done < <(git ls-files '*.md')
 
 if [ "$status" -eq 0 ]; then

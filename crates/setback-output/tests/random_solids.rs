@@ -381,15 +381,14 @@ fn polycubes_are_made_manifold() {
     );
 }
 
-/// Found by `random_convex_polytopes` at 500 cases: this hull's vertex 0
-/// (an 8-degree sliver face beside a 175-degree edge) was accepted with its
-/// S-patch turned over along a face side (G1 to 1e-13 rad, normals
-/// opposite: a fold at the boundary, between the regularity samples), then
-/// refused by the side-orientation check. Since this session's changes to
-/// the construction it is regular: it rounds and passes every check of
-/// `exercise` (closed, oriented, Euler characteristic, G1 seams).
+/// A hull from `random_convex_polytopes` at 500 cases whose vertex 0 (an
+/// 8-degree sliver face beside a 175-degree edge) can turn its S-patch over
+/// along a face side between the regularity samples (G1 to 1e-13 rad,
+/// normals opposite). The construction must blend it regularly: it rounds
+/// and passes every check of `exercise` (closed, oriented, Euler
+/// characteristic, G1 seams).
 #[test]
-fn a_patch_once_turned_over_at_a_side_now_rounds() {
+fn hull_with_a_sliver_face_beside_a_flat_edge_rounds() {
     let family = Family::Polytope {
         n: 8,
         seed: 15436516614707499636,
