@@ -2,7 +2,8 @@
 
 use super::{BoundaryPiece, RoundedSolid};
 use setback_blend::exact::{PatchGeometry, PatchRecord};
-use setback_blend::{Continuity, GeometryDocument, HealingRecord, SeamEnd, Side};
+use setback_blend::seams::{push_vertex_seams, VertexPatchIds};
+use setback_blend::{Continuity, GeometryDocument, HealingRecord, SeamEnd};
 use setback_spatch::affine;
 
 impl RoundedSolid {
@@ -88,36 +89,14 @@ impl RoundedSolid {
         }
         for (v, rv) in self.vertices.iter().enumerate() {
             let v = v as u32;
-            let blend = &rv.blend;
-            for (s, side) in blend.plan().sides.iter().enumerate() {
-                match *side {
-                    Side::Edge(k) => doc.push_seam(
-                        SeamEnd::side(&vid(v), s),
-                        SeamEnd::boundary(&eid(rv.edges[k], v), "v0"),
-                        true,
-                        Continuity::G1,
-                    ),
-                    Side::Face { face, .. } => doc.push_seam(
-                        SeamEnd::side(&vid(v), s),
-                        SeamEnd::plane(&fid(rv.faces[face])),
-                        false,
-                        Continuity::G1,
-                    ),
-                }
-            }
-            let me = rv.edges.len();
-            for (k, &e) in rv.edges.iter().enumerate() {
-                // u = 0 on the face after the edge, u = 1 on the face before.
-                let (after, before) = (rv.faces[k], rv.faces[(k + me - 1) % me]);
-                for (b, f) in [("u0", after), ("u1", before)] {
-                    doc.push_seam(
-                        SeamEnd::boundary(&eid(e, v), b),
-                        SeamEnd::plane(&fid(f)),
-                        false,
-                        Continuity::G1,
-                    );
-                }
-            }
+            // The vertex's edge k is solid edge rv.edges[k], its face k solid face rv.faces[k].
+            let (edge, face) = (|k: usize| eid(rv.edges[k], v), |k: usize| fid(rv.faces[k]));
+            let ids = VertexPatchIds {
+                spatch: &vid(v),
+                edge: &edge,
+                face: &face,
+            };
+            push_vertex_seams(&mut doc, rv.blend.plan(), &ids);
         }
         for (e, edge) in self.solid.edges().iter().enumerate() {
             // At the middle the two pieces run across the edge in opposite directions.
