@@ -16,8 +16,8 @@ fn rounded_cube_as_step() {
     );
     assert!(r.stdout.contains("step: 78 faces, 204 edges, 128 vertices, closed shell; 8 vertex blends exact (degree 12)"), "{}", r.stdout);
     assert!(r.stdout.contains("wrote c.step (exact B-rep, STEP AP214)"));
-    let text = String::from_utf8(read(&d.join("c.step"))).unwrap();
-    assert_eq!(text, String::from_utf8(read(&d.join("c.STP"))).unwrap());
+    let text = String::from_utf8(read(d.join("c.step"))).unwrap();
+    assert_eq!(text, String::from_utf8(read(d.join("c.STP"))).unwrap());
     assert!(text.starts_with("ISO-10303-21;") && text.ends_with("END-ISO-10303-21;\n"));
     assert_eq!(text.matches("MANIFOLD_SOLID_BREP(").count(), 1);
     assert_eq!(text.matches("ADVANCED_FACE(").count(), 78);
@@ -35,7 +35,7 @@ fn vertex_blends_as_step() {
         "{}",
         r.stdout
     );
-    let text = String::from_utf8(read(&d.join("s.step"))).unwrap();
+    let text = String::from_utf8(read(d.join("s.step"))).unwrap();
     assert!(text.contains("OPEN_SHELL(") && !text.contains("MANIFOLD_SOLID_BREP("));
     // Six edges: exact degree 30, fitted within the cap and reported.
     let r = ok(d, &["vertex", "-e", "threebeam", "-o", "t.step"]);
