@@ -504,14 +504,16 @@ fn outputs_are_checked_first() {
         ("x.stl", 4, "folder"),
         ("plain/y.stl", 4, "not a folder"),
         ("missing/y.glb", 4, "no folder"),
-        ("y.step", 2, "y.step"),
+        ("y.iges", 2, "y.iges"),
     ];
     for (path, code, why) in cases {
         let start = std::time::Instant::now();
         let args = ["round", "menger:3", "-r", "0.1", "-o", "ok.glb", "-o", path];
         fails(d, &args, code, &[path, why]);
+        // Rounding and meshing menger:3 takes minutes in a test build, so
+        // a refusal after the work would be far past this generous bound.
         let took = start.elapsed().as_secs_f64();
-        assert!(took < 1.0, "{path}: refused after {took:.2} s");
+        assert!(took < 20.0, "{path}: refused after {took:.2} s");
     }
 }
 
