@@ -112,20 +112,21 @@ fn nearly_flat_edges() {
         let m = measure(&name, &house(bend), 0.05).unwrap_or_else(|e| panic!("{name}: {e}"));
         within(&name, &m);
     }
-    // Flatter than MIN_BEND (1e-4 rad, 0.0057 degrees): refused, naming
-    // the edge. (Before: 7e-9 rad seams at 1e-4 degrees, and below 1e-6
-    // rad "the vertex blend would fold", advising larger setbacks.)
-    for bend in [3e-3, 5e-5] {
+    // Flatter than MIN_BEND (1e-4 rad, 0.0057 degrees) but higher than the
+    // input tolerance (4 float32 spacings at the largest coordinate, about
+    // 9.5e-7 here): refused, naming the edge.
+    let name = "ridge of 180 - 3e-3 degrees";
+    let e = measure(name, &house(3e-3), 0.05).unwrap_err();
+    let message = e.to_string();
+    assert!(matches!(e, RoundError::Vertex { .. }), "{name}: {message}");
+    assert!(message.contains("is flat: faces"), "{name}: {message}");
+    // A ridge within the input tolerance is no ridge: the two roof faces
+    // merge and are healed to one plane, a box again, rounded.
+    for bend in [5e-5, 1e-8] {
         let name = format!("ridge of 180 - {bend:e} degrees");
-        let e = measure(&name, &house(bend), 0.05).unwrap_err();
-        let message = e.to_string();
-        assert!(matches!(e, RoundError::Vertex { .. }), "{name}: {message}");
-        assert!(message.contains("is flat: faces"), "{name}: {message}");
+        let m = measure(&name, &house(bend), 0.05).unwrap();
+        within(&name, &m);
     }
-    // Below the builder's angular tolerance (1e-6 rad) and within its
-    // linear one the two roof faces are one: a box again, rounded.
-    let m = measure("ridge of 180 - 1e-8 degrees", &house(1e-8), 0.05).unwrap();
-    within("flat ridge", &m);
 }
 
 #[test]
