@@ -52,7 +52,8 @@ proptest! {
         // (PNG output is the renderer at full size: checked small below.)
         for format in OutputFormat::ALL.into_iter().filter(|&f| f != OutputFormat::Png) {
             let result = write_mesh(&mesh, format, Vec::new());
-            if format == OutputFormat::Json {
+            // Exact JSON and STEP are not mesh formats: always refused.
+            if matches!(format, OutputFormat::Json | OutputFormat::Step) {
                 prop_assert!(result.is_err());
             } else {
                 prop_assert_eq!(result.is_ok(), valid, "{:?}", format);
