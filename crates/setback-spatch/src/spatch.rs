@@ -287,23 +287,7 @@ impl RationalSPatch {
     /// many points.
     pub fn jet(&self, p: DVec2) -> SurfaceJet {
         let mut powers = smallvec::SmallVec::new();
-        let (x, y) = (Dual2::var_x(p.x), Dual2::var_y(p.y));
-        self.monomials.powers_into(&self.domain, x, y, &mut powers);
-        // Value, d/dx, d/dy of each homogeneous coordinate.
-        let mut acc = [[Dot2::<f64>::zero(); 3]; 4];
-        for (r, c) in self.scaled.iter().enumerate() {
-            let term = self.monomials.term(r, &powers);
-            for (sums, ck) in acc.iter_mut().zip(c.to_array()) {
-                sums[0] = sums[0] + (term.v, ck);
-                sums[1] = sums[1] + (term.x, ck);
-                sums[2] = sums[2] + (term.y, ck);
-            }
-        }
-        jet_from_homogeneous(acc.map(|[v, x, y]| Dual2 {
-            v: v.dot(),
-            x: x.dot(),
-            y: y.dot(),
-        }))
+        self.compensated_jet(p, 0..self.scaled.len(), &mut powers)
     }
 
     /// Points and exact first partials along side `k` (0-based, from corner
@@ -320,24 +304,37 @@ impl RationalSPatch {
         ts.iter()
             .map(|&t| {
                 let p = self.domain.side_point(k, t);
-                let (x, y) = (Dual2::var_x(p.x), Dual2::var_y(p.y));
-                self.monomials.powers_into(&self.domain, x, y, &mut powers);
-                let mut acc = [[Dot2::<f64>::zero(); 3]; 4];
-                for &r in &rows {
-                    let term = self.monomials.term(r, &powers);
-                    for (sums, ck) in acc.iter_mut().zip(self.scaled[r].to_array()) {
-                        sums[0] = sums[0] + (term.v, ck);
-                        sums[1] = sums[1] + (term.x, ck);
-                        sums[2] = sums[2] + (term.y, ck);
-                    }
-                }
-                jet_from_homogeneous(acc.map(|[v, x, y]| Dual2 {
-                    v: v.dot(),
-                    x: x.dot(),
-                    y: y.dot(),
-                }))
+                self.compensated_jet(p, rows.iter().copied(), &mut powers)
             })
             .collect()
+    }
+
+    /// The jet at `p` from the control points `rows` alone, each homogeneous
+    /// coordinate and its partials summed with Dot2 (see [`Self::jet`]);
+    /// `powers` is scratch space kept across calls.
+    fn compensated_jet(
+        &self,
+        p: DVec2,
+        rows: impl Iterator<Item = usize>,
+        powers: &mut smallvec::SmallVec<[Dual2; 64]>,
+    ) -> SurfaceJet {
+        let (x, y) = (Dual2::var_x(p.x), Dual2::var_y(p.y));
+        self.monomials.powers_into(&self.domain, x, y, powers);
+        // Value, d/dx, d/dy of each homogeneous coordinate.
+        let mut acc = [[Dot2::<f64>::zero(); 3]; 4];
+        for r in rows {
+            let term = self.monomials.term(r, powers);
+            for (sums, ck) in acc.iter_mut().zip(self.scaled[r].to_array()) {
+                sums[0] = sums[0] + (term.v, ck);
+                sums[1] = sums[1] + (term.x, ck);
+                sums[2] = sums[2] + (term.y, ck);
+            }
+        }
+        jet_from_homogeneous(acc.map(|[v, x, y]| Dual2 {
+            v: v.dot(),
+            x: x.dot(),
+            y: y.dot(),
+        }))
     }
 
     /// Points and exact first partials at many domain points:
