@@ -32,7 +32,7 @@
 //! // A missing normal is t_k x t_{k+1}: the face's corner is below 180 degrees.
 //! assert_eq!(config.faces[2].normal, glam::DVec3::Y);
 //! let blend = SetbackVertexBlend::new(&config)?;
-//! assert_eq!(blend.plan.len(), 6); // 3 edge sides, 3 face sides
+//! assert_eq!(blend.plan().len(), 6); // 3 edge sides, 3 face sides
 //! assert!(blend.report(16, 8).consistent());
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
