@@ -221,3 +221,8 @@ mod tests {
         }
     }
 }
+
+/// The README's library examples, compiled and run as doc tests.
+#[doc = include_str!("../../../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeExamples;
