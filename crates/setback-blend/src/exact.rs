@@ -87,9 +87,52 @@ pub enum PatchGeometry {
         origin: [f64; 3],
         /// Unit outward normal.
         normal: [f64; 3],
-        /// Optional trimming loops, kept as they are.
+        /// Optional trimmed region.
         #[serde(default, skip_serializing_if = "Option::is_none")]
-        boundary: Option<serde_json::Value>,
+        boundary: Option<PlaneBoundary>,
+    },
+}
+
+/// A plane's trimmed region: its loops, the outer loop first and then the
+/// holes, as points or as pieces (see `docs/geometry-format.md`). The
+/// variants are tried in this order; a value of none of the shapes is
+/// refused by [`GeometryDocument::from_json`] with an error naming the plane
+/// ([`DocumentError::Patch`]; test `a_malformed_boundary_names_its_plane`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(
+    untagged,
+    expecting = "a loop of [x, y, z] points, a list of such loops, \
+     or a list of loops of {\"line\": [p, q]} and {\"patch\", \"side\", \"reversed\"} pieces"
+)]
+pub enum PlaneBoundary {
+    /// One loop of points, `[[x, y, z], ...]`.
+    Loop(Vec<[f64; 3]>),
+    /// A list of loops of points, `[[[x, y, z], ...], ...]`.
+    Loops(Vec<Vec<[f64; 3]>>),
+    /// A list of loops of pieces, as `setback round` writes them.
+    Pieces(Vec<Vec<PlanePiece>>),
+}
+
+/// One piece of a plane's boundary loop, in the loop's direction.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum PlanePiece {
+    /// A straight piece from `line[0]` to `line[1]` (an edge blend's
+    /// contact line with the face).
+    Line {
+        /// Its two ends.
+        line: [[f64; 3]; 2],
+    },
+    /// Side `side` (1-based) of S-patch `patch`, run from `t = 1` to
+    /// `t = 0` when `reversed`. The fields are in the file's key order.
+    Side {
+        /// The S-patch's id.
+        patch: String,
+        /// Whether the side is run backwards; default `false`.
+        #[serde(default)]
+        reversed: bool,
+        /// The side, 1-based.
+        side: usize,
     },
 }
 
@@ -200,10 +243,11 @@ impl GeometryDocument {
         }
     }
 
-    /// Parses a file's text; errors carry the line and column.
+    /// Parses a file's text; errors carry the line and column, or the id
+    /// of a plane whose `boundary` is of none of [`PlaneBoundary`]'s shapes.
     pub fn from_json(text: &str) -> Result<Self, DocumentError> {
-        let doc: GeometryDocument =
-            serde_json::from_str(text).map_err(|e| DocumentError::Syntax {
+        let doc: GeometryDocument = serde_json::from_str(text).map_err(|e| {
+            let syntax = DocumentError::Syntax {
                 line: e.line(),
                 column: e.column(),
                 message: e
@@ -212,7 +256,12 @@ impl GeometryDocument {
                     .next()
                     .unwrap_or_default()
                     .to_string(),
-            })?;
+            };
+            match e.classify() {
+                serde_json::error::Category::Data => bad_plane_boundary(text).unwrap_or(syntax),
+                _ => syntax,
+            }
+        })?;
         if doc.format != FORMAT || doc.version != VERSION {
             return Err(DocumentError::Format {
                 format: doc.format,
@@ -305,6 +354,26 @@ impl GeometryDocument {
             continuity,
         });
     }
+}
+
+/// The first plane of `text` (JSON with a `patches` list) whose `boundary`
+/// is of none of [`PlaneBoundary`]'s shapes, as an error naming it.
+fn bad_plane_boundary(text: &str) -> Option<DocumentError> {
+    #[derive(Deserialize)]
+    struct Patches {
+        patches: Vec<serde_json::Value>,
+    }
+    let loose: Patches = serde_json::from_str(text).ok()?;
+    loose.patches.iter().find_map(|patch| {
+        if patch.get("type")?.as_str()? != "plane" {
+            return None;
+        }
+        let refusal = PlaneBoundary::deserialize(patch.get("boundary")?).err()?;
+        Some(DocumentError::Patch {
+            id: patch.get("id")?.as_str()?.to_owned(),
+            what: format!("boundary must be {refusal}"),
+        })
+    })
 }
 
 impl Default for GeometryDocument {

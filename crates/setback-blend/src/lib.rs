@@ -43,8 +43,8 @@ pub mod vertex;
 pub use config::{ConfigError, EdgeFrame, EdgeSpec, FaceFrame, FaceSides, FaceSpec, VertexConfig};
 pub use edge::EdgeBlend;
 pub use exact::{
-    Continuity, DocumentError, ExactModel, ExactPatch, GeometryDocument, HealingRecord, SeamCheck,
-    SeamEnd, Tolerances,
+    Continuity, DocumentError, ExactModel, ExactPatch, GeometryDocument, HealingRecord,
+    PlaneBoundary, PlanePiece, SeamCheck, SeamEnd, Tolerances,
 };
 pub use plan::{FacePart, Side, SidePlan};
 pub use recipe::{FaceSideRule, Recipe, SpringReach, TangentRule, RECIPES};

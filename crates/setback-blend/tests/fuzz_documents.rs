@@ -285,7 +285,43 @@ fn huge_degrees_are_refused() {
     }
 }
 
-/// Deep nesting (in the free-form `boundary`, or anywhere) is a syntax
+/// A plane's `boundary` of none of the three shapes (loop of points, loops
+/// of points, loops of pieces) is refused with an error naming the plane
+/// and the shapes; a well-formed one reads back as it was written.
+#[test]
+fn a_malformed_boundary_names_its_plane() {
+    let mut doc = tiny_document();
+    for bad in [
+        json!("square"),
+        json!([[{ "line": [[0, 0, 0]] }]]),
+        json!([[{ "patch": "s", "side": -1 }]]),
+        json!([[{ "patch": "s", "side": 1, "reversed": "yes" }]]),
+        json!([[[0, 0]]]),
+        json!({ "loops": [] }),
+    ] {
+        doc["patches"][2]["boundary"] = bad.clone();
+        let e = GeometryDocument::from_json(&text(&doc)).unwrap_err();
+        assert!(matches!(&e, DocumentError::Patch { id, .. } if id == "p"), "{bad}: {e}");
+        assert!(
+            e.to_string().starts_with("patch \"p\": boundary must be a loop of [x, y, z] points"),
+            "{bad}: {e}"
+        );
+    }
+    let pieces = |reversed: Value| {
+        json!([[{ "patch": "s", "side": 1, "reversed": reversed },
+                { "line": [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]] }]])
+    };
+    doc["patches"][2]["boundary"] = pieces(Value::Null);
+    doc["patches"][2]["boundary"][0][0]
+        .as_object_mut()
+        .unwrap()
+        .remove("reversed");
+    let read = GeometryDocument::from_json(&text(&doc)).unwrap();
+    let written: Value = serde_json::from_str(&read.to_json()).unwrap();
+    assert_eq!(written["patches"][2]["boundary"], pieces(json!(false)));
+}
+
+/// Deep nesting (in a `boundary`, or anywhere) is a syntax
 /// error at serde_json's recursion limit, not a stack overflow.
 #[test]
 fn deep_nesting_is_a_syntax_error() {

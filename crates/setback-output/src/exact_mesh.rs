@@ -8,9 +8,10 @@
 //! meet), so the mesh is for looking at, not for manufacturing: the
 //! conforming meshes of blends come from [`crate::mesh_vertex_blend`].
 //!
-//! A `plane` is unbounded and is meshed only when it carries a `"boundary"`:
-//! either one loop of points, `[[x, y, z], ...]`, or a list of loops,
-//! `[[[x, y, z], ...], ...]`. Points are projected onto the plane; loops may
+//! A `plane` is unbounded and is meshed only when it carries a `"boundary"`
+//! ([`PlaneBoundary`]): one loop of points, a list of loops of points, or
+//! (with the model, [`mesh_document`]) a list of loops of pieces whose
+//! S-patch sides are sampled. Points are projected onto the plane; loops may
 //! run either way, and a region covered by an even number of loops is a hole
 //! (so a face with holes is its outer loop plus one loop per hole).
 //!
@@ -21,7 +22,7 @@
 use crate::mesh::{Mesh, MeshGroup, PatchKind};
 use crate::planar::{triangulate_region, PlanarError, PlanarRegion};
 use glam::{DVec2, DVec3};
-use setback_blend::exact::PatchGeometry;
+use setback_blend::exact::{PatchGeometry, PlaneBoundary, PlanePiece};
 use setback_blend::{ExactModel, ExactPatch, GeometryDocument};
 use setback_spatch::{tessellate, RationalSPatch, RationalTensorPatch};
 
@@ -89,13 +90,7 @@ fn plane_boundaries(
         if !normal.is_finite() || !origin.is_finite() {
             return Err(err("belongs to a plane without a finite normal".into()));
         }
-        let loops = match (boundary_loops(boundary), model) {
-            (Ok(loops), _) => loops,
-            (Err(e), None) => return Err(err(e)),
-            (Err(e), Some(model)) => {
-                piece_loops(boundary, model, segments).map_err(|p| err(format!("{e}, or {p}")))?
-            }
-        };
+        let loops = boundary_loops(boundary, model, segments).map_err(err)?;
         let mut piece = Mesh::default();
         let mut ids = Vec::with_capacity(loops.len());
         for lp in &loops {
@@ -237,100 +232,81 @@ fn append_group(mesh: &mut Mesh, mut piece: Mesh, name: &str, kind: PatchKind) {
     mesh.append(&piece);
 }
 
-/// The loops of a `"boundary"` value: one loop of points or a list of loops.
-/// One piece of a boundary loop given by pieces.
-#[derive(serde::Deserialize)]
-#[serde(untagged)]
-enum Piece {
-    /// A straight segment from its first point.
-    Line { line: [[f64; 3]; 2] },
-    /// A side of an S-patch (1-based), walked from `t = 1` to `t = 0` if reversed.
-    Side {
-        patch: String,
-        side: usize,
-        #[serde(default)]
-        reversed: bool,
-    },
-}
-
-/// Loops given as lists of pieces, with S-patch sides sampled from `model`.
-fn piece_loops(
-    value: &serde_json::Value,
-    model: &ExactModel,
+/// The loops of a plane's boundary as points, S-patch sides sampled from
+/// `model` with `segments` per side; pieces need the model.
+fn boundary_loops(
+    boundary: &PlaneBoundary,
+    model: Option<&ExactModel>,
     segments: usize,
 ) -> Result<Vec<Vec<DVec3>>, String> {
-    let loops: Vec<Vec<Piece>> = serde_json::from_value(value.clone()).map_err(|_| {
-        "a list of loops of {\"line\": [p, q]} or {\"patch\", \"side\", \"reversed\"} pieces"
-            .to_string()
-    })?;
-    let segments = segments.max(1);
-    loops
-        .into_iter()
-        .map(|pieces| {
-            let mut points: Vec<DVec3> = Vec::new();
-            for piece in pieces {
-                match piece {
-                    Piece::Line { line } => points.push(DVec3::from_array(line[0])),
-                    Piece::Side {
-                        patch,
-                        side,
-                        reversed,
-                    } => {
-                        let Some(ExactPatch::SPatch(p)) = model.patch(&patch) else {
-                            return Err(format!("piece names {patch:?}, which is not an S-patch"));
-                        };
-                        if side == 0 || side > p.sides() {
-                            return Err(format!(
-                                "piece names side {side} of {patch:?}, which has {}",
-                                p.sides()
-                            ));
-                        }
-                        let curve = p.boundary_curve(side - 1);
-                        for j in 0..segments {
-                            let t = j as f64 / segments as f64;
-                            points.push(curve.point(if reversed { 1.0 - t } else { t }));
-                        }
-                    }
-                }
-            }
-            points.dedup();
-            if points.len() < 3 {
-                return Err("a loop has fewer than 3 points".into());
-            }
-            Ok(points)
-        })
-        .collect()
-}
-
-fn boundary_loops(value: &serde_json::Value) -> Result<Vec<Vec<DVec3>>, String> {
-    type Points = Vec<[f64; 3]>;
-    let loops: Vec<Points> = if let Ok(one) = serde_json::from_value::<Points>(value.clone()) {
-        vec![one]
-    } else if let Ok(many) = serde_json::from_value::<Vec<Points>>(value.clone()) {
-        many
-    } else {
-        return Err("must be a loop of [x, y, z] points or a list of such loops".into());
+    let loops: Vec<Vec<DVec3>> = match boundary {
+        PlaneBoundary::Loop(points) => vec![points.iter().copied().map(DVec3::from_array).collect()],
+        PlaneBoundary::Loops(loops) => loops
+            .iter()
+            .map(|lp| lp.iter().copied().map(DVec3::from_array).collect())
+            .collect(),
+        PlaneBoundary::Pieces(loops) => {
+            let model = model.ok_or("is given by pieces, which need the document's S-patches")?;
+            loops
+                .iter()
+                .map(|pieces| piece_points(pieces, model, segments))
+                .collect::<Result<_, _>>()?
+        }
     };
     if loops.is_empty() {
         return Err("has no loop".into());
     }
-    loops
-        .into_iter()
-        .enumerate()
-        .map(|(k, lp)| {
-            let points: Vec<DVec3> = lp.into_iter().map(DVec3::from_array).collect();
-            if points.len() < 3 {
-                Err(format!(
-                    "loop {k} has {} points, at least 3 are needed",
-                    points.len()
-                ))
-            } else if points.iter().any(|p| !p.is_finite()) {
-                Err(format!("loop {k} has a point that is not finite"))
-            } else {
-                Ok(points)
+    for (k, points) in loops.iter().enumerate() {
+        if points.len() < 3 {
+            return Err(format!(
+                "loop {k} has {} points, at least 3 are needed",
+                points.len()
+            ));
+        }
+        if points.iter().any(|p| !p.is_finite()) {
+            return Err(format!("loop {k} has a point that is not finite"));
+        }
+    }
+    Ok(loops)
+}
+
+/// The points of one loop of pieces: each line's first point, each S-patch
+/// side sampled with `segments` per side (its last point is the next
+/// piece's first); repeated points once.
+fn piece_points(
+    pieces: &[PlanePiece],
+    model: &ExactModel,
+    segments: usize,
+) -> Result<Vec<DVec3>, String> {
+    let segments = segments.max(1);
+    let mut points: Vec<DVec3> = Vec::new();
+    for piece in pieces {
+        match piece {
+            PlanePiece::Line { line } => points.push(DVec3::from_array(line[0])),
+            PlanePiece::Side {
+                patch,
+                side,
+                reversed,
+            } => {
+                let Some(ExactPatch::SPatch(p)) = model.patch(patch) else {
+                    return Err(format!("piece names {patch:?}, which is not an S-patch"));
+                };
+                if *side == 0 || *side > p.sides() {
+                    return Err(format!(
+                        "piece names side {side} of {patch:?}, which has {}",
+                        p.sides()
+                    ));
+                }
+                let curve = p.boundary_curve(side - 1);
+                for j in 0..segments {
+                    let t = j as f64 / segments as f64;
+                    points.push(curve.point(if *reversed { 1.0 - t } else { t }));
+                }
             }
-        })
-        .collect()
+        }
+    }
+    points.dedup();
+    Ok(points)
 }
 
 fn planar_what(e: PlanarError) -> String {
@@ -376,27 +352,68 @@ mod tests {
     fn planes_with_a_boundary_and_a_hole() {
         let mut doc = GeometryDocument::new();
         doc.push_plane("f", DVec3::ZERO, DVec3::Z);
-        let square =
-            |s: f64| serde_json::json!([[-s, -s, 0.0], [s, -s, 0.0], [s, s, 0.0], [-s, s, 0.1]]);
-        if let PatchGeometry::Plane { boundary, .. } = &mut doc.patches[0].geometry {
-            *boundary = Some(serde_json::json!([square(2.0), square(1.0)]));
-        }
-        let mesh = mesh_plane_boundaries(&doc).unwrap();
+        let square = |s: f64| vec![[-s, -s, 0.0], [s, -s, 0.0], [s, s, 0.0], [-s, s, 0.1]];
+        let mut set_boundary = |b: PlaneBoundary| {
+            if let PatchGeometry::Plane { boundary, .. } = &mut doc.patches[0].geometry {
+                *boundary = Some(b);
+            }
+            mesh_plane_boundaries(&doc)
+        };
+        let mesh = set_boundary(PlaneBoundary::Loops(vec![square(2.0), square(1.0)])).unwrap();
         mesh.validate().unwrap();
         assert_eq!(mesh.groups[0].kind, PatchKind::Face);
         assert!((mesh.area() - 12.0).abs() < 1e-12, "{}", mesh.area());
         assert!(mesh.positions.iter().all(|p| p.z == 0.0), "projected");
 
-        if let PatchGeometry::Plane { boundary, .. } = &mut doc.patches[0].geometry {
-            *boundary = Some(serde_json::json!([[0, 0, 0], [1, 0, 0]]));
-        }
-        let e = mesh_plane_boundaries(&doc).unwrap_err();
+        let e = set_boundary(PlaneBoundary::Loop(vec![[0.0; 3], [1.0, 0.0, 0.0]])).unwrap_err();
         assert_eq!(e.id, "f");
         assert!(e.to_string().contains("loop 0 has 2 points"), "{e}");
-        if let PatchGeometry::Plane { boundary, .. } = &mut doc.patches[0].geometry {
-            *boundary = Some(serde_json::json!("square"));
-        }
-        assert!(mesh_plane_boundaries(&doc).is_err());
+        let e = set_boundary(PlaneBoundary::Loops(Vec::new())).unwrap_err();
+        assert!(e.to_string().contains("has no loop"), "{e}");
+        let side = PlanePiece::Side {
+            patch: "v".into(),
+            reversed: true,
+            side: 1,
+        };
+        let e = set_boundary(PlaneBoundary::Pieces(vec![vec![side]])).unwrap_err();
+        assert!(e.to_string().contains("given by pieces"), "{e}");
+    }
+
+    /// A boundary of pieces is read with the model: its S-patch sides are
+    /// sampled, and a piece naming a side the S-patch lacks is refused.
+    #[test]
+    fn pieces_name_sides_of_s_patches() {
+        let mut doc = suitcase_document();
+        let model = ExactModel::new(&doc).unwrap();
+        let ExactPatch::SPatch(v) = &model.patches[0].1 else {
+            panic!("the S-patch comes first")
+        };
+        let sides = v.sides();
+        let piece = |side: usize| PlanePiece::Side {
+            patch: "v".into(),
+            reversed: false,
+            side,
+        };
+        let index = doc.patches.len();
+        doc.push_plane("g", DVec3::ZERO, DVec3::Z);
+        let mut with = |pieces: Vec<PlanePiece>| {
+            if let PatchGeometry::Plane { boundary, .. } = &mut doc.patches[index].geometry {
+                *boundary = Some(PlaneBoundary::Pieces(vec![pieces]));
+            }
+            mesh_document(&doc, &model, 4)
+        };
+        let e = with(vec![piece(sides + 1)]).unwrap_err();
+        assert_eq!(e.id, "g");
+        assert!(e.to_string().contains(&format!("which has {sides}")), "{e}");
+        let e = with(vec![PlanePiece::Side {
+            patch: "e0".into(),
+            reversed: false,
+            side: 1,
+        }])
+        .unwrap_err();
+        assert!(e.to_string().contains("not an S-patch"), "{e}");
+        // One side, 4 samples, projected onto z = 0: a loop of 4 points.
+        assert!(with(vec![piece(1)]).is_ok());
     }
 
     #[test]

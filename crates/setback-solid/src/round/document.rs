@@ -1,7 +1,7 @@
 //! The exact geometry of a rounded solid as a `setback-geometry` document.
 
 use super::{BoundaryPiece, RoundedSolid};
-use setback_blend::exact::{PatchGeometry, PatchRecord};
+use setback_blend::exact::{PatchGeometry, PatchRecord, PlaneBoundary, PlanePiece};
 use setback_blend::seams::{push_vertex_seams, VertexPatchIds};
 use setback_blend::{Continuity, GeometryDocument, HealingRecord, SeamEnd};
 use setback_spatch::affine;
@@ -53,29 +53,29 @@ impl RoundedSolid {
         }
         for (f, face) in self.solid.faces().iter().enumerate() {
             let origin = self.solid.vertices()[face.loops[0][0] as usize];
-            let loops: Vec<serde_json::Value> = self
+            let loops: Vec<Vec<PlanePiece>> = self
                 .face_boundary(f as u32)
                 .iter()
                 .map(|lp| {
-                    let items: Vec<serde_json::Value> = lp
-                        .iter()
+                    lp.iter()
                         .flat_map(|p| match p {
                             BoundaryPiece::Contact { edge, from, to } => {
                                 let a = affine(self.edge_piece(*edge, *from).control[0][0]).0;
                                 let b = affine(self.edge_piece(*edge, *to).control[2][0]).0;
-                                vec![serde_json::json!({ "line": [a.to_array(), b.to_array()] })]
+                                vec![PlanePiece::Line {
+                                    line: [a.to_array(), b.to_array()],
+                                }]
                             }
                             BoundaryPiece::Spring { vertex, sides } => sides
                                 .iter()
-                                .map(|s| {
-                                    serde_json::json!({
-                                        "patch": vid(*vertex), "side": s + 1, "reversed": true
-                                    })
+                                .map(|s| PlanePiece::Side {
+                                    patch: vid(*vertex),
+                                    reversed: true,
+                                    side: s + 1,
                                 })
                                 .collect(),
                         })
-                        .collect();
-                    serde_json::Value::Array(items)
+                        .collect()
                 })
                 .collect();
             doc.patches.push(PatchRecord {
@@ -83,7 +83,7 @@ impl RoundedSolid {
                 geometry: PatchGeometry::Plane {
                     origin: origin.to_array(),
                     normal: face.normal.to_array(),
-                    boundary: Some(serde_json::Value::Array(loops)),
+                    boundary: Some(PlaneBoundary::Pieces(loops)),
                 },
             });
         }
