@@ -17,11 +17,16 @@
 //! is quadratic in the movable coordinates: a linear least-squares problem,
 //! solved by conjugate gradients on the normal equations (the exact second
 //! derivatives of `R_i` come from [`Jet2`] numbers).
+//!
+//! The moved points go through the net builder, so the faired blend's
+//! [`SetbackVertexBlend::rules`] names them [`Rule::Fairing`] (test
+//! `fairing_keeps_every_seam_g1_and_the_patch_regular`).
 
 use crate::plan::Side;
+use crate::net::NetBuilder;
 use crate::vertex::{BlendError, Rule, SetbackVertexBlend};
 use glam::DVec3;
-use setback_spatch::{homogeneous, Jet2, RationalSPatch, SPatchBasis, Scalar};
+use setback_spatch::{homogeneous, Jet2, SPatchBasis, Scalar};
 
 /// Rings of domain samples for the energy.
 const FAIR_RINGS: usize = 8;
@@ -159,13 +164,20 @@ impl SetbackVertexBlend {
         for (u, v) in unknowns.iter().zip(&x) {
             points[u.rank] += u.direction * *v;
         }
-        // Fixed points keep their homogeneous coordinates bit for bit.
-        let mut control = patch.control().to_vec();
+        // Fixed points keep their homogeneous coordinates bit for bit; the
+        // moved ones are recorded as Rule::Fairing.
+        let mut net = NetBuilder::from_patch(patch, self.rules());
         for u in &unknowns {
-            control[u.rank] = homogeneous(points[u.rank], weights[u.rank]);
+            net.replace(
+                u.rank,
+                homogeneous(points[u.rank], weights[u.rank]),
+                Rule::Fairing,
+            );
         }
+        let (faired, rules, _) = net.finish(patch.domain().clone())?;
         let mut out = self.clone();
-        out.patch = RationalSPatch::new(patch.domain().clone(), patch.depth(), control)?;
+        out.patch = faired;
+        out.rules = rules;
         let r = out.regularity(&crate::regularity::Sampling::rings(24));
         if !r.is_regular() {
             return Err(BlendError::NotRegular {

@@ -47,6 +47,8 @@ pub enum Rule {
     Fullness,
     /// Everything else: eq. 32-33.
     Centroid,
+    /// Moved by fairing ([`crate::fair`]) from where its first rule put it.
+    Fairing,
 }
 
 /// What the rules read: the vertex, its sides and its edge blends.
@@ -82,6 +84,18 @@ impl NetBuilder {
             rules: vec![None; count],
             mismatch: 0.0,
         }
+    }
+
+    /// A builder holding the finished (depth-3) net of `patch`, every point
+    /// with its rule from `rules`, for a later stage that moves points by
+    /// [`Self::replace`].
+    pub fn from_patch(patch: &RationalSPatch, rules: &[Rule]) -> Self {
+        debug_assert_eq!(patch.depth(), 3, "blend nets are cubic");
+        let mut b = NetBuilder::new(patch.sides());
+        for (r, (&h, &rule)) in patch.control().iter().zip(rules).enumerate() {
+            b.set(r, h, rule);
+        }
+        b
     }
 
     /// Sides of the domain.

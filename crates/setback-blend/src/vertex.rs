@@ -117,7 +117,7 @@ pub struct SetbackVertexBlend {
     edge_blends: Vec<EdgeBlend>,
     effective_mu: Vec<f64>,
     recipe: usize,
-    rules: Vec<Rule>,
+    pub(crate) rules: Vec<Rule>,
     shared_mismatch: f64,
 }
 

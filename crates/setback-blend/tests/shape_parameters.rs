@@ -78,17 +78,25 @@ fn fairing_keeps_every_seam_g1_and_the_patch_regular() {
             r.max_gap()
         );
         assert!(r.regularity.is_regular(), "{}", ex.name);
-        // Only the movable points moved.
-        for (rank, rule) in b.rules().iter().enumerate() {
-            if matches!(rule, Rule::EdgeC1(_) | Rule::EdgeBoundary(_) | Rule::Corner) {
-                assert_eq!(
-                    b.patch().control()[rank],
-                    plain.patch().control()[rank],
-                    "{}",
+        // Only the movable points moved, and the rule record says which:
+        // a point keeps its rule and its coordinates, or is Rule::Fairing.
+        for (rank, (rule, before)) in b.rules().iter().zip(plain.rules()).enumerate() {
+            let moved = b.patch().control()[rank] != plain.patch().control()[rank];
+            if matches!(rule, Rule::Fairing) {
+                assert!(
+                    matches!(
+                        before,
+                        Rule::Fullness | Rule::Centroid | Rule::FacePlane(_)
+                    ),
+                    "{}: {before:?} moved",
                     ex.name
                 );
+            } else {
+                assert_eq!(rule, before, "{}", ex.name);
+                assert!(!moved, "{}: rank {rank} moved as {rule:?}", ex.name);
             }
         }
+        assert!(b.rules().contains(&Rule::Fairing), "{}", ex.name);
     }
     assert!(faired >= 12, "only {faired} examples could be faired");
 }
@@ -125,3 +133,4 @@ fn unequal_neighbouring_setbacks_are_refused_with_the_limit() {
         other => panic!("expected UnequalSetbacks, got {other:?}"),
     }
 }
+
