@@ -490,10 +490,11 @@ fn outputs_are_written_all_or_none() {
     assert_eq!(files(d), ["a.stl", "b.json"], "no temporaries left");
 }
 
-/// Every output path is checked before the rounding starts: a folder in
-/// the way, a file where a folder should be, a missing folder and an
-/// unknown extension each fail at once on a model that takes seconds to
-/// round and mesh (menger:3), naming the path.
+/// Every output path is checked before the model is read, so before
+/// anything is rounded: a folder in the way, a file where a folder should
+/// be, a missing folder and an unknown extension are each the error
+/// reported for a model file that does not exist (reading it would fail
+/// with its own message), naming the path, with nothing on stdout.
 #[test]
 fn outputs_are_checked_first() {
     let dir = tmp();
@@ -506,14 +507,14 @@ fn outputs_are_checked_first() {
         ("missing/y.glb", 4, "no folder"),
         ("y.iges", 2, "y.iges"),
     ];
+    let model = "absent.obj";
+    let unreadable = setback_in(d, &["round", model, "-r", "0.1", "-o", "ok.glb"]);
+    assert!(unreadable.code != 0 && unreadable.stderr.contains(model));
     for (path, code, why) in cases {
-        let start = std::time::Instant::now();
-        let args = ["round", "menger:3", "-r", "0.1", "-o", "ok.glb", "-o", path];
-        fails(d, &args, code, &[path, why]);
-        // Rounding and meshing menger:3 takes minutes in a test build, so
-        // a refusal after the work would be far past this generous bound.
-        let took = start.elapsed().as_secs_f64();
-        assert!(took < 20.0, "{path}: refused after {took:.2} s");
+        let args = ["round", model, "-r", "0.1", "-o", "ok.glb", "-o", path];
+        let r = fails(d, &args, code, &[path, why]);
+        assert!(!r.stderr.contains(model), "{path}: {}", r.stderr);
+        assert!(r.stdout.is_empty(), "{path}: {}", r.stdout);
     }
 }
 

@@ -1,6 +1,9 @@
 //! Meshes of whole rounded solids: closed, 2-manifold, outward, of the
 //! solid's topology, converging in volume as the tolerance shrinks.
 
+#[path = "../../setback-solid/tests/support/alloc_meter.rs"]
+mod alloc_meter;
+
 use glam::{DVec2, DVec3};
 use setback_output::{mesh_rounded_solid, Mesh, PatchKind, SolidMeshOptions};
 use setback_solid::{round, shapes, PolygonSoup, RoundOptions, RoundedSolid, Solid};
@@ -315,7 +318,9 @@ fn a_small_tolerance_is_met_on_every_patch() {
 }
 
 /// An unreasonable request is refused before meshing, saying how many
-/// triangles it would take.
+/// triangles it would take: on one thread, so that the allocation meter
+/// sees every byte, the refusal holds less than a mesh of a million
+/// triangles would (over 10^8 are asked for).
 #[test]
 fn an_unreasonable_tolerance_is_refused_before_meshing() {
     let s = solid(&shapes::cube(1.0));
@@ -324,9 +329,15 @@ fn an_unreasonable_tolerance_is_refused_before_meshing() {
         tolerance: Some(1e-12),
         ..SolidMeshOptions::default()
     };
-    let start = std::time::Instant::now();
-    let err = mesh_rounded_solid(&r, &options).unwrap_err();
-    assert!(start.elapsed().as_secs_f64() < 1.0);
+    let one_thread = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let (result, bytes) =
+        one_thread.install(|| alloc_meter::peak(|| mesh_rounded_solid(&r, &options)));
+    let err = result.unwrap_err();
+    let million_triangles = 1_000_000 * std::mem::size_of::<[u32; 3]>();
+    assert!(bytes < million_triangles, "{bytes} bytes held");
     match err {
         setback_output::SolidMeshError::TooManyTriangles {
             estimate, limit, ..

@@ -1,7 +1,9 @@
 //! Running a structured fuzz target as a test: a fixed seed and a case
 //! budget for CI, both overridable (`PROPTEST_CASES=2000`,
 //! `PROPTEST_RNG_SEED=7`), and a tally of the outcomes printed at the end
-//! (`cargo test ... -- --nocapture` shows it).
+//! (`cargo test ... -- --nocapture` shows it), with the slowest case's
+//! time for information. No test asserts on wall time: a case that does not
+//! return is a test that does not end.
 //!
 //! Shared by the fuzz tests of several crates (`#[path]`-included).
 
@@ -17,10 +19,6 @@ use std::time::{Duration, Instant};
 
 /// The seed used unless `PROPTEST_RNG_SEED` is set.
 pub const SEED: u64 = 0x5e7b_ac6b;
-
-/// No single input may take longer than this (a hang detector, generous
-/// because tests share the cores).
-pub const CASE_TIME_LIMIT: Duration = Duration::from_secs(10);
 
 /// `ci_cases` cases and the fixed seed, unless the environment says otherwise.
 pub fn config(ci_cases: u32) -> Config {
@@ -65,9 +63,6 @@ where
         let t = Instant::now();
         let label = test(input)?;
         let took = t.elapsed();
-        if took > CASE_TIME_LIMIT {
-            return Err(TestCaseError::fail(format!("took {took:?} (a hang?)")));
-        }
         let mut s = slowest.borrow_mut();
         *s = (*s).max(took);
         *tally.borrow_mut().entry(label).or_default() += 1;
