@@ -179,7 +179,8 @@ pub enum ConfigError {
 
 /// The most edges a vertex may have: its S-patch has up to three sides per
 /// edge and `C(m + 2, 3)` control points for `m` sides (64 edges: 128 to 192
-/// sides, about 17 s to build and check at 128).
+/// sides); a vertex with more is refused before anything is allocated
+/// (`too_many_edges_are_refused_before_building` in `tests/fuzz_specs.rs`).
 pub const MAX_EDGES: usize = 64;
 
 /// The least radius, setback and run of an edge (as for solids, whose
@@ -361,6 +362,18 @@ impl VertexConfig {
 
     /// The derived frames, with every check but the setbacks'.
     pub fn frames(&self) -> Result<(Vec<EdgeFrame>, Vec<FaceFrame>), ConfigError> {
+        self.check_values()?;
+        let t: Vec<DVec3> = self.edges.iter().map(|e| e.direction.normalize()).collect();
+        let n: Vec<DVec3> = self.faces.iter().map(|f| f.normal.normalize()).collect();
+        check_directions(&t, &n)?;
+        let edges = self.edge_frames(&t, &n)?;
+        let faces = self.face_frames(&t, &n, &edges);
+        Ok((edges, faces))
+    }
+
+    /// The counts, and every number finite, in its range and non-zero
+    /// where it must be.
+    fn check_values(&self) -> Result<(), ConfigError> {
         let me = self.edges.len();
         if me < 3 {
             return Err(ConfigError::TooFewEdges(me));
@@ -436,30 +449,13 @@ impl VertexConfig {
                 });
             }
         }
-        let t: Vec<DVec3> = self.edges.iter().map(|e| e.direction.normalize()).collect();
-        let n: Vec<DVec3> = self.faces.iter().map(|f| f.normal.normalize()).collect();
-        for a in 0..me {
-            for b in a + 1..me {
-                // Opposite edges are fine: the three-beam corner has three
-                // pairs, and an edge running straight on through the vertex
-                // (a step meeting a wall) leaves a face with a flat corner.
-                if t[a].cross(t[b]).length() < 1e-9 && t[a].dot(t[b]) > 0.0 {
-                    return Err(ConfigError::ParallelEdges { a, b });
-                }
-            }
-        }
-        for k in 0..me {
-            for (edge, dir) in [(k, t[k]), ((k + 1) % me, t[(k + 1) % me])] {
-                let off = n[k].dot(dir).asin().abs();
-                if off > 1e-9 {
-                    return Err(ConfigError::NotPlanar {
-                        face: k,
-                        edge,
-                        angle: off,
-                    });
-                }
-            }
-        }
+        Ok(())
+    }
+
+    /// Each edge's frame (unit directions `t`, face normals `n`); refuses
+    /// coplanar faces and too sharp an opening.
+    fn edge_frames(&self, t: &[DVec3], n: &[DVec3]) -> Result<Vec<EdgeFrame>, ConfigError> {
+        let me = t.len();
         let mut edges = Vec::with_capacity(me);
         for k in 0..me {
             let before = (k + me - 1) % me;
@@ -493,6 +489,13 @@ impl VertexConfig {
                 convex: q_after.dot(n[before]) < 0.0,
             });
         }
+        Ok(edges)
+    }
+
+    /// Each face's frame: its angle at the vertex and where its two contact
+    /// lines cross (none for a flat corner).
+    fn face_frames(&self, t: &[DVec3], n: &[DVec3], edges: &[EdgeFrame]) -> Vec<FaceFrame> {
+        let me = t.len();
         let mut faces = Vec::with_capacity(me);
         for k in 0..me {
             let next = (k + 1) % me;
@@ -528,8 +531,37 @@ impl VertexConfig {
                 along_after: u,
             });
         }
-        Ok((edges, faces))
+        faces
     }
+}
+
+/// No two edges parallel (antiparallel is fine), every face through its
+/// two edges.
+fn check_directions(t: &[DVec3], n: &[DVec3]) -> Result<(), ConfigError> {
+    let me = t.len();
+    for a in 0..me {
+        for b in a + 1..me {
+            // Opposite edges are fine: the three-beam corner has three
+            // pairs, and an edge running straight on through the vertex
+            // (a step meeting a wall) leaves a face with a flat corner.
+            if t[a].cross(t[b]).length() < 1e-9 && t[a].dot(t[b]) > 0.0 {
+                return Err(ConfigError::ParallelEdges { a, b });
+            }
+        }
+    }
+    for k in 0..me {
+        for (edge, dir) in [(k, t[k]), ((k + 1) % me, t[(k + 1) % me])] {
+            let off = n[k].dot(dir).asin().abs();
+            if off > 1e-9 {
+                return Err(ConfigError::NotPlanar {
+                    face: k,
+                    edge,
+                    angle: off,
+                });
+            }
+        }
+    }
+    Ok(())
 }
 
 /// `(minimum, face)` per edge: the farther contact-line crossing of its two faces.
