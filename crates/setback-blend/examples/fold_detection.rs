@@ -14,8 +14,8 @@
 //!   blend is regular at the fine sampling too.
 //!
 //! `cargo run --release -p setback-blend --example fold_detection -- CASES`
-//! (`SEED=N`, `NMAX=24`, `FMAX=2`; at 24 edges the fine sampling takes
-//! about 2 s a vertex; `DUMP=dir` writes each disagreement there as a
+//! (`SEED=N`, `NMAX=24`, `FMAX=2`; the fine sampling is slow at many
+//! edges; `DUMP=dir` writes each disagreement there as a
 //! vertex spec, `case-N.json`, and each fold as `folded-N.json`).
 //! `fold_detection -- a.json b.json ...` builds the given vertex specs with
 //! `new` instead and checks each blend at the fine sampling.

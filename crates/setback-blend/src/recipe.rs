@@ -36,11 +36,11 @@ pub enum FaceSideRule {
     /// the fullness point: the face side heads for the patch centre that
     /// the free points (eq. 34) hold, instead of for corners across the
     /// domain. With many sides the projected far corners pull the second
-    /// row far into the face, `|J|` at the side grows to 10 to 300 times
-    /// its value just inside, and the patch folds in a thin strip along
-    /// the side (`folded_mixed_apex_blends_toward_centre`). Where both
-    /// are regular the centroid is fairer (mean-curvature range 3.8
-    /// against 4.3 / r on `pyramid12`), hence the order.
+    /// row far into the face, `|J|` at the side grows far beyond its value
+    /// just inside, and the patch folds in a thin strip along the side
+    /// (`folded_mixed_apex_blends_toward_centre`). Where both are regular
+    /// the centroid spreads the mean curvature less (`BlendReport`'s
+    /// fairness figure), hence the order.
     TowardCentre,
 }
 
@@ -57,8 +57,9 @@ pub enum SpringReach {
     /// apart the spring curve from the nearer corner otherwise turns back
     /// within the face's width, and along the turn the patch folds over at
     /// its side (`eight_edge_convex_apex_with_tight_setbacks_blends`).
-    /// Tried earlier, it refused an 18-edge star apex that blends
-    /// otherwise, hence its place. It changes nothing where no face's
+    /// Placed after the eased tangents of every edge: before them it
+    /// refuses an 18-edge star apex that they blend
+    /// (`eighteen_edge_star_apex_with_a_ridge_blends`). It changes nothing where no face's
     /// setbacks differ, so it is tried only where one does.
     Level,
 }

@@ -23,8 +23,8 @@
 //! 5. **the spring reach** (`reach_spring_tangents`): on a convex face
 //!    whose two setbacks differ, the end tangents of the spring curve
 //!    are lengthened along the edges, which the C1 rule's tangent of step
-//!    1-4 does not do: at many edges it is tiny (2% of the spring curve at
-//!    12 edges), and the spring curve, which must dip towards the crossing
+//!    1-4 does not do: at many edges it is tiny beside the spring curve,
+//!    and the spring curve, which must dip towards the crossing
 //!    to arrive at the nearer end, hooks there (`random_vertices`' property
 //!    tests, setbacks up to 20% apart).
 //!

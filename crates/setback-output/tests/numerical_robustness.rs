@@ -168,7 +168,7 @@ fn many_edges_at_a_vertex() {
     many_edges(24);
 }
 
-/// A pyramid over a 32-gon: 64 sides, 9 s at the test profile's opt-level 2:
+/// A pyramid over a 32-gon: 64 sides, too slow for every test run:
 /// `cargo test -p setback-output --test numerical_robustness -- --ignored`.
 #[test]
 #[ignore]

@@ -64,7 +64,7 @@ impl Monomials {
 
     /// Fills `powers[k * n + e - 1] = l_k^e` for `e = 1..=n`, with `l` the
     /// embedding of `(x, y)` in `domain` (filled in place: a returned table
-    /// of jets would be copied, 15% of `round`'s time).
+    /// of jets would be copied on the hot path of every evaluation).
     #[inline]
     pub(crate) fn powers_into<T: Scalar>(
         &self,

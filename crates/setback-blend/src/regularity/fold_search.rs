@@ -14,14 +14,14 @@
 //! - a column of samples in the band (one `t`, from the side inwards)
 //!   along which the normal turns over against the side's and back: a
 //!   fold can do so without `|J|` vanishing and faster than any two
-//!   samples show (a 21-edge apex: 180 degrees and back within 1/100 of
-//!   the apothem). Turning past 90 degrees without coming back is no fold
+//!   samples show. Turning past 90 degrees without coming back is no fold
 //!   (beside a sharp concave edge blend; see [`over_and_back`]).
 //!
-//! Fixed rings miss folds that hug a side between two rings (a 9-edge
-//! mixed apex folded at depth 1/24 to 2/24 of the apothem and passed 8
-//! rings plus the two outer rings of 24); the cells next to such a fold
-//! turn, stretch or lean well before it, so the search goes down there.
+//! Fixed rings miss folds that hug a side between two rings; the cells
+//! next to such a fold turn, stretch or lean well before it, so the search
+//! goes down there (`folds_hugging_a_side_are_refused` in
+//! `tests/random_vertices.rs`; how often each sampling misses a fold:
+//! `cargo run --release -p setback-blend --example fold_detection`).
 //!
 //! This is sampling, not a proof: a fold smaller than the finest cell,
 //! inside cells whose corners agree, is not seen.
@@ -49,19 +49,18 @@ pub struct FoldSearch {
     /// or when the longest of them is more than this times the shortest.
     pub length_spread: f64,
     /// Whether to stop at the first level that finds a fold (then `flips`
-    /// counts that level's only): a refusal needs one, and a badly folded
-    /// 24-edge patch took seconds to search to the end.
+    /// counts that level's only): a refusal needs one, and searching a
+    /// badly folded many-sided patch to the end refines nearly every cell.
     pub stop_at_fold: bool,
 }
 
 impl FoldSearch {
     /// The band along the sides, `rho >= 7/8`, in 16 rows of 16 cells per
-    /// side, 1/128 of the apothem deep (folds 1/100 thin lie there),
-    /// each halved up to 4 times (to 1/256 of the side by 1/2048 of the
-    /// apothem) where its corners' normals turn by more than about 18
-    /// degrees, the Jacobian's length changes 4 times (slivers 1/500
-    /// thin, between two rows, show so) or a normal leans. The
-    /// construction's check samples the interior on rings.
+    /// side, 1/128 of the apothem deep, each halved up to 4 times (to
+    /// 1/256 of the side by 1/2048 of the apothem) where its corners'
+    /// normals turn by more than about 18 degrees, the Jacobian's length
+    /// changes 4 times (a sliver between two rows shows so) or a normal
+    /// leans. The construction's check samples the interior on rings.
     pub const DEFAULT: FoldSearch = FoldSearch {
         base: 8,
         interior: false,
@@ -272,8 +271,7 @@ fn refine(
             worst = worst.min(cosine);
         }
         // The Jacobian's length dips by orders of magnitude next to a
-        // fold (a sliver 1/200 deep at 17 edges: 1447, 72, 2 from the
-        // side inwards), before its direction turns.
+        // fold before its direction turns.
         let lengths_here = n.map(|v| v.length());
         let (shortest, longest) = lengths_here
             .iter()
@@ -314,12 +312,12 @@ const EXCESS_TURN: f64 = std::f64::consts::FRAC_PI_2;
 /// to `rho >= from`) along which the normal turns away and back: its
 /// total turn from sample to sample exceeds its net turn, side to inner
 /// end, by more than [`EXCESS_TURN`]. A regular patch turns its normal
-/// from the side's towards the inside's without going back (at most 18
-/// degrees more than net, beside a 151-degree concave edge); the folds of
-/// the corpus went out to 90 to 99 degrees from the side's normal within
-/// 1/60 of the apothem and back, 150 to 185 degrees in excess. Comparing
-/// each sample with its side's normal alone would refuse patches whose
-/// normal turns past 90 degrees smoothly next to a sharp concave edge.
+/// from the side's towards the inside's without going back, far less than
+/// [`EXCESS_TURN`] more than net; a fold turns out and back by more
+/// (`folds_hugging_a_side_are_refused`, the corpus of
+/// `tests/corpus/vertices`). Comparing each sample with its side's normal
+/// alone would refuse patches whose normal turns past 90 degrees smoothly
+/// next to a sharp concave edge.
 fn over_and_back(normals: &FxHashMap<u64, DVec3>, from: u32) -> usize {
     // (sector and t, rho, normal), each column from the side inwards.
     let mut band: Vec<(u64, u32, DVec3)> = normals
