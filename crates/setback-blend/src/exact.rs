@@ -250,12 +250,7 @@ impl GeometryDocument {
             let syntax = DocumentError::Syntax {
                 line: e.line(),
                 column: e.column(),
-                message: e
-                    .to_string()
-                    .split(" at line")
-                    .next()
-                    .unwrap_or_default()
-                    .to_string(),
+                message: json_reason(&e),
             };
             match e.classify() {
                 serde_json::error::Category::Data => bad_plane_boundary(text).unwrap_or(syntax),
@@ -354,6 +349,17 @@ impl GeometryDocument {
             continuity,
         });
     }
+}
+
+/// What serde_json says of `e`, without its ` at line L column C` (the
+/// syntax errors of documents, vertex specs and parameter files carry the
+/// line and column as fields).
+pub fn json_reason(e: &serde_json::Error) -> String {
+    let text = e.to_string();
+    text.split(" at line")
+        .next()
+        .unwrap_or_default()
+        .to_string()
 }
 
 /// The first plane of `text` (JSON with a `patches` list) whose `boundary`

@@ -25,20 +25,20 @@
 //! assert!(model.check(32).iter().all(|seam| seam.max_angle < 1e-12));
 //! ```
 
-pub mod catalog;
-pub mod config;
-pub mod edge;
-pub mod exact;
-pub mod fair;
-pub(crate) mod net;
-pub mod plan;
-pub mod recipe;
-pub mod regularity;
-pub mod report;
-pub mod seams;
-pub mod spec;
-pub mod tangents;
-pub mod vertex;
+pub mod catalog; // named example vertices (the paper's Fig. 1 and more)
+pub mod config; // a vertex to blend: edges, faces, radii, setbacks; its frames
+pub mod edge; // circular edge blends, degree (2, 2)
+pub mod exact; // the exact-geometry JSON document and its checker
+pub mod fair; // fairing the free control points by a thin-plate energy
+pub(crate) mod net; // the control net by the paper's five rules over one builder
+pub mod plan; // the S-patch's sides in order around the vertex
+pub mod recipe; // the recipes, tried in order, the first the paper's
+pub mod regularity; // no pole and no fold: rings and the fold search
+pub mod report; // continuity and quality of a blend, from exact derivatives
+pub mod seams; // a vertex blend's seams in a document
+pub mod spec; // the vertex spec JSON file
+pub mod tangents; // the cross-boundary tangents' lengths, in one place
+pub mod vertex; // the setback vertex blend: stages and result
 
 pub use config::{ConfigError, EdgeFrame, EdgeSpec, FaceFrame, FaceSides, FaceSpec, VertexConfig};
 pub use edge::EdgeBlend;

@@ -229,12 +229,7 @@ impl VertexSpec {
         serde_json::from_str(text).map_err(|e| SpecError::Syntax {
             line: e.line(),
             column: e.column(),
-            message: e
-                .to_string()
-                .split(" at line ")
-                .next()
-                .unwrap_or_default()
-                .to_string(),
+            message: crate::exact::json_reason(&e),
         })
     }
 

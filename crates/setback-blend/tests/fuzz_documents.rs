@@ -301,9 +301,13 @@ fn a_malformed_boundary_names_its_plane() {
     ] {
         doc["patches"][2]["boundary"] = bad.clone();
         let e = GeometryDocument::from_json(&text(&doc)).unwrap_err();
-        assert!(matches!(&e, DocumentError::Patch { id, .. } if id == "p"), "{bad}: {e}");
         assert!(
-            e.to_string().starts_with("patch \"p\": boundary must be a loop of [x, y, z] points"),
+            matches!(&e, DocumentError::Patch { id, .. } if id == "p"),
+            "{bad}: {e}"
+        );
+        assert!(
+            e.to_string()
+                .starts_with("patch \"p\": boundary must be a loop of [x, y, z] points"),
             "{bad}: {e}"
         );
     }

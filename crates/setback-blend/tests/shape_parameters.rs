@@ -84,10 +84,7 @@ fn fairing_keeps_every_seam_g1_and_the_patch_regular() {
             let moved = b.patch().control()[rank] != plain.patch().control()[rank];
             if matches!(rule, Rule::Fairing) {
                 assert!(
-                    matches!(
-                        before,
-                        Rule::Fullness | Rule::Centroid | Rule::FacePlane(_)
-                    ),
+                    matches!(before, Rule::Fullness | Rule::Centroid | Rule::FacePlane(_)),
                     "{}: {before:?} moved",
                     ex.name
                 );
@@ -133,4 +130,3 @@ fn unequal_neighbouring_setbacks_are_refused_with_the_limit() {
         other => panic!("expected UnequalSetbacks, got {other:?}"),
     }
 }
-

@@ -32,15 +32,15 @@ macro_rules! say {
     }};
 }
 
-mod cli;
-mod cmd;
-mod failure;
-mod par;
-mod picture;
-mod report;
-mod source;
-mod step;
-mod write;
+mod cli; // every subcommand, flag and help text (clap)
+mod cmd; // one module per subcommand
+mod failure; // why a command failed, and its exit status
+mod par; // a parallel map with scoped threads
+mod picture; // camera, render options, captions and sheets
+mod report; // a vertex blend's continuity report as text
+mod source; // a vertex from the catalog or a spec file
+mod step; // STEP output of solids and vertex blends
+mod write; // output files: formats by extension, meshes, pictures
 
 use clap::{CommandFactory, Parser};
 use cli::{Cli, Command, DemoArgs};

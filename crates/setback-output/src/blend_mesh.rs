@@ -192,22 +192,5 @@ pub fn mesh_vertex_blend(
 /// every pair of indices that differ by moving one unit between
 /// neighbouring parts.
 pub fn control_net_lines(blend: &SetbackVertexBlend) -> Vec<[DVec3; 2]> {
-    let patch = blend.patch();
-    let set = patch.indices();
-    let m = set.sides();
-    let mut lines = Vec::new();
-    for (r, index) in set.iter().enumerate() {
-        for a in 0..m {
-            if index[a] == 0 {
-                continue;
-            }
-            let mut j = index.to_vec();
-            j[a] -= 1;
-            j[(a + 1) % m] += 1;
-            if let Some(q) = set.rank(&j) {
-                lines.push([patch.point_weight(r).0, patch.point_weight(q).0]);
-            }
-        }
-    }
-    lines
+    crate::exact_mesh::spatch_net_lines(blend.patch())
 }

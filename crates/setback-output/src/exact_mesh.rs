@@ -240,7 +240,9 @@ fn boundary_loops(
     segments: usize,
 ) -> Result<Vec<Vec<DVec3>>, String> {
     let loops: Vec<Vec<DVec3>> = match boundary {
-        PlaneBoundary::Loop(points) => vec![points.iter().copied().map(DVec3::from_array).collect()],
+        PlaneBoundary::Loop(points) => {
+            vec![points.iter().copied().map(DVec3::from_array).collect()]
+        }
         PlaneBoundary::Loops(loops) => loops
             .iter()
             .map(|lp| lp.iter().copied().map(DVec3::from_array).collect())

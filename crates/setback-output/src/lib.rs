@@ -34,21 +34,21 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
-pub mod blend_mesh;
-pub mod colour;
-pub mod exact_mesh;
-pub mod gltf;
-pub mod image;
-pub mod mesh;
-pub mod obj;
-pub mod planar;
-pub mod ply;
-pub mod read;
-pub mod render;
-pub mod shapes;
-pub mod sheet;
-pub mod solid_mesh;
-pub mod stl;
+pub mod blend_mesh; // meshes of vertex blends
+pub mod colour; // one colour per patch kind
+pub mod exact_mesh; // meshes of exact-geometry documents
+pub mod gltf; // glTF 2.0 and GLB files
+pub mod image; // RGB8 pictures and PNG
+pub mod mesh; // triangle meshes grouped by patch, and their checks
+pub mod obj; // Wavefront OBJ files
+pub mod planar; // triangulating trimmed planar regions
+pub mod ply; // Stanford PLY files
+pub mod read; // reading back the mesh files written here
+pub mod render; // software rendering without a GPU
+pub mod shapes; // small closed meshes for examples and tests
+pub mod sheet; // captions and contact sheets
+pub mod solid_mesh; // watertight meshes of whole rounded solids
+pub mod stl; // binary STL files
 
 pub use blend_mesh::{control_net_lines, mesh_vertex_blend, MeshOptions};
 pub use colour::kind_colour;

@@ -155,12 +155,7 @@ impl Params {
         serde_json::from_str(text).map_err(|e| ParamsError::Syntax {
             line: e.line(),
             column: e.column(),
-            message: e
-                .to_string()
-                .split(" at line")
-                .next()
-                .unwrap_or_default()
-                .to_string(),
+            message: setback_blend::exact::json_reason(&e),
         })
     }
 

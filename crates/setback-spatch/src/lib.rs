@@ -35,23 +35,23 @@
 
 #![warn(missing_docs)]
 
-pub mod basis;
-pub mod convert;
-pub mod curve;
-pub mod domain;
-mod fast;
-pub mod jet;
-pub mod multi_index;
-pub mod naive;
-pub mod rect;
-pub mod refine;
-pub mod spatch;
-pub mod surface;
-pub mod tensor_pieces;
-pub mod tessellate;
+pub mod basis; // the S-patch basis functions without weights
+pub mod convert; // exact conversions of 3- and 4-sided S-patches (paper section 2)
+pub mod curve; // rational Bezier curves in homogeneous form
+pub mod domain; // the domain polygon and its embedding into the simplex
+mod fast; // the f64 fast path of S-patch evaluation
+pub mod jet; // numbers that carry exact derivatives
+pub mod multi_index; // multi-indices |i| = n, the labels of control points
+pub mod naive; // the textbook evaluator, the baseline of the benchmarks
+pub mod rect; // rational tensor-product Bezier patches
+pub mod refine; // refining a tessellation to a chordal tolerance
+pub mod spatch; // rational regular S-patches (paper eq. 1-6)
+pub mod surface; // what every surface tells: point and exact partials
+pub mod tensor_pieces; // an S-patch as m exact rational tensor-product pieces
+pub mod tessellate; // triangulating S-patches with exact shared seams
 #[cfg(test)]
-mod testing;
-pub mod triangle;
+mod testing; // test support: complex step, random nets and points
+pub mod triangle; // rational triangular Bezier patches
 
 pub use basis::SPatchBasis;
 pub use curve::{affine, homogeneous, project_derivative, RationalBezierCurve};
