@@ -755,6 +755,7 @@ fn finite3(p: [f64; 3]) -> bool {
     p.iter().all(|v| v.is_finite())
 }
 
+/// The patch `g` describes, or what is wrong with it.
 fn exact_patch(g: &PatchGeometry) -> Result<ExactPatch, String> {
     match g {
         PatchGeometry::Spatch {
@@ -762,141 +763,154 @@ fn exact_patch(g: &PatchGeometry) -> Result<ExactPatch, String> {
             depth,
             domain,
             control_points,
-        } => {
-            if *sides < 3 || *sides > 4096 || *depth < 1 || *depth > 32 {
-                return Err(format!("unsupported S-patch: {sides} sides, depth {depth}"));
-            }
-            if domain.len() != *sides {
-                return Err(format!(
-                    "domain has {} corners for {sides} sides",
-                    domain.len()
-                ));
-            }
-            let domain =
-                DomainPolygon::from_corners(domain.iter().map(|c| DVec2::from_array(*c)).collect())
-                    .map_err(|e| e.to_string())?;
-            // Checked before the index set is built, whose size is then
-            // bounded by the indices the file itself lists.
-            let expected = MultiIndexSet::count(*sides, *depth);
-            if expected != Some(control_points.len()) {
-                return Err(format!(
-                    "{} control points, a {sides}-sided depth-{depth} S-patch has {}",
-                    control_points.len(),
-                    expected.map_or("more than 2^64".into(), |n| n.to_string())
-                ));
-            }
-            if let Some(cp) = control_points.iter().find(|cp| cp.index.len() != *sides) {
-                return Err(format!(
-                    "control point index {:?} is not {sides} parts summing to {depth}",
-                    cp.index
-                ));
-            }
-            let set = MultiIndexSet::new(*sides, *depth);
-            let mut control = vec![None; set.len()];
-            for cp in control_points {
-                let index: Option<Vec<u8>> =
-                    cp.index.iter().map(|&e| u8::try_from(e).ok()).collect();
-                let r = index.and_then(|i| set.rank(&i)).ok_or_else(|| {
-                    format!(
-                        "control point index {:?} is not {sides} parts summing to {depth}",
-                        cp.index
-                    )
-                })?;
-                if !finite3(cp.point) || !cp.weight.is_finite() {
-                    return Err(format!("control point {:?} is not finite", cp.index));
-                }
-                // A corner is a point of the surface: its weight is the
-                // denominator there. Elsewhere a weight may be negative
-                // (sharp edges give such interior points) but not 0, which
-                // would leave the affine point meaningless.
-                let corner = cp.index.iter().any(|&e| e as usize == *depth);
-                if cp.weight == 0.0 || (corner && cp.weight < 0.0) {
-                    return Err(format!(
-                        "control point {:?} has weight {}: {}",
-                        cp.index,
-                        cp.weight,
-                        if corner {
-                            "a corner's weight must be positive"
-                        } else {
-                            "weights must not be 0"
-                        }
-                    ));
-                }
-                if control[r]
-                    .replace(homogeneous(DVec3::from_array(cp.point), cp.weight))
-                    .is_some()
-                {
-                    return Err(format!("control point {:?} is listed twice", cp.index));
-                }
-            }
-            let control: Vec<DVec4> = control.into_iter().map(|c| c.expect("counted")).collect();
-            RationalSPatch::new(domain, *depth, control)
-                .map(|p| ExactPatch::SPatch(Box::new(p)))
-                .map_err(|e| e.to_string())
-        }
+        } => spatch(*sides, *depth, domain, control_points),
         PatchGeometry::RationalBezierRect {
             degree,
             control_points,
-        } => {
-            // `len - 1 == degree`, not `len == degree + 1`: a degree of
-            // usize::MAX must not overflow.
-            let fits = |len: usize, degree: usize| len.checked_sub(1) == Some(degree);
-            if !fits(control_points.len(), degree[0])
-                || control_points.iter().any(|c| !fits(c.len(), degree[1]))
-            {
-                return Err(format!(
-                    "control points are not {} x {} for degree {degree:?}",
-                    degree[0] as u128 + 1,
-                    degree[1] as u128 + 1
-                ));
-            }
-            if control_points
-                .iter()
-                .flatten()
-                .any(|p| !finite3(p.point) || !p.weight.is_finite())
-            {
-                return Err("a control point is not finite".into());
-            }
-            let (nu, nv) = (degree[0], degree[1]);
-            for (i, column) in control_points.iter().enumerate() {
-                for (j, p) in column.iter().enumerate() {
-                    let corner = (i == 0 || i == nu) && (j == 0 || j == nv);
-                    if p.weight == 0.0 || (corner && p.weight < 0.0) {
-                        return Err(format!(
-                            "control point [{i}][{j}] has weight {}: {}",
-                            p.weight,
-                            if corner {
-                                "a corner's weight must be positive"
-                            } else {
-                                "weights must not be 0"
-                            }
-                        ));
-                    }
-                }
-            }
-            let control = control_points
-                .iter()
-                .map(|c| {
-                    c.iter()
-                        .map(|p| homogeneous(DVec3::from_array(p.point), p.weight))
-                        .collect()
-                })
-                .collect();
-            RationalTensorPatch::new(control)
-                .map(ExactPatch::Rect)
-                .map_err(|e| e.to_string())
+        } => rect(*degree, control_points),
+        PatchGeometry::Plane { origin, normal, .. } => plane(*origin, *normal),
+    }
+}
+
+/// Why a control point's weight is refused, if it is: a corner is a point
+/// of the surface and its weight the denominator there, so it must be
+/// positive; elsewhere a weight may be negative (sharp edges give such
+/// interior points) but not 0, which would leave the affine point
+/// meaningless.
+fn weight_refusal(weight: f64, corner: bool) -> Option<&'static str> {
+    if corner && weight <= 0.0 {
+        Some("a corner's weight must be positive")
+    } else if weight == 0.0 {
+        Some("weights must not be 0")
+    } else {
+        None
+    }
+}
+
+/// An `spatch` record as a patch: counts, indices, weights checked.
+fn spatch(
+    sides: usize,
+    depth: usize,
+    domain: &[[f64; 2]],
+    control_points: &[IndexedPoint],
+) -> Result<ExactPatch, String> {
+    if !(3..=4096).contains(&sides) || !(1..=32).contains(&depth) {
+        return Err(format!("unsupported S-patch: {sides} sides, depth {depth}"));
+    }
+    if domain.len() != sides {
+        return Err(format!(
+            "domain has {} corners for {sides} sides",
+            domain.len()
+        ));
+    }
+    let domain =
+        DomainPolygon::from_corners(domain.iter().map(|c| DVec2::from_array(*c)).collect())
+            .map_err(|e| e.to_string())?;
+    // Checked before the index set is built, whose size is then
+    // bounded by the indices the file itself lists.
+    let expected = MultiIndexSet::count(sides, depth);
+    if expected != Some(control_points.len()) {
+        return Err(format!(
+            "{} control points, a {sides}-sided depth-{depth} S-patch has {}",
+            control_points.len(),
+            expected.map_or("more than 2^64".into(), |n| n.to_string())
+        ));
+    }
+    let not_an_index = |cp: &IndexedPoint| {
+        format!(
+            "control point index {:?} is not {sides} parts summing to {depth}",
+            cp.index
+        )
+    };
+    if let Some(cp) = control_points.iter().find(|cp| cp.index.len() != sides) {
+        return Err(not_an_index(cp));
+    }
+    let set = MultiIndexSet::new(sides, depth);
+    let mut control = vec![None; set.len()];
+    for cp in control_points {
+        let index: Option<Vec<u8>> = cp.index.iter().map(|&e| u8::try_from(e).ok()).collect();
+        let r = index
+            .and_then(|i| set.rank(&i))
+            .ok_or_else(|| not_an_index(cp))?;
+        if !finite3(cp.point) || !cp.weight.is_finite() {
+            return Err(format!("control point {:?} is not finite", cp.index));
         }
-        PatchGeometry::Plane { origin, normal, .. } => {
-            let n = DVec3::from_array(*normal);
-            if !finite3(*origin) || !finite3(*normal) || n.length() < 1e-300 {
-                return Err("plane origin and normal must be finite, the normal non-zero".into());
-            }
-            Ok(ExactPatch::Plane {
-                origin: DVec3::from_array(*origin),
-                normal: n.normalize(),
-            })
+        let corner = cp.index.iter().any(|&e| e as usize == depth);
+        if let Some(why) = weight_refusal(cp.weight, corner) {
+            return Err(format!(
+                "control point {:?} has weight {}: {why}",
+                cp.index, cp.weight
+            ));
+        }
+        if control[r]
+            .replace(homogeneous(DVec3::from_array(cp.point), cp.weight))
+            .is_some()
+        {
+            return Err(format!("control point {:?} is listed twice", cp.index));
         }
     }
+    let control: Vec<DVec4> = control.into_iter().map(|c| c.expect("counted")).collect();
+    RationalSPatch::new(domain, depth, control)
+        .map(|p| ExactPatch::SPatch(Box::new(p)))
+        .map_err(|e| e.to_string())
+}
+
+/// A `rational_bezier_rect` record as a patch: shape and weights checked.
+fn rect(degree: [usize; 2], control_points: &[Vec<WeightedPoint>]) -> Result<ExactPatch, String> {
+    // `len - 1 == degree`, not `len == degree + 1`: a degree of
+    // usize::MAX must not overflow.
+    let fits = |len: usize, degree: usize| len.checked_sub(1) == Some(degree);
+    if !fits(control_points.len(), degree[0])
+        || control_points.iter().any(|c| !fits(c.len(), degree[1]))
+    {
+        return Err(format!(
+            "control points are not {} x {} for degree {degree:?}",
+            degree[0] as u128 + 1,
+            degree[1] as u128 + 1
+        ));
+    }
+    if control_points
+        .iter()
+        .flatten()
+        .any(|p| !finite3(p.point) || !p.weight.is_finite())
+    {
+        return Err("a control point is not finite".into());
+    }
+    let (nu, nv) = (degree[0], degree[1]);
+    for (i, column) in control_points.iter().enumerate() {
+        for (j, p) in column.iter().enumerate() {
+            let corner = (i == 0 || i == nu) && (j == 0 || j == nv);
+            if let Some(why) = weight_refusal(p.weight, corner) {
+                return Err(format!(
+                    "control point [{i}][{j}] has weight {}: {why}",
+                    p.weight
+                ));
+            }
+        }
+    }
+    let control = control_points
+        .iter()
+        .map(|c| {
+            c.iter()
+                .map(|p| homogeneous(DVec3::from_array(p.point), p.weight))
+                .collect()
+        })
+        .collect();
+    RationalTensorPatch::new(control)
+        .map(ExactPatch::Rect)
+        .map_err(|e| e.to_string())
+}
+
+/// A `plane` record: finite, with a non-zero normal (made unit).
+fn plane(origin: [f64; 3], normal: [f64; 3]) -> Result<ExactPatch, String> {
+    let n = DVec3::from_array(normal);
+    if !finite3(origin) || !finite3(normal) || n.length() < 1e-300 {
+        return Err("plane origin and normal must be finite, the normal non-zero".into());
+    }
+    Ok(ExactPatch::Plane {
+        origin: DVec3::from_array(origin),
+        normal: n.normalize(),
+    })
 }
 
 impl ExactPatch {
