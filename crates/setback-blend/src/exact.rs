@@ -87,9 +87,52 @@ pub enum PatchGeometry {
         origin: [f64; 3],
         /// Unit outward normal.
         normal: [f64; 3],
-        /// Optional trimming loops, kept as they are.
+        /// Optional trimmed region.
         #[serde(default, skip_serializing_if = "Option::is_none")]
-        boundary: Option<serde_json::Value>,
+        boundary: Option<PlaneBoundary>,
+    },
+}
+
+/// A plane's trimmed region: its loops, the outer loop first and then the
+/// holes, as points or as pieces (see `docs/geometry-format.md`). The
+/// variants are tried in this order; a value of none of the shapes is
+/// refused by [`GeometryDocument::from_json`] with an error naming the plane
+/// ([`DocumentError::Patch`]; test `a_malformed_boundary_names_its_plane`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(
+    untagged,
+    expecting = "a loop of [x, y, z] points, a list of such loops, \
+     or a list of loops of {\"line\": [p, q]} and {\"patch\", \"side\", \"reversed\"} pieces"
+)]
+pub enum PlaneBoundary {
+    /// One loop of points, `[[x, y, z], ...]`.
+    Loop(Vec<[f64; 3]>),
+    /// A list of loops of points, `[[[x, y, z], ...], ...]`.
+    Loops(Vec<Vec<[f64; 3]>>),
+    /// A list of loops of pieces, as `setback round` writes them.
+    Pieces(Vec<Vec<PlanePiece>>),
+}
+
+/// One piece of a plane's boundary loop, in the loop's direction.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum PlanePiece {
+    /// A straight piece from `line[0]` to `line[1]` (an edge blend's
+    /// contact line with the face).
+    Line {
+        /// Its two ends.
+        line: [[f64; 3]; 2],
+    },
+    /// Side `side` (1-based) of S-patch `patch`, run from `t = 1` to
+    /// `t = 0` when `reversed`. The fields are in the file's key order.
+    Side {
+        /// The S-patch's id.
+        patch: String,
+        /// Whether the side is run backwards; default `false`.
+        #[serde(default)]
+        reversed: bool,
+        /// The side, 1-based.
+        side: usize,
     },
 }
 
@@ -200,19 +243,20 @@ impl GeometryDocument {
         }
     }
 
-    /// Parses a file's text; errors carry the line and column.
+    /// Parses a file's text; errors carry the line and column, or the id
+    /// of a plane whose `boundary` is of none of [`PlaneBoundary`]'s shapes.
     pub fn from_json(text: &str) -> Result<Self, DocumentError> {
-        let doc: GeometryDocument =
-            serde_json::from_str(text).map_err(|e| DocumentError::Syntax {
+        let doc: GeometryDocument = serde_json::from_str(text).map_err(|e| {
+            let syntax = DocumentError::Syntax {
                 line: e.line(),
                 column: e.column(),
-                message: e
-                    .to_string()
-                    .split(" at line")
-                    .next()
-                    .unwrap_or_default()
-                    .to_string(),
-            })?;
+                message: json_reason(&e),
+            };
+            match e.classify() {
+                serde_json::error::Category::Data => bad_plane_boundary(text).unwrap_or(syntax),
+                _ => syntax,
+            }
+        })?;
         if doc.format != FORMAT || doc.version != VERSION {
             return Err(DocumentError::Format {
                 format: doc.format,
@@ -305,6 +349,37 @@ impl GeometryDocument {
             continuity,
         });
     }
+}
+
+/// What serde_json says of `e`, without its ` at line L column C` (the
+/// syntax errors of documents, vertex specs and parameter files carry the
+/// line and column as fields).
+pub fn json_reason(e: &serde_json::Error) -> String {
+    let text = e.to_string();
+    text.split(" at line")
+        .next()
+        .unwrap_or_default()
+        .to_string()
+}
+
+/// The first plane of `text` (JSON with a `patches` list) whose `boundary`
+/// is of none of [`PlaneBoundary`]'s shapes, as an error naming it.
+fn bad_plane_boundary(text: &str) -> Option<DocumentError> {
+    #[derive(Deserialize)]
+    struct Patches {
+        patches: Vec<serde_json::Value>,
+    }
+    let loose: Patches = serde_json::from_str(text).ok()?;
+    loose.patches.iter().find_map(|patch| {
+        if patch.get("type")?.as_str()? != "plane" {
+            return None;
+        }
+        let refusal = PlaneBoundary::deserialize(patch.get("boundary")?).err()?;
+        Some(DocumentError::Patch {
+            id: patch.get("id")?.as_str()?.to_owned(),
+            what: format!("boundary must be {refusal}"),
+        })
+    })
 }
 
 impl Default for GeometryDocument {
@@ -680,6 +755,7 @@ fn finite3(p: [f64; 3]) -> bool {
     p.iter().all(|v| v.is_finite())
 }
 
+/// The patch `g` describes, or what is wrong with it.
 fn exact_patch(g: &PatchGeometry) -> Result<ExactPatch, String> {
     match g {
         PatchGeometry::Spatch {
@@ -687,141 +763,154 @@ fn exact_patch(g: &PatchGeometry) -> Result<ExactPatch, String> {
             depth,
             domain,
             control_points,
-        } => {
-            if *sides < 3 || *sides > 4096 || *depth < 1 || *depth > 32 {
-                return Err(format!("unsupported S-patch: {sides} sides, depth {depth}"));
-            }
-            if domain.len() != *sides {
-                return Err(format!(
-                    "domain has {} corners for {sides} sides",
-                    domain.len()
-                ));
-            }
-            let domain =
-                DomainPolygon::from_corners(domain.iter().map(|c| DVec2::from_array(*c)).collect())
-                    .map_err(|e| e.to_string())?;
-            // Checked before the index set is built, whose size is then
-            // bounded by the indices the file itself lists.
-            let expected = MultiIndexSet::count(*sides, *depth);
-            if expected != Some(control_points.len()) {
-                return Err(format!(
-                    "{} control points, a {sides}-sided depth-{depth} S-patch has {}",
-                    control_points.len(),
-                    expected.map_or("more than 2^64".into(), |n| n.to_string())
-                ));
-            }
-            if let Some(cp) = control_points.iter().find(|cp| cp.index.len() != *sides) {
-                return Err(format!(
-                    "control point index {:?} is not {sides} parts summing to {depth}",
-                    cp.index
-                ));
-            }
-            let set = MultiIndexSet::new(*sides, *depth);
-            let mut control = vec![None; set.len()];
-            for cp in control_points {
-                let index: Option<Vec<u8>> =
-                    cp.index.iter().map(|&e| u8::try_from(e).ok()).collect();
-                let r = index.and_then(|i| set.rank(&i)).ok_or_else(|| {
-                    format!(
-                        "control point index {:?} is not {sides} parts summing to {depth}",
-                        cp.index
-                    )
-                })?;
-                if !finite3(cp.point) || !cp.weight.is_finite() {
-                    return Err(format!("control point {:?} is not finite", cp.index));
-                }
-                // A corner is a point of the surface: its weight is the
-                // denominator there. Elsewhere a weight may be negative
-                // (sharp edges give such interior points) but not 0, which
-                // would leave the affine point meaningless.
-                let corner = cp.index.iter().any(|&e| e as usize == *depth);
-                if cp.weight == 0.0 || (corner && cp.weight < 0.0) {
-                    return Err(format!(
-                        "control point {:?} has weight {}: {}",
-                        cp.index,
-                        cp.weight,
-                        if corner {
-                            "a corner's weight must be positive"
-                        } else {
-                            "weights must not be 0"
-                        }
-                    ));
-                }
-                if control[r]
-                    .replace(homogeneous(DVec3::from_array(cp.point), cp.weight))
-                    .is_some()
-                {
-                    return Err(format!("control point {:?} is listed twice", cp.index));
-                }
-            }
-            let control: Vec<DVec4> = control.into_iter().map(|c| c.expect("counted")).collect();
-            RationalSPatch::new(domain, *depth, control)
-                .map(|p| ExactPatch::SPatch(Box::new(p)))
-                .map_err(|e| e.to_string())
-        }
+        } => spatch(*sides, *depth, domain, control_points),
         PatchGeometry::RationalBezierRect {
             degree,
             control_points,
-        } => {
-            // `len - 1 == degree`, not `len == degree + 1`: a degree of
-            // usize::MAX must not overflow.
-            let fits = |len: usize, degree: usize| len.checked_sub(1) == Some(degree);
-            if !fits(control_points.len(), degree[0])
-                || control_points.iter().any(|c| !fits(c.len(), degree[1]))
-            {
-                return Err(format!(
-                    "control points are not {} x {} for degree {degree:?}",
-                    degree[0] as u128 + 1,
-                    degree[1] as u128 + 1
-                ));
-            }
-            if control_points
-                .iter()
-                .flatten()
-                .any(|p| !finite3(p.point) || !p.weight.is_finite())
-            {
-                return Err("a control point is not finite".into());
-            }
-            let (nu, nv) = (degree[0], degree[1]);
-            for (i, column) in control_points.iter().enumerate() {
-                for (j, p) in column.iter().enumerate() {
-                    let corner = (i == 0 || i == nu) && (j == 0 || j == nv);
-                    if p.weight == 0.0 || (corner && p.weight < 0.0) {
-                        return Err(format!(
-                            "control point [{i}][{j}] has weight {}: {}",
-                            p.weight,
-                            if corner {
-                                "a corner's weight must be positive"
-                            } else {
-                                "weights must not be 0"
-                            }
-                        ));
-                    }
-                }
-            }
-            let control = control_points
-                .iter()
-                .map(|c| {
-                    c.iter()
-                        .map(|p| homogeneous(DVec3::from_array(p.point), p.weight))
-                        .collect()
-                })
-                .collect();
-            RationalTensorPatch::new(control)
-                .map(ExactPatch::Rect)
-                .map_err(|e| e.to_string())
+        } => rect(*degree, control_points),
+        PatchGeometry::Plane { origin, normal, .. } => plane(*origin, *normal),
+    }
+}
+
+/// Why a control point's weight is refused, if it is: a corner is a point
+/// of the surface and its weight the denominator there, so it must be
+/// positive; elsewhere a weight may be negative (sharp edges give such
+/// interior points) but not 0, which would leave the affine point
+/// meaningless.
+fn weight_refusal(weight: f64, corner: bool) -> Option<&'static str> {
+    if corner && weight <= 0.0 {
+        Some("a corner's weight must be positive")
+    } else if weight == 0.0 {
+        Some("weights must not be 0")
+    } else {
+        None
+    }
+}
+
+/// An `spatch` record as a patch: counts, indices, weights checked.
+fn spatch(
+    sides: usize,
+    depth: usize,
+    domain: &[[f64; 2]],
+    control_points: &[IndexedPoint],
+) -> Result<ExactPatch, String> {
+    if !(3..=4096).contains(&sides) || !(1..=32).contains(&depth) {
+        return Err(format!("unsupported S-patch: {sides} sides, depth {depth}"));
+    }
+    if domain.len() != sides {
+        return Err(format!(
+            "domain has {} corners for {sides} sides",
+            domain.len()
+        ));
+    }
+    let domain =
+        DomainPolygon::from_corners(domain.iter().map(|c| DVec2::from_array(*c)).collect())
+            .map_err(|e| e.to_string())?;
+    // Checked before the index set is built, whose size is then
+    // bounded by the indices the file itself lists.
+    let expected = MultiIndexSet::count(sides, depth);
+    if expected != Some(control_points.len()) {
+        return Err(format!(
+            "{} control points, a {sides}-sided depth-{depth} S-patch has {}",
+            control_points.len(),
+            expected.map_or("more than 2^64".into(), |n| n.to_string())
+        ));
+    }
+    let not_an_index = |cp: &IndexedPoint| {
+        format!(
+            "control point index {:?} is not {sides} parts summing to {depth}",
+            cp.index
+        )
+    };
+    if let Some(cp) = control_points.iter().find(|cp| cp.index.len() != sides) {
+        return Err(not_an_index(cp));
+    }
+    let set = MultiIndexSet::new(sides, depth);
+    let mut control = vec![None; set.len()];
+    for cp in control_points {
+        let index: Option<Vec<u8>> = cp.index.iter().map(|&e| u8::try_from(e).ok()).collect();
+        let r = index
+            .and_then(|i| set.rank(&i))
+            .ok_or_else(|| not_an_index(cp))?;
+        if !finite3(cp.point) || !cp.weight.is_finite() {
+            return Err(format!("control point {:?} is not finite", cp.index));
         }
-        PatchGeometry::Plane { origin, normal, .. } => {
-            let n = DVec3::from_array(*normal);
-            if !finite3(*origin) || !finite3(*normal) || n.length() < 1e-300 {
-                return Err("plane origin and normal must be finite, the normal non-zero".into());
-            }
-            Ok(ExactPatch::Plane {
-                origin: DVec3::from_array(*origin),
-                normal: n.normalize(),
-            })
+        let corner = cp.index.iter().any(|&e| e as usize == depth);
+        if let Some(why) = weight_refusal(cp.weight, corner) {
+            return Err(format!(
+                "control point {:?} has weight {}: {why}",
+                cp.index, cp.weight
+            ));
+        }
+        if control[r]
+            .replace(homogeneous(DVec3::from_array(cp.point), cp.weight))
+            .is_some()
+        {
+            return Err(format!("control point {:?} is listed twice", cp.index));
         }
     }
+    let control: Vec<DVec4> = control.into_iter().map(|c| c.expect("counted")).collect();
+    RationalSPatch::new(domain, depth, control)
+        .map(|p| ExactPatch::SPatch(Box::new(p)))
+        .map_err(|e| e.to_string())
+}
+
+/// A `rational_bezier_rect` record as a patch: shape and weights checked.
+fn rect(degree: [usize; 2], control_points: &[Vec<WeightedPoint>]) -> Result<ExactPatch, String> {
+    // `len - 1 == degree`, not `len == degree + 1`: a degree of
+    // usize::MAX must not overflow.
+    let fits = |len: usize, degree: usize| len.checked_sub(1) == Some(degree);
+    if !fits(control_points.len(), degree[0])
+        || control_points.iter().any(|c| !fits(c.len(), degree[1]))
+    {
+        return Err(format!(
+            "control points are not {} x {} for degree {degree:?}",
+            degree[0] as u128 + 1,
+            degree[1] as u128 + 1
+        ));
+    }
+    if control_points
+        .iter()
+        .flatten()
+        .any(|p| !finite3(p.point) || !p.weight.is_finite())
+    {
+        return Err("a control point is not finite".into());
+    }
+    let (nu, nv) = (degree[0], degree[1]);
+    for (i, column) in control_points.iter().enumerate() {
+        for (j, p) in column.iter().enumerate() {
+            let corner = (i == 0 || i == nu) && (j == 0 || j == nv);
+            if let Some(why) = weight_refusal(p.weight, corner) {
+                return Err(format!(
+                    "control point [{i}][{j}] has weight {}: {why}",
+                    p.weight
+                ));
+            }
+        }
+    }
+    let control = control_points
+        .iter()
+        .map(|c| {
+            c.iter()
+                .map(|p| homogeneous(DVec3::from_array(p.point), p.weight))
+                .collect()
+        })
+        .collect();
+    RationalTensorPatch::new(control)
+        .map(ExactPatch::Rect)
+        .map_err(|e| e.to_string())
+}
+
+/// A `plane` record: finite, with a non-zero normal (made unit).
+fn plane(origin: [f64; 3], normal: [f64; 3]) -> Result<ExactPatch, String> {
+    let n = DVec3::from_array(normal);
+    if !finite3(origin) || !finite3(normal) || n.length() < 1e-300 {
+        return Err("plane origin and normal must be finite, the normal non-zero".into());
+    }
+    Ok(ExactPatch::Plane {
+        origin: DVec3::from_array(origin),
+        normal: n.normalize(),
+    })
 }
 
 impl ExactPatch {
