@@ -676,3 +676,72 @@ fn view_turns_the_camera() {
         &["--view", "zero"],
     );
 }
+
+/// A unit cube as OBJ with comments and blank lines, its vertex 7 (from 1)
+/// lifted by `lift` off the top.
+fn bent_cube_obj(lift: f64) -> String {
+    format!(
+        "# a cube\n\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n# top\nv 0 0 1\nv 1 0 1\nv 1 1 {}\nv 0 1 1\n\n\
+         f 1 4 3 2\n# top\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n",
+        1.0 + lift
+    )
+}
+
+#[test]
+fn errors_name_the_file_lines() {
+    let d = tmp();
+    let d = d.path();
+    // Top face (OBJ face 2, line 15) bent by its corner, vertex 7 on line 10.
+    std::fs::write(d.join("bent.obj"), bent_cube_obj(0.1)).unwrap();
+    fails(
+        d,
+        &["round", "bent.obj", "-r", "0.1", "-o", "b.stl"],
+        2,
+        &[
+            "bent.obj: polygon 2 is not planar",
+            "(polygon 2 is on line 15, vertex 7 on line 10)",
+            "; OBJ numbers: vertices and faces from 1",
+        ],
+    );
+    // The same as OFF, counting from 0, with a comment between faces.
+    let off = "OFF\n8 6 0\n# corners\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1.1\n0 1 1\n\n\
+               4 0 3 2 1\n# top\n4 4 5 6 7\n4 0 1 5 4\n4 1 2 6 5\n4 2 3 7 6\n4 3 0 4 7\n";
+    std::fs::write(d.join("bent.off"), off).unwrap();
+    fails(
+        d,
+        &["round", "bent.off", "-r", "0.1", "-o", "b.stl"],
+        2,
+        &[
+            "bent.off: polygon 1 is not planar",
+            "(polygon 1 is on line 15, vertex ",
+            "; OFF numbers: vertices and faces from 0",
+        ],
+    );
+    // A rounding error names solid elements; the file's are added. The
+    // cube's radius 0.6 leaves no run on an edge between solid vertices
+    // that are file vertices on their lines.
+    std::fs::write(d.join("cube.obj"), bent_cube_obj(0.0)).unwrap();
+    let run = fails(
+        d,
+        &["round", "cube.obj", "-r", "0.6", "-o", "c.stl"],
+        3,
+        &[
+            " is the file's vertex ",
+            "(OBJ numbers: vertices and faces from 1)",
+        ],
+    );
+    let lines = [3, 4, 5, 6, 8, 9, 10, 11];
+    let named = run
+        .stderr
+        .split("the largest radius")
+        .nth(1)
+        .unwrap()
+        .to_string();
+    let mut found = 0;
+    for (k, line) in lines.iter().enumerate() {
+        if named.contains(&format!("the file's vertex {} (line {line})", k + 1)) {
+            found += 1;
+        }
+    }
+    assert_eq!(found, 2, "{}", run.stderr);
+}

@@ -34,6 +34,8 @@
 //!   the formats are in [`obj`], [`off`] and [`stl`], each with its writer;
 //! - [`build`] has [`Solid::from_soup`] with [`BuildOptions`], [`SolidError`]
 //!   and [`BuildWarning`];
+//! - [`source`] has [`SourceMap`]: where a soup's vertices and polygons are
+//!   in their file, for errors in the file's own numbering and lines;
 //! - [`solid`] has [`Solid`] and its [`Face`]s, [`Edge`]s, [`VertexRing`]s
 //!   and [`VertexStar`]s;
 //! - [`tolerance`] has [`InputTolerance`], what "the same point" and "on
@@ -62,6 +64,7 @@ pub mod shapes;
 mod shells;
 pub mod solid;
 pub mod soup;
+pub mod source;
 pub mod stl;
 mod text;
 pub mod tolerance;
@@ -70,7 +73,7 @@ mod weld;
 pub use bbox::BoundingBox;
 pub use build::{BuildOptions, BuildWarning, ModelChange, SolidError};
 pub use heal::Healing;
-pub use read::{read_bytes, read_path, Format, ReadError};
+pub use read::{read_bytes, read_bytes_mapped, read_path, read_path_mapped, Format, ReadError};
 pub use round::{
     round, round_with_progress, BoundaryPiece, Progress, RoundError, RoundNote, RoundOptions,
     RoundedEdge, RoundedSolid, RoundedVertex, Setback,
@@ -78,4 +81,5 @@ pub use round::{
 pub use round_params::{Params, ParamsError};
 pub use solid::{Edge, Face, Solid, StarEdge, StarFace, VertexRing, VertexStar};
 pub use soup::PolygonSoup;
+pub use source::{Element, ElementLine, LocatedError, SolidElement, SourceMap};
 pub use tolerance::InputTolerance;

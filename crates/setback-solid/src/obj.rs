@@ -10,7 +10,7 @@
 //! `mtllib`, `l`, `p`, free-form geometry...) is ignored.
 
 use crate::text::{self, excerpt, fmt_f64};
-use crate::{PolygonSoup, ReadError};
+use crate::{Format, PolygonSoup, ReadError, SourceMap};
 use std::fmt::Write;
 
 /// Reads OBJ file contents.
@@ -20,6 +20,12 @@ use std::fmt::Write;
 /// assert_eq!(soup.polygons, vec![vec![0, 1, 2]]);
 /// ```
 pub fn read(bytes: &[u8]) -> Result<PolygonSoup, ReadError> {
+    read_mapped(bytes).map(|(soup, _)| soup)
+}
+
+/// Reads OBJ file contents, with the line of every vertex and face (a
+/// statement continued with `\\` is on its first line).
+pub fn read_mapped(bytes: &[u8]) -> Result<(PolygonSoup, SourceMap), ReadError> {
     if text::is_blank(bytes) {
         return Err(ReadError::Empty);
     }
@@ -51,6 +57,8 @@ pub fn read(bytes: &[u8]) -> Result<PolygonSoup, ReadError> {
 #[derive(Default)]
 struct Reader {
     soup: PolygonSoup,
+    vertex_lines: Vec<usize>,
+    polygon_lines: Vec<usize>,
     /// Positive indices beyond the vertices defined so far: (line, index as written).
     forward: Vec<(usize, i64)>,
 }
@@ -80,6 +88,7 @@ impl Reader {
             return Err(ReadError::TooManyVertices { line });
         }
         self.soup.vertices.push(p);
+        self.vertex_lines.push(line);
         Ok(())
     }
 
@@ -128,10 +137,11 @@ impl Reader {
             });
         }
         self.soup.polygons.push(polygon);
+        self.polygon_lines.push(line);
         Ok(())
     }
 
-    fn finish(self) -> Result<PolygonSoup, ReadError> {
+    fn finish(self) -> Result<(PolygonSoup, SourceMap), ReadError> {
         let count = self.soup.vertices.len();
         if let Some(&(line, index)) = self.forward.iter().find(|(_, i)| *i as usize > count) {
             return Err(ReadError::IndexOutOfRange {
@@ -143,7 +153,12 @@ impl Reader {
         if self.soup.polygons.is_empty() {
             return Err(ReadError::NoPolygons);
         }
-        Ok(self.soup)
+        let map = SourceMap {
+            format: Format::Obj,
+            vertex_lines: self.vertex_lines,
+            polygon_lines: self.polygon_lines,
+        };
+        Ok((self.soup, map))
     }
 }
 

@@ -10,7 +10,7 @@
 //! binary OFF are refused with [`ReadError::UnsupportedVariant`].
 
 use crate::text::{self, excerpt, fmt_f64};
-use crate::{PolygonSoup, ReadError};
+use crate::{Format, PolygonSoup, ReadError, SourceMap};
 use std::borrow::Cow;
 use std::fmt::Write;
 
@@ -21,6 +21,11 @@ use std::fmt::Write;
 /// assert_eq!(soup.polygons, vec![vec![0, 1, 2]]);
 /// ```
 pub fn read(bytes: &[u8]) -> Result<PolygonSoup, ReadError> {
+    read_mapped(bytes).map(|(soup, _)| soup)
+}
+
+/// Reads OFF file contents, with the line of every vertex and face.
+pub fn read_mapped(bytes: &[u8]) -> Result<(PolygonSoup, SourceMap), ReadError> {
     if text::is_blank(bytes) {
         return Err(ReadError::Empty);
     }
@@ -101,7 +106,15 @@ pub fn read(bytes: &[u8]) -> Result<PolygonSoup, ReadError> {
     if soup.polygons.is_empty() {
         return Err(ReadError::NoPolygons);
     }
-    Ok(soup)
+    let map = SourceMap {
+        format: Format::Off,
+        vertex_lines: vertex_lines.iter().map(|(n, _)| *n).collect(),
+        polygon_lines: rest[..face_count as usize]
+            .iter()
+            .map(|(n, _)| *n)
+            .collect(),
+    };
+    Ok((soup, map))
 }
 
 /// `("OFF", Some("8"))` for `OFF8`; the token alone if no digits follow

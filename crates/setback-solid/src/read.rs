@@ -6,7 +6,7 @@
 //! counts declared in headers are checked against what the rest of the file
 //! can hold before anything is reserved for them.
 
-use crate::{obj, off, stl, PolygonSoup};
+use crate::{obj, off, stl, PolygonSoup, SourceMap};
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
@@ -40,6 +40,11 @@ impl Format {
 
 /// Reads the polygon file at `path`, choosing the reader by its extension.
 pub fn read_path(path: &Path) -> Result<PolygonSoup, ReadError> {
+    read_path_mapped(path).map(|(soup, _)| soup)
+}
+
+/// [`read_path`], with where each vertex and polygon is in the file.
+pub fn read_path_mapped(path: &Path) -> Result<(PolygonSoup, SourceMap), ReadError> {
     let format = Format::from_path(path).ok_or_else(|| ReadError::UnknownFormat {
         path: path.to_owned(),
     })?;
@@ -47,7 +52,7 @@ pub fn read_path(path: &Path) -> Result<PolygonSoup, ReadError> {
         path: path.to_owned(),
         source,
     })?;
-    read_bytes(&bytes, format)
+    read_bytes_mapped(&bytes, format)
 }
 
 /// Reads polygon file contents in the given format.
@@ -58,10 +63,19 @@ pub fn read_path(path: &Path) -> Result<PolygonSoup, ReadError> {
 /// assert_eq!(soup.polygons, vec![vec![0, 1, 2]]);
 /// ```
 pub fn read_bytes(bytes: &[u8], format: Format) -> Result<PolygonSoup, ReadError> {
+    read_bytes_mapped(bytes, format).map(|(soup, _)| soup)
+}
+
+/// [`read_bytes`], with where each vertex and polygon is in the file
+/// ([`SourceMap`]).
+pub fn read_bytes_mapped(
+    bytes: &[u8],
+    format: Format,
+) -> Result<(PolygonSoup, SourceMap), ReadError> {
     match format {
-        Format::Obj => obj::read(bytes),
-        Format::Off => off::read(bytes),
-        Format::Stl => stl::read(bytes),
+        Format::Obj => obj::read_mapped(bytes),
+        Format::Off => off::read_mapped(bytes),
+        Format::Stl => stl::read_mapped(bytes),
     }
 }
 

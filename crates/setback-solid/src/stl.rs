@@ -16,7 +16,7 @@
 use crate::polygon;
 use crate::text::{self, excerpt, fmt_f64};
 use crate::weld::Welder;
-use crate::{PolygonSoup, ReadError};
+use crate::{Format, PolygonSoup, ReadError, SourceMap};
 use glam::DVec3;
 use std::fmt::Write;
 
@@ -34,8 +34,14 @@ const TRIANGLE_LEN: u64 = 50;
 /// assert_eq!((soup.vertices.len(), soup.polygons.len()), (8, 12));
 /// ```
 pub fn read(bytes: &[u8]) -> Result<PolygonSoup, ReadError> {
+    read_mapped(bytes).map(|(soup, _)| soup)
+}
+
+/// Reads STL file contents, with (for ASCII STL) the line of every facet's
+/// `facet` keyword and of every distinct corner's first `vertex`.
+pub fn read_mapped(bytes: &[u8]) -> Result<(PolygonSoup, SourceMap), ReadError> {
     if is_binary(bytes) {
-        read_binary(bytes)
+        read_binary(bytes).map(|soup| (soup, SourceMap::without_lines(Format::Stl)))
     } else if text::is_blank(bytes) {
         Err(ReadError::Empty)
     } else {
@@ -146,9 +152,11 @@ enum State {
     AfterLoop,
 }
 
-fn read_ascii(bytes: &[u8]) -> Result<PolygonSoup, ReadError> {
+fn read_ascii(bytes: &[u8]) -> Result<(PolygonSoup, SourceMap), ReadError> {
     let mut welder = Welder::default();
     let mut polygons = Vec::new();
+    let mut map = SourceMap::without_lines(Format::Stl);
+    let mut facet_line = 0;
     let mut corners = [0u32; 3];
     let mut state = State::Outside;
     let mut last_line = 1;
@@ -167,7 +175,10 @@ fn read_ascii(bytes: &[u8]) -> Result<PolygonSoup, ReadError> {
         state = match state {
             State::Outside if is("solid") => State::InSolid,
             State::Outside => return Err(unexpected("\"solid\"")),
-            State::InSolid if is("facet") => State::InFacet, // the normal is not used
+            State::InSolid if is("facet") => {
+                facet_line = line;
+                State::InFacet // the normal is not used
+            }
             State::InSolid if is("endsolid") => State::Outside,
             State::InSolid => return Err(unexpected("\"facet\" or \"endsolid\"")),
             State::InFacet if is("outer") => match tokens.next() {
@@ -182,10 +193,14 @@ fn read_ascii(bytes: &[u8]) -> Result<PolygonSoup, ReadError> {
             State::InFacet => return Err(unexpected("\"outer loop\"")),
             State::InLoop(n) if n < 3 && is("vertex") => {
                 corners[n] = welder.insert(text::point(&mut tokens, line)?);
+                if corners[n] as usize == map.vertex_lines.len() {
+                    map.vertex_lines.push(line);
+                }
                 State::InLoop(n + 1)
             }
             State::InLoop(3) if is("endloop") => {
                 polygons.push(corners.to_vec());
+                map.polygon_lines.push(facet_line);
                 State::AfterLoop
             }
             State::InLoop(n) if is("endloop") => {
@@ -213,10 +228,11 @@ fn read_ascii(bytes: &[u8]) -> Result<PolygonSoup, ReadError> {
     if polygons.is_empty() {
         return Err(ReadError::NoPolygons);
     }
-    Ok(PolygonSoup {
+    let soup = PolygonSoup {
         vertices: welder.vertices,
         polygons,
-    })
+    };
+    Ok((soup, map))
 }
 
 impl PolygonSoup {

@@ -4,7 +4,7 @@
 //! `setback round` does), and the continuity report of every blend.
 
 use crate::cli::{DemoArgs, Overrides, PictureArgs};
-use crate::cmd::round::{compute, solid_bytes, solid_look, SeamSummary, Want};
+use crate::cmd::round::{compute, solid_bytes, solid_look, Model, SeamSummary, Want};
 use crate::cmd::sheet::captioned;
 use crate::failure::{Failure, Outcome};
 use crate::par;
@@ -190,9 +190,13 @@ fn solid(
         progress: false,
         step: None,
     };
+    let model = Model {
+        label: shape,
+        soup: &soup,
+        source: None,
+    };
     let r = compute(
-        shape,
-        &soup,
+        &model,
         &setback_solid::BuildOptions::default(),
         &RoundOptions::new(radius),
         &SolidMeshOptions::default(),

@@ -21,8 +21,8 @@ use setback_output::{
     write_mesh, Mesh, OutputFormat, RenderOptions, SolidMeshError, SolidMeshOptions,
 };
 use setback_solid::{
-    read_path, round_with_progress, shapes, BuildOptions, Format, Params, PolygonSoup, RoundError,
-    RoundOptions, RoundedSolid, Setback, Solid,
+    read_path_mapped, round_with_progress, shapes, BuildOptions, Format, Params, PolygonSoup,
+    RoundError, RoundOptions, RoundedSolid, Setback, Solid, SourceMap,
 };
 use setback_step::StepOptions;
 use std::io::IsTerminal;
@@ -68,24 +68,34 @@ pub struct Rounding {
     pub step: Option<StepOutput>,
 }
 
-/// Builds, rounds, meshes and checks `soup` (called `label` in messages;
-/// `params` names the parameter file in its errors).
+/// A solid's polygons as given on the command line.
+pub struct Model<'a> {
+    /// What messages call it: the file's path or the shape's name.
+    pub label: &'a str,
+    /// Its polygons.
+    pub soup: &'a PolygonSoup,
+    /// Where they are in the file (`None` for built-in shapes, which count from 0).
+    pub source: Option<&'a SourceMap>,
+}
+
+/// Builds, rounds, meshes and checks `model`'s polygons (`params` names the
+/// parameter file in its errors).
 pub fn compute(
-    label: &str,
-    soup: &PolygonSoup,
+    model: &Model,
     build: &BuildOptions,
     options: &RoundOptions,
     mesh_options: &SolidMeshOptions,
     want: Want,
     params: Option<&Path>,
 ) -> Result<Rounding, Failure> {
-    let solid = Solid::from_soup_with(soup, build).map_err(|e| build_failure(label, e))?;
+    let label = model.label;
+    let solid = Solid::from_soup_with(model.soup, build).map_err(|e| build_failure(model, e))?;
     let (nv, nf) = (solid.vertices().len(), solid.faces().len());
     let show = want.progress;
 
     let b = bar(show, nv, "rounding");
     let rounded = round_with_progress(&solid, options, &|done, _| b.set_position(done as u64))
-        .map_err(|e| round_failure(label, params, e));
+        .map_err(|e| round_failure(model, &solid, params, e));
     b.finish_and_clear();
     let rounded = rounded?;
 
@@ -149,23 +159,14 @@ pub fn compute(
     })
 }
 
-/// A solid that cannot be built, numbered as its file counts (the format
-/// from `label`'s extension; built-in shapes count from 0).
-fn build_failure(label: &str, e: setback_solid::SolidError) -> Failure {
-    let format = Path::new(label)
-        .extension()
-        .and_then(|e| e.to_str())
-        .and_then(|e| Format::from_extension(&e.to_ascii_lowercase()));
-    let (e, numbering) = match format {
-        Some(Format::Obj) => (e.numbered_from(1, 1), "; OBJ numbers: vertices and faces from 1"),
-        Some(Format::Off) => (e, "; OFF numbers: vertices and faces from 0"),
-        Some(Format::Stl) => (
-            e.numbered_from(1, 1),
-            "; STL numbers: polygons are facets from 1, vertices the distinct corners from 1 in order of appearance",
-        ),
-        None => (e, ""),
-    };
-    Failure::input(format!("{label}: {e}{numbering}"))
+/// A solid that cannot be built, numbered as its file counts, with the
+/// lines of what it names (built-in shapes count from 0).
+fn build_failure(model: &Model, e: setback_solid::SolidError) -> Failure {
+    let label = model.label;
+    match model.source {
+        Some(source) => Failure::input(format!("{label}: {}", source.locate(e))),
+        None => Failure::input(format!("{label}: {e}")),
+    }
 }
 
 /// Refuses a mesh that is not closed and consistently oriented (every edge
@@ -231,7 +232,7 @@ pub fn solid_bytes(r: &Rounding, format: OutputFormat, look: &Look) -> Result<Ve
 pub fn run(args: &RoundArgs) -> Outcome {
     let targets = targets(&args.outputs)?;
     let options = options(args)?;
-    let soup = model(&args.model)?;
+    let (soup, source) = model(&args.model)?;
     let label = args.model.as_str();
     let defaults = SolidMeshOptions::default();
     let mesh_options = SolidMeshOptions {
@@ -264,9 +265,13 @@ pub fn run(args: &RoundArgs) -> Outcome {
     let build = BuildOptions {
         input_tolerance: args.input_tolerance,
     };
-    let r = compute(
+    let input = Model {
         label,
-        &soup,
+        soup: &soup,
+        source: source.as_ref(),
+    };
+    let r = compute(
+        &input,
         &build,
         &options,
         &mesh_options,
@@ -457,35 +462,46 @@ fn options(args: &RoundArgs) -> Result<RoundOptions, Failure> {
     Ok(options)
 }
 
-/// The polygons of MODEL: a mesh file, or else a built-in shape.
-fn model(model: &str) -> Result<PolygonSoup, Failure> {
+/// The polygons of MODEL: a mesh file (with where its elements are), or
+/// else a built-in shape.
+fn model(model: &str) -> Result<(PolygonSoup, Option<SourceMap>), Failure> {
     let path = Path::new(model);
     let mesh_extension = path
         .extension()
         .and_then(|e| e.to_str())
         .is_some_and(|e| Format::from_extension(&e.to_ascii_lowercase()).is_some());
     if path.is_file() || mesh_extension {
-        return read_path(path).map_err(|e| read_failure(path, e));
+        let (soup, source) = read_path_mapped(path).map_err(|e| read_failure(path, e))?;
+        return Ok((soup, Some(source)));
     }
-    shapes::by_name(model).ok_or_else(|| {
+    let soup = shapes::by_name(model).ok_or_else(|| {
         let names: Vec<&str> = shapes::NAMES.iter().map(|(n, _)| *n).collect();
         Failure::input(format!(
             "{model:?} is neither a mesh file (.obj, .off, .stl) nor a built-in shape ({}; see `setback round --help`)",
             names.join(", ")
         ))
-    })
+    })?;
+    Ok((soup, None))
 }
 
 /// A rounding error: infeasible geometry (exit 3), except options and
-/// parameter files (bad input, exit 2).
-fn round_failure(label: &str, params: Option<&Path>, e: RoundError) -> Failure {
+/// parameter files (bad input, exit 2). Vertices and faces it names are
+/// also given as the file's vertices and polygons, with their lines.
+fn round_failure(model: &Model, solid: &Solid, params: Option<&Path>, e: RoundError) -> Failure {
+    let label = model.label;
     let params = params.map_or_else(|| "--params".to_string(), |p| p.display().to_string());
     match e {
         RoundError::Options(_) => Failure::input(format!("{label}: {e}")),
         RoundError::Params(_) | RoundError::SharpEdgesUnsupported { .. } => {
             Failure::input(format!("{params}: {e}"))
         }
-        _ => Failure::new(Exit::Infeasible, format!("{label}: {e}")),
+        _ => {
+            let place = model
+                .source
+                .map(|s| s.describe_round_error(solid, &e))
+                .unwrap_or_default();
+            Failure::new(Exit::Infeasible, format!("{label}: {e}{place}"))
+        }
     }
 }
 
