@@ -59,10 +59,14 @@ pub(crate) fn heal(solid: Solid, tol: &InputTolerance) -> Result<(Solid, Healing
     let scale = bounds.min.abs().max(bounds.max.abs()).max_element() + bounds.size().max_element();
     let settled = SETTLED_ULPS * f64::EPSILON * scale;
 
+    let pencils = straight_corners(&solid, tol);
     let mut points = original.clone();
     let mut rounds = 0;
     let planes = loop {
-        let planes = fit_planes(&solid, &face_vertices, &points)?;
+        let mut planes = fit_planes(&solid, &face_vertices, &points)?;
+        for pencil in &pencils {
+            pencil.impose(&mut planes, &face_vertices[pencil.turned as usize], &points);
+        }
         let (residual, v, f) = worst_residual(&planes, &face_vertices, &points);
         if residual <= settled {
             break planes;
@@ -99,6 +103,87 @@ pub(crate) fn heal(solid: Solid, tol: &InputTolerance) -> Result<(Solid, Healing
         .collect();
     let rebuilt = Solid::assemble_again(&solid, &points, merged)?;
     Ok((rebuilt, Healing { rounds, ..healing }))
+}
+
+/// Three faces that must meet in one line: at a corner where a face's loop
+/// runs straight on (within the input tolerance), the faces across its two
+/// edges there meet it along the same line. Fitted separately, their
+/// planes would meet in two lines at a tiny angle, whose contact lines
+/// cross far away; healing turns the plane of `turned` about the line of
+/// the other two instead. Test: `straight_corners_heal_to_one_line`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Pencil {
+    /// The face whose loop runs straight on through the corner.
+    face: u32,
+    /// The face across the edge arriving at the corner.
+    across: u32,
+    /// The face across the edge leaving it: its plane is turned to contain
+    /// the line of `face` and `across`.
+    turned: u32,
+}
+
+impl Pencil {
+    /// Turns `turned`'s plane (least little) to contain the direction of
+    /// the line of `face` and `across`, through its corners' mean.
+    fn impose(&self, planes: &mut [Plane], corners: &[u32], points: &[DVec3]) {
+        let line = planes[self.face as usize]
+            .normal
+            .cross(planes[self.across as usize].normal)
+            .normalize();
+        let plane = &mut planes[self.turned as usize];
+        let normal = (plane.normal - line * plane.normal.dot(line)).normalize();
+        if !normal.is_finite() || !line.is_finite() {
+            return;
+        }
+        let origin = points[corners[0] as usize];
+        let mean = corners
+            .iter()
+            .map(|&v| normal.dot(points[v as usize] - origin))
+            .sum::<f64>()
+            / corners.len() as f64;
+        *plane = Plane {
+            normal,
+            offset: normal.dot(origin) + mean,
+        };
+    }
+}
+
+/// Every corner of a face loop that runs straight on within `tol`, as a
+/// [`Pencil`] (one per corner whose two edges have different faces across).
+fn straight_corners(solid: &Solid, tol: &InputTolerance) -> Vec<Pencil> {
+    let p = solid.vertices();
+    let across = |f: u32, a: u32, b: u32| {
+        let e = solid.edge_between(a, b).expect("loop edges are edges");
+        let faces = solid.edges()[e as usize].faces;
+        if faces[0] == f {
+            faces[1]
+        } else {
+            faces[0]
+        }
+    };
+    let mut pencils = Vec::new();
+    for (f, face) in solid.faces().iter().enumerate() {
+        let f = f as u32;
+        for lp in &face.loops {
+            let n = lp.len();
+            for k in 0..n {
+                let (u, v, w) = (lp[(k + n - 1) % n], lp[k], lp[(k + 1) % n]);
+                let (pu, pv, pw) = (p[u as usize], p[v as usize], p[w as usize]);
+                if (pv - pu).dot(pw - pv) <= 0.0 || !tol.on_line(pu, pw, pv) {
+                    continue;
+                }
+                let (a, b) = (across(f, u, v), across(f, v, w));
+                if a != b {
+                    pencils.push(Pencil {
+                        face: f,
+                        across: a,
+                        turned: b,
+                    });
+                }
+            }
+        }
+    }
+    pencils
 }
 
 /// The vertex ids of a face, each once.
@@ -410,6 +495,40 @@ mod tests {
         let solid = Solid::from_soup_with(&soup, &options).unwrap();
         assert!(solid.healing().max_displacement > 2e-4);
         assert!(planar_to_rounding(&solid) < 1e-14);
+    }
+
+    #[test]
+    fn straight_corners_heal_to_one_line() {
+        // The corner post (edges run straight on through a vertex), turned,
+        // 10 sizes from the origin, with 7 significant digits.
+        let q = glam::DQuat::from_euler(glam::EulerRot::XYZ, 0.3, -1.1, 2.0);
+        let mut soup = shapes::corner_post();
+        for v in &mut soup.vertices {
+            let p = q * *v + DVec3::new(17.0, -9.0, 21.0);
+            *v = DVec3::from_array(p.to_array().map(|x| format!("{x:.6e}").parse().unwrap()));
+        }
+        let solid = Solid::from_soup(&soup).unwrap();
+        let tol = InputTolerance::given(solid.input_tolerance());
+        let pencils = straight_corners(&solid, &tol);
+        assert!(!pencils.is_empty());
+        // Every straight corner's two edges are parallel to rounding.
+        let p = solid.vertices();
+        for face in solid.faces() {
+            for lp in &face.loops {
+                let n = lp.len();
+                for k in 0..n {
+                    let (u, v, w) = (lp[(k + n - 1) % n], lp[k], lp[(k + 1) % n]);
+                    let a = (p[v as usize] - p[u as usize]).normalize();
+                    let b = (p[w as usize] - p[v as usize]).normalize();
+                    if a.dot(b) > 0.5 {
+                        assert!(a.cross(b).length() < 1e-12, "{}", a.cross(b).length());
+                    }
+                }
+            }
+        }
+        assert!(planar_to_rounding(&solid) < 1e-13);
+        let diagonal = solid.bounding_box().diagonal();
+        crate::round(&solid, &crate::RoundOptions::new(0.02 * diagonal)).unwrap();
     }
 
     #[test]
