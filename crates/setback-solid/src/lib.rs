@@ -30,6 +30,9 @@
 //!
 //! Modules, one concept each:
 //! - [`soup`] has [`PolygonSoup`], what readers return and generators make;
+//!   [`polyhedra`] makes the classic convex polyhedra and [`real_like`]
+//!   writes a soup as files from elsewhere hold it (turned, far from the
+//!   origin, float32 or a few digits);
 //! - [`read`] has [`read_path`], [`read_bytes`], [`Format`] and [`ReadError`];
 //!   the formats are in [`obj`], [`off`] and [`stl`], each with its writer;
 //! - [`build`] has [`Solid::from_soup`] with [`BuildOptions`], [`SolidError`]
@@ -58,6 +61,7 @@ pub mod off;
 mod polygon;
 pub mod polyhedra;
 pub mod read;
+pub mod real_like;
 pub mod round;
 pub mod round_params;
 pub mod shapes;
