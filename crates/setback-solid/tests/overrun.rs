@@ -2,6 +2,7 @@
 //! or an outer edge and a hole's) that would overlap are refused with the
 //! face, the two edges and the largest radius that fits.
 
+use glam::DVec3;
 use setback_solid::{round, shapes, RoundError, RoundOptions, Solid};
 
 fn tube(sides: usize, outer: f64, inner: f64) -> Solid {
@@ -113,5 +114,36 @@ fn tubes_of_8_to_64_sides_round_below_the_largest_radius_and_refuse_above() {
             let largest = largest_that_rounds(&name, &s, radius);
             assert!(largest <= 0.5 * wall + 1e-9, "{name}: {largest}");
         }
+    }
+}
+
+#[test]
+fn thin_slabs_narrow_faces_and_holes_near_the_boundary_round_below_the_largest_radius() {
+    // (name, solid, a radius too large, the thinnest part): each rounds at
+    // 97 % of the largest radius its refusal names, is refused 10 % above
+    // it, and that radius is at most half the thinnest part.
+    let cuboid = |x: f64, y: f64, z: f64| {
+        Solid::from_soup(&shapes::cuboid(DVec3::ZERO, DVec3::new(x, y, z))).unwrap()
+    };
+    // A ring of unit cells around an off-centre hole: walls 1 and 2 wide,
+    // the top and bottom faces' hole 1 from their outer boundary.
+    let mut cells = Vec::new();
+    for x in 0..4 {
+        for y in 0..3 {
+            if (x, y) != (1, 1) {
+                cells.push([x, y, 0]);
+            }
+        }
+    }
+    let holed = Solid::from_soup(&shapes::polycube(&cells)).unwrap();
+    assert_eq!(holed.hole_count(), 2);
+    let cases = [
+        ("thin slab 4 x 4 x 0.1", cuboid(4.0, 4.0, 0.1), 0.2, 0.1),
+        ("narrow face 4 x 0.1 x 1", cuboid(4.0, 0.1, 1.0), 0.2, 0.1),
+        ("hole near the boundary", holed, 1.5, 1.0),
+    ];
+    for (name, s, radius, thinnest) in cases {
+        let largest = largest_that_rounds(name, &s, radius);
+        assert!(largest <= 0.5 * thinnest + 1e-9, "{name}: {largest}");
     }
 }

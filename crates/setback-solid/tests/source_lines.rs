@@ -1,6 +1,6 @@
-//! Errors in the file's own terms: vertex and polygon numbers as OBJ (from
-//! 1) and OFF (from 0) count them, with the line each is written on, in
-//! files with comments, blank lines and continued statements.
+//! Errors in the file's own terms: vertex and polygon numbers as OBJ
+//! counts them (from 1) and as OFF does (from 0), with the line each is
+//! written on, in files with comments, blank lines and continued statements.
 
 use setback_solid::{read_bytes_mapped, Element, ElementLine, Format, Solid, SolidError};
 
