@@ -820,6 +820,38 @@ fn sum_terms_jet<const L: usize, const F: bool>(
     acc
 }
 
+/// The lanes of chunk `pc` (at most `L` points): a short last chunk
+/// repeats its last point in the idle lanes.
+#[inline(always)]
+fn chunk_lanes<const L: usize>(pc: &[DVec2]) -> ([f64; L], [f64; L]) {
+    let mut x = [0.0; L];
+    let mut y = [0.0; L];
+    for l in 0..L {
+        let p = pc[l.min(pc.len() - 1)];
+        x[l] = p.x;
+        y[l] = p.y;
+    }
+    (x, y)
+}
+
+/// Projects chunk `c`'s sums `h` into `oc` and its denominators into `d`.
+#[inline(always)]
+fn store_jets<const L: usize>(
+    h: &[DualLanes<L>; 4],
+    c: usize,
+    oc: &mut [SurfaceJet],
+    denominators: &mut Option<&mut [f64]>,
+) {
+    for (l, o) in oc.iter_mut().enumerate() {
+        *o = project_jet(h, l);
+    }
+    if let Some(d) = denominators.as_deref_mut() {
+        for (l, w) in d[c * L..].iter_mut().take(oc.len()).enumerate() {
+            *w = h[3].v[l];
+        }
+    }
+}
+
 #[inline(always)]
 fn jets_impl<const F: bool>(
     domain: &DomainPolygon,
@@ -836,14 +868,7 @@ fn jets_impl<const F: bool>(
     let mut sigma = vec![DualLanes::<L>::ZERO; m];
     let mut powers = vec![DualLanes::<L>::ZERO; m * layout.depth];
     for (c, (pc, oc)) in ps.chunks(L).zip(out.chunks_mut(L)).enumerate() {
-        // A short last chunk repeats its last point in the idle lanes.
-        let mut x = [0.0; L];
-        let mut y = [0.0; L];
-        for l in 0..L {
-            let p = pc[l.min(pc.len() - 1)];
-            x[l] = p.x;
-            y[l] = p.y;
-        }
+        let (x, y) = chunk_lanes::<L>(pc);
         embed_powers_jet::<L, F>(
             domain.origin(),
             areas,
@@ -855,14 +880,49 @@ fn jets_impl<const F: bool>(
         );
         // SAFETY: `terms` is the portable sum or, from `jets_avx2`, the AVX2 one.
         let h = unsafe { terms(layout, coeffs, &powers) };
-        for (l, o) in oc.iter_mut().enumerate() {
-            *o = project_jet(&h, l);
-        }
-        if let Some(d) = denominators.as_deref_mut() {
-            for (l, w) in d[c * L..].iter_mut().take(oc.len()).enumerate() {
-                *w = h[3].v[l];
-            }
-        }
+        store_jets(&h, c, oc, &mut denominators);
+    }
+}
+
+/// The power tables of [`jets_impl`] for every chunk of `ps`, one after
+/// the other (`m * depth` entries a chunk): the same arithmetic, kept.
+#[inline(always)]
+fn jet_powers_impl<const F: bool>(
+    domain: &DomainPolygon,
+    depth: usize,
+    ps: &[DVec2],
+) -> Vec<DualLanes<JET_LANES>> {
+    const L: usize = JET_LANES;
+    let areas = domain.areas();
+    let stride = areas.len() * depth;
+    let mut sigma = vec![DualLanes::<L>::ZERO; areas.len()];
+    let mut table = vec![DualLanes::<L>::ZERO; ps.len().div_ceil(L) * stride];
+    for (pc, powers) in ps.chunks(L).zip(table.chunks_exact_mut(stride)) {
+        let (x, y) = chunk_lanes::<L>(pc);
+        embed_powers_jet::<L, F>(domain.origin(), areas, depth, &x, &y, &mut sigma, powers);
+    }
+    table
+}
+
+/// [`jets_impl`] from the power tables of [`jet_powers_impl`].
+#[inline(always)]
+fn tabulated_jets_impl(
+    layout: &TermLayout,
+    coeffs: &[[f64; 4]],
+    table: &[DualLanes<JET_LANES>],
+    out: &mut [SurfaceJet],
+    mut denominators: Option<&mut [f64]>,
+    terms: JetTerms,
+) {
+    let stride = layout.sides * layout.depth;
+    for (c, (powers, oc)) in table
+        .chunks_exact(stride)
+        .zip(out.chunks_mut(JET_LANES))
+        .enumerate()
+    {
+        // SAFETY: as in `jets_impl`.
+        let h = unsafe { terms(layout, coeffs, powers) };
+        store_jets(&h, c, oc, &mut denominators);
     }
 }
 
@@ -905,6 +965,73 @@ unsafe fn jets_avx2(
         out,
         denominators,
         sum_terms_jet_avx2,
+    )
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn jet_powers_avx2(
+    domain: &DomainPolygon,
+    depth: usize,
+    ps: &[DVec2],
+) -> Vec<DualLanes<JET_LANES>> {
+    jet_powers_impl::<true>(domain, depth, ps)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn tabulated_jets_avx2(
+    layout: &TermLayout,
+    coeffs: &[[f64; 4]],
+    table: &[DualLanes<JET_LANES>],
+    out: &mut [SurfaceJet],
+    denominators: Option<&mut [f64]>,
+) {
+    tabulated_jets_impl(layout, coeffs, table, out, denominators, sum_terms_jet_avx2)
+}
+
+/// The power tables of the jet kernel at `ps` for patches of `depth` over
+/// `domain`, as [`jets`] computes them on this CPU.
+pub(crate) fn jet_powers(
+    domain: &DomainPolygon,
+    depth: usize,
+    ps: &[DVec2],
+) -> Vec<DualLanes<JET_LANES>> {
+    #[cfg(target_arch = "x86_64")]
+    if has_avx2_fma() {
+        // SAFETY: the CPU has the features the function was compiled for.
+        return unsafe { jet_powers_avx2(domain, depth, ps) };
+    }
+    jet_powers_impl::<false>(domain, depth, ps)
+}
+
+/// [`jets`] from the power tables of [`jet_powers`] (same domain, depth
+/// and points): the same values bit for bit, without the embedding.
+pub(crate) fn tabulated_jets(
+    layout: &TermLayout,
+    coeffs: &[[f64; 4]],
+    table: &[DualLanes<JET_LANES>],
+    out: &mut [SurfaceJet],
+    denominators: Option<&mut [f64]>,
+) {
+    let chunks = table.len() / (layout.sides * layout.depth);
+    assert_eq!(chunks, out.len().div_ceil(JET_LANES), "one table a chunk");
+    if let Some(d) = &denominators {
+        assert_eq!(out.len(), d.len(), "one denominator per domain point");
+    }
+    #[cfg(target_arch = "x86_64")]
+    if has_avx2_fma() {
+        // SAFETY: the CPU has the features the function was compiled for.
+        unsafe { tabulated_jets_avx2(layout, coeffs, table, out, denominators) };
+        return;
+    }
+    tabulated_jets_impl(
+        layout,
+        coeffs,
+        table,
+        out,
+        denominators,
+        sum_terms_jet_portable,
     )
 }
 

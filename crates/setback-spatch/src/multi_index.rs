@@ -9,15 +9,41 @@
 //! Sides are numbered from 0 here: side `k` joins domain corners `k` and
 //! `k+1 (mod m)`. (The exact-geometry JSON numbers them from 1.)
 
+use rustc_hash::FxHashMap;
+use smallvec::SmallVec;
+use std::cell::RefCell;
+use std::sync::Arc;
+
 /// All multi-indices of `m` parts summing to `n`, with rank and unrank.
+///
+/// The tables are shared: every set of the same sides and depth built on
+/// one thread (up to [`MAX_SHARED_LEN`] indices) is one allocation, so a
+/// set costs a lookup and cloning it a reference count, not a rebuild per
+/// patch (test: `sets_of_one_size_share_their_tables`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct MultiIndexSet {
+    tables: Arc<IndexTables>,
+}
+
+/// The tables of a [`MultiIndexSet`].
+#[derive(Debug, PartialEq)]
+struct IndexTables {
     sides: usize,
     depth: usize,
     /// Flattened indices, `sides` entries each, in rank order.
     flat: Vec<u8>,
     /// `compositions[r][p]` = number of compositions of `r` into `p` parts.
     compositions: Vec<Vec<usize>>,
+}
+
+/// The largest set whose tables are kept for reuse (every depth-3 set up
+/// to 48 sides); larger ones are built each time.
+pub const MAX_SHARED_LEN: usize = 20_000;
+
+thread_local! {
+    /// The shared tables by `(sides, depth)`.
+    static SHARED: RefCell<FxHashMap<(usize, usize), Arc<IndexTables>>> =
+        RefCell::new(FxHashMap::default());
 }
 
 impl MultiIndexSet {
@@ -27,25 +53,25 @@ impl MultiIndexSet {
     /// If `depth > 255` (the entries are stored as bytes).
     pub fn new(sides: usize, depth: usize) -> Self {
         assert!(depth <= u8::MAX as usize, "depth {depth} is too large");
-        let mut compositions = vec![vec![0usize; sides + 2]; depth + 1];
-        for (r, row) in compositions.iter_mut().enumerate() {
-            for (p, c) in row.iter_mut().enumerate() {
-                *c = if p == 0 {
-                    usize::from(r == 0)
-                } else {
-                    binomial(r + p - 1, p - 1)
-                };
-            }
+        let shared = Self::count(sides, depth).is_some_and(|c| c <= MAX_SHARED_LEN);
+        if !shared {
+            return MultiIndexSet {
+                tables: Arc::new(IndexTables::new(sides, depth)),
+            };
         }
-        let mut flat = Vec::with_capacity(compositions[depth][sides] * sides);
-        let mut current = vec![0u8; sides];
-        push_all(&mut flat, &mut current, 0, depth);
-        MultiIndexSet {
-            sides,
-            depth,
-            flat,
-            compositions,
-        }
+        let tables = SHARED.with(|cache| {
+            cache
+                .borrow_mut()
+                .entry((sides, depth))
+                .or_insert_with(|| Arc::new(IndexTables::new(sides, depth)))
+                .clone()
+        });
+        MultiIndexSet { tables }
+    }
+
+    /// Whether `self` and `other` share one allocation of tables.
+    pub fn shares_tables_with(&self, other: &MultiIndexSet) -> bool {
+        Arc::ptr_eq(&self.tables, &other.tables)
     }
 
     /// The size `C(n+m-1, m-1)` of the set for `sides` parts and total
@@ -67,17 +93,17 @@ impl MultiIndexSet {
 
     /// Number of parts `m`.
     pub fn sides(&self) -> usize {
-        self.sides
+        self.tables.sides
     }
 
     /// Total `n`.
     pub fn depth(&self) -> usize {
-        self.depth
+        self.tables.depth
     }
 
     /// Number of multi-indices, `C(n+m-1, m-1)`.
     pub fn len(&self) -> usize {
-        self.flat.len() / self.sides.max(1)
+        self.tables.flat.len() / self.tables.sides.max(1)
     }
 
     /// Whether the set is empty (never, for `sides >= 1`).
@@ -87,12 +113,12 @@ impl MultiIndexSet {
 
     /// The multi-index of rank `r`.
     pub fn get(&self, r: usize) -> &[u8] {
-        &self.flat[r * self.sides..(r + 1) * self.sides]
+        &self.tables.flat[r * self.tables.sides..(r + 1) * self.tables.sides]
     }
 
     /// All multi-indices in rank order.
     pub fn iter(&self) -> impl ExactSizeIterator<Item = &[u8]> + '_ {
-        self.flat.chunks_exact(self.sides.max(1))
+        self.tables.flat.chunks_exact(self.tables.sides.max(1))
     }
 
     /// The rank of `index`, or `None` if it has the wrong length or sum.
@@ -102,17 +128,21 @@ impl MultiIndexSet {
     /// `sum_k N(r_k - i_k - 1, m - k)`, `N(r, p)` the compositions of `r` into
     /// `p` parts (the hockey-stick identity sums the values above `i_k`).
     pub fn rank(&self, index: &[u8]) -> Option<usize> {
-        if index.len() != self.sides
-            || index.iter().map(|&e| e as usize).sum::<usize>() != self.depth
+        if index.len() != self.tables.sides
+            || index.iter().map(|&e| e as usize).sum::<usize>() != self.tables.depth
         {
             return None;
         }
-        let mut left = self.depth;
+        let mut left = self.tables.depth;
         let mut rank = 0;
-        for (k, &e) in index.iter().enumerate().take(self.sides.saturating_sub(1)) {
+        for (k, &e) in index
+            .iter()
+            .enumerate()
+            .take(self.tables.sides.saturating_sub(1))
+        {
             let e = e as usize;
             if left > e {
-                rank += self.compositions[left - e - 1][self.sides - k];
+                rank += self.tables.compositions[left - e - 1][self.tables.sides - k];
             }
             left -= e;
         }
@@ -122,9 +152,9 @@ impl MultiIndexSet {
     /// The rank of `sum_j count_j e_{k_j}` given as `(part, count)` pairs
     /// (parts taken mod m, repeated parts add up).
     pub fn rank_of(&self, parts: &[(usize, usize)]) -> Option<usize> {
-        let mut index = vec![0u8; self.sides];
+        let mut index: SmallVec<[u8; 64]> = SmallVec::from_elem(0, self.tables.sides);
         for &(k, c) in parts {
-            let slot = &mut index[k % self.sides];
+            let slot = &mut index[k % self.tables.sides];
             *slot = slot.checked_add(u8::try_from(c).ok()?)?;
         }
         self.rank(&index)
@@ -133,9 +163,9 @@ impl MultiIndexSet {
     /// Ranks of the boundary row of side `k`: `(n-j) e_k + j e_{k+1}` for
     /// `j = 0..=n`, in the order of the side's parameter.
     pub fn boundary_row(&self, k: usize) -> Vec<usize> {
-        (0..=self.depth)
+        (0..=self.tables.depth)
             .map(|j| {
-                self.rank_of(&[(k, self.depth - j), (k + 1, j)])
+                self.rank_of(&[(k, self.tables.depth - j), (k + 1, j)])
                     .expect("valid index")
             })
             .collect()
@@ -157,8 +187,8 @@ impl MultiIndexSet {
 
     /// Distance of `index` from side `k`: `n - i_k - i_{k+1}`.
     pub fn distance_to_side(&self, index: &[u8], k: usize) -> usize {
-        let m = self.sides;
-        self.depth
+        let m = self.tables.sides;
+        self.tables.depth
             - index[k % m] as usize
             - if m > 1 {
                 index[(k + 1) % m] as usize
@@ -171,9 +201,33 @@ impl MultiIndexSet {
     pub fn free(&self) -> Vec<usize> {
         self.iter()
             .enumerate()
-            .filter(|(_, i)| (0..self.sides).all(|k| self.distance_to_side(i, k) > 1))
+            .filter(|(_, i)| (0..self.tables.sides).all(|k| self.distance_to_side(i, k) > 1))
             .map(|(r, _)| r)
             .collect()
+    }
+}
+
+impl IndexTables {
+    fn new(sides: usize, depth: usize) -> Self {
+        let mut compositions = vec![vec![0usize; sides + 2]; depth + 1];
+        for (r, row) in compositions.iter_mut().enumerate() {
+            for (p, c) in row.iter_mut().enumerate() {
+                *c = if p == 0 {
+                    usize::from(r == 0)
+                } else {
+                    binomial(r + p - 1, p - 1)
+                };
+            }
+        }
+        let mut flat = Vec::with_capacity(compositions[depth][sides] * sides);
+        let mut current = vec![0u8; sides];
+        push_all(&mut flat, &mut current, 0, depth);
+        IndexTables {
+            sides,
+            depth,
+            flat,
+            compositions,
+        }
     }
 }
 
@@ -265,6 +319,18 @@ mod tests {
         assert_eq!(MultiIndexSet::count(usize::MAX, 2), None);
         assert_eq!(MultiIndexSet::count(3, usize::MAX), None);
         assert_eq!(MultiIndexSet::count(40, 12), Some(binomial(51, 12)));
+    }
+
+    #[test]
+    fn sets_of_one_size_share_their_tables() {
+        let (a, b) = (MultiIndexSet::new(7, 3), MultiIndexSet::new(7, 3));
+        assert!(a.shares_tables_with(&b) && a == b);
+        assert!(!a.shares_tables_with(&MultiIndexSet::new(7, 2)));
+        // Past the limit each set has its own tables, equal all the same.
+        let (m, n) = (60, 3);
+        assert!(MultiIndexSet::count(m, n).unwrap() > MAX_SHARED_LEN);
+        let (c, d) = (MultiIndexSet::new(m, n), MultiIndexSet::new(m, n));
+        assert!(!c.shares_tables_with(&d) && c == d);
     }
 
     #[test]

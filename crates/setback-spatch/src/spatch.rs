@@ -22,6 +22,9 @@ use crate::surface::{
 use accurate::dot::Dot2;
 use accurate::traits::DotAccumulator;
 use glam::{DVec2, DVec3, DVec4};
+use rustc_hash::FxHashMap;
+use std::cell::RefCell;
+use std::sync::Arc;
 
 /// Why a control net does not make an S-patch.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -64,12 +67,52 @@ pub struct RationalSPatch {
     control: Vec<DVec4>,
     /// `multinomial(i) * control[i]`: the coefficients the evaluator sums.
     scaled: Vec<DVec4>,
-    /// The monomials `l^i`, sparse.
-    monomials: Monomials,
-    /// The terms regrouped for the `f64` fast path.
-    layout: TermLayout,
+    /// The monomials `l^i`, sparse (shared, see [`term_tables`]).
+    monomials: Arc<Monomials>,
+    /// The terms regrouped for the `f64` fast path (shared).
+    layout: Arc<TermLayout>,
     /// `scaled` in the order of `layout`.
     coeffs: Vec<[f64; 4]>,
+}
+
+/// Domain points prepared for the jets of many patches over one domain
+/// and depth ([`RationalSPatch::sampled_jets_into`]): the embedding and its
+/// powers, which depend on the points alone, computed once.
+#[derive(Clone, Debug)]
+pub struct JetSampling {
+    domain: DomainPolygon,
+    depth: usize,
+    points: Vec<DVec2>,
+    /// The jet kernel's power tables, one per chunk of points.
+    powers: Vec<fast::DualLanes<{ fast::JET_LANES }>>,
+}
+
+impl JetSampling {
+    /// The sampling of `points` for patches of `depth` over `domain`.
+    pub fn new(domain: &DomainPolygon, depth: usize, points: Vec<DVec2>) -> Self {
+        let powers = fast::jet_powers(domain, depth, &points);
+        JetSampling {
+            domain: domain.clone(),
+            depth,
+            points,
+            powers,
+        }
+    }
+
+    /// The domain.
+    pub fn domain(&self) -> &DomainPolygon {
+        &self.domain
+    }
+
+    /// The depth of the patches.
+    pub fn depth(&self) -> usize {
+        self.depth
+    }
+
+    /// The points, in the order of the jets.
+    pub fn points(&self) -> &[DVec2] {
+        &self.points
+    }
 }
 
 /// A control net under construction: every slot set once, then checked.
@@ -158,8 +201,7 @@ impl RationalSPatch {
             .zip(&control)
             .map(|(i, h)| *h * multinomial(i))
             .collect();
-        let monomials = Monomials::new(&indices);
-        let layout = TermLayout::new(&indices);
+        let (monomials, layout) = term_tables(&indices);
         let coeffs = layout.coefficients(&indices, &control);
         Ok(RationalSPatch {
             domain,
@@ -363,6 +405,42 @@ impl RationalSPatch {
         (out, denominators)
     }
 
+    /// [`Self::jets_and_denominators`] at the points of `sampling`, bit for
+    /// bit, into `out` and `denominators` (one per point): from the
+    /// sampling's power tables where it is over this patch's domain and
+    /// depth, else from its points. Test:
+    /// `sampled_jets_are_the_jets_bit_for_bit`.
+    ///
+    /// # Panics
+    /// If `out` or `denominators` is not one per point.
+    pub fn sampled_jets_into(
+        &self,
+        sampling: &JetSampling,
+        out: &mut [SurfaceJet],
+        denominators: Option<&mut [f64]>,
+    ) {
+        assert_eq!(out.len(), sampling.points.len(), "one jet per point");
+        if sampling.depth == self.depth() && sampling.domain == self.domain {
+            fast::tabulated_jets(
+                &self.layout,
+                &self.coeffs,
+                &sampling.powers,
+                out,
+                denominators,
+            )
+        } else {
+            let ps = &sampling.points;
+            fast::jets(
+                &self.domain,
+                &self.layout,
+                &self.coeffs,
+                ps,
+                out,
+                denominators,
+            )
+        }
+    }
+
     /// Points and exact first partials at many domain points (see [`Self::jets_into`]).
     pub fn jets(&self, ps: &[DVec2]) -> Vec<SurfaceJet> {
         let mut out = vec![SurfaceJet::default(); ps.len()];
@@ -414,6 +492,39 @@ impl Surface for RationalSPatch {
     fn jet2(&self, uv: DVec2) -> SurfaceJet2 {
         RationalSPatch::jet2(self, uv)
     }
+}
+
+/// The evaluation tables of an index set, which depend on its sides and
+/// depth alone.
+type TermTables = (Arc<Monomials>, Arc<TermLayout>);
+
+thread_local! {
+    /// [`TermTables`] by `(sides, depth)`, for sets that share their tables.
+    static TERM_TABLES: RefCell<FxHashMap<(usize, usize), TermTables>> =
+        RefCell::new(FxHashMap::default());
+}
+
+/// The monomials and term layout of `indices`: built once per thread for
+/// every size up to [`crate::multi_index::MAX_SHARED_LEN`] indices and
+/// shared by the patches of that size, since a vertex blend builds one or
+/// more patches of few sizes many times.
+fn term_tables(indices: &MultiIndexSet) -> TermTables {
+    let build = || {
+        (
+            Arc::new(Monomials::new(indices)),
+            Arc::new(TermLayout::new(indices)),
+        )
+    };
+    if indices.len() > crate::multi_index::MAX_SHARED_LEN {
+        return build();
+    }
+    TERM_TABLES.with(|cache| {
+        cache
+            .borrow_mut()
+            .entry((indices.sides(), indices.depth()))
+            .or_insert_with(build)
+            .clone()
+    })
 }
 
 /// Floating-point operations per point of the `f64` position kernel

@@ -282,6 +282,33 @@ mod tests {
     }
 
     #[test]
+    fn sampled_jets_are_the_jets_bit_for_bit() {
+        let mut rng = TestRng::new(31);
+        for (m, depth) in [(3, 3), (6, 3), (5, 4), (12, 3), (7, 1)] {
+            let domain = random_domain(m, &mut rng);
+            // 11 points: two full chunks and a short one.
+            let ps: Vec<DVec2> = (0..11).map(|_| random_inside(&domain, &mut rng)).collect();
+            let sampling = crate::JetSampling::new(&domain, depth, ps.clone());
+            let other = random_domain(m, &mut rng);
+            for patch in [
+                random_patch(domain.clone(), depth, &mut rng),
+                // Another domain: the jets come from the points.
+                random_patch(other, depth, &mut rng),
+            ] {
+                let (jets, dens) = patch.jets_and_denominators(&ps);
+                let mut out = vec![crate::SurfaceJet::default(); ps.len()];
+                let mut d = vec![0.0; ps.len()];
+                patch.sampled_jets_into(&sampling, &mut out, Some(&mut d));
+                assert_eq!(out, jets, "m {m} n {depth}");
+                assert_eq!(
+                    d.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+                    dens.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
+                );
+            }
+        }
+    }
+
+    #[test]
     fn side_jets_are_the_jets_on_the_side() {
         let mut rng = TestRng::new(7);
         for m in 3..=12 {

@@ -16,12 +16,13 @@
 
 pub mod fold_search;
 pub mod rings;
+pub mod samplings;
 
 pub use fold_search::{search_folds, FoldSearch};
 pub use rings::{on_rings, ring_samples};
 
 use glam::{DVec2, DVec3};
-use setback_spatch::RationalSPatch;
+use setback_spatch::{RationalSPatch, SurfaceJet};
 
 /// Regularity figures of an S-patch at one sampling.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -221,15 +222,16 @@ impl Default for RegularityCheck {
 }
 
 /// Whether the patch's normal along side `s`, at `samples + 1` parameters
-/// (batched jets), points the way `across(t)` does at every one.
+/// (batched jets, tabulated once per domain: [`samplings`]), points the way `across(t)` does at every one.
 pub fn side_agrees(
     patch: &RationalSPatch,
     s: usize,
     samples: usize,
     across: &dyn Fn(f64) -> DVec3,
 ) -> bool {
-    let points = side_points(patch, s, samples);
-    let jets = patch.jets(&points);
+    let sampling = samplings::side_sampling(patch, s, samples);
+    let mut jets = vec![SurfaceJet::default(); samples + 1];
+    patch.sampled_jets_into(&sampling, &mut jets, None);
     jets.iter().enumerate().all(|(j, a)| {
         let t = j as f64 / samples as f64;
         a.normal().dot(across(t)) > 0.0

@@ -1,8 +1,9 @@
 //! Concentric rings of domain samples, and the regularity they show.
 
+use super::samplings::ring_sampling;
 use super::Regularity;
 use glam::{DVec2, DVec3};
-use setback_spatch::RationalSPatch;
+use setback_spatch::{RationalSPatch, SurfaceJet};
 
 /// Domain samples on concentric polygons: ring `q` of `rings` is the
 /// domain polygon scaled by `q / rings` about its centre, with `q` points
@@ -30,17 +31,20 @@ pub fn ring_samples(patch: &RationalSPatch, rings: usize) -> Vec<Vec<DVec2>> {
 
 /// Regularity on rings `from..=rings` of a sampling with `rings` rings,
 /// from batched first derivatives (cheap enough to run on every vertex of
-/// a large solid).
+/// a large solid: the samples are tabulated once per domain, see
+/// [`super::samplings`]).
 pub fn on_rings(patch: &RationalSPatch, rings: usize, from: usize) -> Regularity {
-    let mut samples = ring_samples(patch, rings);
-    samples.drain(..from.min(rings));
-    let flat: Vec<DVec2> = samples.iter().flatten().copied().collect();
-    let (jets, dens) = patch.jets_and_denominators(&flat);
+    let sampling = ring_sampling(patch, rings, from);
+    let count = sampling.points().len();
+    let mut jets = vec![SurfaceJet::default(); count];
+    let mut dens = vec![0.0; count];
+    patch.sampled_jets_into(&sampling, &mut jets, Some(&mut dens));
+    let m = patch.domain().sides();
     let mut it = jets.iter().map(|j| j.cross());
-    let jac: Vec<Vec<DVec3>> = samples
-        .iter()
-        .map(|ring| {
-            ring.iter()
+    // Ring q of `ring_samples` has m q points, ring 0 the centre alone.
+    let jac: Vec<Vec<DVec3>> = (from.min(rings)..=rings)
+        .map(|q| {
+            (0..(m * q).max(1))
                 .map(|_| it.next().expect("one jet per sample"))
                 .collect()
         })
@@ -55,8 +59,14 @@ pub(crate) fn assess(jac: &[Vec<DVec3>], dens: &[f64]) -> Regularity {
     let max_den = dens.iter().cloned().fold(f64::MIN, f64::max);
     let min_den = dens.iter().cloned().fold(f64::MAX, f64::min);
     let mut lengths: Vec<f64> = jac.iter().flatten().map(|c| c.length()).collect();
-    lengths.sort_by(|a, b| a.total_cmp(b));
-    let median = lengths[lengths.len() / 2];
+    // The smallest and the median in the order of `total_cmp`: the values
+    // a sort would put first and in the middle, without the sort.
+    let smallest = *lengths
+        .iter()
+        .min_by(|a, b| a.total_cmp(b))
+        .expect("a sample");
+    let mid = lengths.len() / 2;
+    let median = *lengths.select_nth_unstable_by(mid, |a, b| a.total_cmp(b)).1;
     let mut flips = 0;
     let mut min_cosine: f64 = 1.0;
     // A pair flips where its Jacobians point apart (or one vanishes).
@@ -78,7 +88,7 @@ pub(crate) fn assess(jac: &[Vec<DVec3>], dens: &[f64]) -> Regularity {
     }
     Regularity {
         min_denominator: min_den / max_den,
-        min_jacobian: lengths[0] / median,
+        min_jacobian: smallest / median,
         flips,
         min_cosine,
         inward: 0,

@@ -1,0 +1,78 @@
+//! The domain samplings of the regularity check, tabulated once per
+//! thread: the ring and side samples depend on the domain and the depth
+//! alone, so every vertex blend of the same sides reuses their points and
+//! power tables ([`JetSampling`]) instead of computing them again. The jets
+//! are the same bit for bit (`setback-spatch`'s
+//! `sampled_jets_are_the_jets_bit_for_bit`).
+
+use glam::DVec2;
+use rustc_hash::FxHashMap;
+use setback_spatch::{JetSampling, RationalSPatch};
+use std::cell::RefCell;
+use std::rc::Rc;
+
+/// The most sides whose samplings are kept: above it the terms outweigh
+/// the embedding the table saves, and the tables grow with the square of
+/// the sides.
+pub const MAX_TABULATED_SIDES: usize = 24;
+
+/// The most samplings a thread keeps (they are a few per size in use).
+const MAX_KEPT: usize = 64;
+
+/// Which sample set of a patch's domain.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+enum Samples {
+    /// Rings `from..=rings` of [`super::ring_samples`].
+    Rings { rings: usize, from: usize },
+    /// [`super::side_points`] of one side.
+    Side { side: usize, samples: usize },
+}
+
+thread_local! {
+    /// Samplings by sample set, sides and depth.
+    static KEPT: RefCell<FxHashMap<(Samples, usize, usize), Rc<JetSampling>>> =
+        RefCell::new(FxHashMap::default());
+}
+
+/// Rings `from..=rings` of `rings` rings over `patch`'s domain, flattened.
+pub(crate) fn ring_sampling(patch: &RationalSPatch, rings: usize, from: usize) -> Rc<JetSampling> {
+    kept(patch, Samples::Rings { rings, from }, || {
+        let mut samples = super::ring_samples(patch, rings);
+        samples.drain(..from.min(rings));
+        samples.into_iter().flatten().collect()
+    })
+}
+
+/// `samples + 1` points along side `s` of `patch`'s domain.
+pub(crate) fn side_sampling(patch: &RationalSPatch, s: usize, samples: usize) -> Rc<JetSampling> {
+    kept(patch, Samples::Side { side: s, samples }, || {
+        super::side_points(patch, s, samples)
+    })
+}
+
+/// The kept sampling of `which` if it is over `patch`'s domain and depth,
+/// else a new one of the points `build` gives (kept where the sides allow).
+fn kept(
+    patch: &RationalSPatch,
+    which: Samples,
+    build: impl FnOnce() -> Vec<DVec2>,
+) -> Rc<JetSampling> {
+    let (domain, depth) = (patch.domain(), patch.depth());
+    let fresh = |points| Rc::new(JetSampling::new(domain, depth, points));
+    if domain.sides() > MAX_TABULATED_SIDES {
+        return fresh(build());
+    }
+    let key = (which, domain.sides(), depth);
+    KEPT.with(|kept| {
+        let mut kept = kept.borrow_mut();
+        if let Some(s) = kept.get(&key).filter(|s| s.domain() == domain) {
+            return s.clone();
+        }
+        if kept.len() >= MAX_KEPT {
+            kept.clear();
+        }
+        let s = fresh(build());
+        kept.insert(key, s.clone());
+        s
+    })
+}
