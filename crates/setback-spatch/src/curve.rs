@@ -52,7 +52,9 @@ impl RationalBezierCurve {
 
     /// The homogeneous point and its derivative at `t` (de Casteljau).
     pub fn eval_homogeneous(&self, t: f64) -> (DVec4, DVec4) {
-        let mut pts = self.points.clone();
+        // On the stack up to degree 7: this runs for every sample of a
+        // spring curve.
+        let mut pts: smallvec::SmallVec<[DVec4; 8]> = self.points.iter().copied().collect();
         let n = pts.len();
         if n == 1 {
             return (pts[0], DVec4::ZERO);

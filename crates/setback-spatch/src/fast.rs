@@ -17,7 +17,7 @@
 #![allow(clippy::needless_range_loop)] // lane loops read best indexed
 
 use crate::domain::DomainPolygon;
-use crate::multi_index::{multinomial, MultiIndexSet};
+use crate::multi_index::MultiIndexSet;
 use crate::surface::SurfaceJet;
 use glam::{DVec2, DVec3, DVec4};
 use smallvec::SmallVec;
@@ -79,10 +79,7 @@ impl TermLayout {
     pub fn coefficients(&self, indices: &MultiIndexSet, control: &[DVec4]) -> Vec<[f64; 4]> {
         self.order
             .iter()
-            .map(|&r| {
-                let r = r as usize;
-                (control[r] * multinomial(indices.get(r))).to_array()
-            })
+            .map(|&r| (control[r as usize] * indices.multinomials()[r as usize]).to_array())
             .collect()
     }
 }

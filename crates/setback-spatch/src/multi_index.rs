@@ -12,7 +12,7 @@
 use rustc_hash::FxHashMap;
 use smallvec::SmallVec;
 use std::cell::RefCell;
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 /// All multi-indices of `m` parts summing to `n`, with rank and unrank.
 ///
@@ -25,8 +25,9 @@ pub struct MultiIndexSet {
     tables: Arc<IndexTables>,
 }
 
-/// The tables of a [`MultiIndexSet`].
-#[derive(Debug, PartialEq)]
+/// The tables of a [`MultiIndexSet`], and lists derived from them when
+/// first asked for.
+#[derive(Debug)]
 struct IndexTables {
     sides: usize,
     depth: usize,
@@ -34,6 +35,19 @@ struct IndexTables {
     flat: Vec<u8>,
     /// `compositions[r][p]` = number of compositions of `r` into `p` parts.
     compositions: Vec<Vec<usize>>,
+    /// [`multinomial`] of every index, in rank order.
+    multinomials: OnceLock<Vec<f64>>,
+    /// [`MultiIndexSet::near_side`] of every side.
+    near_sides: OnceLock<Vec<Vec<usize>>>,
+    /// [`MultiIndexSet::free`].
+    free: OnceLock<Vec<usize>>,
+}
+
+impl PartialEq for IndexTables {
+    /// The same indices (the derived lists follow from them).
+    fn eq(&self, other: &Self) -> bool {
+        (self.sides, self.depth, &self.flat) == (other.sides, other.depth, &other.flat)
+    }
 }
 
 /// The largest set whose tables are kept for reuse (every depth-3 set up
@@ -173,16 +187,21 @@ impl MultiIndexSet {
 
     /// Ranks of `B_k` (paper eq. 21): `i0 + e_j` with `i0` on side `k` at
     /// depth `n - 1` and any `j`: the points within distance 1 of side `k`,
-    /// which alone fix the value and first derivatives along it.
+    /// which alone fix the value and first derivatives along it (listed
+    /// once per set, for every side).
     pub fn near_side(&self, k: usize) -> Vec<usize> {
-        let mut out: Vec<usize> = self
-            .iter()
-            .enumerate()
-            .filter(|(_, i)| self.distance_to_side(i, k) <= 1)
-            .map(|(r, _)| r)
-            .collect();
-        out.sort_unstable();
-        out
+        let sides = self.tables.near_sides.get_or_init(|| {
+            (0..self.tables.sides)
+                .map(|k| {
+                    self.iter()
+                        .enumerate()
+                        .filter(|(_, i)| self.distance_to_side(i, k) <= 1)
+                        .map(|(r, _)| r)
+                        .collect()
+                })
+                .collect()
+        });
+        sides[k].clone()
     }
 
     /// Distance of `index` from side `k`: `n - i_k - i_{k+1}`.
@@ -199,11 +218,21 @@ impl MultiIndexSet {
 
     /// Ranks of the indices in no `B_k`: they shape the interior only.
     pub fn free(&self) -> Vec<usize> {
-        self.iter()
-            .enumerate()
-            .filter(|(_, i)| (0..self.tables.sides).all(|k| self.distance_to_side(i, k) > 1))
-            .map(|(r, _)| r)
-            .collect()
+        let free = self.tables.free.get_or_init(|| {
+            self.iter()
+                .enumerate()
+                .filter(|(_, i)| (0..self.tables.sides).all(|k| self.distance_to_side(i, k) > 1))
+                .map(|(r, _)| r)
+                .collect()
+        });
+        free.clone()
+    }
+
+    /// [`multinomial`] of every index, in rank order (computed once per set).
+    pub fn multinomials(&self) -> &[f64] {
+        self.tables
+            .multinomials
+            .get_or_init(|| self.iter().map(multinomial).collect())
     }
 }
 
@@ -227,6 +256,9 @@ impl IndexTables {
             depth,
             flat,
             compositions,
+            multinomials: OnceLock::new(),
+            near_sides: OnceLock::new(),
+            free: OnceLock::new(),
         }
     }
 }

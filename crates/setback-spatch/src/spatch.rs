@@ -15,7 +15,7 @@ use crate::curve::{affine, homogeneous, RationalBezierCurve};
 use crate::domain::DomainPolygon;
 use crate::fast::{self, TermLayout};
 use crate::jet::{Dual2, Jet2, Scalar};
-use crate::multi_index::{multinomial, MultiIndexSet};
+use crate::multi_index::MultiIndexSet;
 use crate::surface::{
     jet2_from_homogeneous, jet_from_homogeneous, Surface, SurfaceJet, SurfaceJet2,
 };
@@ -197,9 +197,10 @@ impl RationalSPatch {
             });
         }
         let scaled = indices
+            .multinomials()
             .iter()
             .zip(&control)
-            .map(|(i, h)| *h * multinomial(i))
+            .map(|(&c, h)| *h * c)
             .collect();
         let (monomials, layout) = term_tables(&indices);
         let coeffs = layout.coefficients(&indices, &control);

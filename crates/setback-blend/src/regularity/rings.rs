@@ -58,20 +58,25 @@ pub fn on_rings(patch: &RationalSPatch, rings: usize, from: usize) -> Regularity
 pub(crate) fn assess(jac: &[Vec<DVec3>], dens: &[f64]) -> Regularity {
     let max_den = dens.iter().cloned().fold(f64::MIN, f64::max);
     let min_den = dens.iter().cloned().fold(f64::MAX, f64::min);
-    let mut lengths: Vec<f64> = jac.iter().flatten().map(|c| c.length()).collect();
+    let lengths: Vec<Vec<f64>> = jac
+        .iter()
+        .map(|ring| ring.iter().map(|c| c.length()).collect())
+        .collect();
+    let mut sorted: Vec<f64> = lengths.iter().flatten().copied().collect();
     // The smallest and the median in the order of `total_cmp`: the values
     // a sort would put first and in the middle, without the sort.
-    let smallest = *lengths
+    let smallest = *sorted
         .iter()
         .min_by(|a, b| a.total_cmp(b))
         .expect("a sample");
-    let mid = lengths.len() / 2;
-    let median = *lengths.select_nth_unstable_by(mid, |a, b| a.total_cmp(b)).1;
+    let mid = sorted.len() / 2;
+    let median = *sorted.select_nth_unstable_by(mid, |a, b| a.total_cmp(b)).1;
     let mut flips = 0;
     let mut min_cosine: f64 = 1.0;
     // A pair flips where its Jacobians point apart (or one vanishes).
-    let mut pair = |a: DVec3, b: DVec3| {
-        let cosine = a.dot(b) / (a.length() * b.length()).max(f64::MIN_POSITIVE);
+    // `(a, |a|)` and `(b, |b|)`: the lengths computed once a sample.
+    let mut pair = |(a, la): (DVec3, f64), (b, lb): (DVec3, f64)| {
+        let cosine = a.dot(b) / (la * lb).max(f64::MIN_POSITIVE);
         min_cosine = min_cosine.min(cosine);
         flips += usize::from(cosine <= 0.0);
     };
@@ -79,11 +84,12 @@ pub(crate) fn assess(jac: &[Vec<DVec3>], dens: &[f64]) -> Regularity {
         let count = jac[q].len();
         let inner_count = jac[q - 1].len();
         for i in 0..count {
-            pair(jac[q][i], jac[q][(i + 1) % count]);
+            let at = |q: usize, i: usize| (jac[q][i], lengths[q][i]);
+            pair(at(q, i), at(q, (i + 1) % count));
             // The nearest point of the ring inside.
             let inner =
                 ((i as f64) * inner_count as f64 / count as f64).round() as usize % inner_count;
-            pair(jac[q][i], jac[q - 1][inner]);
+            pair(at(q, i), at(q - 1, inner));
         }
     }
     Regularity {
