@@ -54,18 +54,15 @@ impl RationalBezierCurve {
     pub fn eval_homogeneous(&self, t: f64) -> (DVec4, DVec4) {
         // On the stack up to degree 7: this runs for every sample of a
         // spring curve.
-        let mut pts: smallvec::SmallVec<[DVec4; 8]> = self.points.iter().copied().collect();
-        let n = pts.len();
-        if n == 1 {
-            return (pts[0], DVec4::ZERO);
+        const ON_STACK: usize = 8;
+        let n = self.points.len();
+        if n <= ON_STACK {
+            let mut pts = [DVec4::ZERO; ON_STACK];
+            pts[..n].copy_from_slice(&self.points);
+            de_casteljau(&mut pts[..n], t)
+        } else {
+            de_casteljau(&mut self.points.clone(), t)
         }
-        for level in 1..n - 1 {
-            for j in 0..n - level {
-                pts[j] = pts[j].lerp(pts[j + 1], t);
-            }
-        }
-        let d = (pts[1] - pts[0]) * (n - 1) as f64;
-        (pts[0].lerp(pts[1], t), d)
     }
 
     /// The point at `t`.
@@ -97,6 +94,22 @@ impl RationalBezierCurve {
     pub fn reversed(&self) -> Self {
         Self::new(self.points.iter().rev().copied().collect())
     }
+}
+
+/// The homogeneous point and derivative at `t` from the control points
+/// `pts`, overwritten by the de Casteljau steps.
+fn de_casteljau(pts: &mut [DVec4], t: f64) -> (DVec4, DVec4) {
+    let n = pts.len();
+    if n == 1 {
+        return (pts[0], DVec4::ZERO);
+    }
+    for level in 1..n - 1 {
+        for j in 0..n - level {
+            pts[j] = pts[j].lerp(pts[j + 1], t);
+        }
+    }
+    let d = (pts[1] - pts[0]) * (n - 1) as f64;
+    (pts[0].lerp(pts[1], t), d)
 }
 
 #[cfg(test)]

@@ -47,10 +47,17 @@ pub(crate) struct TermLayout {
 
 impl TermLayout {
     pub fn new(indices: &MultiIndexSet) -> Self {
+        Self::for_rows(indices, 0..indices.len())
+    }
+
+    /// The layout of the terms of ranks `rows` alone (in rank order within
+    /// a group, as [`Self::new`] orders all of them).
+    pub fn for_rows(indices: &MultiIndexSet, rows: impl Iterator<Item = usize>) -> Self {
         let (m, n) = (indices.sides(), indices.depth());
         let cmax = m.min(n).max(1);
         let mut groups: Vec<Vec<(u32, Vec<u32>)>> = vec![Vec::new(); cmax];
-        for (r, i) in indices.iter().enumerate() {
+        for r in rows {
+            let i = indices.get(r);
             let f: Vec<u32> = i
                 .iter()
                 .enumerate()

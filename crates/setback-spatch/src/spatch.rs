@@ -442,6 +442,28 @@ impl RationalSPatch {
         }
     }
 
+    /// Jets at the points of `sampling`, which lie on side `k` (0-based),
+    /// from the control points within distance 1 of it alone, as
+    /// [`Self::side_jets`] sums them (the other terms and their first
+    /// partials vanish there), by the batched kernel: the jets of
+    /// [`Self::sampled_jets_into`] to rounding, not bit for bit, at
+    /// `(n + 1) + (m - 2) n` terms instead of all (34 of 364 at m = 12,
+    /// n = 3). Test: `sampled_side_jets_are_the_jets_on_the_side`.
+    ///
+    /// # Panics
+    /// If `out` is not one per point.
+    pub fn sampled_side_jets_into(&self, k: usize, sampling: &JetSampling, out: &mut [SurfaceJet]) {
+        assert_eq!(out.len(), sampling.points.len(), "one jet per point");
+        let layouts = side_layouts(&self.indices);
+        let layout = &layouts[k % self.sides()];
+        let coeffs = layout.coefficients(&self.indices, &self.control);
+        if sampling.depth == self.depth() && sampling.domain == self.domain {
+            fast::tabulated_jets(layout, &coeffs, &sampling.powers, out, None)
+        } else {
+            fast::jets(&self.domain, layout, &coeffs, &sampling.points, out, None)
+        }
+    }
+
     /// Points and exact first partials at many domain points (see [`Self::jets_into`]).
     pub fn jets(&self, ps: &[DVec2]) -> Vec<SurfaceJet> {
         let mut out = vec![SurfaceJet::default(); ps.len()];
@@ -520,6 +542,33 @@ fn term_tables(indices: &MultiIndexSet) -> TermTables {
         return build();
     }
     TERM_TABLES.with(|cache| {
+        cache
+            .borrow_mut()
+            .entry((indices.sides(), indices.depth()))
+            .or_insert_with(build)
+            .clone()
+    })
+}
+
+thread_local! {
+    /// [`side_layouts`] by `(sides, depth)`.
+    static SIDE_LAYOUTS: RefCell<FxHashMap<(usize, usize), Arc<Vec<TermLayout>>>> =
+        RefCell::new(FxHashMap::default());
+}
+
+/// The term layouts of the control points near each side
+/// ([`MultiIndexSet::near_side`]), kept per thread like [`term_tables`].
+fn side_layouts(indices: &MultiIndexSet) -> Arc<Vec<TermLayout>> {
+    let build = || {
+        let layouts = (0..indices.sides())
+            .map(|k| TermLayout::for_rows(indices, indices.near_side(k).into_iter()))
+            .collect();
+        Arc::new(layouts)
+    };
+    if indices.len() > crate::multi_index::MAX_SHARED_LEN {
+        return build();
+    }
+    SIDE_LAYOUTS.with(|cache| {
         cache
             .borrow_mut()
             .entry((indices.sides(), indices.depth()))

@@ -309,6 +309,31 @@ mod tests {
     }
 
     #[test]
+    fn sampled_side_jets_are_the_jets_on_the_side() {
+        let mut rng = TestRng::new(32);
+        for (m, depth) in [(3, 3), (6, 3), (5, 4), (12, 3), (24, 3), (7, 1)] {
+            let domain = random_domain(m, &mut rng);
+            let patch = random_patch(domain.clone(), depth, &mut rng);
+            let size = net_size(&patch);
+            for k in 0..m {
+                let ps: Vec<DVec2> = (0..=6)
+                    .map(|j| domain.side_point(k, j as f64 / 6.0))
+                    .collect();
+                let sampling = crate::JetSampling::new(&domain, depth, ps.clone());
+                let mut side = vec![crate::SurfaceJet::default(); ps.len()];
+                patch.sampled_side_jets_into(k, &sampling, &mut side);
+                for (p, s) in ps.iter().zip(&side) {
+                    let full = patch.jet(*p);
+                    let off = |a: DVec3, b: DVec3| (a - b).length() / b.length().max(size);
+                    assert!(off(s.point, full.point) < 1e-12, "m {m} n {depth} side {k}");
+                    assert!(off(s.du, full.du) < 1e-10, "m {m} n {depth} side {k}: du");
+                    assert!(off(s.dv, full.dv) < 1e-10, "m {m} n {depth} side {k}: dv");
+                }
+            }
+        }
+    }
+
+    #[test]
     fn side_jets_are_the_jets_on_the_side() {
         let mut rng = TestRng::new(7);
         for m in 3..=12 {

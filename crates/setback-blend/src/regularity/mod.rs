@@ -222,7 +222,9 @@ impl Default for RegularityCheck {
 }
 
 /// Whether the patch's normal along side `s`, at `samples + 1` parameters
-/// (batched jets, tabulated once per domain: [`samplings`]), points the way `across(t)` does at every one.
+/// (batched jets from the control points near the side alone, at points
+/// tabulated once per domain: [`samplings`]), points the way `across(t)`
+/// does at every one.
 pub fn side_agrees(
     patch: &RationalSPatch,
     s: usize,
@@ -231,7 +233,7 @@ pub fn side_agrees(
 ) -> bool {
     let sampling = samplings::side_sampling(patch, s, samples);
     let mut jets = vec![SurfaceJet::default(); samples + 1];
-    patch.sampled_jets_into(&sampling, &mut jets, None);
+    patch.sampled_side_jets_into(s, &sampling, &mut jets);
     jets.iter().enumerate().all(|(j, a)| {
         let t = j as f64 / samples as f64;
         a.normal().dot(across(t)) > 0.0
