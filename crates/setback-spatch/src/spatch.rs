@@ -550,15 +550,18 @@ fn term_tables(indices: &MultiIndexSet) -> TermTables {
     })
 }
 
+/// The term layouts of the control points near each side, side by side.
+type SideLayouts = Arc<Vec<TermLayout>>;
+
 thread_local! {
     /// [`side_layouts`] by `(sides, depth)`.
-    static SIDE_LAYOUTS: RefCell<FxHashMap<(usize, usize), Arc<Vec<TermLayout>>>> =
+    static SIDE_LAYOUTS: RefCell<FxHashMap<(usize, usize), SideLayouts>> =
         RefCell::new(FxHashMap::default());
 }
 
 /// The term layouts of the control points near each side
 /// ([`MultiIndexSet::near_side`]), kept per thread like [`term_tables`].
-fn side_layouts(indices: &MultiIndexSet) -> Arc<Vec<TermLayout>> {
+fn side_layouts(indices: &MultiIndexSet) -> SideLayouts {
     let build = || {
         let layouts = (0..indices.sides())
             .map(|k| TermLayout::for_rows(indices, indices.near_side(k).into_iter()))
