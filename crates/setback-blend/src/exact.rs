@@ -11,8 +11,8 @@ use glam::{DVec2, DVec3, DVec4};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use setback_spatch::{
-    homogeneous, DomainPolygon, MultiIndexSet, RationalSPatch, RationalTensorPatch, Surface,
-    SurfaceJet,
+    homogeneous, DomainPolygon, MultiIndexSet, RationalSPatch, RationalTensorPatch, SideTerms,
+    Surface, SurfaceJet,
 };
 use std::collections::HashMap;
 
@@ -225,6 +225,12 @@ impl GeometryDocument {
     /// The file's text (pretty-printed; floats round-trip exactly).
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).expect("documents serialise")
+    }
+
+    /// Writes [`Self::to_json`]'s text to `w` as it is produced; fails only
+    /// as `w` does.
+    pub fn write_json(&self, w: &mut dyn std::io::Write) -> std::io::Result<()> {
+        serde_json::to_writer_pretty(w, self).map_err(std::io::Error::from)
     }
 
     /// Adds an S-patch.
@@ -491,12 +497,42 @@ impl ExactModel {
             }
             patches.push((rec.id.clone(), exact_patch(&rec.geometry).map_err(err)?));
         }
+        Self::with_seams(patches, by_id, doc.seams.clone())
+    }
+
+    /// The model of patches already evaluable and the seams between them,
+    /// without a document: what [`Self::new`] makes of a document holding
+    /// the same patches, with the same checks of ids and seams. A rounded
+    /// solid's seam check evaluates its own patches this way.
+    pub fn from_patches(
+        patches: Vec<(String, ExactPatch)>,
+        seams: Vec<SeamRecord>,
+    ) -> Result<Self, DocumentError> {
+        let mut by_id = HashMap::with_capacity(patches.len());
+        for (i, (id, _)) in patches.iter().enumerate() {
+            if by_id.insert(id.clone(), i).is_some() {
+                return Err(DocumentError::Patch {
+                    id: id.clone(),
+                    what: "the id is used twice".into(),
+                });
+            }
+        }
+        Self::with_seams(patches, by_id, seams)
+    }
+
+    /// The model, once every seam names curved patches (and sides or
+    /// boundaries) that are there.
+    fn with_seams(
+        patches: Vec<(String, ExactPatch)>,
+        by_id: HashMap<String, usize>,
+        seams: Vec<SeamRecord>,
+    ) -> Result<Self, DocumentError> {
         let model = ExactModel {
             patches,
-            seams: doc.seams.clone(),
+            seams,
             by_id,
         };
-        for (index, seam) in doc.seams.iter().enumerate() {
+        for (index, seam) in model.seams.iter().enumerate() {
             model
                 .curved(&seam.a)
                 .map_err(|what| DocumentError::Seam { index, what })?;
@@ -607,14 +643,36 @@ impl ExactModel {
 
     /// Samples every seam at `samples + 1` parameters, the seams in
     /// parallel (each seam's result depends on that seam alone, so the
-    /// report is the same on any number of threads).
+    /// report is the same on any number of threads). The S-patch sides'
+    /// basis terms are tabulated once per shape and side ([`SideTables`]):
+    /// the jets are those of [`RationalSPatch::side_jets`], bit for bit.
     pub fn check(&self, samples: usize) -> Vec<SeamCheck> {
         let samples = samples.max(1);
+        let ts: Vec<f64> = (0..=samples).map(|j| j as f64 / samples as f64).collect();
+        let reversed: Vec<f64> = ts.iter().map(|t| 1.0 - t).collect();
+        let tables = SideTables::new(self, &ts, &reversed);
         self.seams
             .par_iter()
             .enumerate()
             .map(|(index, seam)| {
-                let a = self.curved(&seam.a).expect("validated");
+                let jets = |end: &SeamEnd, backwards: bool| {
+                    let at = if backwards { &reversed } else { &ts };
+                    match self.curved(end).expect("validated") {
+                        Curved::S(p, s) => tables
+                            .get(self.by_id[&end.patch], s, backwards)
+                            .and_then(|terms| p.side_jets_from(terms))
+                            .unwrap_or_else(|| p.side_jets(s, at)),
+                        curved => curved.jets(at),
+                    }
+                };
+                let plane = match self.patch(&seam.b.patch) {
+                    Some(ExactPatch::Plane { origin, normal }) => {
+                        Some((*origin, normal.normalize()))
+                    }
+                    _ => None,
+                };
+                let jets_a = jets(&seam.a, false);
+                let jets_b = plane.is_none().then(|| jets(&seam.b, seam.reversed));
                 let mut c = SeamCheck {
                     index,
                     a: describe(&seam.a),
@@ -624,27 +682,6 @@ impl ExactModel {
                     max_angle: 0.0,
                     consistent: true,
                 };
-                let plane = match self.patch(&seam.b.patch) {
-                    Some(ExactPatch::Plane { origin, normal }) => {
-                        Some((*origin, normal.normalize()))
-                    }
-                    _ => None,
-                };
-                let b = if plane.is_none() {
-                    Some(self.curved(&seam.b).expect("validated"))
-                } else {
-                    None
-                };
-                let ts: Vec<f64> = (0..=samples).map(|j| j as f64 / samples as f64).collect();
-                let jets_a = a.jets(&ts);
-                let jets_b = b.map(|b| {
-                    let tb: Vec<f64> = if seam.reversed {
-                        ts.iter().map(|t| 1.0 - t).collect()
-                    } else {
-                        ts.clone()
-                    };
-                    b.jets(&tb)
-                });
                 for (j, ja) in jets_a.iter().enumerate() {
                     let (gap, nb) = match (&plane, &jets_b) {
                         (Some((o, n)), _) => ((ja.point - *o).dot(*n).abs(), *n),
@@ -666,6 +703,72 @@ impl ExactModel {
             })
             .collect()
     }
+}
+
+/// The basis terms along the S-patch sides that seams name, at the check's
+/// parameters (forwards, or backwards for a reversed end `b`), one table
+/// per shape of patch (depth and domain), side and direction, for shapes
+/// that two patches or more share: a solid's S-patches of one side count
+/// share their domain, so their thousands of seams need a few dozen tables.
+struct SideTables {
+    /// The shape of each patch (shared S-patch shapes only).
+    shape_of: Vec<Option<usize>>,
+    /// By (shape, side, backwards).
+    tables: HashMap<(usize, usize, bool), SideTerms>,
+}
+
+impl SideTables {
+    fn new(model: &ExactModel, ts: &[f64], reversed: &[f64]) -> Self {
+        let shape_of = shared_shapes(model);
+        let mut tables = HashMap::new();
+        for seam in &model.seams {
+            for (end, backwards) in [(&seam.a, false), (&seam.b, seam.reversed)] {
+                let (Some(side), Some(&i)) = (end.side, model.by_id.get(&end.patch)) else {
+                    continue;
+                };
+                if let (Some(shape), ExactPatch::SPatch(p)) = (shape_of[i], &model.patches[i].1) {
+                    let at = if backwards { reversed } else { ts };
+                    tables
+                        .entry((shape, side - 1, backwards))
+                        .or_insert_with(|| p.side_terms(side - 1, at));
+                }
+            }
+        }
+        SideTables { shape_of, tables }
+    }
+
+    fn get(&self, patch: usize, side: usize, backwards: bool) -> Option<&SideTerms> {
+        let shape = self.shape_of[patch]?;
+        self.tables.get(&(shape, side, backwards))
+    }
+}
+
+/// For each patch, the shape (depth and domain corners, numbered) of an
+/// S-patch whose shape another S-patch shares; `None` for the rest.
+fn shared_shapes(model: &ExactModel) -> Vec<Option<usize>> {
+    let key = |p: &ExactPatch| match p {
+        ExactPatch::SPatch(p) => Some((
+            p.depth(),
+            p.domain()
+                .corners()
+                .iter()
+                .map(|c| [c.x.to_bits(), c.y.to_bits()])
+                .collect::<Vec<_>>(),
+        )),
+        _ => None,
+    };
+    let mut shapes: HashMap<_, (usize, usize)> = HashMap::new();
+    let keys: Vec<_> = model.patches.iter().map(|(_, p)| key(p)).collect();
+    for k in keys.iter().flatten() {
+        let next = shapes.len();
+        shapes.entry(k.clone()).or_insert((next, 0)).1 += 1;
+    }
+    keys.iter()
+        .map(|k| {
+            let (shape, count) = shapes[k.as_ref()?];
+            (count >= 2).then_some(shape)
+        })
+        .collect()
 }
 
 fn describe(end: &SeamEnd) -> String {

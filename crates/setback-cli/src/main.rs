@@ -40,6 +40,7 @@ mod picture;
 mod report;
 mod source;
 mod step;
+mod stopwatch;
 mod write;
 
 use clap::{CommandFactory, Parser};

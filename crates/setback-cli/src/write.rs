@@ -3,9 +3,11 @@
 
 use crate::failure::{Exit, Failure};
 use crate::picture::{draw, Look};
+use setback_blend::GeometryDocument;
 use setback_blend::SetbackVertexBlend;
 use setback_output::{mesh_vertex_blend, write_mesh, Mesh, MeshOptions, OutputFormat};
 use setback_step::StepOptions;
+use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
 /// An output file and its format.
@@ -144,30 +146,86 @@ pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
     write_all(&[(path, bytes)])
 }
 
-/// Writes `files[k]` to `targets[k]`, all or none ([`write_all`]).
-pub fn write_targets(targets: &[Target], files: &[Vec<u8>]) -> Result<(), Failure> {
-    let writes: Vec<(&Path, &[u8])> = targets
-        .iter()
-        .zip(files)
-        .map(|(t, bytes)| (t.path.as_path(), bytes.as_slice()))
-        .collect();
-    write_all(&writes)
+/// Writes every target, all or none ([`write_all_with`]), `contents[k]`
+/// streamed into `targets[k]`'s temporary file.
+pub fn write_targets(targets: &[Target], contents: &[FileContent]) -> Result<(), Failure> {
+    let paths: Vec<&Path> = targets.iter().map(|t| t.path.as_path()).collect();
+    write_all_with(&paths, &|k, w| contents[k].write_to(w))
 }
 
-/// Writes every `(path, bytes)`, all or nothing: each goes to a temporary
-/// file next to its destination (`.NAME.tmp-PID`), and only when every one
-/// is written are they renamed into place. On failure the temporaries are
-/// removed and every destination is left as it was (not created, or with
-/// its old contents); only a rename failing after others succeeded (the
-/// folder was writable a moment before) leaves those others replaced. A
-/// destination that is a symbolic link is written through (the file it
-/// points to is replaced); a replaced file keeps its permissions, and a
-/// read-only one is refused, as writing it in place would be.
+/// What goes into one output file, checked and ready to be streamed: the
+/// mesh formats are written from the mesh as the file is written, not
+/// assembled in memory first.
+pub enum FileContent<'a> {
+    /// Bytes made already (a picture).
+    Bytes(Vec<u8>),
+    /// Text held elsewhere (a STEP file).
+    Text(&'a str),
+    /// The exact-geometry document, as [`GeometryDocument::to_json`] writes it.
+    Json(&'a GeometryDocument),
+    /// A mesh that [`Mesh::validate`]s, in a mesh format.
+    Mesh(&'a Mesh, OutputFormat),
+}
+
+impl FileContent<'_> {
+    /// A mesh file, once the mesh is known to be valid (so that writing it
+    /// can fail only as a file can: exit 4, not a bug).
+    pub fn mesh(mesh: &Mesh, format: OutputFormat) -> Result<FileContent<'_>, Failure> {
+        mesh.validate()
+            .map_err(|e| Failure::new(Exit::Internal, format!("the mesh is invalid: {e}")))?;
+        Ok(FileContent::Mesh(mesh, format))
+    }
+
+    /// Writes the file's bytes to `w`.
+    pub fn write_to(&self, w: &mut dyn Write) -> io::Result<()> {
+        match self {
+            FileContent::Bytes(bytes) => w.write_all(bytes),
+            FileContent::Text(text) => w.write_all(text.as_bytes()),
+            FileContent::Json(doc) => doc.write_json(w),
+            FileContent::Mesh(mesh, format) => write_mesh(mesh, *format, w),
+        }
+    }
+
+    /// The file's bytes in memory.
+    pub fn into_bytes(self) -> Vec<u8> {
+        match self {
+            FileContent::Bytes(bytes) => bytes,
+            content => {
+                let mut bytes = Vec::new();
+                content
+                    .write_to(&mut bytes)
+                    .expect("writing to memory does not fail once checked");
+                bytes
+            }
+        }
+    }
+}
+
+/// Writes every `(path, bytes)`, all or nothing ([`write_all_with`]).
 pub fn write_all(files: &[(&Path, &[u8])]) -> Result<(), Failure> {
-    let mut staged = Staged(Vec::with_capacity(files.len()));
-    for &(path, bytes) in files {
+    let paths: Vec<&Path> = files.iter().map(|(path, _)| *path).collect();
+    write_all_with(&paths, &|k, w| w.write_all(files[k].1))
+}
+
+/// Writes every file of `paths`, all or nothing, file `k` streamed by
+/// `write(k, w)` (buffered): each goes to a temporary file next to its
+/// destination (`.NAME.tmp-PID`), and only when every one is written are
+/// they renamed into place. On failure the temporaries are removed and
+/// every destination is left as it was (not created, or with its old
+/// contents); only a rename failing after others succeeded (the folder was
+/// writable a moment before) leaves those others replaced. A destination
+/// that is a symbolic link is written through (the file it points to is
+/// replaced); a replaced file keeps its permissions, and a read-only one is
+/// refused, as writing it in place would be.
+pub fn write_all_with(
+    paths: &[&Path],
+    write: &dyn Fn(usize, &mut dyn Write) -> io::Result<()>,
+) -> Result<(), Failure> {
+    let mut staged = Staged(Vec::with_capacity(paths.len()));
+    for (k, &path) in paths.iter().enumerate() {
         let destination = destination(path);
-        let temporary = stage(&destination, bytes).map_err(|e| Failure::unwritable(path, e))?;
+        let temporary =
+            stage(&destination, &|w| write(k, w)).map_err(|e| Failure::unwritable(path, e))?;
         staged.0.push((temporary, destination, path));
     }
     // Every file is written: now move them into place.
@@ -202,11 +260,14 @@ fn destination(path: &Path) -> PathBuf {
     }
 }
 
-/// Writes `bytes` to a new temporary file next to `destination` and
-/// returns its path. A destination that is a folder is refused here, so
-/// that no rename fails later.
-fn stage(destination: &Path, bytes: &[u8]) -> std::io::Result<PathBuf> {
-    use std::io::{Error, ErrorKind, Write};
+/// Writes a new temporary file next to `destination` with `write`
+/// (buffered) and returns its path. A destination that is a folder is
+/// refused here, so that no rename fails later.
+fn stage(
+    destination: &Path,
+    write: &dyn Fn(&mut dyn Write) -> io::Result<()>,
+) -> io::Result<PathBuf> {
+    use std::io::{BufWriter, Error, ErrorKind};
     let old = std::fs::metadata(destination).ok();
     match &old {
         Some(m) if m.is_dir() => return Err(Error::other("it is a folder")),
@@ -245,10 +306,14 @@ fn stage(destination: &Path, bytes: &[u8]) -> std::io::Result<PathBuf> {
             Err(e) => return Err(e),
         }
     };
-    let written = file.write_all(bytes).and_then(|()| match &old {
-        Some(m) => std::fs::set_permissions(&temporary, m.permissions()),
-        None => Ok(()),
-    });
+    let mut buffered = BufWriter::new(&mut file);
+    let written = write(&mut buffered)
+        .and_then(|()| buffered.flush())
+        .and_then(|()| match &old {
+            Some(m) => std::fs::set_permissions(&temporary, m.permissions()),
+            None => Ok(()),
+        });
+    drop(buffered);
     drop(file);
     match written {
         Ok(()) => Ok(temporary),

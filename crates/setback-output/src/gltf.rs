@@ -69,18 +69,17 @@ pub fn write_glb(mesh: &Mesh, mut w: impl Write) -> io::Result<()> {
     let chunk_len = |data: &[u8]| if data.is_empty() { 0 } else { 8 + data.len() };
     let total = u32::try_from(12 + chunk_len(&json) + chunk_len(&bin))
         .map_err(|_| io::Error::new(io::ErrorKind::InvalidInput, "mesh too large for GLB"))?;
-    let mut out = Vec::with_capacity(total as usize);
+    // Header and chunks straight to `w`: the file is not assembled in memory.
     for word in [GLB_MAGIC, 2, total] {
-        out.extend_from_slice(&word.to_le_bytes());
+        w.write_all(&word.to_le_bytes())?;
     }
     for (kind, data) in [(GLB_CHUNK_JSON, &json), (GLB_CHUNK_BIN, &bin)] {
         if !data.is_empty() {
-            out.extend_from_slice(&(data.len() as u32).to_le_bytes());
-            out.extend_from_slice(&kind.to_le_bytes());
-            out.extend_from_slice(data);
+            w.write_all(&(data.len() as u32).to_le_bytes())?;
+            w.write_all(&kind.to_le_bytes())?;
+            w.write_all(data)?;
         }
     }
-    w.write_all(&out)?;
     w.flush()
 }
 

@@ -7,6 +7,7 @@
 //! [`Mesh::area`], [`Mesh::signed_volume`] and [`Mesh::euler_characteristic`].
 
 use glam::DVec3;
+use rayon::prelude::*;
 use std::collections::{HashMap, HashSet};
 use std::fmt;
 use std::ops::Range;
@@ -336,20 +337,46 @@ impl Mesh {
     /// Counts the defects that keep the mesh from being a closed, oriented
     /// 2-manifold: in a watertight mesh every undirected edge is used by exactly
     /// two triangles, once in each direction.
+    ///
+    /// The same counts as [`Self::edge_uses`] gives, from the half-edges
+    /// sorted in parallel rather than hashed (a large mesh's check is a
+    /// sort, not millions of hash-map updates).
     pub fn manifold_report(&self) -> ManifoldReport {
         let mut report = ManifoldReport::default();
-        for e in self.edge_uses().values() {
-            match e.count() {
+        let half_edges = self.sorted_half_edges();
+        for uses in half_edges.chunk_by(|a, b| a.0 == b.0) {
+            let forward = uses.iter().filter(|(_, backward)| !backward).count();
+            match uses.len() {
                 1 => report.boundary_edges += 1,
-                2 if e.forward != 1 => report.misoriented_edges += 1,
+                2 if forward != 1 => report.misoriented_edges += 1,
                 2 => {}
                 _ => report.nonmanifold_edges += 1,
             }
         }
         report.degenerate_triangles = (0..self.triangles.len())
+            .into_par_iter()
             .filter(|&t| self.is_degenerate(t))
             .count();
         report
+    }
+
+    /// Every proper edge of every triangle as `(min << 32 | max, backward)`,
+    /// `backward` where it runs from the larger index to the smaller (not
+    /// forward in [`EdgeUse`]), sorted: the uses of one undirected edge are
+    /// adjacent.
+    fn sorted_half_edges(&self) -> Vec<(u64, bool)> {
+        let mut half_edges: Vec<(u64, bool)> = self
+            .triangles
+            .par_iter()
+            .flat_map_iter(|t| {
+                (0..3).filter_map(move |k| {
+                    let (a, b) = (t[k], t[(k + 1) % 3]);
+                    (a != b).then(|| ((u64::from(a.min(b)) << 32) | u64::from(a.max(b)), a > b))
+                })
+            })
+            .collect();
+        half_edges.par_sort_unstable();
+        half_edges
     }
 
     fn is_degenerate(&self, t: usize) -> bool {

@@ -52,6 +52,53 @@ fn cube_seams_are_exact() {
 }
 
 /// The five-pointed star base (non-convex) used by the solid tests.
+/// The model of the patches themselves (the seam check of `setback
+/// round`) holds the document's patches and seams and checks as the
+/// document does; a corrupted S-patch (one control point next to a side
+/// moved) fails its seams there, and no other patch's, though its tables of
+/// side terms are shared with the other patches of its shape.
+#[test]
+fn exact_model_checks_as_the_document_does() {
+    let r = round(&solid(&shapes::menger_sponge(1)), &RoundOptions::new(0.1)).unwrap();
+    let from_doc = ExactModel::new(&r.to_document()).unwrap();
+    let mut model = r.to_exact_model();
+    let ids = |m: &ExactModel| {
+        m.patches
+            .iter()
+            .map(|(id, _)| id.clone())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(ids(&model), ids(&from_doc));
+    assert_eq!(model.seams, from_doc.seams);
+    let (size, tol) = (model.size(), Tolerances::default());
+    let (ours, theirs) = (model.check(16), from_doc.check(16));
+    assert_eq!(ours.len(), theirs.len());
+    for (a, b) in ours.iter().zip(&theirs) {
+        assert!(a.meets(&tol, size) && b.meets(&tol, size), "{a:?} {b:?}");
+        assert!((a.max_gap - b.max_gap).abs() <= 1e-13 * size, "{a:?} {b:?}");
+        assert!((a.max_angle - b.max_angle).abs() <= 1e-11, "{a:?} {b:?}");
+    }
+    let setback_blend::exact::ExactPatch::SPatch(p) = &model.patches[3].1 else {
+        panic!("v3 is an S-patch");
+    };
+    let mut control = p.control().to_vec();
+    let r1 = p.indices().near_side(1)[1];
+    control[r1] += glam::DVec4::new(0.0, 0.0, 1e-6, 0.0);
+    let corrupt = setback_spatch::RationalSPatch::new(p.domain().clone(), p.depth(), control);
+    model.patches[3].1 = setback_blend::exact::ExactPatch::SPatch(Box::new(corrupt.unwrap()));
+    let failed: Vec<String> = model
+        .check(16)
+        .into_iter()
+        .filter(|c| !c.meets(&tol, size))
+        .map(|c| c.a)
+        .collect();
+    assert!(!failed.is_empty(), "the corrupted patch passes");
+    assert!(
+        failed.iter().all(|a| a.starts_with("v3 side ")),
+        "{failed:?}"
+    );
+}
+
 fn star_base() -> Vec<DVec2> {
     let outer = shapes::regular_polygon(5, 2.0);
     let inner = shapes::regular_polygon(10, 0.8);

@@ -62,7 +62,7 @@ pub use multi_index::{binomial, multinomial, MultiIndexSet};
 pub use naive::NaiveSPatch;
 pub use rect::RationalTensorPatch;
 pub use refine::{RefineOptions, Refinement};
-pub use spatch::{position_flops, ControlNet, RationalSPatch, SPatchError};
+pub use spatch::{position_flops, ControlNet, RationalSPatch, SPatchError, SideTerms};
 pub use surface::{PatchError, Surface, SurfaceJet, SurfaceJet2};
 pub use tensor_pieces::{piece_degree, TensorPiece};
 pub use tessellate::{tessellate, tessellate_with, BasisTable, DomainSampling, PatchTessellation};

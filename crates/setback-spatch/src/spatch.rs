@@ -72,6 +72,28 @@ pub struct RationalSPatch {
     coeffs: Vec<[f64; 4]>,
 }
 
+/// The basis terms along one side of the S-patches of one shape, at some
+/// side parameters ([`RationalSPatch::side_terms`]): shared by every patch
+/// of that shape, so that checking many seams tabulates them once.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SideTerms {
+    depth: usize,
+    corners: Vec<DVec2>,
+    side: usize,
+    /// The ranks within distance 1 of the side.
+    rows: Vec<usize>,
+    /// `terms[j * rows.len() + q]`: the term of `rows[q]` at the `j`-th
+    /// parameter.
+    terms: Vec<Dual2>,
+}
+
+impl SideTerms {
+    /// The side (0-based) the terms are along.
+    pub fn side(&self) -> usize {
+        self.side
+    }
+}
+
 /// A control net under construction: every slot set once, then checked.
 #[derive(Clone, Debug)]
 pub struct ControlNet {
@@ -309,6 +331,49 @@ impl RationalSPatch {
             .collect()
     }
 
+    /// The terms of [`Self::side_jets`] along side `k` at `ts`, the same for
+    /// every patch of this one's shape (sides, depth and domain): tabulated
+    /// once, then summed with each patch's control points by
+    /// [`Self::side_jets_from`].
+    pub fn side_terms(&self, k: usize, ts: &[f64]) -> SideTerms {
+        let rows = self.indices.near_side(k % self.sides());
+        let mut powers = smallvec::SmallVec::new();
+        let mut terms = Vec::with_capacity(rows.len() * ts.len());
+        for &t in ts {
+            let p = self.domain.side_point(k, t);
+            let (x, y) = (Dual2::var_x(p.x), Dual2::var_y(p.y));
+            self.monomials.powers_into(&self.domain, x, y, &mut powers);
+            terms.extend(rows.iter().map(|&r| self.monomials.term(r, &powers)));
+        }
+        SideTerms {
+            depth: self.depth(),
+            corners: self.domain.corners().to_vec(),
+            side: k,
+            rows,
+            terms,
+        }
+    }
+
+    /// [`Self::side_jets`] along the side and at the parameters `terms` was
+    /// tabulated for, bit for bit (the same terms, summed in the same
+    /// order), or `None` if `terms` is of another shape. Test:
+    /// `side_terms_give_the_side_jets`.
+    pub fn side_jets_from(&self, terms: &SideTerms) -> Option<Vec<SurfaceJet>> {
+        let fits = terms.depth == self.depth() && terms.corners == self.domain.corners();
+        if !fits || terms.rows.is_empty() {
+            return None;
+        }
+        Some(
+            terms
+                .terms
+                .chunks_exact(terms.rows.len())
+                .map(|at_t| {
+                    self.compensated_sum(terms.rows.iter().copied().zip(at_t.iter().copied()))
+                })
+                .collect(),
+        )
+    }
+
     /// The jet at `p` from the control points `rows` alone, each homogeneous
     /// coordinate and its partials summed with Dot2 (see [`Self::jet`]);
     /// `powers` is scratch space kept across calls.
@@ -320,10 +385,15 @@ impl RationalSPatch {
     ) -> SurfaceJet {
         let (x, y) = (Dual2::var_x(p.x), Dual2::var_y(p.y));
         self.monomials.powers_into(&self.domain, x, y, powers);
+        self.compensated_sum(rows.map(|r| (r, self.monomials.term(r, powers))))
+    }
+
+    /// The jet of `sum_r term_r * scaled[r]` over `(r, term_r)`, each
+    /// homogeneous coordinate and its partials summed with Dot2.
+    fn compensated_sum(&self, terms: impl Iterator<Item = (usize, Dual2)>) -> SurfaceJet {
         // Value, d/dx, d/dy of each homogeneous coordinate.
         let mut acc = [[Dot2::<f64>::zero(); 3]; 4];
-        for r in rows {
-            let term = self.monomials.term(r, powers);
+        for (r, term) in terms {
             for (sums, ck) in acc.iter_mut().zip(self.scaled[r].to_array()) {
                 sums[0] = sums[0] + (term.v, ck);
                 sums[1] = sums[1] + (term.x, ck);

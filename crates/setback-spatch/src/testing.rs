@@ -282,6 +282,34 @@ mod tests {
     }
 
     #[test]
+    fn side_terms_give_the_side_jets() {
+        let mut rng = TestRng::new(11);
+        for m in 3..=9 {
+            for depth in 1..=4 {
+                let domain = random_domain(m, &mut rng);
+                let (a, b) = (
+                    random_patch(domain.clone(), depth, &mut rng),
+                    random_patch(domain, depth, &mut rng),
+                );
+                let ts = [0.0, rng.unit(), 0.5, 1.0, rng.unit()];
+                for k in 0..m {
+                    let terms = a.side_terms(k, &ts);
+                    assert_eq!(terms.side(), k);
+                    // Tabulated on `a`, summed for both: bit for bit.
+                    for p in [&a, &b] {
+                        let side = p.side_jets_from(&terms).expect("same shape");
+                        assert_eq!(side, p.side_jets(k, &ts), "m {m} n {depth} side {k}");
+                    }
+                }
+                let other = random_patch(random_domain(m, &mut rng), depth, &mut rng);
+                assert_eq!(other.side_jets_from(&a.side_terms(0, &ts)), None);
+                let deeper = random_patch(a.domain().clone(), depth + 1, &mut rng);
+                assert_eq!(deeper.side_jets_from(&a.side_terms(0, &ts)), None);
+            }
+        }
+    }
+
+    #[test]
     fn side_jets_are_the_jets_on_the_side() {
         let mut rng = TestRng::new(7);
         for m in 3..=12 {

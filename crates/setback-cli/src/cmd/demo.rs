@@ -188,6 +188,7 @@ fn solid(
         document: true,
         check_below: usize::MAX,
         progress: false,
+        timings: false,
         step: None,
     };
     let r = compute(

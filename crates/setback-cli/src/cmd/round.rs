@@ -1,24 +1,25 @@
 //! `setback round`: round every edge and vertex of a solid (a mesh file or
 //! a built-in shape) and write it in every format asked for.
 //!
-//! Everything (rounding, mesh, exact document, check, every file's bytes)
-//! is computed before the first file is written, and the files are written
-//! all or none ([`write_targets`]), so a failure leaves no half-done output
-//! behind.
+//! Everything (rounding, mesh, exact document, check, pictures) is
+//! computed and checked before the first file is written; the files are
+//! then streamed from it, all or none ([`write_targets`]), so a failure
+//! leaves no half-done output behind.
 
 use crate::cli::{RoundArgs, CHECK_LIMIT};
 use crate::cmd::render::read_failure;
 use crate::failure::{Exit, Failure, Outcome};
 use crate::picture::{draw, Look};
 use crate::step::{solid_step, StepOutput};
-use crate::write::{describe, targets, write_targets};
+use crate::stopwatch::Stopwatch;
+use crate::write::{describe, targets, write_targets, FileContent};
 use glam::DVec3;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use setback_blend::{ExactModel, GeometryDocument, Tolerances};
+use setback_blend::{GeometryDocument, Tolerances};
 use setback_output::{
     mesh_rounded_solid_with_progress,
     solid_mesh::{resolution, SolidMeshResolution},
-    write_mesh, Mesh, OutputFormat, RenderOptions, SolidMeshError, SolidMeshOptions,
+    Mesh, OutputFormat, RenderOptions, SolidMeshError, SolidMeshOptions,
 };
 use setback_solid::{
     read_path, round_with_progress, shapes, BuildOptions, Format, Params, PolygonSoup, RoundError,
@@ -41,11 +42,14 @@ pub struct Want {
     pub mesh: bool,
     /// The exact-geometry document.
     pub document: bool,
-    /// The seam check of the document (implies it), for solids of fewer
-    /// vertices than this (0: never, `usize::MAX`: always).
+    /// The seam check of the exact patches (those the document would
+    /// hold), for solids of fewer vertices than this (0: never,
+    /// `usize::MAX`: always).
     pub check_below: usize,
     /// Progress bars on stderr.
     pub progress: bool,
+    /// Each stage's wall time on stderr.
+    pub timings: bool,
     /// The STEP B-rep, with these options.
     pub step: Option<StepOptions>,
 }
@@ -79,6 +83,7 @@ pub fn compute(
     want: Want,
     params: Option<&Path>,
 ) -> Result<Rounding, Failure> {
+    let mut clock = Stopwatch::new(want.timings);
     let solid = Solid::from_soup_with(soup, build).map_err(|e| build_failure(label, e))?;
     let (nv, nf) = (solid.vertices().len(), solid.faces().len());
     let show = want.progress;
@@ -88,6 +93,7 @@ pub fn compute(
         .map_err(|e| round_failure(label, params, e));
     b.finish_and_clear();
     let rounded = rounded?;
+    clock.lap("build and round");
 
     let resolution = resolution(&rounded, mesh_options);
     let mesh = if want.mesh {
@@ -103,41 +109,44 @@ pub fn compute(
             };
             Failure::new(exit, format!("{label}: {e}"))
         })?;
+        clock.lap("mesh");
         check_mesh(label, &mesh)?;
+        clock.lap("mesh check (closed, oriented)");
         mesh
     } else {
         Mesh::default()
     };
 
     let check = nv < want.check_below;
-    let document = (want.document || check).then(|| rounded.to_document());
-    let seams = match (&document, check) {
-        (Some(doc), true) => {
-            let b = spinner(show, "checking seams");
-            let model = ExactModel::new(doc).map_err(|e| {
-                Failure::new(
-                    Exit::Internal,
-                    format!("{label}: the exact geometry is invalid: {e}"),
-                )
-            })?;
-            let checks = model.check(SEAM_SAMPLES);
-            b.finish_and_clear();
-            let tol = Tolerances::default().floored(&model);
-            let size = model.size();
-            Some(SeamSummary {
-                angle_tol: tol.angle,
-                count: checks.len(),
-                failed: checks.iter().filter(|c| !c.meets(&tol, size)).count(),
-                max_gap: checks.iter().map(|c| c.max_gap).fold(0.0, f64::max),
-                max_angle: checks.iter().map(|c| c.max_angle).fold(0.0, f64::max),
-            })
+    let document = want.document.then(|| rounded.to_document());
+    if want.document {
+        clock.lap("exact document");
+    }
+    let seams = check.then(|| {
+        let b = spinner(show, "checking seams");
+        let model = rounded.to_exact_model();
+        let checks = model.check(SEAM_SAMPLES);
+        b.finish_and_clear();
+        let tol = Tolerances::default().floored(&model);
+        let size = model.size();
+        SeamSummary {
+            angle_tol: tol.angle,
+            count: checks.len(),
+            failed: checks.iter().filter(|c| !c.meets(&tol, size)).count(),
+            max_gap: checks.iter().map(|c| c.max_gap).fold(0.0, f64::max),
+            max_angle: checks.iter().map(|c| c.max_angle).fold(0.0, f64::max),
         }
-        _ => None,
-    };
+    });
+    if check {
+        clock.lap("seam check");
+    }
     let step = want
         .step
         .map(|o| solid_step(label, &rounded, &o))
         .transpose()?;
+    if want.step.is_some() {
+        clock.lap("STEP");
+    }
     Ok(Rounding {
         solid,
         rounded,
@@ -199,39 +208,42 @@ pub fn solid_look(size: (u32, u32), zebra: bool, view: Option<DVec3>) -> Look {
 
 /// The bytes of a file of `format` (the document or mesh must have been wanted).
 pub fn solid_bytes(r: &Rounding, format: OutputFormat, look: &Look) -> Result<Vec<u8>, Failure> {
-    let mut bytes = Vec::new();
-    match format {
+    solid_file(r, format, look).map(FileContent::into_bytes)
+}
+
+/// A file of `format`, ready to be streamed (the document or mesh must
+/// have been wanted): pictures are drawn here, the other formats written
+/// as the file is.
+pub fn solid_file<'a>(
+    r: &'a Rounding,
+    format: OutputFormat,
+    look: &Look,
+) -> Result<FileContent<'a>, Failure> {
+    Ok(match format {
         OutputFormat::Json => {
-            bytes = r
-                .document
-                .as_ref()
-                .expect("made for .json outputs")
-                .to_json()
-                .into_bytes()
+            FileContent::Json(r.document.as_ref().expect("made for .json outputs"))
         }
         OutputFormat::Step => {
-            bytes = r
-                .step
-                .as_ref()
-                .expect("made for .step outputs")
-                .text
-                .clone()
-                .into_bytes()
+            FileContent::Text(&r.step.as_ref().expect("made for .step outputs").text)
         }
-        OutputFormat::Png => draw(&r.mesh, look)
-            .write_png(&mut bytes)
-            .map_err(|e| Failure::new(Exit::Internal, format!("PNG encoding failed: {e}")))?,
-        format => write_mesh(&r.mesh, format, &mut bytes)
-            .map_err(|e| Failure::new(Exit::Internal, format!("the mesh is invalid: {e}")))?,
-    }
-    Ok(bytes)
+        OutputFormat::Png => {
+            let mut bytes = Vec::new();
+            draw(&r.mesh, look)
+                .write_png(&mut bytes)
+                .map_err(|e| Failure::new(Exit::Internal, format!("PNG encoding failed: {e}")))?;
+            FileContent::Bytes(bytes)
+        }
+        format => FileContent::mesh(&r.mesh, format)?,
+    })
 }
 
 /// Runs the subcommand.
 pub fn run(args: &RoundArgs) -> Outcome {
     let targets = targets(&args.outputs)?;
     let options = options(args)?;
+    let mut clock = Stopwatch::new(args.timings);
     let soup = model(&args.model)?;
+    clock.lap("read");
     let label = args.model.as_str();
     let defaults = SolidMeshOptions::default();
     let mesh_options = SolidMeshOptions {
@@ -253,6 +265,7 @@ pub fn run(args: &RoundArgs) -> Outcome {
             _ => CHECK_LIMIT,
         },
         progress: !args.quiet && std::io::stderr().is_terminal(),
+        timings: args.timings,
         step: targets
             .iter()
             .any(|t| t.format == OutputFormat::Step)
@@ -273,10 +286,11 @@ pub fn run(args: &RoundArgs) -> Outcome {
         want,
         args.params.as_deref(),
     )?;
+    let mut clock = Stopwatch::new(args.timings);
     let look = solid_look(args.size, args.zebra, args.view);
     let files = targets
         .iter()
-        .map(|t| solid_bytes(&r, t.format, &look))
+        .map(|t| solid_file(&r, t.format, &look))
         .collect::<Result<Vec<_>, _>>()?;
     let Rounding {
         solid,
@@ -397,7 +411,9 @@ pub fn run(args: &RoundArgs) -> Outcome {
             None => say!("check: skipped ({nv} vertices; --check to check anyway)"),
         }
     }
+    clock.lap("pictures and summary");
     write_targets(&targets, &files)?;
+    clock.lap("write");
     for t in &targets {
         if !args.quiet {
             say!(

@@ -6,7 +6,9 @@ use crate::picture::blend_look;
 use crate::report::{full_report, report, summary_line};
 use crate::source;
 use crate::step::blend_step;
-use crate::write::{blend_bytes, blend_mesh, describe, targets, write_targets, Target};
+use crate::write::{
+    blend_bytes, blend_mesh, describe, targets, write_targets, FileContent, Target,
+};
 use setback_output::{Mesh, OutputFormat};
 use setback_step::StepOptions;
 use std::path::Path;
@@ -51,6 +53,7 @@ pub fn run(args: &VertexArgs) -> Outcome {
                 .into_bytes()),
             format => blend_bytes(blend, &mesh, format, &look),
         })
+        .map(|bytes| bytes.map(FileContent::Bytes))
         .collect::<Result<Vec<_>, _>>()?;
     write_targets(&targets, &files)?;
     for t in &targets {

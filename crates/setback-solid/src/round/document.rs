@@ -1,10 +1,11 @@
 //! The exact geometry of a rounded solid as a `setback-geometry` document.
 
 use super::{BoundaryPiece, RoundedSolid};
+use setback_blend::exact::ExactPatch;
 use setback_blend::exact::{PatchGeometry, PatchRecord};
 use setback_blend::seams::{push_vertex_seams, VertexPatchIds};
-use setback_blend::{Continuity, GeometryDocument, HealingRecord, SeamEnd};
-use setback_spatch::affine;
+use setback_blend::{Continuity, ExactModel, GeometryDocument, HealingRecord, SeamEnd};
+use setback_spatch::{affine, RationalTensorPatch};
 
 impl RoundedSolid {
     /// The exact geometry as a `setback-geometry` document:
@@ -32,16 +33,7 @@ impl RoundedSolid {
             input_tolerance: self.solid().input_tolerance(),
             max_displacement: self.solid().healing().max_displacement,
         });
-        let vid = |v: u32| format!("v{v}");
-        let eid = |e: u32, v: u32| {
-            let end = if self.solid.edges()[e as usize].a == v {
-                "a"
-            } else {
-                "b"
-            };
-            format!("e{e}{end}")
-        };
-        let fid = |f: u32| format!("f{f}");
+        let (vid, eid, fid) = (vertex_id, |e, v| self.edge_piece_id(e, v), face_id);
         for (v, rv) in self.vertices.iter().enumerate() {
             doc.push_spatch(&vid(v as u32), rv.blend.patch());
         }
@@ -87,6 +79,44 @@ impl RoundedSolid {
                 },
             });
         }
+        self.push_seams(&mut doc);
+        doc
+    }
+
+    /// The exact model of the patches themselves, for the seam check: the
+    /// patches and seams of [`Self::to_document`] (same ids, same order),
+    /// the S-patches and edge-blend pieces as built (not through their
+    /// affine points and weights), the planes without their boundaries.
+    pub fn to_exact_model(&self) -> ExactModel {
+        let spatches = self.vertices.iter().enumerate().map(|(v, rv)| {
+            let patch = ExactPatch::SPatch(Box::new(rv.blend.patch().clone()));
+            (vertex_id(v as u32), patch)
+        });
+        let pieces = self.solid.edges().iter().enumerate().flat_map(|(e, edge)| {
+            [edge.a, edge.b].map(|v| {
+                let control = self.edge_piece(e as u32, v).control;
+                let rect = RationalTensorPatch::new(control.iter().map(|c| c.to_vec()).collect())
+                    .expect("an edge blend is a valid tensor patch");
+                (self.edge_piece_id(e as u32, v), ExactPatch::Rect(rect))
+            })
+        });
+        let planes = self.solid.faces().iter().enumerate().map(|(f, face)| {
+            let plane = ExactPatch::Plane {
+                origin: self.solid.vertices()[face.loops[0][0] as usize],
+                normal: face.normal.normalize(),
+            };
+            (face_id(f as u32), plane)
+        });
+        let patches = spatches.chain(pieces).chain(planes).collect();
+        let mut seams = GeometryDocument::new();
+        self.push_seams(&mut seams);
+        ExactModel::from_patches(patches, seams.seams)
+            .expect("a rounded solid's seams name its own patches")
+    }
+
+    /// Every seam of the document, in its order (see [`Self::to_document`]).
+    fn push_seams(&self, doc: &mut GeometryDocument) {
+        let (vid, eid, fid) = (vertex_id, |e, v| self.edge_piece_id(e, v), face_id);
         for (v, rv) in self.vertices.iter().enumerate() {
             let v = v as u32;
             // The vertex's edge k is solid edge rv.edges[k], its face k solid face rv.faces[k].
@@ -96,7 +126,7 @@ impl RoundedSolid {
                 edge: &edge,
                 face: &face,
             };
-            push_vertex_seams(&mut doc, rv.blend.plan(), &ids);
+            push_vertex_seams(doc, rv.blend.plan(), &ids);
         }
         for (e, edge) in self.solid.edges().iter().enumerate() {
             // At the middle the two pieces run across the edge in opposite directions.
@@ -107,6 +137,25 @@ impl RoundedSolid {
                 Continuity::G1,
             );
         }
-        doc
     }
+
+    /// `e{j}a` or `e{j}b`: the piece of edge `e`'s blend at its end `v`.
+    fn edge_piece_id(&self, e: u32, v: u32) -> String {
+        let end = if self.solid.edges()[e as usize].a == v {
+            "a"
+        } else {
+            "b"
+        };
+        format!("e{e}{end}")
+    }
+}
+
+/// `v{i}`: the S-patch of vertex `i`.
+fn vertex_id(v: u32) -> String {
+    format!("v{v}")
+}
+
+/// `f{k}`: the plane of face `k`.
+fn face_id(f: u32) -> String {
+    format!("f{f}")
 }
