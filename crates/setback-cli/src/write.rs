@@ -186,16 +186,15 @@ impl FileContent<'_> {
         }
     }
 
-    /// The file's bytes in memory.
-    pub fn into_bytes(self) -> Vec<u8> {
+    /// The file's bytes in memory; fails as its writer does (a mesh too
+    /// large for its format).
+    pub fn into_bytes(self) -> io::Result<Vec<u8>> {
         match self {
-            FileContent::Bytes(bytes) => bytes,
+            FileContent::Bytes(bytes) => Ok(bytes),
             content => {
                 let mut bytes = Vec::new();
-                content
-                    .write_to(&mut bytes)
-                    .expect("writing to memory does not fail once checked");
-                bytes
+                content.write_to(&mut bytes)?;
+                Ok(bytes)
             }
         }
     }

@@ -208,7 +208,9 @@ pub fn solid_look(size: (u32, u32), zebra: bool, view: Option<DVec3>) -> Look {
 
 /// The bytes of a file of `format` (the document or mesh must have been wanted).
 pub fn solid_bytes(r: &Rounding, format: OutputFormat, look: &Look) -> Result<Vec<u8>, Failure> {
-    solid_file(r, format, look).map(FileContent::into_bytes)
+    solid_file(r, format, look)?
+        .into_bytes()
+        .map_err(|e| Failure::new(Exit::Internal, format!("the mesh is invalid: {e}")))
 }
 
 /// A file of `format`, ready to be streamed (the document or mesh must
