@@ -40,6 +40,7 @@ mod picture; // camera, render options, captions and sheets
 mod report; // a vertex blend's continuity report as text
 mod source; // a vertex from the catalog or a spec file
 mod step; // STEP output of solids and vertex blends
+mod stopwatch; // wall-clock laps of a command's stages (--timings)
 mod write; // output files: formats by extension, meshes, pictures
 
 use clap::{CommandFactory, Parser};
