@@ -1,13 +1,15 @@
 //! Test solids as [`PolygonSoup`]s, outward oriented and closed: boxes,
 //! prisms (L-bracket, stepped block, plus sign), pyramids, solids made of
 //! grid cells (polycubes, box unions, the three-beam corner, a plate with a
-//! post, Menger sponges), several separate boxes, and convex hulls.
+//! post, Menger sponges), several separate boxes, convex hulls, and a block
+//! whose top face passes one vertex twice.
 //!
 //! Coplanar polygons are not merged here (a box union's faces come in
 //! pieces); [`crate::Solid::from_soup`] merges them.
 
 use crate::{BoundingBox, PolygonSoup};
 use glam::{DVec2, DVec3};
+use std::collections::HashMap;
 use std::f64::consts::TAU;
 
 pub use crate::cells::{
@@ -295,6 +297,52 @@ pub fn by_name(name: &str) -> Option<PolygonSoup> {
         "cornerpost" if plain => corner_post(),
         _ => return None,
     })
+}
+
+/// A block whose top face has two pyramidal pockets whose square openings
+/// touch at one corner (2, 2, 0): the top face passes that vertex twice, so
+/// its boundary is one figure-eight loop through it. 17 vertices, 14 faces.
+pub fn touching_pockets() -> PolygonSoup {
+    let mut soup = PolygonSoup::new();
+    let mut grid = HashMap::new();
+    let mut at = |soup: &mut PolygonSoup, x: i32, y: i32, z: i32| {
+        *grid
+            .entry((x, y, z))
+            .or_insert_with(|| soup.add_vertex(DVec3::new(x as f64, y as f64, z as f64)))
+    };
+    let pockets = [(1, 1), (2, 2)];
+    for y in 0..4 {
+        for x in 0..4 {
+            if !pockets.contains(&(x, y)) {
+                let quad = [(x, y), (x + 1, y), (x + 1, y + 1), (x, y + 1)]
+                    .map(|(x, y)| at(&mut soup, x, y, 0));
+                soup.add_polygon(quad);
+            }
+        }
+    }
+    for (x, y) in pockets {
+        let apex = soup.add_vertex(DVec3::new(x as f64 + 0.5, y as f64 + 0.5, -1.0));
+        let c =
+            [(x, y), (x + 1, y), (x + 1, y + 1), (x, y + 1)].map(|(x, y)| at(&mut soup, x, y, 0));
+        for i in 0..4 {
+            soup.add_polygon([c[i], c[(i + 1) % 4], apex]);
+        }
+    }
+    let corners = [(0, 0), (4, 0), (4, 4), (0, 4)];
+    for i in 0..4 {
+        let ((x0, y0), (x1, y1)) = (corners[i], corners[(i + 1) % 4]);
+        let (dx, dy) = ((x1 - x0) / 4, (y1 - y0) / 4);
+        let mut side = vec![at(&mut soup, x0, y0, -2), at(&mut soup, x1, y1, -2)];
+        side.extend(
+            (0..=4)
+                .rev()
+                .map(|k| at(&mut soup, x0 + k * dx, y0 + k * dy, 0)),
+        );
+        soup.add_polygon(side);
+    }
+    let bottom = corners.map(|(x, y)| at(&mut soup, x, y, -2));
+    soup.add_polygon(bottom.into_iter().rev());
+    soup
 }
 
 #[cfg(test)]

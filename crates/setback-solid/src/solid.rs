@@ -694,55 +694,9 @@ mod tests {
         assert!((s.volume() - (16.0 + 12.0)).abs() < 1e-12);
     }
 
-    /// A block whose top face has two pyramidal pockets whose square
-    /// openings touch at one corner, P = (2, 2, 0).
-    fn block_with_touching_pockets() -> PolygonSoup {
-        let mut soup = PolygonSoup::new();
-        let mut grid = std::collections::HashMap::new();
-        let mut at = |soup: &mut PolygonSoup, x: i32, y: i32, z: i32| {
-            *grid
-                .entry((x, y, z))
-                .or_insert_with(|| soup.add_vertex(DVec3::new(x as f64, y as f64, z as f64)))
-        };
-        let pockets = [(1, 1), (2, 2)];
-        for y in 0..4 {
-            for x in 0..4 {
-                if !pockets.contains(&(x, y)) {
-                    let quad = [(x, y), (x + 1, y), (x + 1, y + 1), (x, y + 1)]
-                        .map(|(x, y)| at(&mut soup, x, y, 0));
-                    soup.add_polygon(quad);
-                }
-            }
-        }
-        for (x, y) in pockets {
-            let apex = soup.add_vertex(DVec3::new(x as f64 + 0.5, y as f64 + 0.5, -1.0));
-            let c = [(x, y), (x + 1, y), (x + 1, y + 1), (x, y + 1)]
-                .map(|(x, y)| at(&mut soup, x, y, 0));
-            for i in 0..4 {
-                soup.add_polygon([c[i], c[(i + 1) % 4], apex]);
-            }
-        }
-        // Sides, through the top's edge points, and the bottom.
-        let corners = [(0, 0), (4, 0), (4, 4), (0, 4)];
-        for i in 0..4 {
-            let ((x0, y0), (x1, y1)) = (corners[i], corners[(i + 1) % 4]);
-            let (dx, dy) = ((x1 - x0) / 4, (y1 - y0) / 4);
-            let mut side = vec![at(&mut soup, x0, y0, -2), at(&mut soup, x1, y1, -2)];
-            side.extend(
-                (0..=4)
-                    .rev()
-                    .map(|k| at(&mut soup, x0 + k * dx, y0 + k * dy, 0)),
-            );
-            soup.add_polygon(side);
-        }
-        let bottom = corners.map(|(x, y)| at(&mut soup, x, y, -2));
-        soup.add_polygon(bottom.into_iter().rev());
-        soup
-    }
-
     #[test]
     fn face_touching_itself_at_a_vertex() {
-        let s = build(&block_with_touching_pockets());
+        let s = build(&crate::shapes::touching_pockets());
         check_invariants(&s);
         assert_eq!(counts(&s), (17, 28, 14));
         // The two openings form one hole loop, a figure eight through P.
