@@ -22,7 +22,8 @@ if [[ ! -x "$venv/bin/python" ]] || ! "$venv/bin/python" -c 'import OCP' 2> /dev
     exit 1
   fi
 fi
-cargo build --quiet --release -p setback-cli -p setback-solid --example write_shape
+cargo build --quiet --release -p setback-cli
+cargo build --quiet --release -p setback-solid --example write_shape
 t="${CARGO_TARGET_DIR:-target}"
 "$venv/bin/python" scripts/bench_whole_command.py \
   --setback "$t/release/setback" --write-shape "$t/release/examples/write_shape" "$@"

@@ -17,7 +17,7 @@ deflection:
 Prints a Markdown table with the ratios and their geometric mean.
 
     python3 -m venv /tmp/occ && /tmp/occ/bin/pip install cadquery-ocp-novtk
-    cargo build --release -p setback-cli -p setback-solid --example write_shape
+    cargo build --release -p setback-cli && cargo build --release -p setback-solid --example write_shape
     /tmp/occ/bin/python scripts/bench_whole_command.py [--radius 0.1] [--tolerance 0.01] [MODEL ...]
 """
 
@@ -115,8 +115,8 @@ def main():
     args = ap.parse_args()
     for tool in (args.setback, args.write_shape):
         if not os.access(tool, os.X_OK):
-            sys.exit(f"{tool} is missing: cargo build --release -p setback-cli "
-                     "-p setback-solid --example write_shape")
+            sys.exit(f"{tool} is missing: cargo build --release -p setback-cli && "
+                     "cargo build --release -p setback-solid --example write_shape")
     print(f"radius {args.radius}, tolerance {args.tolerance}, best of {args.repeat}\n")
     print("| model | Open CASCADE (s) | setback round (s) | speed-up |")
     print("|---|---:|---:|---:|")

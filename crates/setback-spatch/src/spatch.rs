@@ -432,8 +432,31 @@ impl RationalSPatch {
     }
 
     /// The jet of `sum_r term_r * scaled[r]` over `(r, term_r)`, each
-    /// homogeneous coordinate and its partials summed with Dot2.
+    /// homogeneous coordinate and its partials summed with Dot2. Dot2's
+    /// error-free product takes one fused multiply-add where the CPU has
+    /// them (else the same exact product, from `libm`'s `fma`): the sums
+    /// are the same bit for bit either way.
     fn compensated_sum(&self, terms: impl Iterator<Item = (usize, Dual2)>) -> SurfaceJet {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("fma") {
+            // SAFETY: the CPU has FMA, checked just above.
+            return unsafe { self.compensated_sum_fma(terms) };
+        }
+        self.compensated_sum_portable(terms)
+    }
+
+    /// [`Self::compensated_sum`] compiled with hardware FMA.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "fma")]
+    unsafe fn compensated_sum_fma(
+        &self,
+        terms: impl Iterator<Item = (usize, Dual2)>,
+    ) -> SurfaceJet {
+        self.compensated_sum_portable(terms)
+    }
+
+    #[inline(always)]
+    fn compensated_sum_portable(&self, terms: impl Iterator<Item = (usize, Dual2)>) -> SurfaceJet {
         // Value, d/dx, d/dy of each homogeneous coordinate.
         let mut acc = [[Dot2::<f64>::zero(); 3]; 4];
         for (r, term) in terms {
@@ -673,4 +696,41 @@ pub fn position_flops(sides: usize, depth: usize) -> usize {
         .map(|i| i.iter().filter(|&&e| e > 0).count() + 7)
         .sum();
     (9 * m - 5) + m * (n - 1) + terms + 3
+}
+
+#[cfg(all(test, target_arch = "x86_64"))]
+mod tests {
+    use crate::testing::{random_domain, random_inside, random_patch, TestRng};
+    use crate::Dual2;
+
+    /// `compensated_sum` with hardware FMA is its portable form bit for bit
+    /// (an exact product either way).
+    #[test]
+    fn compensated_sums_agree_with_and_without_hardware_fma() {
+        if !std::arch::is_x86_feature_detected!("fma") {
+            return;
+        }
+        let mut rng = TestRng::new(41);
+        for (m, depth) in [(3, 3), (6, 3), (5, 4), (12, 3)] {
+            let domain = random_domain(m, &mut rng);
+            let patch = random_patch(domain.clone(), depth, &mut rng);
+            let mut powers = smallvec::SmallVec::new();
+            for _ in 0..20 {
+                let p = random_inside(&domain, &mut rng);
+                let (x, y) = (Dual2::var_x(p.x), Dual2::var_y(p.y));
+                patch
+                    .monomials
+                    .powers_into(&patch.domain, x, y, &mut powers);
+                let terms =
+                    || (0..patch.scaled.len()).map(|r| (r, patch.monomials.term(r, &powers)));
+                // SAFETY: the CPU has FMA, checked above.
+                let fused = unsafe { patch.compensated_sum_fma(terms()) };
+                assert_eq!(
+                    fused,
+                    patch.compensated_sum_portable(terms()),
+                    "m {m} n {depth}"
+                );
+            }
+        }
+    }
 }
