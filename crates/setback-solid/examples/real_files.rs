@@ -13,8 +13,9 @@ use setback_solid::real_like::ENCODINGS;
 use setback_solid::{polyhedra, read_bytes, round, shapes, PolygonSoup, RoundOptions, Solid};
 use std::collections::BTreeMap;
 
-/// "rounds", or the kind of refusal (the error variant's name).
-fn outcome(file: (Vec<u8>, setback_solid::Format)) -> String {
+/// Nothing where the file rounds, else the kind of refusal (the stage and
+/// the error variant's name) and its message.
+fn outcome(file: (Vec<u8>, setback_solid::Format)) -> Result<(), (String, String)> {
     let kind_of = |debug: String| {
         debug
             .split(|c: char| !c.is_alphanumeric())
@@ -25,11 +26,21 @@ fn outcome(file: (Vec<u8>, setback_solid::Format)) -> String {
     let (bytes, format) = file;
     let soup = match read_bytes(&bytes, format) {
         Ok(s) => s,
-        Err(e) => return format!("read: {}", kind_of(format!("{e:?}"))),
+        Err(e) => {
+            return Err((
+                format!("read: {}", kind_of(format!("{e:?}"))),
+                e.to_string(),
+            ))
+        }
     };
     let solid = match Solid::from_soup(&soup) {
         Ok(s) => s,
-        Err(e) => return format!("build: {}", kind_of(format!("{e:?}"))),
+        Err(e) => {
+            return Err((
+                format!("build: {}", kind_of(format!("{e:?}"))),
+                e.to_string(),
+            ))
+        }
     };
     let p = solid.vertices();
     let shortest = solid
@@ -39,10 +50,11 @@ fn outcome(file: (Vec<u8>, setback_solid::Format)) -> String {
         .fold(f64::MAX, f64::min);
     for radius in [0.05 * shortest, 0.02 * solid.bounding_box().diagonal()] {
         if let Err(e) = round(&solid, &RoundOptions::new(radius)) {
-            return format!("round: {}", kind_of(format!("{e:?}")));
+            let kind = format!("round: {}", kind_of(format!("{e:?}")));
+            return Err((kind, format!("radius {radius:.4e}: {e}")));
         }
     }
-    "rounds".into()
+    Ok(())
 }
 
 fn main() {
@@ -61,12 +73,20 @@ fn main() {
     println!("| family | cases | round | refused (by kind) |");
     println!("|---|---|---|---|");
     let mut seed = 0u64;
+    let mut refusals = Vec::new();
     for (family, solids) in &families {
         let mut counts: BTreeMap<String, usize> = BTreeMap::new();
-        for (_, soup) in solids {
+        for (name, soup) in solids {
             for enc in ENCODINGS {
                 let file = enc.real_like(soup, seed, 1.0);
-                *counts.entry(outcome(file)).or_default() += 1;
+                let kind = match outcome(file) {
+                    Ok(()) => "rounds".to_string(),
+                    Err((kind, message)) => {
+                        refusals.push(format!("{name} as {enc:?} (seed {seed}): {message}"));
+                        kind
+                    }
+                };
+                *counts.entry(kind).or_default() += 1;
                 seed += 1;
             }
         }
@@ -75,8 +95,11 @@ fn main() {
         let refused: Vec<String> = counts.iter().map(|(k, n)| format!("{n} {k}")).collect();
         println!("| {family} | {total} | {ok} | {} |", refused.join(", "));
     }
-    // The tube of the issue: end annuli 0.155 wide, radius 0.24.
-    let tube = tube_soup(30, 0.8325, 0.6775);
+    for refusal in &refusals {
+        println!("\nRefused: {refusal}");
+    }
+    // A thin tube: end annuli 0.155 wide, radius 0.24.
+    let tube = shapes::tube(30, 0.8325, 0.6775, 1.0);
     let tube_outcome = match Solid::from_soup(&tube).map(|s| round(&s, &RoundOptions::new(0.24))) {
         Ok(Ok(_)) => "rounds (blends overlap)".to_string(),
         Ok(Err(e)) => format!(
@@ -86,24 +109,4 @@ fn main() {
         Err(e) => format!("build: {e}"),
     };
     println!("\nTube of 30 sides, outer radius 0.8325, inner 0.6775, radius 0.24: {tube_outcome}");
-}
-
-/// The annular prism (as `shapes::tube`), written out for older versions.
-fn tube_soup(n: usize, outer: f64, inner: f64) -> PolygonSoup {
-    let mut soup = PolygonSoup::new();
-    for (r, z) in [(outer, 0.0), (outer, 1.0), (inner, 0.0), (inner, 1.0)] {
-        for p in shapes::regular_polygon(n, r) {
-            soup.add_vertex(p.extend(z));
-        }
-    }
-    let n = n as u32;
-    let id = |ring: u32, i: u32| ring * n + i % n;
-    for i in 0..n {
-        let j = i + 1;
-        soup.add_polygon([id(0, i), id(0, j), id(1, j), id(1, i)]);
-        soup.add_polygon([id(2, j), id(2, i), id(3, i), id(3, j)]);
-        soup.add_polygon([id(1, i), id(1, j), id(3, j), id(3, i)]);
-        soup.add_polygon([id(0, j), id(0, i), id(2, i), id(2, j)]);
-    }
-    soup
 }

@@ -25,7 +25,11 @@ pub(crate) struct MergedFace {
 /// as the face's and all its corners lie on the face's plane by `tol`. The
 /// face's plane is that of all its polygons so far (area-weighted normal
 /// through the mean corner), so long chains of slightly bent polygons do not
-/// drift and many float32 triangles of one face agree.
+/// drift and many float32 triangles of one face agree. Each face grows from
+/// its largest polygon, whose plane rounded corners tilt least (a sliver of
+/// a fan-triangulated face, as a seed, would turn its neighbours away); the
+/// faces are numbered by their first polygon in the file. Test:
+/// `a_fan_merges_whatever_its_first_triangle`.
 pub(crate) fn group_coplanar(
     he: &HalfEdges,
     polygons: &[Vec<u32>],
@@ -38,7 +42,10 @@ pub(crate) fn group_coplanar(
     let mut stack = Vec::new();
     let points =
         |q: usize| -> Vec<DVec3> { polygons[q].iter().map(|&v| vertices[v as usize]).collect() };
-    for seed in 0..polygons.len() {
+    let area = |q: usize| newell(&points(q)).length();
+    let mut seeds: Vec<usize> = (0..polygons.len()).collect();
+    seeds.sort_by(|&a, &b| area(b).total_cmp(&area(a)));
+    for seed in seeds {
         if face_of[seed] != u32::MAX {
             continue;
         }
@@ -69,6 +76,7 @@ pub(crate) fn group_coplanar(
         members.sort_unstable();
         faces.push(members);
     }
+    faces.sort_unstable_by_key(|members| members[0]);
     faces
 }
 
@@ -237,4 +245,24 @@ fn shape_face(
         normal,
         loops: ordered,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::real_like::Encoding;
+    use crate::{polyhedra, read_bytes, Solid};
+
+    /// A truncated cube written as OBJ with 6 digits, its octagons as fans
+    /// of triangles whose first one is a sliver: grown from the sliver, an
+    /// octagon split in two and the edge between the halves was refused as
+    /// flat; grown from its largest triangle it is one face.
+    #[test]
+    fn a_fan_merges_whatever_its_first_triangle() {
+        let solids = polyhedra::archimedean();
+        let (_, soup) = solids.iter().find(|(n, _)| *n == "truncated cube").unwrap();
+        let (bytes, format) = Encoding::Obj(6).real_like(soup, 91, 1.0);
+        let solid = Solid::from_soup(&read_bytes(&bytes, format).unwrap()).unwrap();
+        assert_eq!(solid.faces().len(), 14);
+        assert_eq!(solid.edges().len(), 36);
+    }
 }
