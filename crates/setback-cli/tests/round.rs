@@ -746,3 +746,26 @@ fn errors_name_the_file_lines() {
     }
     assert_eq!(found, 2, "{}", run.stderr);
 }
+
+/// A unit cube whose top is two quads meeting along a ridge raised by
+/// 8e-6: more than the input tolerance of its 7 digits, too little a bend
+/// to blend. The refusal names the two faces as the file's polygons.
+#[test]
+fn a_flat_edge_names_the_file_polygons() {
+    let d = tmp();
+    let d = d.path();
+    let obj = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n\
+               v 0.5 0 1.000008\nv 0.5 1 1.000008\n\
+               f 1 4 3 2\nf 1 2 6 9 5\nf 2 3 7 6\nf 3 4 8 10 7\nf 4 1 5 8\nf 5 9 10 8\nf 9 6 7 10\n";
+    std::fs::write(d.join("ridge.obj"), obj).unwrap();
+    let run = fails(
+        d,
+        &["round", "ridge.obj", "-r", "0.1", "-o", "r.stl"],
+        3,
+        &["is flat: faces ", "(OBJ numbers: vertices and faces from 1)"],
+    );
+    // The two top quads are OBJ faces 6 and 7, on lines 16 and 17.
+    for named in ["the file's polygon 6 (line 16)", "the file's polygon 7 (line 17)"] {
+        assert!(run.stderr.contains(named), "{}", run.stderr);
+    }
+}

@@ -235,7 +235,10 @@ impl RoundError {
         use RoundError as E;
         use SolidElement::{Face, Vertex};
         match self {
-            E::Vertex { vertex, .. } | E::SetbackTooSmall { vertex, .. } => vec![Vertex(*vertex)],
+            E::Vertex { vertex, faces, .. } => std::iter::once(Vertex(*vertex))
+                .chain(faces.iter().map(|&f| Face(f)))
+                .collect(),
+            E::SetbackTooSmall { vertex, .. } => vec![Vertex(*vertex)],
             E::SetbackTooLarge { vertices, .. } | E::RadiusTooLargeForEdge { vertices, .. } => {
                 vertices.iter().map(|&v| Vertex(v)).collect()
             }

@@ -113,6 +113,8 @@ pub enum RoundError {
         position: [f64; 3],
         /// What is wrong, with the solid's edge and face ids.
         message: String,
+        /// The solid faces the message names, in its order.
+        faces: Vec<u32>,
         /// The blend's own error (its edge and face numbers are local to the vertex star).
         #[source]
         source: BlendError,
@@ -310,6 +312,21 @@ pub(super) fn describe_blend_error(source: &BlendError, edges: &[u32], faces: &[
         }
         .to_string(),
         ref other => other.to_string(),
+    }
+}
+
+/// The faces (numbered in the vertex star) that `source`'s message names,
+/// in its order.
+pub(super) fn blend_error_faces(source: &BlendError) -> Vec<usize> {
+    match *source {
+        BlendError::Config(ConfigError::NotPlanar { face, .. })
+        | BlendError::Config(ConfigError::SetbackTooSmall { face, .. })
+        | BlendError::SpringCurveLeavesFace { face }
+        | BlendError::TwoSidesOnConvexFace { face, .. } => vec![face],
+        BlendError::Config(ConfigError::CoplanarFaces { before, after, .. }) => {
+            vec![before, after]
+        }
+        _ => Vec::new(),
     }
 }
 
