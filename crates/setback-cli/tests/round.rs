@@ -762,10 +762,16 @@ fn a_flat_edge_names_the_file_polygons() {
         d,
         &["round", "ridge.obj", "-r", "0.1", "-o", "r.stl"],
         3,
-        &["is flat: faces ", "(OBJ numbers: vertices and faces from 1)"],
+        &[
+            "is flat: faces ",
+            "(OBJ numbers: vertices and faces from 1)",
+        ],
     );
     // The two top quads are OBJ faces 6 and 7, on lines 16 and 17.
-    for named in ["the file's polygon 6 (line 16)", "the file's polygon 7 (line 17)"] {
+    for named in [
+        "the file's polygon 6 (line 16)",
+        "the file's polygon 7 (line 17)",
+    ] {
         assert!(run.stderr.contains(named), "{}", run.stderr);
     }
 }

@@ -164,14 +164,27 @@ impl SourceMap {
     /// Where the solid vertices and faces a rounding error names are in the
     /// file: for a vertex the file's vertex, for a face the first polygon
     /// it was merged from, each with its line; `(solid element, file
-    /// element)` pairs, in the order the error names them.
+    /// element)` pairs, in the order the error names them (for a vertex
+    /// that cannot be blended, the vertex, then the faces its message
+    /// names).
     pub fn places_of_round_error(
         &self,
         solid: &Solid,
         e: &RoundError,
     ) -> Vec<(SolidElement, Element, Option<usize>)> {
         let mut places = Vec::new();
-        for s in e.solid_elements() {
+        let mut named = e.solid_elements();
+        if let RoundError::Vertex { vertex, source, .. } = e {
+            // The faces the blend's message names, numbered in the star.
+            let ring = &solid.ring(*vertex).faces;
+            let faces = crate::round::options::blend_error_faces(source).into_iter();
+            named.extend(
+                faces
+                    .filter_map(|k| ring.get(k))
+                    .map(|&f| SolidElement::Face(f)),
+            );
+        }
+        for s in named {
             let soup = match s {
                 SolidElement::Vertex(v) => Element::Vertex(solid.source_vertex(v)),
                 SolidElement::Face(f) => {
@@ -235,10 +248,7 @@ impl RoundError {
         use RoundError as E;
         use SolidElement::{Face, Vertex};
         match self {
-            E::Vertex { vertex, faces, .. } => std::iter::once(Vertex(*vertex))
-                .chain(faces.iter().map(|&f| Face(f)))
-                .collect(),
-            E::SetbackTooSmall { vertex, .. } => vec![Vertex(*vertex)],
+            E::Vertex { vertex, .. } | E::SetbackTooSmall { vertex, .. } => vec![Vertex(*vertex)],
             E::SetbackTooLarge { vertices, .. } | E::RadiusTooLargeForEdge { vertices, .. } => {
                 vertices.iter().map(|&v| Vertex(v)).collect()
             }

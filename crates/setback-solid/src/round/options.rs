@@ -113,8 +113,6 @@ pub enum RoundError {
         position: [f64; 3],
         /// What is wrong, with the solid's edge and face ids.
         message: String,
-        /// The solid faces the message names, in its order.
-        faces: Vec<u32>,
         /// The blend's own error (its edge and face numbers are local to the vertex star).
         #[source]
         source: BlendError,
@@ -317,7 +315,7 @@ pub(super) fn describe_blend_error(source: &BlendError, edges: &[u32], faces: &[
 
 /// The faces (numbered in the vertex star) that `source`'s message names,
 /// in its order.
-pub(super) fn blend_error_faces(source: &BlendError) -> Vec<usize> {
+pub(crate) fn blend_error_faces(source: &BlendError) -> Vec<usize> {
     match *source {
         BlendError::Config(ConfigError::NotPlanar { face, .. })
         | BlendError::Config(ConfigError::SetbackTooSmall { face, .. })

@@ -2,8 +2,7 @@
 //! vertex blends, and the largest radius scale that lets a face fit.
 
 use super::options::{
-    blend_error_faces, describe_blend_error, RoundError, RoundOptions, Setback,
-    DEFAULT_SETBACK_FACTOR,
+    describe_blend_error, RoundError, RoundOptions, Setback, DEFAULT_SETBACK_FACTOR,
 };
 use crate::round_params::ResolvedParams;
 use crate::Solid;
@@ -156,12 +155,10 @@ impl<'a> Planner<'a> {
         let ring = self.solid.ring(v);
         let (edges, faces) = (&ring.edges, &ring.faces);
         let message = describe_blend_error(&source, edges, faces);
-        let named = blend_error_faces(&source).into_iter();
         RoundError::Vertex {
             vertex: v,
             position: self.solid.vertices()[v as usize].to_array(),
             message,
-            faces: named.filter_map(|k| faces.get(k).copied()).collect(),
             source,
         }
     }
