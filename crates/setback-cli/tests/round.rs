@@ -775,3 +775,26 @@ fn a_flat_edge_names_the_file_polygons() {
         assert!(run.stderr.contains(named), "{}", run.stderr);
     }
 }
+
+/// The summary names the vertex healing moved most as the file numbers it,
+/// with its line.
+#[test]
+fn the_healing_summary_names_the_file_vertex() {
+    let d = tmp();
+    let d = d.path();
+    // Corner 7 (line 10) 1e-6 above the top: within the 7 digits' tolerance.
+    std::fs::write(d.join("lifted.obj"), bent_cube_obj(1e-6)).unwrap();
+    let r = ok(d, &["round", "lifted.obj", "-r", "0.1", "-o", "l.stl"]);
+    let named = "largest vertex displacement ";
+    assert!(r.stdout.contains(named), "{}", r.stdout);
+    let after = r.stdout.split("at the file's vertex ").nth(1).unwrap();
+    let digits: String = after.chars().take_while(char::is_ascii_digit).collect();
+    let vertex: usize = digits.parse().unwrap();
+    let line = [3, 4, 5, 6, 8, 9, 10, 11][vertex - 1];
+    assert!(
+        r.stdout
+            .contains(&format!("at the file's vertex {vertex} (line {line})")),
+        "{}",
+        r.stdout
+    );
+}

@@ -22,8 +22,8 @@ use setback_output::{
     Mesh, OutputFormat, RenderOptions, SolidMeshError, SolidMeshOptions,
 };
 use setback_solid::{
-    read_path_mapped, round_with_progress, shapes, BuildOptions, Format, Params, PolygonSoup,
-    RoundError, RoundOptions, RoundedSolid, Setback, Solid, SourceMap,
+    read_path_mapped, round_with_progress, shapes, BuildOptions, Element, Format, Params,
+    PolygonSoup, RoundError, RoundOptions, RoundedSolid, Setback, Solid, SourceMap,
 };
 use setback_step::StepOptions;
 use std::io::IsTerminal;
@@ -240,6 +240,20 @@ pub fn solid_file<'a>(
     })
 }
 
+/// The soup's vertex `v` as the file numbers it, with its line where the
+/// format has lines ("the file's vertex 24 (line 26)"); a built-in shape's
+/// as it is.
+fn file_vertex(source: Option<&SourceMap>, v: u32) -> String {
+    let vertex = Element::Vertex(v);
+    match source {
+        None => format!("{vertex}"),
+        Some(s) => match s.line(vertex) {
+            Some(line) => format!("the file's {} (line {line})", s.numbered(vertex)),
+            None => format!("the file's {}", s.numbered(vertex)),
+        },
+    }
+}
+
 /// Runs the subcommand.
 pub fn run(args: &RoundArgs) -> Outcome {
     let targets = targets(&args.outputs)?;
@@ -333,14 +347,14 @@ pub fn run(args: &RoundArgs) -> Outcome {
             if args.input_tolerance.is_some() {
                 " (given)"
             } else {
-                " (from the file)"
+                " (from the coordinates)"
             },
             match healing.vertex {
                 None => "faces planar, nothing healed".to_string(),
                 Some(v) => format!(
-                    "faces healed to exact planes: largest vertex displacement {:.1e} (vertex {})",
+                    "faces healed to exact planes: largest vertex displacement {:.1e} at {}",
                     healing.max_displacement,
-                    solid.source_vertex(v)
+                    file_vertex(source.as_ref(), solid.source_vertex(v))
                 ),
             }
         );
