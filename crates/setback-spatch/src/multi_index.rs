@@ -13,6 +13,7 @@ use rustc_hash::FxHashMap;
 use smallvec::SmallVec;
 use std::cell::RefCell;
 use std::sync::{Arc, OnceLock};
+use std::thread::LocalKey;
 
 /// All multi-indices of `m` parts summing to `n`, with rank and unrank.
 ///
@@ -54,6 +55,24 @@ impl PartialEq for IndexTables {
 /// to 48 sides); larger ones are built each time.
 pub const MAX_SHARED_LEN: usize = 20_000;
 
+/// A per-thread cache of tables by `(sides, depth)`.
+pub(crate) type SizeCache<T> = LocalKey<RefCell<FxHashMap<(usize, usize), T>>>;
+
+/// The value `cache` keeps for `size` (`(sides, depth)`), built by `build`
+/// the first time on this thread; where `keep` is false (a set larger than
+/// [`MAX_SHARED_LEN`]), `build`'s value, not kept.
+pub(crate) fn kept_by_size<T: Clone>(
+    cache: &'static SizeCache<T>,
+    size: (usize, usize),
+    keep: bool,
+    build: impl FnOnce() -> T,
+) -> T {
+    if !keep {
+        return build();
+    }
+    cache.with(|cache| cache.borrow_mut().entry(size).or_insert_with(build).clone())
+}
+
 thread_local! {
     /// The shared tables by `(sides, depth)`.
     static SHARED: RefCell<FxHashMap<(usize, usize), Arc<IndexTables>>> =
@@ -68,17 +87,8 @@ impl MultiIndexSet {
     pub fn new(sides: usize, depth: usize) -> Self {
         assert!(depth <= u8::MAX as usize, "depth {depth} is too large");
         let shared = Self::count(sides, depth).is_some_and(|c| c <= MAX_SHARED_LEN);
-        if !shared {
-            return MultiIndexSet {
-                tables: Arc::new(IndexTables::new(sides, depth)),
-            };
-        }
-        let tables = SHARED.with(|cache| {
-            cache
-                .borrow_mut()
-                .entry((sides, depth))
-                .or_insert_with(|| Arc::new(IndexTables::new(sides, depth)))
-                .clone()
+        let tables = kept_by_size(&SHARED, (sides, depth), shared, || {
+            Arc::new(IndexTables::new(sides, depth))
         });
         MultiIndexSet { tables }
     }

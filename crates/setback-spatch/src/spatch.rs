@@ -15,7 +15,7 @@ use crate::curve::{affine, homogeneous, RationalBezierCurve};
 use crate::domain::DomainPolygon;
 use crate::fast::{self, TermLayout};
 use crate::jet::{Dual2, Jet2, Scalar};
-use crate::multi_index::MultiIndexSet;
+use crate::multi_index::{kept_by_size, MultiIndexSet};
 use crate::surface::{
     jet2_from_homogeneous, jet_from_homogeneous, Surface, SurfaceJet, SurfaceJet2,
 };
@@ -625,21 +625,11 @@ thread_local! {
 /// shared by the patches of that size, since a vertex blend builds one or
 /// more patches of few sizes many times.
 fn term_tables(indices: &MultiIndexSet) -> TermTables {
-    let build = || {
+    kept_by_size(&TERM_TABLES, size_key(indices), kept(indices), || {
         (
             Arc::new(Monomials::new(indices)),
             Arc::new(TermLayout::new(indices)),
         )
-    };
-    if indices.len() > crate::multi_index::MAX_SHARED_LEN {
-        return build();
-    }
-    TERM_TABLES.with(|cache| {
-        cache
-            .borrow_mut()
-            .entry((indices.sides(), indices.depth()))
-            .or_insert_with(build)
-            .clone()
     })
 }
 
@@ -655,22 +645,23 @@ thread_local! {
 /// The term layouts of the control points near each side
 /// ([`MultiIndexSet::near_side`]), kept per thread like [`term_tables`].
 fn side_layouts(indices: &MultiIndexSet) -> SideLayouts {
-    let build = || {
+    kept_by_size(&SIDE_LAYOUTS, size_key(indices), kept(indices), || {
         let layouts = (0..indices.sides())
             .map(|k| TermLayout::for_rows(indices, indices.near_side(k).into_iter()))
             .collect();
         Arc::new(layouts)
-    };
-    if indices.len() > crate::multi_index::MAX_SHARED_LEN {
-        return build();
-    }
-    SIDE_LAYOUTS.with(|cache| {
-        cache
-            .borrow_mut()
-            .entry((indices.sides(), indices.depth()))
-            .or_insert_with(build)
-            .clone()
     })
+}
+
+/// The cache key of `indices`' tables.
+fn size_key(indices: &MultiIndexSet) -> (usize, usize) {
+    (indices.sides(), indices.depth())
+}
+
+/// Whether `indices`' tables are kept per thread (see
+/// [`crate::multi_index::MAX_SHARED_LEN`]).
+fn kept(indices: &MultiIndexSet) -> bool {
+    indices.len() <= crate::multi_index::MAX_SHARED_LEN
 }
 
 /// Floating-point operations per point of the `f64` position kernel
