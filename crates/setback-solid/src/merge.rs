@@ -42,9 +42,11 @@ pub(crate) fn group_coplanar(
     let mut stack = Vec::new();
     let points =
         |q: usize| -> Vec<DVec3> { polygons[q].iter().map(|&v| vertices[v as usize]).collect() };
-    let area = |q: usize| newell(&points(q)).length();
+    let areas: Vec<f64> = (0..polygons.len())
+        .map(|q| newell(&points(q)).length())
+        .collect();
     let mut seeds: Vec<usize> = (0..polygons.len()).collect();
-    seeds.sort_by(|&a, &b| area(b).total_cmp(&area(a)));
+    seeds.sort_by(|&a, &b| areas[b].total_cmp(&areas[a]));
     for seed in seeds {
         if face_of[seed] != u32::MAX {
             continue;
