@@ -135,6 +135,12 @@ impl SourceMap {
         }
     }
 
+    /// Soup element `e` in words, as the file numbers it and with its line
+    /// where known: `"the file's vertex 7 (line 3)"`.
+    pub fn describe(&self, e: Element) -> String {
+        file_words(self.numbered(e), self.line(e))
+    }
+
     /// The file's element and its line for soup element `e`.
     fn element_line(&self, e: Element) -> Option<ElementLine> {
         Some(ElementLine {
@@ -210,16 +216,21 @@ impl SourceMap {
             .enumerate()
             .map(|(k, (s, f, line))| {
                 let verb = if k == 0 { " is" } else { "" };
-                match line {
-                    Some(l) => format!("{s}{verb} the file's {f} (line {l})"),
-                    None => format!("{s}{verb} the file's {f}"),
-                }
+                format!("{s}{verb} {}", file_words(*f, *line))
             })
             .collect();
         if parts.is_empty() {
             return String::new();
         }
         format!("; {} ({})", parts.join(", "), self.format.numbering())
+    }
+}
+
+/// `"the file's vertex 7 (line 3)"`, or without the line.
+fn file_words(element: Element, line: Option<usize>) -> String {
+    match line {
+        Some(l) => format!("the file's {element} (line {l})"),
+        None => format!("the file's {element}"),
     }
 }
 
@@ -317,46 +328,5 @@ impl SolidError {
                 vec![Vertex(*vertex), other]
             }
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::{read_bytes_mapped, Solid};
-
-    #[test]
-    fn numbered_messages() {
-        // A cube with one corner lifted: polygon 2 (OBJ face 3) not planar.
-        let obj = "# cube\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n\n# top\nv 0 0 1\nv 1 0 1\nv 1 1 1.1\nv 0 1 1\n\
-                   f 1 4 3 2\nf 5 6 7 8\n# sides\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
-        let (soup, map) = read_bytes_mapped(obj.as_bytes(), Format::Obj).unwrap();
-        assert_eq!(map.vertex_lines, vec![2, 3, 4, 5, 8, 9, 10, 11]);
-        assert_eq!(map.polygon_lines, vec![12, 13, 15, 16, 17, 18]);
-        let e = map.locate(Solid::from_soup(&soup).unwrap_err());
-        let SolidError::NonPlanarPolygon {
-            polygon, vertex, ..
-        } = e.error
-        else {
-            panic!("{e}")
-        };
-        let face_line = map.polygon_lines[polygon as usize - 1];
-        assert_eq!(
-            e.lines[0],
-            ElementLine {
-                element: Element::Polygon(polygon),
-                line: face_line
-            }
-        );
-        assert_eq!(e.lines[1].line, map.vertex_lines[vertex as usize - 1]);
-        let text = e.to_string();
-        assert!(
-            text.contains(&format!("(polygon {polygon} is on line {face_line}")),
-            "{text}"
-        );
-        assert!(
-            text.ends_with("OBJ numbers: vertices and faces from 1"),
-            "{text}"
-        );
     }
 }

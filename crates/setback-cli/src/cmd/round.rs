@@ -245,13 +245,7 @@ pub fn solid_file<'a>(
 /// as it is.
 fn file_vertex(source: Option<&SourceMap>, v: u32) -> String {
     let vertex = Element::Vertex(v);
-    match source {
-        None => format!("{vertex}"),
-        Some(s) => match s.line(vertex) {
-            Some(line) => format!("the file's {} (line {line})", s.numbered(vertex)),
-            None => format!("the file's {}", s.numbered(vertex)),
-        },
-    }
+    source.map_or_else(|| vertex.to_string(), |s| s.describe(vertex))
 }
 
 /// Runs the subcommand.
