@@ -35,7 +35,6 @@ macro_rules! say {
 mod cli; // every subcommand, flag and help text (clap)
 mod cmd; // one module per subcommand
 mod failure; // why a command failed, and its exit status
-mod par; // a parallel map with scoped threads
 mod picture; // camera, render options, captions and sheets
 mod report; // a vertex blend's continuity report as text
 mod source; // a vertex from the catalog or a spec file

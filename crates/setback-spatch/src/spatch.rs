@@ -83,7 +83,8 @@ pub struct JetSampling {
     domain: DomainPolygon,
     depth: usize,
     points: Vec<DVec2>,
-    /// The jet kernel's power tables, one per chunk of points.
+    /// The jet kernel's power tables, one per chunk of points; empty for
+    /// [`Self::untabulated`].
     powers: Vec<fast::DualLanes<{ fast::JET_LANES }>>,
 }
 
@@ -97,6 +98,29 @@ impl JetSampling {
             points,
             powers,
         }
+    }
+
+    /// The sampling of `points` without the power tables: the jets come
+    /// from the points each time, the same bit for bit. For a sampling
+    /// used once, where writing the tables (96 bytes per point and side
+    /// per unit of depth) costs more than it saves.
+    pub fn untabulated(domain: &DomainPolygon, depth: usize, points: Vec<DVec2>) -> Self {
+        JetSampling {
+            domain: domain.clone(),
+            depth,
+            points,
+            powers: Vec::new(),
+        }
+    }
+
+    /// Whether the power tables are kept ([`Self::new`]).
+    pub fn is_tabulated(&self) -> bool {
+        !self.powers.is_empty() || self.points.is_empty()
+    }
+
+    /// Whether the tables serve patches of `depth` over `domain`.
+    fn serves(&self, domain: &DomainPolygon, depth: usize) -> bool {
+        self.is_tabulated() && self.depth == depth && self.domain == *domain
     }
 
     /// The domain.
@@ -514,7 +538,7 @@ impl RationalSPatch {
         denominators: Option<&mut [f64]>,
     ) {
         assert_eq!(out.len(), sampling.points.len(), "one jet per point");
-        if sampling.depth == self.depth() && sampling.domain == self.domain {
+        if sampling.serves(&self.domain, self.depth()) {
             fast::tabulated_jets(
                 &self.layout,
                 &self.coeffs,
@@ -541,19 +565,27 @@ impl RationalSPatch {
     /// partials vanish there), by the batched kernel: the jets of
     /// [`Self::sampled_jets_into`] to rounding, not bit for bit, at
     /// `(n + 1) + (m - 2) n` terms instead of all (34 of 364 at m = 12,
-    /// n = 3). Test: `sampled_side_jets_are_the_jets_on_the_side`.
+    /// n = 3), and, if asked for, the denominators there from the same
+    /// sums. Test: `sampled_side_jets_are_the_jets_on_the_side`.
     ///
     /// # Panics
-    /// If `out` is not one per point.
-    pub fn sampled_side_jets_into(&self, k: usize, sampling: &JetSampling, out: &mut [SurfaceJet]) {
+    /// If `out` or `denominators` is not one per point.
+    pub fn sampled_side_jets_into(
+        &self,
+        k: usize,
+        sampling: &JetSampling,
+        out: &mut [SurfaceJet],
+        denominators: Option<&mut [f64]>,
+    ) {
         assert_eq!(out.len(), sampling.points.len(), "one jet per point");
         let layouts = side_layouts(&self.indices);
         let layout = &layouts[k % self.sides()];
         let coeffs = layout.coefficients(&self.indices, &self.control);
-        if sampling.depth == self.depth() && sampling.domain == self.domain {
-            fast::tabulated_jets(layout, &coeffs, &sampling.powers, out, None)
+        if sampling.serves(&self.domain, self.depth()) {
+            fast::tabulated_jets(layout, &coeffs, &sampling.powers, out, denominators)
         } else {
-            fast::jets(&self.domain, layout, &coeffs, &sampling.points, out, None)
+            let ps = &sampling.points;
+            fast::jets(&self.domain, layout, &coeffs, ps, out, denominators)
         }
     }
 

@@ -288,7 +288,9 @@ mod tests {
             let domain = random_domain(m, &mut rng);
             // 11 points: two full chunks and a short one.
             let ps: Vec<DVec2> = (0..11).map(|_| random_inside(&domain, &mut rng)).collect();
-            let sampling = crate::JetSampling::new(&domain, depth, ps.clone());
+            let tabulated = crate::JetSampling::new(&domain, depth, ps.clone());
+            let untabulated = crate::JetSampling::untabulated(&domain, depth, ps.clone());
+            assert!(tabulated.is_tabulated() && !untabulated.is_tabulated());
             let other = random_domain(m, &mut rng);
             for patch in [
                 random_patch(domain.clone(), depth, &mut rng),
@@ -296,14 +298,16 @@ mod tests {
                 random_patch(other, depth, &mut rng),
             ] {
                 let (jets, dens) = patch.jets_and_denominators(&ps);
-                let mut out = vec![crate::SurfaceJet::default(); ps.len()];
-                let mut d = vec![0.0; ps.len()];
-                patch.sampled_jets_into(&sampling, &mut out, Some(&mut d));
-                assert_eq!(out, jets, "m {m} n {depth}");
-                assert_eq!(
-                    d.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
-                    dens.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
-                );
+                for sampling in [&tabulated, &untabulated] {
+                    let mut out = vec![crate::SurfaceJet::default(); ps.len()];
+                    let mut d = vec![0.0; ps.len()];
+                    patch.sampled_jets_into(sampling, &mut out, Some(&mut d));
+                    assert_eq!(out, jets, "m {m} n {depth}");
+                    assert_eq!(
+                        d.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+                        dens.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
+                    );
+                }
             }
         }
     }
@@ -319,15 +323,28 @@ mod tests {
                 let ps: Vec<DVec2> = (0..=6)
                     .map(|j| domain.side_point(k, j as f64 / 6.0))
                     .collect();
-                let sampling = crate::JetSampling::new(&domain, depth, ps.clone());
-                let mut side = vec![crate::SurfaceJet::default(); ps.len()];
-                patch.sampled_side_jets_into(k, &sampling, &mut side);
-                for (p, s) in ps.iter().zip(&side) {
-                    let full = patch.jet(*p);
-                    let off = |a: DVec3, b: DVec3| (a - b).length() / b.length().max(size);
-                    assert!(off(s.point, full.point) < 1e-12, "m {m} n {depth} side {k}");
-                    assert!(off(s.du, full.du) < 1e-10, "m {m} n {depth} side {k}: du");
-                    assert!(off(s.dv, full.dv) < 1e-10, "m {m} n {depth} side {k}: dv");
+                let (_, full_dens) = patch.jets_and_denominators(&ps);
+                let untabulated = crate::JetSampling::untabulated(&domain, depth, ps.clone());
+                for sampling in [
+                    crate::JetSampling::new(&domain, depth, ps.clone()),
+                    untabulated,
+                ] {
+                    let mut side = vec![crate::SurfaceJet::default(); ps.len()];
+                    let mut dens = vec![0.0; ps.len()];
+                    patch.sampled_side_jets_into(k, &sampling, &mut side, Some(&mut dens));
+                    for ((p, s), (d, full_d)) in
+                        ps.iter().zip(&side).zip(dens.iter().zip(&full_dens))
+                    {
+                        let full = patch.jet(*p);
+                        let off = |a: DVec3, b: DVec3| (a - b).length() / b.length().max(size);
+                        assert!(off(s.point, full.point) < 1e-12, "m {m} n {depth} side {k}");
+                        assert!(off(s.du, full.du) < 1e-10, "m {m} n {depth} side {k}: du");
+                        assert!(off(s.dv, full.dv) < 1e-10, "m {m} n {depth} side {k}: dv");
+                        assert!(
+                            (d - full_d).abs() <= 1e-12 * full_d.abs(),
+                            "m {m} side {k}: {d} vs {full_d}"
+                        );
+                    }
                 }
             }
         }

@@ -233,7 +233,7 @@ pub fn side_agrees(
 ) -> bool {
     let sampling = samplings::side_sampling(patch, s, samples);
     let mut jets = vec![SurfaceJet::default(); samples + 1];
-    patch.sampled_side_jets_into(s, &sampling, &mut jets);
+    patch.sampled_side_jets_into(s, &sampling, &mut jets, None);
     jets.iter().enumerate().all(|(j, a)| {
         let t = j as f64 / samples as f64;
         a.normal().dot(across(t)) > 0.0

@@ -1,6 +1,6 @@
 //! Concentric rings of domain samples, and the regularity they show.
 
-use super::samplings::ring_sampling;
+use super::samplings::{ring_sampling, side_sampling};
 use super::Regularity;
 use glam::{DVec2, DVec3};
 use setback_spatch::{RationalSPatch, SurfaceJet};
@@ -32,17 +32,25 @@ pub fn ring_samples(patch: &RationalSPatch, rings: usize) -> Vec<Vec<DVec2>> {
 /// Regularity on rings `from..=rings` of a sampling with `rings` rings,
 /// from batched first derivatives (cheap enough to run on every vertex of
 /// a large solid: the samples are tabulated once per domain, see
-/// [`super::samplings`]).
+/// [`super::samplings`]). The outer ring lies on the boundary, where the
+/// jets come from the control points near each side alone
+/// ([`outer_ring_jets`]).
 pub fn on_rings(patch: &RationalSPatch, rings: usize, from: usize) -> Regularity {
-    let sampling = ring_sampling(patch, rings, from);
+    let from = from.min(rings);
+    // Ring 0 is the centre: with no ring beyond it, it is not the boundary.
+    let inner_to = if rings == 0 { 1 } else { rings };
+    let sampling = ring_sampling(patch, rings, from, inner_to);
     let count = sampling.points().len();
     let mut jets = vec![SurfaceJet::default(); count];
     let mut dens = vec![0.0; count];
     patch.sampled_jets_into(&sampling, &mut jets, Some(&mut dens));
+    if rings > 0 {
+        outer_ring_jets(patch, rings, &mut jets, &mut dens);
+    }
     let m = patch.domain().sides();
     let mut it = jets.iter().map(|j| j.cross());
     // Ring q of `ring_samples` has m q points, ring 0 the centre alone.
-    let jac: Vec<Vec<DVec3>> = (from.min(rings)..=rings)
+    let jac: Vec<Vec<DVec3>> = (from..=rings)
         .map(|q| {
             (0..(m * q).max(1))
                 .map(|_| it.next().expect("one jet per sample"))
@@ -50,6 +58,29 @@ pub fn on_rings(patch: &RationalSPatch, rings: usize, from: usize) -> Regularity
         })
         .collect();
     assess(&jac, &dens)
+}
+
+/// Appends the jets and denominators of the outer ring of `rings` rings
+/// (on the boundary: `rings` points a side, from each side's corner on)
+/// from the side jets ([`RationalSPatch::sampled_side_jets_into`]: the
+/// `(n + 1) + (m - 2) n` terms near the side instead of all; the same as
+/// the full sums to rounding, `setback-spatch`'s
+/// `sampled_side_jets_are_the_jets_on_the_side`).
+fn outer_ring_jets(
+    patch: &RationalSPatch,
+    rings: usize,
+    jets: &mut Vec<SurfaceJet>,
+    dens: &mut Vec<f64>,
+) {
+    let mut side = vec![SurfaceJet::default(); rings + 1];
+    let mut side_dens = vec![0.0; rings + 1];
+    for s in 0..patch.domain().sides() {
+        let sampling = side_sampling(patch, s, rings);
+        patch.sampled_side_jets_into(s, &sampling, &mut side, Some(&mut side_dens));
+        // The last point is the next side's corner, its first.
+        jets.extend_from_slice(&side[..rings]);
+        dens.extend_from_slice(&side_dens[..rings]);
+    }
 }
 
 /// Denominator range, smallest Jacobian relative to the median, and flips

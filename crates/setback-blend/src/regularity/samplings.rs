@@ -1,9 +1,10 @@
-//! The domain samplings of the regularity check, tabulated once per
-//! thread: the ring and side samples depend on the domain and the depth
-//! alone, so every vertex blend of the same sides reuses their points and
-//! power tables ([`JetSampling`]) instead of computing them again. The jets
-//! are the same bit for bit (`setback-spatch`'s
-//! `sampled_jets_are_the_jets_bit_for_bit`).
+//! The domain samplings of the regularity check, kept once per thread:
+//! the ring and side samples depend on the domain and the depth alone, so
+//! every vertex blend of the same sides reuses their points and, from the
+//! second use on, their power tables ([`JetSampling`]) instead of
+//! computing them again (a sampling used once, like a solid's one 16-sided
+//! apex's, is cheaper without the tables). The jets are the same bit for
+//! bit either way (`setback-spatch`'s `sampled_jets_are_the_jets_bit_for_bit`).
 
 use glam::DVec2;
 use rustc_hash::FxHashMap;
@@ -22,8 +23,12 @@ const MAX_KEPT: usize = 64;
 /// Which sample set of a patch's domain.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 enum Samples {
-    /// Rings `from..=rings` of [`super::ring_samples`].
-    Rings { rings: usize, from: usize },
+    /// Rings `from..to` of [`super::ring_samples`] with `rings` rings.
+    Rings {
+        rings: usize,
+        from: usize,
+        to: usize,
+    },
     /// [`super::side_points`] of one side.
     Side { side: usize, samples: usize },
 }
@@ -34,12 +39,16 @@ thread_local! {
         RefCell::new(FxHashMap::default());
 }
 
-/// Rings `from..=rings` of `rings` rings over `patch`'s domain, flattened.
-pub(crate) fn ring_sampling(patch: &RationalSPatch, rings: usize, from: usize) -> Rc<JetSampling> {
-    kept(patch, Samples::Rings { rings, from }, || {
-        let mut samples = super::ring_samples(patch, rings);
-        samples.drain(..from.min(rings));
-        samples.into_iter().flatten().collect()
+/// Rings `from..to` of `rings` rings over `patch`'s domain, flattened.
+pub(crate) fn ring_sampling(
+    patch: &RationalSPatch,
+    rings: usize,
+    from: usize,
+    to: usize,
+) -> Rc<JetSampling> {
+    kept(patch, Samples::Rings { rings, from, to }, || {
+        let samples = super::ring_samples(patch, rings);
+        samples.into_iter().take(to).skip(from).flatten().collect()
     })
 }
 
@@ -50,28 +59,33 @@ pub(crate) fn side_sampling(patch: &RationalSPatch, s: usize, samples: usize) ->
     })
 }
 
-/// The kept sampling of `which` if it is over `patch`'s domain and depth,
-/// else a new one of the points `build` gives (kept where the sides allow).
+/// The kept sampling of `which` if it is over `patch`'s domain and depth
+/// (tabulated on its second use), else a new one of the points `build`
+/// gives, untabulated (kept where the sides allow).
 fn kept(
     patch: &RationalSPatch,
     which: Samples,
     build: impl FnOnce() -> Vec<DVec2>,
 ) -> Rc<JetSampling> {
     let (domain, depth) = (patch.domain(), patch.depth());
-    let fresh = |points| Rc::new(JetSampling::new(domain, depth, points));
     if domain.sides() > MAX_TABULATED_SIDES {
-        return fresh(build());
+        return Rc::new(JetSampling::untabulated(domain, depth, build()));
     }
     let key = (which, domain.sides(), depth);
     KEPT.with(|kept| {
         let mut kept = kept.borrow_mut();
         if let Some(s) = kept.get(&key).filter(|s| s.domain() == domain) {
-            return s.clone();
+            if s.is_tabulated() {
+                return s.clone();
+            }
+            let s = Rc::new(JetSampling::new(domain, depth, s.points().to_vec()));
+            kept.insert(key, s.clone());
+            return s;
         }
         if kept.len() >= MAX_KEPT {
             kept.clear();
         }
-        let s = fresh(build());
+        let s = Rc::new(JetSampling::untabulated(domain, depth, build()));
         kept.insert(key, s.clone());
         s
     })

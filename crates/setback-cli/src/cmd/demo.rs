@@ -7,11 +7,11 @@ use crate::cli::{DemoArgs, Overrides, PictureArgs};
 use crate::cmd::round::{compute, solid_bytes, solid_look, Model, SeamSummary, Want};
 use crate::cmd::sheet::captioned;
 use crate::failure::{Failure, Outcome};
-use crate::par;
 use crate::picture::tile;
 use crate::report::{full_report, report, RINGS, SAMPLES};
 use crate::source;
 use crate::write::{blend_bytes, blend_mesh, create_dir, write_file};
+use rayon::prelude::*;
 use setback_blend::catalog;
 use setback_output::{Image, OutputFormat, SolidMeshOptions};
 use setback_solid::RoundOptions;
@@ -68,11 +68,13 @@ pub fn run(args: &DemoArgs) -> Outcome {
         create_dir(&out.join(sub))?;
     }
     let examples = catalog::examples();
-    let done = par::map(&examples, |ex| one(ex, out, args.size))
-        .into_iter()
+    let done = examples
+        .par_iter()
+        .map(|ex| one(ex, out, args.size))
         .collect::<Result<Vec<Done>, Failure>>()?;
-    let solids = par::map(&SOLIDS, |s| solid(*s, out, args.size))
-        .into_iter()
+    let solids = SOLIDS
+        .par_iter()
+        .map(|s| solid(*s, out, args.size))
         .collect::<Result<Vec<SeamSummary>, Failure>>()?;
 
     let sheet = |file: &str, pictures: Vec<(Image, String)>, columns: u32| -> Outcome {

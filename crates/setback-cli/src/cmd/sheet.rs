@@ -2,10 +2,10 @@
 
 use crate::cli::{PictureArgs, SheetArgs};
 use crate::failure::{Failure, Outcome};
-use crate::par;
 use crate::picture::{blend_look, caption_text, draw, tile};
 use crate::source::{self, Named};
 use crate::write::{blend_mesh, png_target, write_file};
+use rayon::prelude::*;
 use setback_output::{Image, Mesh};
 
 /// Runs the subcommand.
@@ -23,12 +23,13 @@ pub fn run(args: &SheetArgs) -> Outcome {
     for path in &args.spec {
         named.push(source::spec_file(path, &args.overrides)?);
     }
-    let pictures = par::map(&named, |n| {
-        let mesh = blend_mesh(&n.name, &n.blend, args.segments)?;
-        Ok(captioned(n, &mesh, &args.picture, args.size))
-    })
-    .into_iter()
-    .collect::<Result<Vec<_>, Failure>>()?;
+    let pictures = named
+        .par_iter()
+        .map(|n| {
+            let mesh = blend_mesh(&n.name, &n.blend, args.segments)?;
+            Ok(captioned(n, &mesh, &args.picture, args.size))
+        })
+        .collect::<Result<Vec<_>, Failure>>()?;
     let count = pictures.len();
     let sheet = tile(pictures, args.columns);
     let mut bytes = Vec::new();
