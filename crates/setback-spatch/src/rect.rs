@@ -41,6 +41,25 @@ fn bernstein<T: Scalar>(n: usize, t: T) -> SmallVec<[T; 8]> {
     b
 }
 
+/// `(B^n_i(t), d/dt B^n_i(t))`, `i = 0..=n`: [`bernstein`] on dual numbers
+/// in one variable, by the same operations in the same order.
+fn bernstein_jet(n: usize, t: f64) -> SmallVec<[(f64, f64); 8]> {
+    let mul = |a: (f64, f64), b: (f64, f64)| (a.0 * b.0, a.1 * b.0 + a.0 * b.1);
+    let t = (t, 1.0);
+    let s = (1.0 - t.0, 0.0 - 1.0);
+    let mut b: SmallVec<[(f64, f64); 8]> = SmallVec::from_elem((0.0, 0.0), n + 1);
+    b[0] = (1.0, 0.0);
+    for d in 1..=n {
+        b[d] = mul(t, b[d - 1]);
+        for i in (1..d).rev() {
+            let (x, y) = (mul(s, b[i]), mul(t, b[i - 1]));
+            b[i] = (x.0 + y.0, x.1 + y.1);
+        }
+        b[0] = mul(s, b[0]);
+    }
+    b
+}
+
 impl RationalTensorPatch {
     /// From homogeneous control points `control[i][j]` (non-empty, rectangular, finite).
     pub fn new(control: Vec<Vec<DVec4>>) -> Result<Self, PatchError> {
@@ -112,8 +131,31 @@ impl RationalTensorPatch {
     }
 
     /// Point and exact partials `R_u`, `R_v`.
+    ///
+    /// The sums of [`Self::homogeneous`] on dual numbers without the
+    /// partials that are zero (a Bernstein value in `u` has no `v`-partial):
+    /// the same values, only a zero's sign may differ. Test:
+    /// `jet_is_the_dual_evaluation`.
     pub fn jet(&self, uv: DVec2) -> SurfaceJet {
-        jet_from_homogeneous(self.homogeneous(Dual2::var_x(uv.x), Dual2::var_y(uv.y)))
+        let (p, q) = self.degrees();
+        let (bu, bv) = (bernstein_jet(p, uv.x), bernstein_jet(q, uv.y));
+        let mut h = [Dual2::default(); 4];
+        for (row, &(a, a_u)) in self.control.iter().zip(&bu) {
+            let mut inner = [0.0; 4];
+            let mut inner_v = [0.0; 4];
+            for (c, &(b, b_v)) in row.iter().zip(&bv) {
+                for (k, c) in c.to_array().into_iter().enumerate() {
+                    inner[k] += b * c;
+                    inner_v[k] += b_v * c;
+                }
+            }
+            for k in 0..4 {
+                h[k].v += a * inner[k];
+                h[k].x += a_u * inner[k];
+                h[k].y += a * inner_v[k];
+            }
+        }
+        jet_from_homogeneous(h)
     }
 
     /// Point with exact first and second partials `R_uu`, `R_uv`, `R_vv`.
@@ -198,6 +240,32 @@ mod tests {
                     k.abs() < 1e-12 && (h.abs() - 0.5).abs() < 1e-12,
                     "K {k} H {h}"
                 );
+            }
+        }
+    }
+
+    #[test]
+    fn jet_is_the_dual_evaluation() {
+        let mut rng = crate::testing::TestRng::new(7);
+        let mut next = || rng.unit();
+        for (p, q) in [(2, 2), (1, 3), (4, 2), (0, 1)] {
+            let control: Vec<Vec<DVec4>> = (0..=p)
+                .map(|_| {
+                    (0..=q)
+                        .map(|_| DVec4::new(next() - 0.5, next(), next() * 3.0, 0.5 + next()))
+                        .collect()
+                })
+                .collect();
+            let patch = RationalTensorPatch::new(control).unwrap();
+            for a in 0..=6 {
+                for b in 0..=6 {
+                    let uv =
+                        DVec2::new(a as f64 / 6.0, if b == 6 { next() } else { b as f64 / 6.0 });
+                    let dual = jet_from_homogeneous(
+                        patch.homogeneous(Dual2::var_x(uv.x), Dual2::var_y(uv.y)),
+                    );
+                    assert_eq!(patch.jet(uv), dual, "({p}, {q}) at {uv}");
+                }
             }
         }
     }
