@@ -635,15 +635,16 @@ impl ExactModel {
     /// The smallest diagonal of a curved patch's control-point box (the
     /// model's size if it has no curved patch).
     pub fn smallest_patch(&self) -> f64 {
-        let mut boxes: HashMap<usize, (DVec3, DVec3)> = HashMap::new();
+        let mut boxes: Vec<Option<(DVec3, DVec3)>> = vec![None; self.patches.len()];
         self.each_point(&mut |i, p| {
             if !matches!(self.patches[i].1, ExactPatch::Plane { .. }) {
-                let b = boxes.entry(i).or_insert((p, p));
+                let b = boxes[i].get_or_insert((p, p));
                 *b = (b.0.min(p), b.1.max(p));
             }
         });
         boxes
-            .values()
+            .iter()
+            .flatten()
             .map(|(lo, hi)| (*hi - *lo).length())
             .filter(|d| *d > 0.0)
             .fold(None, |m: Option<f64>, d| Some(m.map_or(d, |m| m.min(d))))

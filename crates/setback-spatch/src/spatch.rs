@@ -63,16 +63,19 @@ pub enum SPatchError {
 pub struct RationalSPatch {
     domain: DomainPolygon,
     indices: MultiIndexSet,
-    /// Homogeneous control points `[w b, w]`, in rank order.
-    control: Vec<DVec4>,
+    /// Homogeneous control points `[w b, w]`, in rank order. Shared, like
+    /// `scaled` and `coeffs`: a patch is immutable, and a clone (every
+    /// vertex blend's, into the exact model the seam check reads) copies
+    /// no control net.
+    control: Arc<[DVec4]>,
     /// `multinomial(i) * control[i]`: the coefficients the evaluator sums.
-    scaled: Vec<DVec4>,
+    scaled: Arc<[DVec4]>,
     /// The monomials `l^i`, sparse (shared, see [`term_tables`]).
     monomials: Arc<Monomials>,
     /// The terms regrouped for the `f64` fast path (shared).
     layout: Arc<TermLayout>,
     /// `scaled` in the order of `layout`.
-    coeffs: Vec<[f64; 4]>,
+    coeffs: Arc<[[f64; 4]]>,
 }
 
 /// Domain points prepared for the jets of many patches over one domain
@@ -253,11 +256,11 @@ impl RationalSPatch {
         Ok(RationalSPatch {
             domain,
             indices,
-            control,
+            control: control.into(),
             scaled,
             monomials,
             layout,
-            coeffs,
+            coeffs: coeffs.into(),
         })
     }
 
