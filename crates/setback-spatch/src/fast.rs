@@ -630,6 +630,54 @@ mod avx2 {
 
 /// Whether the AVX2 + FMA copies can run here.
 #[inline]
+/// Dot2 (Ogita, Rump and Oishi's compensated dot product, as
+/// `accurate::dot::Dot2` computes it) of `sum_r term_r * c_r` for each of
+/// the 4 homogeneous coordinates of `c_r` and each of the term's value and
+/// two partials: the coordinates in the lanes of an AVX2 register, lane for
+/// lane the operations of `Dot2` (an exact product by one fused
+/// multiply-add, Knuth's two-sum, the errors summed plainly), so the sums
+/// are the same bit for bit (`spatch`'s
+/// `compensated_sums_agree_with_and_without_hardware_fma`).
+///
+/// # Safety
+/// AVX2 and FMA must be available.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub(crate) unsafe fn compensated_sums_avx2(
+    terms: impl Iterator<Item = (DVec4, crate::Dual2)>,
+) -> [crate::Dual2; 4] {
+    use std::arch::x86_64::*;
+    let zero = _mm256_setzero_pd();
+    // Dot2's running sum and the sum of its errors, for v, x and y.
+    let (mut p, mut r) = ([zero; 3], [zero; 3]);
+    for (c, term) in terms {
+        let c = c.to_array();
+        let b = _mm256_loadu_pd(c.as_ptr());
+        for (k, t) in [term.v, term.x, term.y].into_iter().enumerate() {
+            let a = _mm256_set1_pd(t);
+            let h = _mm256_mul_pd(a, b);
+            let product_error = _mm256_fmsub_pd(a, b, h);
+            let sum = _mm256_add_pd(p[k], h);
+            let z = _mm256_sub_pd(sum, p[k]);
+            let sum_error = _mm256_add_pd(
+                _mm256_sub_pd(p[k], _mm256_sub_pd(sum, z)),
+                _mm256_sub_pd(h, z),
+            );
+            r[k] = _mm256_add_pd(_mm256_add_pd(r[k], product_error), sum_error);
+            p[k] = sum;
+        }
+    }
+    let mut out = [[0.0; 4]; 3];
+    for k in 0..3 {
+        _mm256_storeu_pd(out[k].as_mut_ptr(), _mm256_add_pd(r[k], p[k]));
+    }
+    std::array::from_fn(|q| crate::Dual2 {
+        v: out[0][q],
+        x: out[1][q],
+        y: out[2][q],
+    })
+}
+
 pub(crate) fn has_avx2_fma() -> bool {
     #[cfg(target_arch = "x86_64")]
     {

@@ -41,13 +41,17 @@ fn bernstein<T: Scalar>(n: usize, t: T) -> SmallVec<[T; 8]> {
     b
 }
 
-/// `(B^n_i(t), d/dt B^n_i(t))`, `i = 0..=n`: [`bernstein`] on dual numbers
-/// in one variable, by the same operations in the same order.
-fn bernstein_jet(n: usize, t: f64) -> SmallVec<[(f64, f64); 8]> {
+/// The highest degree whose Bernstein jets [`RationalTensorPatch::jet`]
+/// keeps on the stack (above it, the generic dual evaluation).
+const STACK_DEGREE: usize = 7;
+
+/// `(B^n_i(t), d/dt B^n_i(t))`, `i = 0..=n`, into `b[..=n]`: [`bernstein`]
+/// on dual numbers in one variable, by the same operations in the same
+/// order.
+fn bernstein_jet(n: usize, t: f64, b: &mut [(f64, f64)]) {
     let mul = |a: (f64, f64), b: (f64, f64)| (a.0 * b.0, a.1 * b.0 + a.0 * b.1);
     let t = (t, 1.0);
     let s = (1.0 - t.0, 0.0 - 1.0);
-    let mut b: SmallVec<[(f64, f64); 8]> = SmallVec::from_elem((0.0, 0.0), n + 1);
     b[0] = (1.0, 0.0);
     for d in 1..=n {
         b[d] = mul(t, b[d - 1]);
@@ -57,7 +61,6 @@ fn bernstein_jet(n: usize, t: f64) -> SmallVec<[(f64, f64); 8]> {
         }
         b[0] = mul(s, b[0]);
     }
-    b
 }
 
 impl RationalTensorPatch {
@@ -138,24 +141,30 @@ impl RationalTensorPatch {
     /// `jet_is_the_dual_evaluation`.
     pub fn jet(&self, uv: DVec2) -> SurfaceJet {
         let (p, q) = self.degrees();
-        let (bu, bv) = (bernstein_jet(p, uv.x), bernstein_jet(q, uv.y));
-        let mut h = [Dual2::default(); 4];
-        for (row, &(a, a_u)) in self.control.iter().zip(&bu) {
-            let mut inner = [0.0; 4];
-            let mut inner_v = [0.0; 4];
-            for (c, &(b, b_v)) in row.iter().zip(&bv) {
-                for (k, c) in c.to_array().into_iter().enumerate() {
-                    inner[k] += b * c;
-                    inner_v[k] += b_v * c;
-                }
-            }
-            for k in 0..4 {
-                h[k].v += a * inner[k];
-                h[k].x += a_u * inner[k];
-                h[k].y += a * inner_v[k];
-            }
+        if p.max(q) > STACK_DEGREE {
+            return jet_from_homogeneous(self.homogeneous(Dual2::var_x(uv.x), Dual2::var_y(uv.y)));
         }
-        jet_from_homogeneous(h)
+        let mut bu = [(0.0, 0.0); STACK_DEGREE + 1];
+        let mut bv = [(0.0, 0.0); STACK_DEGREE + 1];
+        bernstein_jet(p, uv.x, &mut bu);
+        bernstein_jet(q, uv.y, &mut bv);
+        let (mut h, mut h_u, mut h_v) = (DVec4::ZERO, DVec4::ZERO, DVec4::ZERO);
+        for (row, &(a, a_u)) in self.control.iter().zip(&bu) {
+            let (mut inner, mut inner_v) = (DVec4::ZERO, DVec4::ZERO);
+            for (&c, &(b, b_v)) in row.iter().zip(&bv) {
+                inner += c * b;
+                inner_v += c * b_v;
+            }
+            h += inner * a;
+            h_u += inner * a_u;
+            h_v += inner_v * a;
+        }
+        let dual = |k: usize| Dual2 {
+            v: h[k],
+            x: h_u[k],
+            y: h_v[k],
+        };
+        jet_from_homogeneous([dual(0), dual(1), dual(2), dual(3)])
     }
 
     /// Point with exact first and second partials `R_uu`, `R_uv`, `R_vv`.
@@ -248,7 +257,7 @@ mod tests {
     fn jet_is_the_dual_evaluation() {
         let mut rng = crate::testing::TestRng::new(7);
         let mut next = || rng.unit();
-        for (p, q) in [(2, 2), (1, 3), (4, 2), (0, 1)] {
+        for (p, q) in [(2, 2), (1, 3), (4, 2), (0, 1), (7, 2), (8, 1)] {
             let control: Vec<Vec<DVec4>> = (0..=p)
                 .map(|_| {
                     (0..=q)

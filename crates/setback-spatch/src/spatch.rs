@@ -461,9 +461,16 @@ impl RationalSPatch {
     /// The jet of `sum_r term_r * scaled[r]` over `(r, term_r)`, each
     /// homogeneous coordinate and its partials summed with Dot2. Dot2's
     /// error-free product takes one fused multiply-add where the CPU has
-    /// them (else the same exact product, from `libm`'s `fma`): the sums
-    /// are the same bit for bit either way.
+    /// them (else the same exact product, from `libm`'s `fma`), and with
+    /// AVX2 the four coordinates go in one register: the sums are the same
+    /// bit for bit every way.
     fn compensated_sum(&self, terms: impl Iterator<Item = (usize, Dual2)>) -> SurfaceJet {
+        #[cfg(target_arch = "x86_64")]
+        if fast::has_avx2_fma() {
+            let terms = terms.map(|(r, term)| (self.scaled[r], term));
+            // SAFETY: the CPU has AVX2 and FMA, checked just above.
+            return jet_from_homogeneous(unsafe { fast::compensated_sums_avx2(terms) });
+        }
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("fma") {
             // SAFETY: the CPU has FMA, checked just above.
@@ -729,8 +736,9 @@ mod tests {
     use crate::testing::{random_domain, random_inside, random_patch, TestRng};
     use crate::Dual2;
 
-    /// `compensated_sum` with hardware FMA is its portable form bit for bit
-    /// (an exact product either way).
+    /// `compensated_sum` with hardware FMA, and with the four coordinates
+    /// in one AVX2 register, is its portable form bit for bit (an exact
+    /// product either way).
     #[test]
     fn compensated_sums_agree_with_and_without_hardware_fma() {
         if !std::arch::is_x86_feature_detected!("fma") {
@@ -751,11 +759,18 @@ mod tests {
                     || (0..patch.scaled.len()).map(|r| (r, patch.monomials.term(r, &powers)));
                 // SAFETY: the CPU has FMA, checked above.
                 let fused = unsafe { patch.compensated_sum_fma(terms()) };
-                assert_eq!(
-                    fused,
-                    patch.compensated_sum_portable(terms()),
-                    "m {m} n {depth}"
-                );
+                let portable = patch.compensated_sum_portable(terms());
+                assert_eq!(fused, portable, "m {m} n {depth}");
+                if crate::fast::has_avx2_fma() {
+                    let terms = terms().map(|(r, t)| (patch.scaled[r], t));
+                    // SAFETY: the CPU has AVX2 and FMA, checked just above.
+                    let sums = unsafe { crate::fast::compensated_sums_avx2(terms) };
+                    let bits = |j: crate::SurfaceJet| {
+                        [j.point, j.du, j.dv].map(|v| v.to_array().map(f64::to_bits))
+                    };
+                    let lanes = crate::surface::jet_from_homogeneous(sums);
+                    assert_eq!(bits(lanes), bits(portable), "m {m} n {depth}: AVX2");
+                }
             }
         }
     }
