@@ -607,17 +607,23 @@ impl ExactModel {
             seams,
             by_id,
         };
-        for (index, seam) in model.seams.iter().enumerate() {
-            model
-                .curved(&seam.a)
-                .map_err(|what| DocumentError::Seam { index, what })?;
-            if !matches!(model.patch(&seam.b.patch), Some(ExactPatch::Plane { .. })) {
-                model
-                    .curved(&seam.b)
-                    .map_err(|what| DocumentError::Seam { index, what })?;
-            }
+        // The seams in parallel; the error is the first seam's.
+        let first_error = model
+            .seams
+            .par_iter()
+            .enumerate()
+            .find_map_first(|(index, seam)| {
+                let fault = |end: &SeamEnd| {
+                    let what = model.curved(end).err()?;
+                    Some(DocumentError::Seam { index, what })
+                };
+                let plane_b = matches!(model.patch(&seam.b.patch), Some(ExactPatch::Plane { .. }));
+                fault(&seam.a).or_else(|| if plane_b { None } else { fault(&seam.b) })
+            });
+        match first_error {
+            Some(e) => Err(e),
+            None => Ok(model),
         }
-        Ok(model)
     }
 
     /// The patch with id `id`.
@@ -627,55 +633,44 @@ impl ExactModel {
 
     /// The largest absolute coordinate of any control point or plane origin.
     pub fn extent(&self) -> f64 {
-        let mut e: f64 = 0.0;
-        self.each_point(&mut |_, p| e = e.max(p.abs().max_element()));
-        e
+        self.boxes()
+            .iter()
+            .map(|(lo, hi)| lo.abs().max(hi.abs()).max_element())
+            .fold(0.0, f64::max)
     }
 
     /// The smallest diagonal of a curved patch's control-point box (the
     /// model's size if it has no curved patch).
     pub fn smallest_patch(&self) -> f64 {
-        let mut boxes: Vec<Option<(DVec3, DVec3)>> = vec![None; self.patches.len()];
-        self.each_point(&mut |i, p| {
-            if !matches!(self.patches[i].1, ExactPatch::Plane { .. }) {
-                let b = boxes[i].get_or_insert((p, p));
-                *b = (b.0.min(p), b.1.max(p));
-            }
-        });
-        boxes
+        self.boxes()
             .iter()
-            .flatten()
-            .map(|(lo, hi)| (*hi - *lo).length())
+            .zip(&self.patches)
+            .filter(|(_, (_, p))| !matches!(p, ExactPatch::Plane { .. }))
+            .map(|((lo, hi), _)| (*hi - *lo).length())
             .filter(|d| *d > 0.0)
             .fold(None, |m: Option<f64>, d| Some(m.map_or(d, |m| m.min(d))))
             .unwrap_or_else(|| self.size())
     }
 
-    /// Calls `f(patch, point)` for every affine control point and plane origin.
-    fn each_point(&self, f: &mut dyn FnMut(usize, DVec3)) {
-        for (i, (_, p)) in self.patches.iter().enumerate() {
-            match p {
-                ExactPatch::SPatch(s) => {
-                    (0..s.control().len()).for_each(|r| f(i, s.point_weight(r).0))
-                }
-                ExactPatch::Rect(r) => r
-                    .control()
-                    .iter()
-                    .flatten()
-                    .for_each(|h| f(i, h.truncate() / h.w)),
-                ExactPatch::Plane { origin, .. } => f(i, *origin),
-            }
-        }
+    /// Each patch's box of its affine control points (a plane's: its
+    /// origin), the patches in parallel.
+    fn boxes(&self) -> Vec<(DVec3, DVec3)> {
+        self.patches
+            .par_iter()
+            .map(|(_, patch)| {
+                let mut b = (DVec3::splat(f64::MAX), DVec3::splat(f64::MIN));
+                each_point(patch, &mut |p| b = (b.0.min(p), b.1.max(p)));
+                b
+            })
+            .collect()
     }
 
     /// A size for relative tolerances: the diagonal of the control points' box.
     pub fn size(&self) -> f64 {
-        let mut lo = DVec3::splat(f64::MAX);
-        let mut hi = DVec3::splat(f64::MIN);
-        self.each_point(&mut |_, p| {
-            lo = lo.min(p);
-            hi = hi.max(p);
-        });
+        let (lo, hi) = self.boxes().iter().fold(
+            (DVec3::splat(f64::MAX), DVec3::splat(f64::MIN)),
+            |(lo, hi), b| (lo.min(b.0), hi.max(b.1)),
+        );
         if lo.x > hi.x {
             1.0
         } else {
@@ -845,6 +840,19 @@ fn shared_shapes(model: &ExactModel) -> Vec<Option<usize>> {
             (count >= 2).then_some(shape)
         })
         .collect()
+}
+
+/// Calls `f` for every affine control point of `patch` (a plane's origin).
+fn each_point(patch: &ExactPatch, f: &mut dyn FnMut(DVec3)) {
+    match patch {
+        ExactPatch::SPatch(s) => (0..s.control().len()).for_each(|r| f(s.point_weight(r).0)),
+        ExactPatch::Rect(r) => r
+            .control()
+            .iter()
+            .flatten()
+            .for_each(|h| f(h.truncate() / h.w)),
+        ExactPatch::Plane { origin, .. } => f(*origin),
+    }
 }
 
 fn describe(end: &SeamEnd) -> String {

@@ -1,9 +1,9 @@
 //! The domain samplings of the regularity check, kept once per thread:
 //! the ring and side samples depend on the domain and the depth alone, so
-//! every vertex blend of the same sides reuses their points and, from the
-//! second use on, their power tables ([`JetSampling`]) instead of
-//! computing them again (a sampling used once, like a solid's one 16-sided
-//! apex's, is cheaper without the tables). The jets are the same bit for
+//! every vertex blend of the same sides reuses their points and, from its
+//! [`TABULATED_FROM_USE`]th use on, their power tables ([`JetSampling`])
+//! instead of computing them again (a sampling used a few times, like a
+//! small solid's or a lone apex's, is cheaper without the tables). The jets are the same bit for
 //! bit either way (`setback-spatch`'s `sampled_jets_are_the_jets_bit_for_bit`).
 
 use glam::DVec2;
@@ -20,6 +20,12 @@ pub const MAX_TABULATED_SIDES: usize = 24;
 /// The most samplings a thread keeps (they are a few per size in use).
 const MAX_KEPT: usize = 64;
 
+/// The use of a sampling from which on it is tabulated: writing the
+/// tables costs about as much as the embedding they save on each later
+/// use, so a sampling used by a few vertex blends alone (a small solid's)
+/// is cheaper without them.
+pub const TABULATED_FROM_USE: usize = 8;
+
 /// Which sample set of a patch's domain.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 enum Samples {
@@ -33,9 +39,12 @@ enum Samples {
     Side { side: usize, samples: usize },
 }
 
+/// A kept sampling's key: its sample set, sides and depth.
+type Key = (Samples, usize, usize);
+
 thread_local! {
-    /// Samplings by sample set, sides and depth.
-    static KEPT: RefCell<FxHashMap<(Samples, usize, usize), Rc<JetSampling>>> =
+    /// Samplings by key, with their uses so far.
+    static KEPT: RefCell<FxHashMap<Key, (Rc<JetSampling>, usize)>> =
         RefCell::new(FxHashMap::default());
 }
 
@@ -60,8 +69,8 @@ pub(crate) fn side_sampling(patch: &RationalSPatch, s: usize, samples: usize) ->
 }
 
 /// The kept sampling of `which` if it is over `patch`'s domain and depth
-/// (tabulated on its second use), else a new one of the points `build`
-/// gives, untabulated (kept where the sides allow).
+/// (tabulated at its [`TABULATED_FROM_USE`]th use), else a new one of the
+/// points `build` gives, untabulated (kept where the sides allow).
 fn kept(
     patch: &RationalSPatch,
     which: Samples,
@@ -74,19 +83,18 @@ fn kept(
     let key = (which, domain.sides(), depth);
     KEPT.with(|kept| {
         let mut kept = kept.borrow_mut();
-        if let Some(s) = kept.get(&key).filter(|s| s.domain() == domain) {
-            if s.is_tabulated() {
-                return s.clone();
+        if let Some((s, uses)) = kept.get_mut(&key).filter(|(s, _)| s.domain() == domain) {
+            *uses += 1;
+            if !s.is_tabulated() && *uses >= TABULATED_FROM_USE {
+                *s = Rc::new(JetSampling::new(domain, depth, s.points().to_vec()));
             }
-            let s = Rc::new(JetSampling::new(domain, depth, s.points().to_vec()));
-            kept.insert(key, s.clone());
-            return s;
+            return s.clone();
         }
         if kept.len() >= MAX_KEPT {
             kept.clear();
         }
         let s = Rc::new(JetSampling::untabulated(domain, depth, build()));
-        kept.insert(key, s.clone());
+        kept.insert(key, (s.clone(), 1));
         s
     })
 }

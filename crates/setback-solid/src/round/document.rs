@@ -1,6 +1,7 @@
 //! The exact geometry of a rounded solid as a `setback-geometry` document.
 
 use super::{BoundaryPiece, RoundedSolid};
+use rayon::prelude::*;
 use setback_blend::exact::{ExactPatch, PatchGeometry, PatchRecord, PlaneBoundary, PlanePiece};
 use setback_blend::seams::{push_vertex_seams, VertexPatchIds};
 use setback_blend::{Continuity, ExactModel, GeometryDocument, HealingRecord, SeamEnd};
@@ -87,19 +88,25 @@ impl RoundedSolid {
     /// the S-patches and edge-blend pieces as built (not through their
     /// affine points and weights), the planes without their boundaries.
     pub fn to_exact_model(&self) -> ExactModel {
-        let spatches = self.vertices.iter().enumerate().map(|(v, rv)| {
+        let spatches = self.vertices.par_iter().enumerate().map(|(v, rv)| {
             let patch = ExactPatch::SPatch(Box::new(rv.blend.patch().clone()));
             (vertex_id(v as u32), patch)
         });
-        let pieces = self.solid.edges().iter().enumerate().flat_map(|(e, edge)| {
-            [edge.a, edge.b].map(|v| {
-                let control = self.edge_piece(e as u32, v).control;
-                let rect = RationalTensorPatch::new(control.iter().map(|c| c.to_vec()).collect())
-                    .expect("an edge blend is a valid tensor patch");
-                (self.edge_piece_id(e as u32, v), ExactPatch::Rect(rect))
-            })
-        });
-        let planes = self.solid.faces().iter().enumerate().map(|(f, face)| {
+        let pieces = self
+            .solid
+            .edges()
+            .par_iter()
+            .enumerate()
+            .flat_map_iter(|(e, edge)| {
+                [edge.a, edge.b].map(|v| {
+                    let control = self.edge_piece(e as u32, v).control;
+                    let rect =
+                        RationalTensorPatch::new(control.iter().map(|c| c.to_vec()).collect())
+                            .expect("an edge blend is a valid tensor patch");
+                    (self.edge_piece_id(e as u32, v), ExactPatch::Rect(rect))
+                })
+            });
+        let planes = self.solid.faces().par_iter().enumerate().map(|(f, face)| {
             let plane = ExactPatch::Plane {
                 origin: self.solid.vertices()[face.loops[0][0] as usize],
                 normal: face.normal.normalize(),
@@ -116,17 +123,24 @@ impl RoundedSolid {
     /// Every seam of the document, in its order (see [`Self::to_document`]).
     fn push_seams(&self, doc: &mut GeometryDocument) {
         let (vid, eid, fid) = (vertex_id, |e, v| self.edge_piece_id(e, v), face_id);
-        for (v, rv) in self.vertices.iter().enumerate() {
-            let v = v as u32;
-            // The vertex's edge k is solid edge rv.edges[k], its face k solid face rv.faces[k].
-            let (edge, face) = (|k: usize| eid(rv.edges[k], v), |k: usize| fid(rv.faces[k]));
-            let ids = VertexPatchIds {
-                spatch: &vid(v),
-                edge: &edge,
-                face: &face,
-            };
-            push_vertex_seams(doc, rv.blend.plan(), &ids);
-        }
+        // Each vertex's seams into a document of its own, the vertices in
+        // parallel, then all in the vertices' order.
+        let per_vertex: Vec<_> = (self.vertices.par_iter().enumerate())
+            .map(|(v, rv)| {
+                let v = v as u32;
+                // The vertex's edge k is solid edge rv.edges[k], its face k solid face rv.faces[k].
+                let (edge, face) = (|k: usize| eid(rv.edges[k], v), |k: usize| fid(rv.faces[k]));
+                let ids = VertexPatchIds {
+                    spatch: &vid(v),
+                    edge: &edge,
+                    face: &face,
+                };
+                let mut own = GeometryDocument::new();
+                push_vertex_seams(&mut own, rv.blend.plan(), &ids);
+                own.seams
+            })
+            .collect();
+        doc.seams.extend(per_vertex.into_iter().flatten());
         for (e, edge) in self.solid.edges().iter().enumerate() {
             // At the middle the two pieces run across the edge in opposite directions.
             doc.push_seam(
