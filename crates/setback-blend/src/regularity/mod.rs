@@ -189,17 +189,29 @@ impl RegularityCheck {
     /// corner `s` to corner `s + 1`); a side whose normal points against it
     /// at any sample adds one flip. `edges` is the number of edges at the
     /// vertex, for [`Self::search_from`].
+    ///
+    /// The rings, the band and the sides run side by side (`rayon::join`),
+    /// so that a solid's one large vertex does not hold up the others.
     pub fn regularity(
         &self,
         patch: &RationalSPatch,
         edges: usize,
-        across: &dyn Fn(usize, f64) -> DVec3,
+        across: &(dyn Fn(usize, f64) -> DVec3 + Sync),
     ) -> Regularity {
-        let rings = on_rings(patch, self.rings, 0);
-        let band = on_rings(patch, self.band_rings, self.band_from);
-        let turned = (0..patch.domain().sides())
-            .filter(|&s| !side_agrees(patch, s, self.side_samples, &|t| across(s, t)))
-            .count();
+        let turned_sides = || {
+            (0..patch.domain().sides())
+                .filter(|&s| !side_agrees(patch, s, self.side_samples, &|t| across(s, t)))
+                .count()
+        };
+        let ((rings, band), turned) = rayon::join(
+            || {
+                rayon::join(
+                    || on_rings(patch, self.rings, 0),
+                    || on_rings(patch, self.band_rings, self.band_from),
+                )
+            },
+            turned_sides,
+        );
         let mut r = rings.worst_with(&band);
         let unflipped = Regularity { flips: 0, ..r };
         if unflipped.is_regular() && turned == 0 && (r.flips > 0 || edges >= self.search_from) {
@@ -223,7 +235,7 @@ impl Default for RegularityCheck {
 
 /// Whether the patch's normal along side `s`, at `samples + 1` parameters
 /// (batched jets from the control points near the side alone, at points
-/// tabulated once per domain: [`samplings`]), points the way `across(t)`
+/// kept once per domain and thread: [`samplings`]), points the way `across(t)`
 /// does at every one.
 pub fn side_agrees(
     patch: &RationalSPatch,

@@ -31,7 +31,7 @@ pub fn ring_samples(patch: &RationalSPatch, rings: usize) -> Vec<Vec<DVec2>> {
 
 /// Regularity on rings `from..=rings` of a sampling with `rings` rings,
 /// from batched first derivatives (cheap enough to run on every vertex of
-/// a large solid: the samples are tabulated once per domain, see
+/// a large solid: the samples are kept once per domain and thread, see
 /// [`super::samplings`]). The outer ring lies on the boundary, where the
 /// jets come from the control points near each side alone
 /// ([`outer_ring_jets`]).
