@@ -2,7 +2,8 @@
 //! without the regularity check, for m = 6, 12, 24 sides (3, 6, 12 edges),
 //! and 48 sides (24 edges: the fold search runs from 9 edges on).
 //!
-//! `cargo bench -p setback-blend --bench construct`
+//! `cargo bench -p setback-blend --bench construct` (one core:
+//! `RAYON_NUM_THREADS=1 cargo bench ...`)
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use setback_blend::catalog::regular_pyramid;
@@ -21,11 +22,15 @@ fn construct(c: &mut Criterion) {
         let unchecked = BlendOptions {
             check_regularity: false,
         };
+        // On a thread of rayon's pool, as `round` builds its vertices: the
+        // check's parts in parallel from 12 sides on, the other core free.
         group.bench_with_input(BenchmarkId::new("unchecked", m), &config, |b, c| {
-            b.iter(|| SetbackVertexBlend::with_options(black_box(c), &unchecked).unwrap())
+            rayon::scope(|_| {
+                b.iter(|| SetbackVertexBlend::with_options(black_box(c), &unchecked).unwrap())
+            })
         });
         group.bench_with_input(BenchmarkId::new("checked", m), &config, |b, c| {
-            b.iter(|| SetbackVertexBlend::new(black_box(c)).unwrap())
+            rayon::scope(|_| b.iter(|| SetbackVertexBlend::new(black_box(c)).unwrap()))
         });
     }
     group.finish();

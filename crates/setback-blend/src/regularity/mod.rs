@@ -159,6 +159,11 @@ pub struct RegularityCheck {
 /// check costs a ring sampling alone.
 pub const FOLD_SEARCH_FROM: usize = 9;
 
+/// The fewest sides of a patch whose check runs its parts in parallel:
+/// below it a part is a few tens of microseconds, about what handing it to
+/// another thread can cost.
+pub const PARALLEL_FROM_SIDES: usize = 12;
+
 impl RegularityCheck {
     /// The check of the paper's rules' patch: [`FoldSearch::DEFAULT`].
     pub const DEFAULT: RegularityCheck = RegularityCheck {
@@ -190,8 +195,9 @@ impl RegularityCheck {
     /// at any sample adds one flip. `edges` is the number of edges at the
     /// vertex, for [`Self::search_from`].
     ///
-    /// The rings, the band and the sides run side by side (`rayon::join`),
-    /// so that a solid's one large vertex does not hold up the others.
+    /// From [`PARALLEL_FROM_SIDES`] sides on, the rings, the band and the
+    /// sides run side by side (`rayon::join`), so that a solid's one large
+    /// vertex does not hold up the others.
     pub fn regularity(
         &self,
         patch: &RationalSPatch,
@@ -203,15 +209,13 @@ impl RegularityCheck {
                 .filter(|&s| !side_agrees(patch, s, self.side_samples, &|t| across(s, t)))
                 .count()
         };
-        let ((rings, band), turned) = rayon::join(
-            || {
-                rayon::join(
-                    || on_rings(patch, self.rings, 0),
-                    || on_rings(patch, self.band_rings, self.band_from),
-                )
-            },
-            turned_sides,
-        );
+        let rings = || on_rings(patch, self.rings, 0);
+        let band = || on_rings(patch, self.band_rings, self.band_from);
+        let ((rings, band), turned) = if patch.domain().sides() >= PARALLEL_FROM_SIDES {
+            rayon::join(|| rayon::join(rings, band), turned_sides)
+        } else {
+            ((rings(), band()), turned_sides())
+        };
         let mut r = rings.worst_with(&band);
         let unflipped = Regularity { flips: 0, ..r };
         if unflipped.is_regular() && turned == 0 && (r.flips > 0 || edges >= self.search_from) {
