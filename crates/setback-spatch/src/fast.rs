@@ -628,8 +628,6 @@ mod avx2 {
     }
 }
 
-/// Whether the AVX2 + FMA copies can run here.
-#[inline]
 /// Dot2 (Ogita, Rump and Oishi's compensated dot product, as
 /// `accurate::dot::Dot2` computes it) of `sum_r term_r * c_r` for each of
 /// the 4 homogeneous coordinates of `c_r` and each of the term's value and
@@ -678,6 +676,8 @@ pub(crate) unsafe fn compensated_sums_avx2(
     })
 }
 
+/// Whether the AVX2 + FMA copies can run here.
+#[inline]
 pub(crate) fn has_avx2_fma() -> bool {
     #[cfg(target_arch = "x86_64")]
     {

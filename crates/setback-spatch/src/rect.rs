@@ -47,7 +47,8 @@ const STACK_DEGREE: usize = 7;
 
 /// `(B^n_i(t), d/dt B^n_i(t))`, `i = 0..=n`, into `b[..=n]`: [`bernstein`]
 /// on dual numbers in one variable, by the same operations in the same
-/// order.
+/// order (`bernstein` on [`Dual2`] into a stack array costs the seam check
+/// about a fifth more: `cargo bench -p setback-solid --bench seam_check`).
 fn bernstein_jet(n: usize, t: f64, b: &mut [(f64, f64)]) {
     let mul = |a: (f64, f64), b: (f64, f64)| (a.0 * b.0, a.1 * b.0 + a.0 * b.1);
     let t = (t, 1.0);

@@ -105,8 +105,8 @@ impl JetSampling {
 
     /// The sampling of `points` without the power tables: the jets come
     /// from the points each time, the same bit for bit. For a sampling
-    /// used once, where writing the tables (96 bytes per point and side
-    /// per unit of depth) costs more than it saves.
+    /// used a few times, where writing the tables (96 bytes per point and
+    /// side per unit of depth) costs more than it saves.
     pub fn untabulated(domain: &DomainPolygon, depth: usize, points: Vec<DVec2>) -> Self {
         JetSampling {
             domain: domain.clone(),

@@ -3,8 +3,9 @@
 //! every vertex blend of the same sides reuses their points and, from its
 //! [`TABULATED_FROM_USE`]th use on, their power tables ([`JetSampling`])
 //! instead of computing them again (a sampling used a few times, like a
-//! small solid's or a lone apex's, is cheaper without the tables). The jets are the same bit for
-//! bit either way (`setback-spatch`'s `sampled_jets_are_the_jets_bit_for_bit`).
+//! small solid's or a lone apex's, is cheaper without the tables). The
+//! jets are the same bit for bit either way (`setback-spatch`'s
+//! `sampled_jets_are_the_jets_bit_for_bit`).
 
 use glam::DVec2;
 use rustc_hash::FxHashMap;
