@@ -496,7 +496,13 @@ impl Tolerances {
     /// 1e6 from the origin, radius 0.1, has seams at 1e-8 rad; 1e-9 would
     /// fail it though the geometry is right.
     pub fn floored(self, model: &ExactModel) -> Tolerances {
-        let (extent, size, feature) = (model.extent(), model.size(), model.smallest_patch());
+        // One pass over the control points for all three.
+        let boxes = model.boxes();
+        let (extent, size, feature) = (
+            extent_of(&boxes),
+            size_of(&boxes),
+            model.smallest_in(&boxes),
+        );
         let floor = |over: f64| {
             let f = Self::FLOOR_FACTOR * f64::EPSILON * extent / over;
             if f.is_finite() {
@@ -633,23 +639,25 @@ impl ExactModel {
 
     /// The largest absolute coordinate of any control point or plane origin.
     pub fn extent(&self) -> f64 {
-        self.boxes()
-            .iter()
-            .map(|(lo, hi)| lo.abs().max(hi.abs()).max_element())
-            .fold(0.0, f64::max)
+        extent_of(&self.boxes())
     }
 
     /// The smallest diagonal of a curved patch's control-point box (the
     /// model's size if it has no curved patch).
     pub fn smallest_patch(&self) -> f64 {
-        self.boxes()
+        self.smallest_in(&self.boxes())
+    }
+
+    /// [`Self::smallest_patch`] from the patches' [`Self::boxes`].
+    fn smallest_in(&self, boxes: &[(DVec3, DVec3)]) -> f64 {
+        boxes
             .iter()
             .zip(&self.patches)
             .filter(|(_, (_, p))| !matches!(p, ExactPatch::Plane { .. }))
             .map(|((lo, hi), _)| (*hi - *lo).length())
             .filter(|d| *d > 0.0)
             .fold(None, |m: Option<f64>, d| Some(m.map_or(d, |m| m.min(d))))
-            .unwrap_or_else(|| self.size())
+            .unwrap_or_else(|| size_of(boxes))
     }
 
     /// Each patch's box of its affine control points (a plane's: its
@@ -667,15 +675,7 @@ impl ExactModel {
 
     /// A size for relative tolerances: the diagonal of the control points' box.
     pub fn size(&self) -> f64 {
-        let (lo, hi) = self.boxes().iter().fold(
-            (DVec3::splat(f64::MAX), DVec3::splat(f64::MIN)),
-            |(lo, hi), b| (lo.min(b.0), hi.max(b.1)),
-        );
-        if lo.x > hi.x {
-            1.0
-        } else {
-            (hi - lo).length().max(f64::MIN_POSITIVE)
-        }
+        size_of(&self.boxes())
     }
 
     fn curved(&self, end: &SeamEnd) -> Result<Curved<'_>, String> {
@@ -840,6 +840,27 @@ fn shared_shapes(model: &ExactModel) -> Vec<Option<usize>> {
             (count >= 2).then_some(shape)
         })
         .collect()
+}
+
+/// The largest absolute coordinate in `boxes` ([`ExactModel::extent`]).
+fn extent_of(boxes: &[(DVec3, DVec3)]) -> f64 {
+    boxes
+        .iter()
+        .map(|(lo, hi)| lo.abs().max(hi.abs()).max_element())
+        .fold(0.0, f64::max)
+}
+
+/// The diagonal of the union of `boxes` ([`ExactModel::size`]).
+fn size_of(boxes: &[(DVec3, DVec3)]) -> f64 {
+    let (lo, hi) = boxes.iter().fold(
+        (DVec3::splat(f64::MAX), DVec3::splat(f64::MIN)),
+        |(lo, hi), b| (lo.min(b.0), hi.max(b.1)),
+    );
+    if lo.x > hi.x {
+        1.0
+    } else {
+        (hi - lo).length().max(f64::MIN_POSITIVE)
+    }
 }
 
 /// Calls `f` for every affine control point of `patch` (a plane's origin).

@@ -125,7 +125,10 @@ impl RoundedSolid {
         let (vid, eid, fid) = (vertex_id, |e, v| self.edge_piece_id(e, v), face_id);
         // Each vertex's seams into a document of its own, the vertices in
         // parallel, then all in the vertices' order.
-        let per_vertex: Vec<_> = (self.vertices.par_iter().enumerate())
+        let per_vertex: Vec<_> = self
+            .vertices
+            .par_iter()
+            .enumerate()
             .map(|(v, rv)| {
                 let v = v as u32;
                 // The vertex's edge k is solid edge rv.edges[k], its face k solid face rv.faces[k].
