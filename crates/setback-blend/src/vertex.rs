@@ -130,7 +130,10 @@ struct Frames<'a> {
 
 impl SetbackVertexBlend {
     /// Builds the blend; faces with [`FaceSides::Auto`] get one side unless
-    /// its spring curve would leave the face, then two.
+    /// its spring curve would leave the face, then two, so that every
+    /// automatic face's spring curve stays on it
+    /// ([`Self::spring_curve_inside`]; test
+    /// `automatic_faces_keep_their_spring_curves` in `tests/catalog.rs`).
     pub fn new(config: &VertexConfig) -> Result<Self, BlendError> {
         Self::with_options(config, &BlendOptions::default())
     }
@@ -267,11 +270,6 @@ impl SetbackVertexBlend {
         let curve = self.patch.boundary_curve(s);
         (1..64).all(|j| {
             let p = curve.point(j as f64 / 64.0) - v;
-            let mut turn = a.t.cross(p).dot(normal).atan2(a.t.dot(p));
-            if turn < 0.0 {
-                turn += 2.0 * PI;
-            }
-            let in_corner = turn <= corner;
             let (ha, hb) = (p.dot(a.q_after) - a.contact, p.dot(b.q_before) - b.contact);
             let in_strip_a = p.dot(a.t) > da + tol && ha < -tol;
             let in_strip_b = p.dot(b.t) > db + tol && hb < -tol;
@@ -280,7 +278,10 @@ impl SetbackVertexBlend {
             } else {
                 ha >= -tol && hb >= -tol
             };
-            in_corner && !in_strip_a && !in_strip_b && (corner > PI || beyond)
+            !in_strip_a
+                && !in_strip_b
+                && (corner > PI || beyond)
+                && within_corner(p, a.t, b.t, normal, corner, flat)
         })
     }
 
@@ -289,6 +290,46 @@ impl SetbackVertexBlend {
         (0..self.config.edges.len()).all(|k| self.spring_curve_inside(k))
     }
 }
+
+/// Whether `p` turns by at most `corner` from `from` about `normal` (the
+/// turn in `[0, 2 pi)` as `atan2` gives it; `to` is the direction at
+/// `corner`, a flat corner's `to` is `-from`). Where `p` is off both rays by
+/// more than [`CORNER_MARGIN`] radians their cross products' signs decide,
+/// nearer them the angle itself: the verdict of the angle alone
+/// (`tests::within_corner_is_the_angle_test`), without an `atan2` at almost
+/// every sample of a spring curve.
+fn within_corner(p: DVec3, from: DVec3, to: DVec3, normal: DVec3, corner: f64, flat: bool) -> bool {
+    let margin = CORNER_MARGIN * p.length();
+    let y = from.cross(p).dot(normal);
+    let clear = |side: f64| side.abs() > margin;
+    let by_angle = || {
+        let mut turn = y.atan2(from.dot(p));
+        if turn < 0.0 {
+            turn += 2.0 * PI;
+        }
+        turn <= corner
+    };
+    if flat {
+        return if clear(y) { y > 0.0 } else { by_angle() };
+    }
+    // The signed turn from `to` to `p`: positive beyond the corner's far ray.
+    let past = to.cross(p).dot(normal);
+    match (clear(y), clear(past), corner < PI) {
+        // A convex corner: inside where `p` is left of `from` and right of `to`.
+        (true, _, true) if y < 0.0 => false,
+        (true, true, true) => past < 0.0,
+        // A reflex corner: outside only in the convex wedge from `to` to `from`.
+        (true, _, false) if y > 0.0 => true,
+        (_, true, false) if past < 0.0 => true,
+        (true, true, false) => false,
+        _ => by_angle(),
+    }
+}
+
+/// How far off a corner's rays (in radians) [`within_corner`] trusts the
+/// signs of cross products: far above their rounding, and nearer the rays
+/// it measures the angle.
+const CORNER_MARGIN: f64 = 1e-9;
 
 /// A face with [`FaceSides::Two`] needs a reflex corner.
 fn refuse_two_sides_on_convex_faces(frames: &Frames) -> Result<(), BlendError> {
@@ -547,5 +588,51 @@ impl SetbackVertexBlend {
         let mut doc = GeometryDocument::new();
         self.write_exact(&mut doc, "");
         doc
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The angle test that [`within_corner`] stands for.
+    fn by_angle(p: DVec3, from: DVec3, normal: DVec3, corner: f64) -> bool {
+        let mut turn = from.cross(p).dot(normal).atan2(from.dot(p));
+        if turn < 0.0 {
+            turn += 2.0 * PI;
+        }
+        turn <= corner
+    }
+
+    #[test]
+    fn within_corner_is_the_angle_test() {
+        let normal = DVec3::Z;
+        let at = |a: f64| DVec3::new(a.cos(), a.sin(), 0.0);
+        let mut checked = 0;
+        for corner_deg in [5.0, 60.0, 90.0, 179.0, 180.0, 181.0, 270.0, 355.0] {
+            let corner: f64 = f64::to_radians(corner_deg);
+            let flat = corner_deg == 180.0;
+            let (from, to) = (DVec3::X, at(corner));
+            let to = if flat { -from } else { to };
+            // Every degree around, and on and beside both rays.
+            let mut turns: Vec<f64> = (0..360).map(|d| f64::to_radians(d as f64)).collect();
+            for ray in [0.0, corner] {
+                for off in [-1e-6, -1e-9, -1e-12, 0.0, 1e-12, 1e-9, 1e-6] {
+                    turns.push(ray + off);
+                }
+            }
+            for turn in turns {
+                for length in [1e-3, 1.0, 1e3] {
+                    let p = at(turn) * length;
+                    assert_eq!(
+                        within_corner(p, from, to, normal, corner, flat),
+                        by_angle(p, from, normal, corner),
+                        "corner {corner_deg} degrees, turn {turn}, length {length}"
+                    );
+                    checked += 1;
+                }
+            }
+        }
+        assert_eq!(checked, 8 * (360 + 14) * 3);
     }
 }

@@ -2,7 +2,7 @@
 //! domain, exact circles, and an exact-geometry round trip.
 
 use setback_blend::catalog::{self, Example};
-use setback_blend::{ExactModel, GeometryDocument, Rule, SetbackVertexBlend, Tolerances};
+use setback_blend::{ExactModel, FaceSides, GeometryDocument, Rule, SetbackVertexBlend, Tolerances};
 
 const ANGLE: f64 = 1e-10;
 const GAP: f64 = 1e-12;
@@ -78,6 +78,23 @@ fn one_sided_spring_curve_on_a_reflex_face_leaves_it_and_auto_picks_two() {
         wide.spring_curve_inside(0),
         "at 210 degrees one side stays on the face"
     );
+}
+
+#[test]
+fn automatic_faces_keep_their_spring_curves() {
+    // What `setback-solid`'s rounding relies on to check only the faces
+    // whose sides were given.
+    let mut automatic = 0;
+    for ex in catalog::examples() {
+        let b = blend(&ex);
+        for (k, face) in ex.config.faces.iter().enumerate() {
+            if face.sides == FaceSides::Auto {
+                assert!(b.spring_curve_inside(k), "{} face {k}", ex.name);
+                automatic += 1;
+            }
+        }
+    }
+    assert!(automatic > 50, "{automatic} automatic faces");
 }
 
 #[test]

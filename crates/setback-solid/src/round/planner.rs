@@ -326,8 +326,9 @@ impl<'a> Planner<'a> {
         }
         let blend = SetbackVertexBlend::new(&config).map_err(|b| self.vertex_error(v, b))?;
         let faces = &self.solid.ring(v).faces;
+        // The construction keeps an automatic face's spring curve on it.
         for (k, &f) in faces.iter().enumerate() {
-            if !blend.spring_curve_inside(k) {
+            if config.faces[k].sides != FaceSides::Auto && !blend.spring_curve_inside(k) {
                 return Err(RoundError::SpringCurveLeavesFace { vertex: v, face: f });
             }
         }
