@@ -169,6 +169,17 @@ pub struct SeamEnd {
     pub boundary: Option<String>,
 }
 
+impl SeamEnd {
+    /// What messages call it: `v0 side 3`, `e2a v0`.
+    pub fn describe(&self) -> String {
+        match (&self.side, &self.boundary) {
+            (Some(s), _) => format!("{} side {s}", self.patch),
+            (None, Some(b)) => format!("{} {b}", self.patch),
+            (None, None) => self.patch.clone(),
+        }
+    }
+}
+
 /// The continuity a seam claims.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Continuity {
@@ -450,12 +461,8 @@ pub struct ExactModel {
 /// The result of sampling one seam.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SeamCheck {
-    /// Position in the file's `seams`.
+    /// Position in the file's `seams` (its ends: [`SeamEnd::describe`]).
     pub index: usize,
-    /// `a`'s description, e.g. `v0 side 3`.
-    pub a: String,
-    /// `b`'s description.
-    pub b: String,
     /// What the file claims.
     pub claimed: Continuity,
     /// Largest positional gap.
@@ -682,34 +689,7 @@ impl ExactModel {
         let patch = self
             .patch(&end.patch)
             .ok_or_else(|| format!("no patch {:?}", end.patch))?;
-        match (patch, end.side, end.boundary.as_deref()) {
-            (ExactPatch::SPatch(p), Some(s), None) if s >= 1 && s <= p.sides() => {
-                Ok(Curved::S(p, s - 1))
-            }
-            (ExactPatch::SPatch(p), side, _) => Err(format!(
-                "S-patch {:?} needs a side from 1 to {}, got {side:?}",
-                end.patch,
-                p.sides()
-            )),
-            (ExactPatch::Rect(p), None, Some(b)) => {
-                let b = match b {
-                    "u0" => Boundary::U0,
-                    "u1" => Boundary::U1,
-                    "v0" => Boundary::V0,
-                    "v1" => Boundary::V1,
-                    other => return Err(format!("unknown boundary {other:?} (u0, u1, v0 or v1)")),
-                };
-                Ok(Curved::R(p, b))
-            }
-            (ExactPatch::Rect(_), ..) => Err(format!(
-                "patch {:?} needs a boundary u0, u1, v0 or v1",
-                end.patch
-            )),
-            (ExactPatch::Plane { .. }, ..) => Err(format!(
-                "{:?} is a plane: it can only be seam end b",
-                end.patch
-            )),
-        }
+        curved_end(patch, end)
     }
 
     /// Samples every seam at `samples + 1` parameters, the seams in
@@ -726,33 +706,34 @@ impl ExactModel {
             .par_iter()
             .enumerate()
             .map(|(index, seam)| {
-                let jets = |end: &SeamEnd, backwards: bool| {
+                let (ia, ib) = (self.by_id[&seam.a.patch], self.by_id[&seam.b.patch]);
+                let jets = |end: &SeamEnd, i: usize, backwards: bool| {
                     let at = if backwards { &reversed } else { &ts };
-                    match self.curved(end).expect("validated") {
+                    match curved_end(&self.patches[i].1, end).expect("validated") {
                         Curved::S(p, s) => tables
-                            .get(self.by_id[&end.patch], s, backwards)
+                            .get(i, s, backwards)
                             .and_then(|terms| p.side_jets_from(terms))
                             .unwrap_or_else(|| p.side_jets(s, at)),
                         curved => curved.jets(at),
                     }
                 };
-                let plane = match self.patch(&seam.b.patch) {
-                    Some(ExactPatch::Plane { origin, normal }) => {
-                        Some((*origin, normal.normalize()))
-                    }
+                let plane = match &self.patches[ib].1 {
+                    ExactPatch::Plane { origin, normal } => Some((*origin, normal.normalize())),
                     _ => None,
                 };
-                let jets_a = jets(&seam.a, false);
-                let jets_b = plane.is_none().then(|| jets(&seam.b, seam.reversed));
+                let jets_a = jets(&seam.a, ia, false);
+                let jets_b = plane.is_none().then(|| jets(&seam.b, ib, seam.reversed));
                 let mut c = SeamCheck {
                     index,
-                    a: describe(&seam.a),
-                    b: describe(&seam.b),
                     claimed: seam.continuity,
                     max_gap: 0.0,
                     max_angle: 0.0,
                     consistent: true,
                 };
+                // The widest angle between the two normals' lines as its
+                // sine and the cosine's size, so that one atan2 measures it.
+                let mut widest = (0.0, 1.0);
+                let mut finite = true;
                 for (j, ja) in jets_a.iter().enumerate() {
                     let (gap, nb) = match (&plane, &jets_b) {
                         (Some((o, n)), _) => ((ja.point - *o).dot(*n).abs(), *n),
@@ -760,15 +741,19 @@ impl ExactModel {
                         (None, None) => unreachable!(),
                     };
                     let na = ja.normal();
-                    let angle = na.cross(nb).length().atan2(na.dot(nb));
-                    c.max_gap = c.max_gap.max(gap);
-                    c.max_angle = c.max_angle.max(angle.min(std::f64::consts::PI - angle));
-                    c.consistent &= na.dot(nb) > 0.0;
-                    if !gap.is_finite() || !angle.is_finite() {
-                        c.max_gap = f64::INFINITY;
-                        c.max_angle = f64::INFINITY;
-                        c.consistent = false;
+                    let (sine, cosine) = (na.cross(nb).length(), na.dot(nb));
+                    if sine * widest.1 > widest.0 * cosine.abs() {
+                        widest = (sine, cosine.abs());
                     }
+                    c.max_gap = c.max_gap.max(gap);
+                    c.consistent &= cosine > 0.0;
+                    finite &= gap.is_finite() && sine.is_finite() && cosine.is_finite();
+                }
+                c.max_angle = widest.0.atan2(widest.1);
+                if !finite {
+                    c.max_gap = f64::INFINITY;
+                    c.max_angle = f64::INFINITY;
+                    c.consistent = false;
                 }
                 c
             })
@@ -876,11 +861,35 @@ fn each_point(patch: &ExactPatch, f: &mut dyn FnMut(DVec3)) {
     }
 }
 
-fn describe(end: &SeamEnd) -> String {
-    match (&end.side, &end.boundary) {
-        (Some(s), _) => format!("{} side {s}", end.patch),
-        (None, Some(b)) => format!("{} {b}", end.patch),
-        (None, None) => end.patch.clone(),
+/// The curve that `end` names on `patch`, or what is wrong with it.
+fn curved_end<'m>(patch: &'m ExactPatch, end: &SeamEnd) -> Result<Curved<'m>, String> {
+    match (patch, end.side, end.boundary.as_deref()) {
+        (ExactPatch::SPatch(p), Some(s), None) if s >= 1 && s <= p.sides() => {
+            Ok(Curved::S(p, s - 1))
+        }
+        (ExactPatch::SPatch(p), side, _) => Err(format!(
+            "S-patch {:?} needs a side from 1 to {}, got {side:?}",
+            end.patch,
+            p.sides()
+        )),
+        (ExactPatch::Rect(p), None, Some(b)) => {
+            let b = match b {
+                "u0" => Boundary::U0,
+                "u1" => Boundary::U1,
+                "v0" => Boundary::V0,
+                "v1" => Boundary::V1,
+                other => return Err(format!("unknown boundary {other:?} (u0, u1, v0 or v1)")),
+            };
+            Ok(Curved::R(p, b))
+        }
+        (ExactPatch::Rect(_), ..) => Err(format!(
+            "patch {:?} needs a boundary u0, u1, v0 or v1",
+            end.patch
+        )),
+        (ExactPatch::Plane { .. }, ..) => Err(format!(
+            "{:?} is a plane: it can only be seam end b",
+            end.patch
+        )),
     }
 }
 

@@ -2,7 +2,9 @@
 //! domain, exact circles, and an exact-geometry round trip.
 
 use setback_blend::catalog::{self, Example};
-use setback_blend::{ExactModel, FaceSides, GeometryDocument, Rule, SetbackVertexBlend, Tolerances};
+use setback_blend::{
+    ExactModel, FaceSides, GeometryDocument, Rule, SetbackVertexBlend, Tolerances,
+};
 
 const ANGLE: f64 = 1e-10;
 const GAP: f64 = 1e-12;

@@ -32,8 +32,8 @@ fn check_exact_rounded(name: &str, r: &setback_solid::RoundedSolid) {
             c.meets(&tol, size),
             "{name}: seam {} ({} / {}): gap {:e}, angle {:e}, consistent {}",
             c.index,
-            c.a,
-            c.b,
+            model.seams[c.index].a.describe(),
+            model.seams[c.index].b.describe(),
             c.max_gap,
             c.max_angle,
             c.consistent
@@ -90,7 +90,7 @@ fn exact_model_checks_as_the_document_does() {
         .check(16)
         .into_iter()
         .filter(|c| !c.meets(&tol, size))
-        .map(|c| c.a)
+        .map(|c| model.seams[c.index].a.describe())
         .collect();
     assert!(!failed.is_empty(), "the corrupted patch passes");
     assert!(

@@ -39,8 +39,8 @@ pub fn run(args: &CheckArgs) -> Outcome {
             .map(|c| {
                 serde_json::json!({
                     "seam": c.index,
-                    "a": c.a,
-                    "b": c.b,
+                    "a": model.seams[c.index].a.describe(),
+                    "b": model.seams[c.index].b.describe(),
                     "claim": claim(c),
                     "max_gap": c.max_gap,
                     "max_angle": c.max_angle,
@@ -65,7 +65,7 @@ pub fn run(args: &CheckArgs) -> Outcome {
             serde_json::to_string_pretty(&report).expect("JSON values serialise")
         );
     } else {
-        say!("{}", table(&checks, &tol, size).trim_end());
+        say!("{}", table(&model, &checks, &tol, size).trim_end());
         let verdict = if failed == 0 {
             format!("{} seams, all meet their claims", checks.len())
         } else {
@@ -109,14 +109,14 @@ fn verdict(c: &SeamCheck, tol: &Tolerances, size: f64) -> &'static str {
 }
 
 /// The seams as an aligned table.
-fn table(checks: &[SeamCheck], tol: &Tolerances, size: f64) -> String {
+fn table(model: &ExactModel, checks: &[SeamCheck], tol: &Tolerances, size: f64) -> String {
     let header = ["seam", "a", "b", "claim", "gap", "angle", "ok"].map(String::from);
     let mut rows = vec![header];
     for c in checks {
         rows.push([
             c.index.to_string(),
-            c.a.clone(),
-            c.b.clone(),
+            model.seams[c.index].a.describe(),
+            model.seams[c.index].b.describe(),
             claim(c).into(),
             number(c.max_gap),
             number(c.max_angle),
