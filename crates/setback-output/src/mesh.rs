@@ -339,18 +339,23 @@ impl Mesh {
     /// two triangles, once in each direction.
     ///
     /// The same counts as [`Self::edge_uses`] gives, from the half-edges
-    /// sorted in parallel rather than hashed (a large mesh's check is a
-    /// sort, not millions of hash-map updates).
+    /// bucketed by their smaller vertex (a counting sort, linear in the
+    /// triangles: a large mesh's check is two passes over its triangles,
+    /// not millions of hash-map updates or a comparison sort).
     pub fn manifold_report(&self) -> ManifoldReport {
         let mut report = ManifoldReport::default();
-        let half_edges = self.sorted_half_edges();
-        for uses in half_edges.chunk_by(|a, b| a.0 == b.0) {
-            let forward = uses.iter().filter(|(_, backward)| !backward).count();
-            match uses.len() {
-                1 => report.boundary_edges += 1,
-                2 if forward != 1 => report.misoriented_edges += 1,
-                2 => {}
-                _ => report.nonmanifold_edges += 1,
+        let (start, mut uses) = self.half_edges_by_vertex();
+        for bucket in start.windows(2) {
+            let bucket = &mut uses[bucket[0] as usize..bucket[1] as usize];
+            bucket.sort_unstable();
+            for edge in bucket.chunk_by(|a, b| a.0 == b.0) {
+                let forward = edge.iter().filter(|(_, backward)| !backward).count();
+                match edge.len() {
+                    1 => report.boundary_edges += 1,
+                    2 if forward != 1 => report.misoriented_edges += 1,
+                    2 => {}
+                    _ => report.nonmanifold_edges += 1,
+                }
             }
         }
         report.degenerate_triangles = (0..self.triangles.len())
@@ -360,23 +365,37 @@ impl Mesh {
         report
     }
 
-    /// Every proper edge of every triangle as `(min << 32 | max, backward)`,
-    /// `backward` where it runs from the larger index to the smaller (not
-    /// forward in [`EdgeUse`]), sorted: the uses of one undirected edge are
-    /// adjacent.
-    fn sorted_half_edges(&self) -> Vec<(u64, bool)> {
-        let mut half_edges: Vec<(u64, bool)> = self
-            .triangles
-            .par_iter()
-            .flat_map_iter(|t| {
-                (0..3).filter_map(move |k| {
-                    let (a, b) = (t[k], t[(k + 1) % 3]);
-                    (a != b).then(|| ((u64::from(a.min(b)) << 32) | u64::from(a.max(b)), a > b))
-                })
+    /// Every proper edge of every triangle as `(larger index, backward)`
+    /// in the bucket of its smaller index, `backward` where it runs from the
+    /// larger to the smaller (not forward in [`EdgeUse`]): the uses of
+    /// vertex `v`'s edges to larger indices are `uses[start[v]..start[v + 1]]`.
+    fn half_edges_by_vertex(&self) -> (Vec<u32>, Vec<(u32, bool)>) {
+        let proper = |&t: &[u32; 3]| {
+            (0..3).filter_map(move |k| {
+                let (a, b) = (t[k], t[(k + 1) % 3]);
+                (a != b).then_some((a.min(b), a.max(b), a > b))
             })
-            .collect();
-        half_edges.par_sort_unstable();
-        half_edges
+        };
+        let vertices = self
+            .triangles
+            .iter()
+            .flatten()
+            .max()
+            .map_or(0, |&i| i as usize + 1);
+        let mut start = vec![0u32; vertices + 1];
+        for (lo, _, _) in self.triangles.iter().flat_map(proper) {
+            start[lo as usize + 1] += 1;
+        }
+        for v in 0..vertices {
+            start[v + 1] += start[v];
+        }
+        let mut next = start.clone();
+        let mut uses = vec![(0, false); start[vertices] as usize];
+        for (lo, hi, backward) in self.triangles.iter().flat_map(proper) {
+            uses[next[lo as usize] as usize] = (hi, backward);
+            next[lo as usize] += 1;
+        }
+        (start, uses)
     }
 
     fn is_degenerate(&self, t: usize) -> bool {
@@ -474,6 +493,32 @@ mod tests {
         let r = m.manifold_report();
         assert!(r.nonmanifold_edges >= 1);
         assert_eq!(r.degenerate_triangles, 2);
+    }
+
+    proptest::proptest! {
+        /// The bucketed counts are those of the hashed edge uses, on
+        /// triangle soups over few vertices (edges used 1 to many times,
+        /// either way, and repeated indices).
+        #[test]
+        fn manifold_report_counts_the_edge_uses(
+            triangles in proptest::collection::vec(proptest::array::uniform3(0u32..7), 0..40)
+        ) {
+            let m = Mesh { triangles, ..Mesh::default() };
+            let mut expected = ManifoldReport::default();
+            for u in m.edge_uses().values() {
+                match u.count() {
+                    1 => expected.boundary_edges += 1,
+                    2 if u.forward != 1 => expected.misoriented_edges += 1,
+                    2 => {}
+                    _ => expected.nonmanifold_edges += 1,
+                }
+            }
+            let r = m.manifold_report();
+            proptest::prop_assert_eq!(
+                (r.boundary_edges, r.misoriented_edges, r.nonmanifold_edges),
+                (expected.boundary_edges, expected.misoriented_edges, expected.nonmanifold_edges)
+            );
+        }
     }
 
     #[test]

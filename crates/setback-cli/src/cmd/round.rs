@@ -438,7 +438,7 @@ pub fn run(args: &RoundArgs) -> Outcome {
             );
         }
     }
-    match seams {
+    let outcome = match seams {
         Some(s) if s.failed > 0 => Err(Failure::new(
             Exit::CheckFailed,
             format!(
@@ -447,7 +447,13 @@ pub fn run(args: &RoundArgs) -> Outcome {
             ),
         )),
         _ => Ok(()),
-    }
+    };
+    // The process ends next: its exit returns the model's memory at once,
+    // where freeing its allocations one by one would take a large model's
+    // tens of milliseconds.
+    std::mem::forget(files);
+    std::mem::forget((r, soup, source));
+    outcome
 }
 
 /// The seam check in numbers.
