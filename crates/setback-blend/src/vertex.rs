@@ -267,22 +267,26 @@ impl SetbackVertexBlend {
         let corner = self.face_frames[k].angle;
         let flat = self.face_frames[k].is_flat();
         let tol = 1e-9 * self.config.size();
-        let curve = self.patch.boundary_curve(s);
-        (1..64).all(|j| {
-            let p = curve.point(j as f64 / 64.0) - v;
-            let (ha, hb) = (p.dot(a.q_after) - a.contact, p.dot(b.q_before) - b.contact);
-            let in_strip_a = p.dot(a.t) > da + tol && ha < -tol;
-            let in_strip_b = p.dot(b.t) > db + tol && hb < -tol;
-            let beyond = if flat {
-                ha.max(hb) >= -tol
-            } else {
-                ha >= -tol && hb >= -tol
-            };
-            !in_strip_a
-                && !in_strip_b
-                && (corner > PI || beyond)
-                && within_corner(p, a.t, b.t, normal, corner, flat)
-        })
+        let ts: Vec<f64> = (1..64).map(|j| j as f64 / 64.0).collect();
+        self.patch
+            .boundary_curve(s)
+            .points_at(&ts)
+            .iter()
+            .all(|&p| {
+                let p = p - v;
+                let (ha, hb) = (p.dot(a.q_after) - a.contact, p.dot(b.q_before) - b.contact);
+                let in_strip_a = p.dot(a.t) > da + tol && ha < -tol;
+                let in_strip_b = p.dot(b.t) > db + tol && hb < -tol;
+                let beyond = if flat {
+                    ha.max(hb) >= -tol
+                } else {
+                    ha >= -tol && hb >= -tol
+                };
+                !in_strip_a
+                    && !in_strip_b
+                    && (corner > PI || beyond)
+                    && within_corner(p, a.t, b.t, normal, corner, flat)
+            })
     }
 
     /// Every one-sided spring curve stays on its face.

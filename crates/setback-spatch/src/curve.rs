@@ -70,6 +70,40 @@ impl RationalBezierCurve {
         affine(self.eval_homogeneous(t).0).0
     }
 
+    /// The points at `ts`, bit for bit [`Self::point`] at each: the same
+    /// de Casteljau steps with the parameters in lanes, so that the
+    /// divisions of many points overlap (a spring curve's check samples 63).
+    /// Test: `points_at_is_point_bit_for_bit`.
+    pub fn points_at(&self, ts: &[f64]) -> Vec<DVec3> {
+        const LANES: usize = 8;
+        let n = self.points.len();
+        let mut out = Vec::with_capacity(ts.len());
+        let mut level = vec![[[0.0; LANES]; 4]; n];
+        for chunk in ts.chunks(LANES) {
+            let mut t = [0.0; LANES];
+            t[..chunk.len()].copy_from_slice(chunk);
+            for (row, p) in level.iter_mut().zip(&self.points) {
+                *row = p.to_array().map(|c| [c; LANES]);
+            }
+            // `DVec4::lerp`, `a (1 - t) + b t`, lane by lane.
+            let s = t.map(|t| 1.0 - t);
+            for width in (1..n).rev() {
+                for j in 0..width {
+                    let (head, tail) = level.split_at_mut(j + 1);
+                    let (a, b) = (&mut head[j], &tail[0]);
+                    for (a, b) in a.iter_mut().zip(b) {
+                        for l in 0..LANES {
+                            a[l] = a[l] * s[l] + b[l] * t[l];
+                        }
+                    }
+                }
+            }
+            let [x, y, z, w] = &level[0];
+            out.extend((0..chunk.len()).map(|l| DVec3::new(x[l], y[l], z[l]) / w[l]));
+        }
+        out
+    }
+
     /// The derivative `dC/dt` at `t`.
     pub fn derivative(&self, t: f64) -> DVec3 {
         let (h, dh) = self.eval_homogeneous(t);
@@ -122,6 +156,33 @@ mod tests {
             &[DVec3::X, DVec3::new(1.0, 1.0, 0.0), DVec3::Y],
             &[1.0, s, 1.0],
         )
+    }
+
+    #[test]
+    fn points_at_is_point_bit_for_bit() {
+        let mut seed = 7u64;
+        let mut next = move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let ts: Vec<f64> = (0..=70).map(|j| j as f64 / 64.0 - 0.05).collect();
+        for degree in 0..10 {
+            let points = (0..=degree)
+                .map(|_| DVec4::new(next() - 0.5, next() - 0.5, next() - 0.5, 0.5 + next()))
+                .collect();
+            let curve = RationalBezierCurve::new(points);
+            let batch = curve.points_at(&ts);
+            assert_eq!(batch.len(), ts.len());
+            for (&t, p) in ts.iter().zip(&batch) {
+                assert_eq!(
+                    p.to_array(),
+                    curve.point(t).to_array(),
+                    "degree {degree}, t {t}"
+                );
+            }
+        }
     }
 
     #[test]
