@@ -117,9 +117,7 @@ pub(crate) fn assess(jac: &[Vec<DVec3>], dens: &[f64]) -> Regularity {
         for i in 0..count {
             let at = |q: usize, i: usize| (jac[q][i], lengths[q][i]);
             pair(at(q, i), at(q, (i + 1) % count));
-            // The nearest point of the ring inside.
-            let inner =
-                ((i as f64) * inner_count as f64 / count as f64).round() as usize % inner_count;
+            let inner = nearest_inner(i, count, inner_count);
             pair(at(q, i), at(q - 1, inner));
         }
     }
@@ -129,5 +127,36 @@ pub(crate) fn assess(jac: &[Vec<DVec3>], dens: &[f64]) -> Regularity {
         flips,
         min_cosine,
         inward: 0,
+    }
+}
+
+/// The point of a ring of `inner` points nearest point `i` of the ring of
+/// `count` around it: `i * inner / count` rounded half up, in integers
+/// (what `f64::round` gives, `tests::nearest_inner_is_the_rounded_ratio`).
+fn nearest_inner(i: usize, count: usize, inner: usize) -> usize {
+    (2 * i * inner + count) / (2 * count) % inner
+}
+
+#[cfg(test)]
+mod tests {
+    use super::nearest_inner;
+
+    #[test]
+    fn nearest_inner_is_the_rounded_ratio() {
+        let mut halves = 0;
+        for m in 3..=24 {
+            for q in 1..=64 {
+                let (count, inner) = (m * q, (m * (q - 1)).max(1));
+                for i in 0..count {
+                    let ratio = i as f64 * inner as f64 / count as f64;
+                    halves += usize::from(ratio.fract() == 0.5);
+                    assert_eq!(
+                        nearest_inner(i, count, inner),
+                        ratio.round() as usize % inner
+                    );
+                }
+            }
+        }
+        assert!(halves > 0, "ties rounded the same way");
     }
 }
