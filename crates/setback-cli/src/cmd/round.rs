@@ -106,50 +106,20 @@ pub fn compute(
     clock.lap("build and round");
 
     let resolution = resolution(&rounded, mesh_options);
-    let mesh = if want.mesh {
-        let b = bar(show, nv + nf, "meshing");
-        let mesh = mesh_rounded_solid_with_progress(&rounded, mesh_options, &|done, _| {
-            b.set_position(done as u64)
-        });
-        b.finish_and_clear();
-        let mesh = mesh.map_err(|e| {
-            let exit = match e {
-                SolidMeshError::TooManyTriangles { .. } => Exit::BadInput,
-                SolidMeshError::Face { .. } => Exit::Infeasible,
-            };
-            Failure::new(exit, format!("{label}: {e}"))
-        })?;
-        clock.lap("mesh");
-        check_mesh(label, &mesh)?;
-        clock.lap("mesh check (closed, oriented)");
-        mesh
-    } else {
-        Mesh::default()
-    };
-
-    let check = nv < want.check_below;
     let document = want.document.then(|| rounded.to_document());
     if want.document {
         clock.lap("exact document");
     }
-    let seams = check.then(|| {
-        let b = spinner(show, "checking seams");
-        let model = rounded.to_exact_model();
-        let checks = model.check(SEAM_SAMPLES);
-        b.finish_and_clear();
-        let tol = Tolerances::default().floored(&model);
-        let size = model.size();
-        SeamSummary {
-            angle_tol: tol.angle,
-            count: checks.len(),
-            failed: checks.iter().filter(|c| !c.meets(&tol, size)).count(),
-            max_gap: checks.iter().map(|c| c.max_gap).fold(0.0, f64::max),
-            max_angle: checks.iter().map(|c| c.max_angle).fold(0.0, f64::max),
-        }
-    });
-    if check {
-        clock.lap("seam check");
-    }
+    // The mesh and the seam check read the rounding alone: they run side
+    // by side, so that a small solid's short stages fill both cores (each
+    // stage's time below is its own, and they overlap).
+    let check = nv < want.check_below;
+    let (mesh, seams) = rayon::join(
+        || checked_mesh(model, &rounded, mesh_options, want, nv + nf),
+        || check.then(|| seam_summary(&rounded, want.timings)),
+    );
+    let mesh = mesh?;
+    clock.lap("mesh and seam check, side by side");
     let step = want
         .step
         .map(|o| solid_step(label, &rounded, &o))
@@ -166,6 +136,55 @@ pub fn compute(
         seams,
         step,
     })
+}
+
+/// The mesh of `rounded` if `want`ed (else an empty one), refused unless
+/// it is closed and consistently oriented; its progress bar counts `work`.
+fn checked_mesh(
+    model: &Model,
+    rounded: &RoundedSolid,
+    options: &SolidMeshOptions,
+    want: Want,
+    work: usize,
+) -> Result<Mesh, Failure> {
+    if !want.mesh {
+        return Ok(Mesh::default());
+    }
+    let mut clock = Stopwatch::new(want.timings);
+    let b = bar(want.progress, work, "meshing");
+    let mesh =
+        mesh_rounded_solid_with_progress(rounded, options, &|done, _| b.set_position(done as u64));
+    b.finish_and_clear();
+    let mesh = mesh.map_err(|e| {
+        let exit = match e {
+            SolidMeshError::TooManyTriangles { .. } => Exit::BadInput,
+            SolidMeshError::Face { .. } => Exit::Infeasible,
+        };
+        Failure::new(exit, format!("{}: {e}", model.label))
+    })?;
+    clock.lap("mesh");
+    check_mesh(model.label, &mesh)?;
+    clock.lap("mesh check (closed, oriented)");
+    Ok(mesh)
+}
+
+/// The seam check of `rounded`'s exact patches ([`SEAM_SAMPLES`] a seam),
+/// in numbers.
+fn seam_summary(rounded: &RoundedSolid, timings: bool) -> SeamSummary {
+    let mut clock = Stopwatch::new(timings);
+    let model = rounded.to_exact_model();
+    let checks = model.check(SEAM_SAMPLES);
+    let tol = Tolerances::default().floored(&model);
+    let size = model.size();
+    let summary = SeamSummary {
+        angle_tol: tol.angle,
+        count: checks.len(),
+        failed: checks.iter().filter(|c| !c.meets(&tol, size)).count(),
+        max_gap: checks.iter().map(|c| c.max_gap).fold(0.0, f64::max),
+        max_angle: checks.iter().map(|c| c.max_angle).fold(0.0, f64::max),
+    };
+    clock.lap("seam check");
+    summary
 }
 
 /// A solid that cannot be built, numbered as its file counts, with the
@@ -562,19 +581,5 @@ fn bar(show: bool, total: usize, what: &'static str) -> ProgressBar {
             .progress_chars("=> "),
     );
     b.set_message(what);
-    b
-}
-
-/// A spinner on stderr for a stage without counts, or a hidden one.
-fn spinner(show: bool, what: &'static str) -> ProgressBar {
-    if !show {
-        return ProgressBar::hidden();
-    }
-    let b = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr());
-    b.set_style(
-        ProgressStyle::with_template("{msg:>14} {spinner} {elapsed}").expect("a valid template"),
-    );
-    b.set_message(what);
-    b.enable_steady_tick(std::time::Duration::from_millis(120));
     b
 }
