@@ -51,6 +51,7 @@ use glam::DVec3;
 use planner::{Planner, Prep, Settled, REGULARITY_RINGS};
 use rayon::prelude::*;
 use setback_blend::{EdgeBlend, SetbackVertexBlend};
+use std::cmp::Reverse;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// One rounded vertex: its blend and which solid elements its star indices are.
@@ -124,16 +125,28 @@ pub fn round_with_progress(
             .map(|e| planner.settle(e, &preps, 1.0))
             .collect(),
     )?;
-    // 3. Vertex blends.
+    // 3. Vertex blends, the most edges first: a solid's one many-edged
+    // apex starts at once, not after the small vertices (the results, and
+    // the first error, in vertex order).
     let done = AtomicUsize::new(0);
+    let mut order: Vec<u32> = (0..nv as u32).collect();
+    order.sort_by_key(|&v| Reverse(solid.ring(v).edges.len()));
+    let built: Vec<_> = order
+        .par_iter()
+        .map(|&v| {
+            let b = planner.blend(v, &preps[v as usize], &settled, 1.0);
+            progress(done.fetch_add(1, Ordering::Relaxed) + 1, nv);
+            b
+        })
+        .collect();
+    let mut by_vertex: Vec<Option<_>> = (0..nv).map(|_| None).collect();
+    for (&v, b) in order.iter().zip(built) {
+        by_vertex[v as usize] = Some(b);
+    }
     let blends: Vec<SetbackVertexBlend> = first_error(
-        (0..nv as u32)
-            .into_par_iter()
-            .map(|v| {
-                let b = planner.blend(v, &preps[v as usize], &settled, 1.0);
-                progress(done.fetch_add(1, Ordering::Relaxed) + 1, nv);
-                b
-            })
+        by_vertex
+            .into_iter()
+            .map(|b| b.expect("every vertex built"))
             .collect(),
     )?;
     // 4. Faces.
