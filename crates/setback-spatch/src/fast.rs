@@ -580,6 +580,47 @@ mod avx2 {
         out
     }
 
+    /// `H` and its partials at 4 points from their term products
+    /// ([`super::jet_products`]): [`sum_terms_jet4`]'s fused multiply-adds
+    /// of each term in its order, without the products, the four
+    /// homogeneous coordinates in the lanes of a point's accumulators
+    /// (12 of them, the coefficients and a broadcast fit the 16 registers;
+    /// the points in the lanes would spill one).
+    ///
+    /// # Safety
+    /// AVX2 and FMA must be available.
+    #[target_feature(enable = "avx2,fma")]
+    pub unsafe fn sum_products_jet4(
+        coeffs: &[[f64; 4]],
+        products: &[DualLanes<JET_LANES>],
+    ) -> [DualLanes<JET_LANES>; 4] {
+        let z = _mm256_setzero_pd();
+        let mut av = [z; JET_LANES];
+        let mut ax = [z; JET_LANES];
+        let mut ay = [z; JET_LANES];
+        for (t, cc) in products.iter().zip(coeffs) {
+            let c = _mm256_loadu_pd(cc.as_ptr());
+            for l in 0..JET_LANES {
+                av[l] = _mm256_fmadd_pd(_mm256_broadcast_sd(&t.v[l]), c, av[l]);
+                ax[l] = _mm256_fmadd_pd(_mm256_broadcast_sd(&t.x[l]), c, ax[l]);
+                ay[l] = _mm256_fmadd_pd(_mm256_broadcast_sd(&t.y[l]), c, ay[l]);
+            }
+        }
+        let mut out = [DualLanes::<JET_LANES>::ZERO; 4];
+        for l in 0..JET_LANES {
+            let (mut v, mut x, mut y) = ([0.0; 4], [0.0; 4], [0.0; 4]);
+            _mm256_storeu_pd(v.as_mut_ptr(), av[l]);
+            _mm256_storeu_pd(x.as_mut_ptr(), ax[l]);
+            _mm256_storeu_pd(y.as_mut_ptr(), ay[l]);
+            for q in 0..4 {
+                out[q].v[l] = v[q];
+                out[q].x[l] = x[q];
+                out[q].y[l] = y[q];
+            }
+        }
+        out
+    }
+
     /// `H` for one point: scalar term products, one 4-wide fused
     /// multiply-add per term into two alternating accumulators.
     ///
@@ -1085,6 +1126,106 @@ pub(crate) fn tabulated_jets(
         denominators,
         sum_terms_jet_portable,
     )
+}
+
+/// The term products `l^i` (with their partials, four points a lane) of
+/// every chunk of a [`jet_powers`] table, `layout`'s terms in order: what
+/// [`tabulated_jets`] multiplies out for each term, kept, so that
+/// [`product_jets`] is the same sums bit for bit without the products.
+pub(crate) fn jet_products(
+    layout: &TermLayout,
+    powers: &[DualLanes<JET_LANES>],
+) -> Vec<DualLanes<JET_LANES>> {
+    #[cfg(target_arch = "x86_64")]
+    if has_avx2_fma() {
+        // SAFETY: the CPU has the features the function was compiled for.
+        return unsafe { jet_products_avx2(layout, powers) };
+    }
+    jet_products_impl::<false>(layout, powers)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn jet_products_avx2(
+    layout: &TermLayout,
+    powers: &[DualLanes<JET_LANES>],
+) -> Vec<DualLanes<JET_LANES>> {
+    jet_products_impl::<true>(layout, powers)
+}
+
+/// The products of [`sum_terms_jet`] (and, with fused multiply-adds, of
+/// `avx2::sum_terms_jet4`): each term's factors multiplied in order.
+#[inline(always)]
+fn jet_products_impl<const F: bool>(
+    layout: &TermLayout,
+    powers: &[DualLanes<JET_LANES>],
+) -> Vec<DualLanes<JET_LANES>> {
+    let stride = layout.sides * layout.depth;
+    let mut out = Vec::with_capacity(powers.len() / stride * layout.order.len());
+    for chunk in powers.chunks_exact(stride) {
+        let mut f = 0;
+        for (ci, &count) in layout.group_sizes.iter().enumerate() {
+            let width = ci + 1;
+            for fi in layout.factors[f..f + width * count].chunks_exact(width) {
+                let mut term = chunk[fi[0] as usize];
+                for &g in &fi[1..] {
+                    term = term.mul::<F>(&chunk[g as usize]);
+                }
+                out.push(term);
+            }
+            f += width * count;
+        }
+    }
+    out
+}
+
+/// [`jets`] from the term products of [`jet_products`] (same points, one
+/// product per term and chunk): the same values bit for bit.
+pub(crate) fn product_jets(
+    coeffs: &[[f64; 4]],
+    products: &[DualLanes<JET_LANES>],
+    out: &mut [SurfaceJet],
+    mut denominators: Option<&mut [f64]>,
+) {
+    let terms = coeffs.len();
+    assert_eq!(
+        products.len(),
+        out.len().div_ceil(JET_LANES) * terms,
+        "one product a term and chunk"
+    );
+    if let Some(d) = &denominators {
+        assert_eq!(out.len(), d.len(), "one denominator per domain point");
+    }
+    #[cfg(target_arch = "x86_64")]
+    if has_avx2_fma() {
+        for (c, (chunk, oc)) in products
+            .chunks_exact(terms)
+            .zip(out.chunks_mut(JET_LANES))
+            .enumerate()
+        {
+            // SAFETY: the CPU has the features the function was compiled for.
+            let h = unsafe { avx2::sum_products_jet4(coeffs, chunk) };
+            store_jets(&h, c, oc, &mut denominators);
+        }
+        return;
+    }
+    for (c, (chunk, oc)) in products
+        .chunks_exact(terms)
+        .zip(out.chunks_mut(JET_LANES))
+        .enumerate()
+    {
+        let mut h = [DualLanes::<JET_LANES>::ZERO; 4];
+        for (term, cc) in chunk.iter().zip(coeffs) {
+            for (a, &cq) in h.iter_mut().zip(cc) {
+                for l in 0..JET_LANES {
+                    a.v[l] = madd::<false>(term.v[l], cq, a.v[l]);
+                    a.x[l] = madd::<false>(term.x[l], cq, a.x[l]);
+                    a.y[l] = madd::<false>(term.y[l], cq, a.y[l]);
+                }
+            }
+        }
+        store_jets(&h, c, oc, &mut denominators);
+    }
 }
 
 /// Points and exact first partials at many domain points, and, if asked

@@ -80,7 +80,8 @@ pub struct RationalSPatch {
 
 /// Domain points prepared for the jets of many patches over one domain
 /// and depth ([`RationalSPatch::sampled_jets_into`]): the embedding and its
-/// powers, which depend on the points alone, computed once.
+/// powers, which depend on the points alone, computed once, and for few
+/// enough terms and points the products of the powers that make each term.
 #[derive(Clone, Debug)]
 pub struct JetSampling {
     domain: DomainPolygon,
@@ -89,17 +90,39 @@ pub struct JetSampling {
     /// The jet kernel's power tables, one per chunk of points; empty for
     /// [`Self::untabulated`].
     powers: Vec<fast::DualLanes<{ fast::JET_LANES }>>,
+    /// The term products of the powers, for the term layout they follow,
+    /// where they take at most [`MAX_PRODUCT_BYTES`].
+    products: Option<(Arc<TermLayout>, Vec<fast::DualLanes<{ fast::JET_LANES }>>)>,
 }
 
+/// The most bytes of term products a [`JetSampling`] keeps (up to 8 sides
+/// for the regularity check's samplings, 3- and 4-edge vertex blends):
+/// with them a jet costs its multiply-adds alone, not its terms' products,
+/// as long as they stay in the core's cache; a 6-edge blend's (3 MB a
+/// sampling) were read no faster than computed (`construct_loop`, in
+/// docs/performance.md).
+pub const MAX_PRODUCT_BYTES: usize = 1 << 20;
+
 impl JetSampling {
-    /// The sampling of `points` for patches of `depth` over `domain`.
+    /// The sampling of `points` for patches of `depth` over `domain`, with
+    /// the power tables and, up to [`MAX_PRODUCT_BYTES`], the term products.
     pub fn new(domain: &DomainPolygon, depth: usize, points: Vec<DVec2>) -> Self {
         let powers = fast::jet_powers(domain, depth, &points);
+        let indices = MultiIndexSet::new(domain.sides(), depth);
+        let chunks = points.len().div_ceil(fast::JET_LANES);
+        let bytes =
+            chunks * indices.len() * std::mem::size_of::<fast::DualLanes<{ fast::JET_LANES }>>();
+        let products = (bytes <= MAX_PRODUCT_BYTES).then(|| {
+            let (_, layout) = term_tables(&indices);
+            let products = fast::jet_products(&layout, &powers);
+            (layout, products)
+        });
         JetSampling {
             domain: domain.clone(),
             depth,
             points,
             powers,
+            products,
         }
     }
 
@@ -113,6 +136,7 @@ impl JetSampling {
             depth,
             points,
             powers: Vec::new(),
+            products: None,
         }
     }
 
@@ -535,8 +559,8 @@ impl RationalSPatch {
 
     /// [`Self::jets_and_denominators`] at the points of `sampling`, bit for
     /// bit, into `out` and `denominators` (one per point): from the
-    /// sampling's power tables where it is over this patch's domain and
-    /// depth, else from its points. Test:
+    /// sampling's term products or power tables where it is over this
+    /// patch's domain and depth, else from its points. Test:
     /// `sampled_jets_are_the_jets_bit_for_bit`.
     ///
     /// # Panics
@@ -548,7 +572,14 @@ impl RationalSPatch {
         denominators: Option<&mut [f64]>,
     ) {
         assert_eq!(out.len(), sampling.points.len(), "one jet per point");
-        if sampling.serves(&self.domain, self.depth()) {
+        let products = sampling
+            .products
+            .as_ref()
+            .filter(|(layout, _)| Arc::ptr_eq(layout, &self.layout));
+        if let (Some((_, products)), true) = (products, sampling.serves(&self.domain, self.depth()))
+        {
+            fast::product_jets(&self.coeffs, products, out, denominators)
+        } else if sampling.serves(&self.domain, self.depth()) {
             fast::tabulated_jets(
                 &self.layout,
                 &self.coeffs,
