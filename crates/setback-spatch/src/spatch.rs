@@ -105,25 +105,33 @@ pub const MAX_PRODUCT_BYTES: usize = 1 << 20;
 
 impl JetSampling {
     /// The sampling of `points` for patches of `depth` over `domain`, with
-    /// the power tables and, up to [`MAX_PRODUCT_BYTES`], the term products.
+    /// the power tables.
     pub fn new(domain: &DomainPolygon, depth: usize, points: Vec<DVec2>) -> Self {
         let powers = fast::jet_powers(domain, depth, &points);
-        let indices = MultiIndexSet::new(domain.sides(), depth);
-        let chunks = points.len().div_ceil(fast::JET_LANES);
-        let bytes =
-            chunks * indices.len() * std::mem::size_of::<fast::DualLanes<{ fast::JET_LANES }>>();
-        let products = (bytes <= MAX_PRODUCT_BYTES).then(|| {
-            let (_, layout) = term_tables(&indices);
-            let products = fast::jet_products(&layout, &powers);
-            (layout, products)
-        });
         JetSampling {
             domain: domain.clone(),
             depth,
             points,
             powers,
-            products,
+            products: None,
         }
+    }
+
+    /// [`Self::new`] with the term products too, where they take at most
+    /// [`MAX_PRODUCT_BYTES`]: for points inside the domain, whose jets sum
+    /// every term (a side's jets sum the terms near it alone).
+    pub fn with_term_products(domain: &DomainPolygon, depth: usize, points: Vec<DVec2>) -> Self {
+        let mut sampling = Self::new(domain, depth, points);
+        let indices = MultiIndexSet::new(domain.sides(), depth);
+        let chunks = sampling.points.len().div_ceil(fast::JET_LANES);
+        let bytes =
+            chunks * indices.len() * std::mem::size_of::<fast::DualLanes<{ fast::JET_LANES }>>();
+        if bytes <= MAX_PRODUCT_BYTES {
+            let (_, layout) = term_tables(&indices);
+            let products = fast::jet_products(&layout, &sampling.powers);
+            sampling.products = Some((layout, products));
+        }
+        sampling
     }
 
     /// The sampling of `points` without the power tables: the jets come
@@ -138,6 +146,11 @@ impl JetSampling {
             powers: Vec::new(),
             products: None,
         }
+    }
+
+    /// Whether the term products are kept ([`Self::with_term_products`]).
+    pub fn has_term_products(&self) -> bool {
+        self.products.is_some()
     }
 
     /// Whether the power tables are kept ([`Self::new`]).

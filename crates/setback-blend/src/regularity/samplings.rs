@@ -1,10 +1,11 @@
 //! The domain samplings of the regularity check, kept once per thread:
 //! the ring and side samples depend on the domain and the depth alone, so
 //! every vertex blend of the same sides reuses their points and, from its
-//! [`TABULATED_FROM_USE`]th use on, their power tables ([`JetSampling`])
-//! instead of computing them again (a sampling used a few times, like a
-//! small solid's or a lone apex's, is cheaper without the tables). The
-//! jets are the same bit for bit either way (`setback-spatch`'s
+//! [`TABULATED_FROM_USE`]th use on, their power tables ([`JetSampling`],
+//! with the term products inside the domain) instead of computing them
+//! again (a sampling used a few times, like a small solid's or a lone
+//! apex's, is cheaper without the tables). The jets are the same bit for
+//! bit either way (`setback-spatch`'s
 //! `sampled_jets_are_the_jets_bit_for_bit`).
 
 use glam::DVec2;
@@ -87,7 +88,12 @@ fn kept(
         if let Some((s, uses)) = kept.get_mut(&key).filter(|(s, _)| s.domain() == domain) {
             *uses += 1;
             if !s.is_tabulated() && *uses >= TABULATED_FROM_USE {
-                *s = Rc::new(JetSampling::new(domain, depth, s.points().to_vec()));
+                let points = s.points().to_vec();
+                *s = Rc::new(match which {
+                    // Inside the domain: every term is summed.
+                    Samples::Rings { .. } => JetSampling::with_term_products(domain, depth, points),
+                    Samples::Side { .. } => JetSampling::new(domain, depth, points),
+                });
             }
             return s.clone();
         }
