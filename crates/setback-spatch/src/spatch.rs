@@ -95,13 +95,13 @@ pub struct JetSampling {
     products: Option<(Arc<TermLayout>, Vec<fast::DualLanes<{ fast::JET_LANES }>>)>,
 }
 
-/// The most bytes of term products a [`JetSampling`] keeps (up to 8 sides
-/// for the regularity check's samplings, 3- and 4-edge vertex blends):
-/// with them a jet costs its multiply-adds alone, not its terms' products,
-/// as long as they stay in the core's cache; a 6-edge blend's (3 MB a
+/// The most bytes of term products a [`JetSampling`] keeps (up to 10
+/// sides for the regularity check's samplings, vertex blends of up to 5
+/// edges): with them a jet costs its multiply-adds alone, not its terms'
+/// products, as long as they stay in the cache; a 6-edge blend's (3 MB a
 /// sampling) were read no faster than computed (`construct_loop`, in
 /// docs/performance.md).
-pub const MAX_PRODUCT_BYTES: usize = 1 << 20;
+pub const MAX_PRODUCT_BYTES: usize = 2 << 20;
 
 impl JetSampling {
     /// The sampling of `points` for patches of `depth` over `domain`, with
