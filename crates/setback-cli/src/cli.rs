@@ -183,9 +183,9 @@ Prints the input's vertex, edge and face counts, the blends built, the
 clamped setbacks, the mesh size, the seam check of the exact geometry (the
 largest gap and normal angle over all seams, and the angle allowed: 1e-9
 rad, or for models far from the origin 100 times the rounding floor
-eps * extent / (smallest radius * min(flattest bend, 1)); by default only for
-models under {CHECK_LIMIT} vertices) and the files written. A progress bar shows on
-stderr when it is a terminal (not with --quiet).
+eps * extent / (smallest radius * min(flattest bend, 1)); skipped with
+--no-check) and the files written. A progress bar shows on stderr when it
+is a terminal (not with --quiet).
 
 Exit status: 0 ok, 1 a seam misses its claim (when checked; the files are
 still written), 2 bad input (unreadable or open mesh, bad flag or parameter
@@ -202,10 +202,6 @@ Examples:
   setback check menger.json"
     )
 }
-
-/// Models with fewer vertices than this are checked by `setback round`
-/// unless `--no-check`.
-pub const CHECK_LIMIT: usize = 2000;
 
 /// `setback round`.
 #[derive(Debug, Args)]
@@ -268,10 +264,10 @@ pub struct RoundArgs {
     /// irregular ones.
     #[arg(long)]
     pub check_regularity: bool,
-    /// Check every seam of the exact geometry, whatever the model's size.
+    /// Check every seam of the exact geometry (the default).
     #[arg(long, conflicts_with = "no_check")]
     pub check: bool,
-    /// Do not check the seams (the default for models of 2000 vertices or more).
+    /// Do not check the seams.
     #[arg(long)]
     pub no_check: bool,
     /// Largest B-spline degree in STEP output: a vertex blend whose exact

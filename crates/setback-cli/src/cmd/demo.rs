@@ -188,7 +188,7 @@ fn solid(
     let want = Want {
         mesh: true,
         document: true,
-        check_below: usize::MAX,
+        check: true,
         progress: false,
         timings: false,
         step: None,

@@ -6,7 +6,7 @@
 //! then streamed from it, all or none ([`write_targets`]), so a failure
 //! leaves no half-done output behind.
 
-use crate::cli::{RoundArgs, CHECK_LIMIT};
+use crate::cli::RoundArgs;
 use crate::cmd::render::read_failure;
 use crate::failure::{Exit, Failure, Outcome};
 use crate::picture::{draw, Look};
@@ -43,9 +43,8 @@ pub struct Want {
     /// The exact-geometry document.
     pub document: bool,
     /// The seam check of the exact patches (those the document would
-    /// hold), for solids of fewer vertices than this (0: never,
-    /// `usize::MAX`: always).
-    pub check_below: usize,
+    /// hold).
+    pub check: bool,
     /// Progress bars on stderr.
     pub progress: bool,
     /// Each stage's wall time on stderr.
@@ -113,10 +112,9 @@ pub fn compute(
     // The mesh and the seam check read the rounding alone: they run side
     // by side, so that a small solid's short stages fill both cores (each
     // stage's time below is its own, and they overlap).
-    let check = nv < want.check_below;
     let (mesh, seams) = rayon::join(
         || checked_mesh(model, &rounded, mesh_options, want, nv + nf),
-        || check.then(|| seam_summary(&rounded, want.timings)),
+        || want.check.then(|| seam_summary(&rounded, want.timings)),
     );
     let mesh = mesh?;
     clock.lap("mesh and seam check, side by side");
@@ -292,11 +290,7 @@ pub fn run(args: &RoundArgs) -> Outcome {
             .iter()
             .any(|t| !matches!(t.format, OutputFormat::Json | OutputFormat::Step)),
         document: targets.iter().any(|t| t.format == OutputFormat::Json),
-        check_below: match (args.check, args.no_check) {
-            (true, _) => usize::MAX,
-            (_, true) => 0,
-            _ => CHECK_LIMIT,
-        },
+        check: !args.no_check,
         progress: !args.quiet && std::io::stderr().is_terminal(),
         timings: args.timings,
         step: targets
@@ -444,8 +438,7 @@ pub fn run(args: &RoundArgs) -> Outcome {
                     format!("{} FAIL their claims", s.failed)
                 }
             ),
-            None if args.no_check => say!("check: skipped (--no-check)"),
-            None => say!("check: skipped ({nv} vertices; --check to check anyway)"),
+            None => say!("check: skipped (--no-check)"),
         }
     }
     clock.lap("pictures and summary");
