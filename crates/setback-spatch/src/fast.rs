@@ -881,34 +881,58 @@ fn project_jet<const L: usize>(h: &[DualLanes<L>; 4], l: usize) -> SurfaceJet {
     SurfaceJet { point, du, dv }
 }
 
-/// Portable term sums of the jet kernel.
+/// Portable term sums of the jet kernel: each term's product of powers
+/// times its coefficients, in `layout`'s order.
 #[inline(always)]
 fn sum_terms_jet<const L: usize, const F: bool>(
     layout: &TermLayout,
     coeffs: &[[f64; 4]],
     powers: &[DualLanes<L>],
 ) -> [DualLanes<L>; 4] {
-    let mut acc = [DualLanes::<L>::ZERO; 4];
-    let mut t = 0;
+    sum_products_jet::<L, F>(coeffs, term_products::<L, F>(layout, powers))
+}
+
+/// Each term's product of powers in `layout`'s order: its factors
+/// multiplied in order (what `avx2::sum_terms_jet4` does with fused
+/// multiply-adds, `F`).
+#[inline(always)]
+fn term_products<'a, const L: usize, const F: bool>(
+    layout: &'a TermLayout,
+    powers: &'a [DualLanes<L>],
+) -> impl Iterator<Item = DualLanes<L>> + 'a {
+    let widths = layout
+        .group_sizes
+        .iter()
+        .enumerate()
+        .flat_map(|(ci, &count)| std::iter::repeat_n(ci + 1, count));
     let mut f = 0;
-    for (ci, &count) in layout.group_sizes.iter().enumerate() {
-        let c = ci + 1;
-        let fs = &layout.factors[f..f + c * count];
-        for (fi, cc) in fs.chunks_exact(c).zip(&coeffs[t..t + count]) {
-            let mut term = powers[fi[0] as usize];
-            for &g in &fi[1..] {
-                term = term.mul::<F>(&powers[g as usize]);
-            }
-            for (a, &cq) in acc.iter_mut().zip(cc) {
-                for l in 0..L {
-                    a.v[l] = madd::<F>(term.v[l], cq, a.v[l]);
-                    a.x[l] = madd::<F>(term.x[l], cq, a.x[l]);
-                    a.y[l] = madd::<F>(term.y[l], cq, a.y[l]);
-                }
+    widths.map(move |width| {
+        let fi = &layout.factors[f..f + width];
+        f += width;
+        let mut term = powers[fi[0] as usize];
+        for &g in &fi[1..] {
+            term = term.mul::<F>(&powers[g as usize]);
+        }
+        term
+    })
+}
+
+/// `sum_r products_r * coeffs_r` for the 4 homogeneous coordinates, the
+/// terms in order.
+#[inline(always)]
+fn sum_products_jet<const L: usize, const F: bool>(
+    coeffs: &[[f64; 4]],
+    products: impl Iterator<Item = DualLanes<L>>,
+) -> [DualLanes<L>; 4] {
+    let mut acc = [DualLanes::<L>::ZERO; 4];
+    for (term, cc) in products.zip(coeffs) {
+        for (a, &cq) in acc.iter_mut().zip(cc) {
+            for l in 0..L {
+                a.v[l] = madd::<F>(term.v[l], cq, a.v[l]);
+                a.x[l] = madd::<F>(term.x[l], cq, a.x[l]);
+                a.y[l] = madd::<F>(term.y[l], cq, a.y[l]);
             }
         }
-        t += count;
-        f += c * count;
     }
     acc
 }
@@ -1153,30 +1177,17 @@ unsafe fn jet_products_avx2(
     jet_products_impl::<true>(layout, powers)
 }
 
-/// The products of [`sum_terms_jet`] (and, with fused multiply-adds, of
-/// `avx2::sum_terms_jet4`): each term's factors multiplied in order.
+/// [`term_products`] of every chunk, one after the other.
 #[inline(always)]
 fn jet_products_impl<const F: bool>(
     layout: &TermLayout,
     powers: &[DualLanes<JET_LANES>],
 ) -> Vec<DualLanes<JET_LANES>> {
     let stride = layout.sides * layout.depth;
-    let mut out = Vec::with_capacity(powers.len() / stride * layout.order.len());
-    for chunk in powers.chunks_exact(stride) {
-        let mut f = 0;
-        for (ci, &count) in layout.group_sizes.iter().enumerate() {
-            let width = ci + 1;
-            for fi in layout.factors[f..f + width * count].chunks_exact(width) {
-                let mut term = chunk[fi[0] as usize];
-                for &g in &fi[1..] {
-                    term = term.mul::<F>(&chunk[g as usize]);
-                }
-                out.push(term);
-            }
-            f += width * count;
-        }
-    }
-    out
+    powers
+        .chunks_exact(stride)
+        .flat_map(|chunk| term_products::<JET_LANES, F>(layout, chunk))
+        .collect()
 }
 
 /// [`jets`] from the term products of [`jet_products`] (same points, one
@@ -1214,16 +1225,7 @@ pub(crate) fn product_jets(
         .zip(out.chunks_mut(JET_LANES))
         .enumerate()
     {
-        let mut h = [DualLanes::<JET_LANES>::ZERO; 4];
-        for (term, cc) in chunk.iter().zip(coeffs) {
-            for (a, &cq) in h.iter_mut().zip(cc) {
-                for l in 0..JET_LANES {
-                    a.v[l] = madd::<false>(term.v[l], cq, a.v[l]);
-                    a.x[l] = madd::<false>(term.x[l], cq, a.x[l]);
-                    a.y[l] = madd::<false>(term.y[l], cq, a.y[l]);
-                }
-            }
-        }
+        let h = sum_products_jet::<JET_LANES, false>(coeffs, chunk.iter().copied());
         store_jets(&h, c, oc, &mut denominators);
     }
 }
@@ -1289,6 +1291,26 @@ mod tests {
             points_impl::<false>(&domain, &layout, &coeffs, &ps, &mut portable);
             let mut dispatched = vec![DVec3::ZERO; ps.len()];
             points(&domain, &layout, &coeffs, &ps, &mut dispatched);
+            let mut portable_jets = vec![SurfaceJet::default(); ps.len()];
+            let terms = sum_terms_jet_portable;
+            jets_impl::<false>(
+                &domain,
+                &layout,
+                &coeffs,
+                &ps,
+                &mut portable_jets,
+                None,
+                terms,
+            );
+            let table = jet_powers_impl::<false>(&domain, n, &ps);
+            let products = jet_products_impl::<false>(&layout, &table);
+            let mut from_products = vec![SurfaceJet::default(); ps.len()];
+            let chunks = products.chunks_exact(coeffs.len());
+            for (jc, chunk) in from_products.chunks_mut(JET_LANES).zip(chunks) {
+                let h = sum_products_jet::<JET_LANES, false>(&coeffs, chunk.iter().copied());
+                store_jets(&h, 0, jc, &mut None);
+            }
+            assert_eq!(from_products, portable_jets, "m {m} n {n}: products");
             for (j, &p) in ps.iter().enumerate() {
                 let g = patch.homogeneous(p.x, p.y);
                 let generic = DVec3::new(g[0], g[1], g[2]) / g[3];
@@ -1307,6 +1329,16 @@ mod tests {
                 assert!(
                     (dispatched[j] - generic).length() < 1e-13 * size,
                     "m {m} n {n}: dispatched"
+                );
+                let jet = patch.jet(p);
+                let jet_error = [
+                    portable_jets[j].point - jet.point,
+                    portable_jets[j].du - jet.du,
+                    portable_jets[j].dv - jet.dv,
+                ];
+                assert!(
+                    jet_error.iter().all(|e| e.length() < 1e-10 * size),
+                    "m {m} n {n}: portable jets {jet_error:?}"
                 );
             }
         }
