@@ -585,31 +585,28 @@ impl RationalSPatch {
         denominators: Option<&mut [f64]>,
     ) {
         assert_eq!(out.len(), sampling.points.len(), "one jet per point");
-        let products = sampling
-            .products
-            .as_ref()
-            .filter(|(layout, _)| Arc::ptr_eq(layout, &self.layout));
-        if let (Some((_, products)), true) = (products, sampling.serves(&self.domain, self.depth()))
-        {
-            fast::product_jets(&self.coeffs, products, out, denominators)
-        } else if sampling.serves(&self.domain, self.depth()) {
-            fast::tabulated_jets(
-                &self.layout,
-                &self.coeffs,
-                &sampling.powers,
-                out,
-                denominators,
-            )
-        } else {
+        if !sampling.serves(&self.domain, self.depth()) {
             let ps = &sampling.points;
-            fast::jets(
+            return fast::jets(
                 &self.domain,
                 &self.layout,
                 &self.coeffs,
                 ps,
                 out,
                 denominators,
-            )
+            );
+        }
+        match &sampling.products {
+            Some((layout, products)) if Arc::ptr_eq(layout, &self.layout) => {
+                fast::product_jets(&self.coeffs, products, out, denominators)
+            }
+            _ => fast::tabulated_jets(
+                &self.layout,
+                &self.coeffs,
+                &sampling.powers,
+                out,
+                denominators,
+            ),
         }
     }
 
