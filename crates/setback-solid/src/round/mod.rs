@@ -131,24 +131,16 @@ pub fn round_with_progress(
     let done = AtomicUsize::new(0);
     let mut order: Vec<u32> = (0..nv as u32).collect();
     order.sort_by_key(|&v| Reverse(solid.ring(v).edges.len()));
-    let built: Vec<_> = order
+    let mut built: Vec<_> = order
         .par_iter()
         .map(|&v| {
             let b = planner.blend(v, &preps[v as usize], &settled, 1.0);
             progress(done.fetch_add(1, Ordering::Relaxed) + 1, nv);
-            b
+            (v, b)
         })
         .collect();
-    let mut by_vertex: Vec<Option<_>> = (0..nv).map(|_| None).collect();
-    for (&v, b) in order.iter().zip(built) {
-        by_vertex[v as usize] = Some(b);
-    }
-    let blends: Vec<SetbackVertexBlend> = first_error(
-        by_vertex
-            .into_iter()
-            .map(|b| b.expect("every vertex built"))
-            .collect(),
-    )?;
+    built.sort_unstable_by_key(|&(v, _)| v);
+    let blends: Vec<SetbackVertexBlend> = first_error(built.into_iter().map(|(_, b)| b).collect())?;
     // 4. Faces.
     let bad_face = (0..solid.faces().len() as u32)
         .into_par_iter()
