@@ -6,10 +6,12 @@
 //! their number `c` of non-zero exponents (so the inner product loop has a
 //! fixed length per group), and, for batches, for several domain points at
 //! once (structure of arrays: every step is the same for all points, so it
-//! vectorises across points): 8 points for positions, 4 for jets (value and
-//! exact x-, y-partials in forward mode). On x86-64 CPUs with AVX2 and FMA
-//! (detected at run time, no build flags) the term sums are written with
-//! intrinsics and the rest is compiled for those features; elsewhere a
+//! vectorises across points): 8 points for positions and for jets (value
+//! and exact x-, y-partials in forward mode). On x86-64 CPUs with AVX2 and
+//! FMA (detected at run time, no build flags) the term sums are written
+//! with intrinsics and the rest is compiled for those features, and where
+//! the CPU has AVX-512 too the jets' term sums take a chunk in one
+//! register ([`JetKernel`]: the same jets bit for bit); elsewhere a
 //! portable copy without fused multiply-adds runs.
 //!
 //! The operation count is [`crate::spatch::position_flops`].
@@ -434,240 +436,9 @@ unsafe fn homogeneous_avx2(
 /// The term sums written with AVX2 + FMA intrinsics: the compiler's own
 /// vectorisation of the portable loops shuffles more than it computes.
 #[cfg(target_arch = "x86_64")]
-mod avx2 {
-    use super::{DualLanes, TermLayout, JET_LANES, LANES};
-    use std::arch::x86_64::*;
-
-    /// `H` for 8 points: per term, the product of its powers (2 vectors of
-    /// 4 points) and 4 x 2 fused multiply-adds into 8 accumulators.
-    ///
-    /// # Safety
-    /// AVX2 and FMA must be available; every factor must index `powers`.
-    #[target_feature(enable = "avx2,fma")]
-    pub unsafe fn sum_terms8(
-        layout: &TermLayout,
-        coeffs: &[[f64; 4]],
-        powers: &[[f64; LANES]],
-    ) -> [[f64; LANES]; 4] {
-        debug_assert!(layout.factors.iter().all(|&f| (f as usize) < powers.len()));
-        let pw = powers.as_ptr() as *const f64;
-        macro_rules! load {
-            ($f:expr) => {{
-                let p = pw.add($f as usize * LANES);
-                (_mm256_loadu_pd(p), _mm256_loadu_pd(p.add(4)))
-            }};
-        }
-        let z = _mm256_setzero_pd();
-        let (mut x0, mut x1, mut y0, mut y1) = (z, z, z, z);
-        let (mut z0, mut z1, mut w0, mut w1) = (z, z, z, z);
-        let mut f = layout.factors.as_ptr();
-        let mut c = coeffs.as_ptr();
-        for (ci, &count) in layout.group_sizes.iter().enumerate() {
-            let width = ci + 1;
-            for _ in 0..count {
-                let (mut t0, mut t1) = load!(*f);
-                match width {
-                    1 => {}
-                    2 => {
-                        let (a0, a1) = load!(*f.add(1));
-                        t0 = _mm256_mul_pd(t0, a0);
-                        t1 = _mm256_mul_pd(t1, a1);
-                    }
-                    3 => {
-                        let (a0, a1) = load!(*f.add(1));
-                        let (b0, b1) = load!(*f.add(2));
-                        t0 = _mm256_mul_pd(_mm256_mul_pd(t0, a0), b0);
-                        t1 = _mm256_mul_pd(_mm256_mul_pd(t1, a1), b1);
-                    }
-                    _ => {
-                        for g in 1..width {
-                            let (a0, a1) = load!(*f.add(g));
-                            t0 = _mm256_mul_pd(t0, a0);
-                            t1 = _mm256_mul_pd(t1, a1);
-                        }
-                    }
-                }
-                let cc = &*c;
-                let cx = _mm256_set1_pd(cc[0]);
-                let cy = _mm256_set1_pd(cc[1]);
-                let cz = _mm256_set1_pd(cc[2]);
-                let cw = _mm256_set1_pd(cc[3]);
-                x0 = _mm256_fmadd_pd(t0, cx, x0);
-                x1 = _mm256_fmadd_pd(t1, cx, x1);
-                y0 = _mm256_fmadd_pd(t0, cy, y0);
-                y1 = _mm256_fmadd_pd(t1, cy, y1);
-                z0 = _mm256_fmadd_pd(t0, cz, z0);
-                z1 = _mm256_fmadd_pd(t1, cz, z1);
-                w0 = _mm256_fmadd_pd(t0, cw, w0);
-                w1 = _mm256_fmadd_pd(t1, cw, w1);
-                f = f.add(width);
-                c = c.add(1);
-            }
-        }
-        let mut out = [[0.0; LANES]; 4];
-        for (o, (a, b)) in out.iter_mut().zip([(x0, x1), (y0, y1), (z0, z1), (w0, w1)]) {
-            _mm256_storeu_pd(o.as_mut_ptr(), a);
-            _mm256_storeu_pd(o.as_mut_ptr().add(4), b);
-        }
-        out
-    }
-
-    /// `H`, `H_x`, `H_y` for 4 points: per term the dual product of its
-    /// powers and 12 fused multiply-adds.
-    ///
-    /// # Safety
-    /// AVX2 and FMA must be available; every factor must index `powers`.
-    #[target_feature(enable = "avx2,fma")]
-    pub unsafe fn sum_terms_jet4(
-        layout: &TermLayout,
-        coeffs: &[[f64; 4]],
-        powers: &[DualLanes<JET_LANES>],
-    ) -> [DualLanes<JET_LANES>; 4] {
-        debug_assert!(layout.factors.iter().all(|&f| (f as usize) < powers.len()));
-        let pw = powers.as_ptr();
-        macro_rules! load {
-            ($f:expr) => {{
-                let e = &*pw.add($f as usize);
-                (
-                    _mm256_loadu_pd(e.v.as_ptr()),
-                    _mm256_loadu_pd(e.x.as_ptr()),
-                    _mm256_loadu_pd(e.y.as_ptr()),
-                )
-            }};
-        }
-        macro_rules! dmul {
-            ($a:expr, $b:expr) => {{
-                let (av, ax, ay) = $a;
-                let (bv, bx, by) = $b;
-                (
-                    _mm256_mul_pd(av, bv),
-                    _mm256_fmadd_pd(ax, bv, _mm256_mul_pd(av, bx)),
-                    _mm256_fmadd_pd(ay, bv, _mm256_mul_pd(av, by)),
-                )
-            }};
-        }
-        let z = _mm256_setzero_pd();
-        let mut hv = [z; 4];
-        let mut hx = [z; 4];
-        let mut hy = [z; 4];
-        let mut f = layout.factors.as_ptr();
-        let mut c = coeffs.as_ptr();
-        for (ci, &count) in layout.group_sizes.iter().enumerate() {
-            let width = ci + 1;
-            for _ in 0..count {
-                let mut t = load!(*f);
-                for g in 1..width {
-                    t = dmul!(t, load!(*f.add(g)));
-                }
-                let (tv, tx, ty) = t;
-                let cc = &*c;
-                for q in 0..4 {
-                    let cq = _mm256_set1_pd(cc[q]);
-                    hv[q] = _mm256_fmadd_pd(tv, cq, hv[q]);
-                    hx[q] = _mm256_fmadd_pd(tx, cq, hx[q]);
-                    hy[q] = _mm256_fmadd_pd(ty, cq, hy[q]);
-                }
-                f = f.add(width);
-                c = c.add(1);
-            }
-        }
-        let mut out = [DualLanes::<JET_LANES>::ZERO; 4];
-        for q in 0..4 {
-            _mm256_storeu_pd(out[q].v.as_mut_ptr(), hv[q]);
-            _mm256_storeu_pd(out[q].x.as_mut_ptr(), hx[q]);
-            _mm256_storeu_pd(out[q].y.as_mut_ptr(), hy[q]);
-        }
-        out
-    }
-
-    /// `H` and its partials at 4 points from their term products
-    /// ([`super::jet_products`]): [`sum_terms_jet4`]'s fused multiply-adds
-    /// of each term in its order, without the products, the four
-    /// homogeneous coordinates in the lanes of a point's accumulators
-    /// (12 of them, the coefficients and a broadcast fit the 16 registers;
-    /// the points in the lanes would spill one).
-    ///
-    /// # Safety
-    /// AVX2 and FMA must be available.
-    #[target_feature(enable = "avx2,fma")]
-    pub unsafe fn sum_products_jet4(
-        coeffs: &[[f64; 4]],
-        products: &[DualLanes<JET_LANES>],
-    ) -> [DualLanes<JET_LANES>; 4] {
-        let z = _mm256_setzero_pd();
-        let mut av = [z; JET_LANES];
-        let mut ax = [z; JET_LANES];
-        let mut ay = [z; JET_LANES];
-        for (t, cc) in products.iter().zip(coeffs) {
-            let c = _mm256_loadu_pd(cc.as_ptr());
-            for l in 0..JET_LANES {
-                av[l] = _mm256_fmadd_pd(_mm256_broadcast_sd(&t.v[l]), c, av[l]);
-                ax[l] = _mm256_fmadd_pd(_mm256_broadcast_sd(&t.x[l]), c, ax[l]);
-                ay[l] = _mm256_fmadd_pd(_mm256_broadcast_sd(&t.y[l]), c, ay[l]);
-            }
-        }
-        let mut out = [DualLanes::<JET_LANES>::ZERO; 4];
-        for l in 0..JET_LANES {
-            let (mut v, mut x, mut y) = ([0.0; 4], [0.0; 4], [0.0; 4]);
-            _mm256_storeu_pd(v.as_mut_ptr(), av[l]);
-            _mm256_storeu_pd(x.as_mut_ptr(), ax[l]);
-            _mm256_storeu_pd(y.as_mut_ptr(), ay[l]);
-            for q in 0..4 {
-                out[q].v[l] = v[q];
-                out[q].x[l] = x[q];
-                out[q].y[l] = y[q];
-            }
-        }
-        out
-    }
-
-    /// `H` for one point: scalar term products, one 4-wide fused
-    /// multiply-add per term into two alternating accumulators.
-    ///
-    /// # Safety
-    /// AVX2 and FMA must be available; every factor must index `powers`.
-    #[target_feature(enable = "avx2,fma")]
-    pub unsafe fn sum_terms1(
-        layout: &TermLayout,
-        coeffs: &[[f64; 4]],
-        powers: &[[f64; 1]],
-    ) -> [f64; 4] {
-        debug_assert!(layout.factors.iter().all(|&f| (f as usize) < powers.len()));
-        let pw = powers.as_ptr() as *const f64;
-        let mut f = layout.factors.as_ptr();
-        let mut c = coeffs.as_ptr();
-        macro_rules! term {
-            ($width:expr) => {{
-                let mut t = *pw.add(*f as usize);
-                for g in 1..$width {
-                    t *= *pw.add(*f.add(g) as usize);
-                }
-                f = f.add($width);
-                let h = _mm256_loadu_pd((*c).as_ptr());
-                c = c.add(1);
-                (_mm256_set1_pd(t), h)
-            }};
-        }
-        let mut a0 = _mm256_setzero_pd();
-        let mut a1 = _mm256_setzero_pd();
-        for (ci, &count) in layout.group_sizes.iter().enumerate() {
-            let width = ci + 1;
-            for _ in 0..count / 2 {
-                let (t, h) = term!(width);
-                a0 = _mm256_fmadd_pd(t, h, a0);
-                let (t, h) = term!(width);
-                a1 = _mm256_fmadd_pd(t, h, a1);
-            }
-            if count % 2 == 1 {
-                let (t, h) = term!(width);
-                a0 = _mm256_fmadd_pd(t, h, a0);
-            }
-        }
-        let mut out = [0.0; 4];
-        _mm256_storeu_pd(out.as_mut_ptr(), _mm256_add_pd(a0, a1));
-        out
-    }
-}
+mod avx2;
+#[cfg(target_arch = "x86_64")]
+mod avx512;
 
 /// Dot2 (Ogita, Rump and Oishi's compensated dot product, as
 /// `accurate::dot::Dot2` computes it) of `sum_r term_r * c_r` for each of
@@ -767,8 +538,50 @@ pub(crate) fn points(
 type JetTerms =
     unsafe fn(&TermLayout, &[[f64; 4]], &[DualLanes<JET_LANES>]) -> [DualLanes<JET_LANES>; 4];
 
-/// Lanes of the batched jet kernel (12 accumulators fill the AVX2 registers).
-pub(crate) const JET_LANES: usize = 4;
+/// Lanes of the batched jet kernel: one AVX-512 register, two AVX2 ones.
+pub(crate) const JET_LANES: usize = 8;
+
+/// The instruction sets the jet kernel is written for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum JetKernel {
+    /// AVX-512F (with AVX2 and FMA): a chunk's 8 points in one register.
+    Avx512,
+    /// AVX2 and FMA: a chunk's points in two halves of 4.
+    Avx2,
+    /// Plain Rust without fused multiply-adds.
+    Portable,
+}
+
+impl JetKernel {
+    /// Every kernel, best first.
+    const ALL: [JetKernel; 3] = [JetKernel::Avx512, JetKernel::Avx2, JetKernel::Portable];
+
+    /// Whether this CPU runs the kernel.
+    fn runs_here(self) -> bool {
+        match self {
+            #[cfg(target_arch = "x86_64")]
+            JetKernel::Avx512 => has_avx2_fma() && std::arch::is_x86_feature_detected!("avx512f"),
+            JetKernel::Avx2 => has_avx2_fma(),
+            JetKernel::Portable => true,
+            #[cfg(not(target_arch = "x86_64"))]
+            JetKernel::Avx512 => false,
+        }
+    }
+
+    /// The best kernel this CPU runs.
+    pub(crate) fn detected() -> JetKernel {
+        Self::ALL
+            .into_iter()
+            .find(|k| k.runs_here())
+            .expect("the portable kernel runs anywhere")
+    }
+
+    /// The kernels this CPU runs, best first.
+    #[cfg(test)]
+    fn available() -> impl Iterator<Item = JetKernel> {
+        Self::ALL.into_iter().filter(|k| k.runs_here())
+    }
+}
 
 /// A power-table entry of the jet kernel: value and x-, y-partials for `L` points.
 #[derive(Clone, Copy, Debug)]
@@ -1061,7 +874,22 @@ unsafe fn sum_terms_jet_avx2(
     coeffs: &[[f64; 4]],
     powers: &[DualLanes<JET_LANES>],
 ) -> [DualLanes<JET_LANES>; 4] {
-    avx2::sum_terms_jet4(layout, coeffs, powers)
+    let mut out = [DualLanes::ZERO; 4];
+    for half in 0..2 {
+        avx2::sum_terms_jet4(layout, coeffs, powers, half, &mut out);
+    }
+    out
+}
+
+/// # Safety
+/// AVX-512F, AVX2 and FMA must be available.
+#[cfg(target_arch = "x86_64")]
+unsafe fn sum_terms_jet_avx512(
+    layout: &TermLayout,
+    coeffs: &[[f64; 4]],
+    powers: &[DualLanes<JET_LANES>],
+) -> [DualLanes<JET_LANES>; 4] {
+    avx512::sum_terms_jet8(layout, coeffs, powers)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -1086,6 +914,27 @@ unsafe fn jets_avx2(
 }
 
 #[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx2,fma")]
+unsafe fn jets_avx512(
+    domain: &DomainPolygon,
+    layout: &TermLayout,
+    coeffs: &[[f64; 4]],
+    ps: &[DVec2],
+    out: &mut [SurfaceJet],
+    denominators: Option<&mut [f64]>,
+) {
+    jets_impl::<true>(
+        domain,
+        layout,
+        coeffs,
+        ps,
+        out,
+        denominators,
+        sum_terms_jet_avx512,
+    )
+}
+
+#[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 unsafe fn jet_powers_avx2(
     domain: &DomainPolygon,
@@ -1105,6 +954,25 @@ unsafe fn tabulated_jets_avx2(
     denominators: Option<&mut [f64]>,
 ) {
     tabulated_jets_impl(layout, coeffs, table, out, denominators, sum_terms_jet_avx2)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx2,fma")]
+unsafe fn tabulated_jets_avx512(
+    layout: &TermLayout,
+    coeffs: &[[f64; 4]],
+    table: &[DualLanes<JET_LANES>],
+    out: &mut [SurfaceJet],
+    denominators: Option<&mut [f64]>,
+) {
+    tabulated_jets_impl(
+        layout,
+        coeffs,
+        table,
+        out,
+        denominators,
+        sum_terms_jet_avx512,
+    )
 }
 
 /// The power tables of the jet kernel at `ps` for patches of `depth` over
@@ -1131,25 +999,50 @@ pub(crate) fn tabulated_jets(
     out: &mut [SurfaceJet],
     denominators: Option<&mut [f64]>,
 ) {
+    // SAFETY: the detected kernel runs here.
+    unsafe {
+        tabulated_jets_with(
+            JetKernel::detected(),
+            layout,
+            coeffs,
+            table,
+            out,
+            denominators,
+        )
+    }
+}
+
+/// [`tabulated_jets`] by `kernel`.
+///
+/// # Safety
+/// `kernel` must run on this CPU.
+unsafe fn tabulated_jets_with(
+    kernel: JetKernel,
+    layout: &TermLayout,
+    coeffs: &[[f64; 4]],
+    table: &[DualLanes<JET_LANES>],
+    out: &mut [SurfaceJet],
+    denominators: Option<&mut [f64]>,
+) {
     let chunks = table.len() / (layout.sides * layout.depth);
     assert_eq!(chunks, out.len().div_ceil(JET_LANES), "one table a chunk");
     if let Some(d) = &denominators {
         assert_eq!(out.len(), d.len(), "one denominator per domain point");
     }
-    #[cfg(target_arch = "x86_64")]
-    if has_avx2_fma() {
-        // SAFETY: the CPU has the features the function was compiled for.
-        unsafe { tabulated_jets_avx2(layout, coeffs, table, out, denominators) };
-        return;
+    match kernel {
+        #[cfg(target_arch = "x86_64")]
+        JetKernel::Avx512 => tabulated_jets_avx512(layout, coeffs, table, out, denominators),
+        #[cfg(target_arch = "x86_64")]
+        JetKernel::Avx2 => tabulated_jets_avx2(layout, coeffs, table, out, denominators),
+        _ => tabulated_jets_impl(
+            layout,
+            coeffs,
+            table,
+            out,
+            denominators,
+            sum_terms_jet_portable,
+        ),
     }
-    tabulated_jets_impl(
-        layout,
-        coeffs,
-        table,
-        out,
-        denominators,
-        sum_terms_jet_portable,
-    )
 }
 
 /// The term products `l^i` (with their partials, four points a lane) of
@@ -1196,6 +1089,21 @@ pub(crate) fn product_jets(
     coeffs: &[[f64; 4]],
     products: &[DualLanes<JET_LANES>],
     out: &mut [SurfaceJet],
+    denominators: Option<&mut [f64]>,
+) {
+    // SAFETY: the detected kernel runs here.
+    unsafe { product_jets_with(JetKernel::detected(), coeffs, products, out, denominators) }
+}
+
+/// [`product_jets`] by `kernel`.
+///
+/// # Safety
+/// `kernel` must run on this CPU.
+unsafe fn product_jets_with(
+    kernel: JetKernel,
+    coeffs: &[[f64; 4]],
+    products: &[DualLanes<JET_LANES>],
+    out: &mut [SurfaceJet],
     mut denominators: Option<&mut [f64]>,
 ) {
     let terms = coeffs.len();
@@ -1207,25 +1115,24 @@ pub(crate) fn product_jets(
     if let Some(d) = &denominators {
         assert_eq!(out.len(), d.len(), "one denominator per domain point");
     }
-    #[cfg(target_arch = "x86_64")]
-    if has_avx2_fma() {
-        for (c, (chunk, oc)) in products
-            .chunks_exact(terms)
-            .zip(out.chunks_mut(JET_LANES))
-            .enumerate()
-        {
-            // SAFETY: the CPU has the features the function was compiled for.
-            let h = unsafe { avx2::sum_products_jet4(coeffs, chunk) };
-            store_jets(&h, c, oc, &mut denominators);
-        }
-        return;
-    }
     for (c, (chunk, oc)) in products
         .chunks_exact(terms)
         .zip(out.chunks_mut(JET_LANES))
         .enumerate()
     {
-        let h = sum_products_jet::<JET_LANES, false>(coeffs, chunk.iter().copied());
+        let h = match kernel {
+            #[cfg(target_arch = "x86_64")]
+            JetKernel::Avx512 => avx512::sum_products_jet8(coeffs, chunk),
+            #[cfg(target_arch = "x86_64")]
+            JetKernel::Avx2 => {
+                let mut h = [DualLanes::ZERO; 4];
+                for half in 0..2 {
+                    avx2::sum_products_jet4(coeffs, chunk, half, &mut h);
+                }
+                h
+            }
+            _ => sum_products_jet::<JET_LANES, false>(coeffs, chunk.iter().copied()),
+        };
         store_jets(&h, c, oc, &mut denominators);
     }
 }
@@ -1240,25 +1147,43 @@ pub(crate) fn jets(
     out: &mut [SurfaceJet],
     denominators: Option<&mut [f64]>,
 ) {
+    let kernel = JetKernel::detected();
+    // SAFETY: the detected kernel runs here.
+    unsafe { jets_with(kernel, domain, layout, coeffs, ps, out, denominators) }
+}
+
+/// [`jets`] by `kernel`.
+///
+/// # Safety
+/// `kernel` must run on this CPU.
+unsafe fn jets_with(
+    kernel: JetKernel,
+    domain: &DomainPolygon,
+    layout: &TermLayout,
+    coeffs: &[[f64; 4]],
+    ps: &[DVec2],
+    out: &mut [SurfaceJet],
+    denominators: Option<&mut [f64]>,
+) {
     assert_eq!(ps.len(), out.len(), "one output per domain point");
     if let Some(d) = &denominators {
         assert_eq!(ps.len(), d.len(), "one denominator per domain point");
     }
-    #[cfg(target_arch = "x86_64")]
-    if has_avx2_fma() {
-        // SAFETY: the CPU has the features the function was compiled for.
-        unsafe { jets_avx2(domain, layout, coeffs, ps, out, denominators) };
-        return;
+    match kernel {
+        #[cfg(target_arch = "x86_64")]
+        JetKernel::Avx512 => jets_avx512(domain, layout, coeffs, ps, out, denominators),
+        #[cfg(target_arch = "x86_64")]
+        JetKernel::Avx2 => jets_avx2(domain, layout, coeffs, ps, out, denominators),
+        _ => jets_impl::<false>(
+            domain,
+            layout,
+            coeffs,
+            ps,
+            out,
+            denominators,
+            sum_terms_jet_portable,
+        ),
     }
-    jets_impl::<false>(
-        domain,
-        layout,
-        coeffs,
-        ps,
-        out,
-        denominators,
-        sum_terms_jet_portable,
-    )
 }
 
 #[cfg(test)]
@@ -1311,6 +1236,7 @@ mod tests {
                 store_jets(&h, 0, jc, &mut None);
             }
             assert_eq!(from_products, portable_jets, "m {m} n {n}: products");
+            jet_kernels_agree_bit_for_bit(&patch, &layout, &coeffs, &ps, &format!("m {m} n {n}"));
             for (j, &p) in ps.iter().enumerate() {
                 let g = patch.homogeneous(p.x, p.y);
                 let generic = DVec3::new(g[0], g[1], g[2]) / g[3];
@@ -1340,6 +1266,91 @@ mod tests {
                     jet_error.iter().all(|e| e.length() < 1e-10 * size),
                     "m {m} n {n}: portable jets {jet_error:?}"
                 );
+            }
+        }
+    }
+
+    /// Every kernel this CPU runs gives the same jets as the best, bit for
+    /// bit, from the points, from power tables and from term products;
+    /// the portable one (without fused multiply-adds) the same as itself
+    /// every way.
+    fn jet_kernels_agree_bit_for_bit(
+        patch: &crate::RationalSPatch,
+        layout: &TermLayout,
+        coeffs: &[[f64; 4]],
+        ps: &[DVec2],
+        case: &str,
+    ) {
+        let domain = patch.domain();
+        let run = |kernel: JetKernel| {
+            // The tables of the embedding the kernel computes itself.
+            let (table, products) = if kernel == JetKernel::Portable {
+                let table = jet_powers_impl::<false>(domain, layout.depth, ps);
+                let products = jet_products_impl::<false>(layout, &table);
+                (table, products)
+            } else {
+                let table = jet_powers(domain, layout.depth, ps);
+                (table.clone(), jet_products(layout, &table))
+            };
+            let mut direct = vec![SurfaceJet::default(); ps.len()];
+            let mut tabulated = direct.clone();
+            let mut from_products = direct.clone();
+            let mut dens = vec![[0.0; 3]; ps.len()];
+            let [d0, d1, d2] = [0, 1, 2].map(|k| dens.iter().map(|d| d[k]).collect::<Vec<_>>());
+            let (mut d0, mut d1, mut d2) = (d0, d1, d2);
+            // SAFETY: `available` lists the kernels that run here.
+            unsafe {
+                jets_with(
+                    kernel,
+                    domain,
+                    layout,
+                    coeffs,
+                    ps,
+                    &mut direct,
+                    Some(&mut d0),
+                );
+                tabulated_jets_with(
+                    kernel,
+                    layout,
+                    coeffs,
+                    &table,
+                    &mut tabulated,
+                    Some(&mut d1),
+                );
+                product_jets_with(kernel, coeffs, &products, &mut from_products, Some(&mut d2));
+            }
+            for (k, d) in dens.iter_mut().enumerate() {
+                *d = [d0[k], d1[k], d2[k]];
+            }
+            (direct, tabulated, from_products, dens)
+        };
+        let bits = |jets: &[SurfaceJet]| -> Vec<[u64; 9]> {
+            jets.iter()
+                .map(|j| {
+                    let [p, u, v] = [j.point, j.du, j.dv].map(|v| v.to_array().map(f64::to_bits));
+                    [p[0], p[1], p[2], u[0], u[1], u[2], v[0], v[1], v[2]]
+                })
+                .collect()
+        };
+        let mut fused = None;
+        for kernel in JetKernel::available() {
+            let (direct, tabulated, from_products, dens) = run(kernel);
+            assert_eq!(bits(&direct), bits(&tabulated), "{case}: {kernel:?} tables");
+            assert_eq!(
+                bits(&direct),
+                bits(&from_products),
+                "{case}: {kernel:?} products"
+            );
+            assert!(
+                dens.iter().all(|d| d[0] == d[1] && d[1] == d[2]),
+                "{case}: {kernel:?}"
+            );
+            if kernel == JetKernel::Portable {
+                continue;
+            }
+            match &fused {
+                None => fused = Some((kernel, bits(&direct))),
+                Some((best, b)) => assert_eq!(b, &bits(&direct), "{case}: {kernel:?} vs {best:?}"),
             }
         }
     }

@@ -1,0 +1,242 @@
+//! The term sums written with AVX2 + FMA intrinsics: the compiler's own
+//! vectorisation of the portable loops shuffles more than it computes.
+
+use super::{DualLanes, TermLayout, JET_LANES, LANES};
+use std::arch::x86_64::*;
+
+/// `H` for 8 points: per term, the product of its powers (2 vectors of
+/// 4 points) and 4 x 2 fused multiply-adds into 8 accumulators.
+///
+/// # Safety
+/// AVX2 and FMA must be available; every factor must index `powers`.
+#[target_feature(enable = "avx2,fma")]
+pub unsafe fn sum_terms8(
+    layout: &TermLayout,
+    coeffs: &[[f64; 4]],
+    powers: &[[f64; LANES]],
+) -> [[f64; LANES]; 4] {
+    debug_assert!(layout.factors.iter().all(|&f| (f as usize) < powers.len()));
+    let pw = powers.as_ptr() as *const f64;
+    macro_rules! load {
+        ($f:expr) => {{
+            let p = pw.add($f as usize * LANES);
+            (_mm256_loadu_pd(p), _mm256_loadu_pd(p.add(4)))
+        }};
+    }
+    let z = _mm256_setzero_pd();
+    let (mut x0, mut x1, mut y0, mut y1) = (z, z, z, z);
+    let (mut z0, mut z1, mut w0, mut w1) = (z, z, z, z);
+    let mut f = layout.factors.as_ptr();
+    let mut c = coeffs.as_ptr();
+    for (ci, &count) in layout.group_sizes.iter().enumerate() {
+        let width = ci + 1;
+        for _ in 0..count {
+            let (mut t0, mut t1) = load!(*f);
+            match width {
+                1 => {}
+                2 => {
+                    let (a0, a1) = load!(*f.add(1));
+                    t0 = _mm256_mul_pd(t0, a0);
+                    t1 = _mm256_mul_pd(t1, a1);
+                }
+                3 => {
+                    let (a0, a1) = load!(*f.add(1));
+                    let (b0, b1) = load!(*f.add(2));
+                    t0 = _mm256_mul_pd(_mm256_mul_pd(t0, a0), b0);
+                    t1 = _mm256_mul_pd(_mm256_mul_pd(t1, a1), b1);
+                }
+                _ => {
+                    for g in 1..width {
+                        let (a0, a1) = load!(*f.add(g));
+                        t0 = _mm256_mul_pd(t0, a0);
+                        t1 = _mm256_mul_pd(t1, a1);
+                    }
+                }
+            }
+            let cc = &*c;
+            let cx = _mm256_set1_pd(cc[0]);
+            let cy = _mm256_set1_pd(cc[1]);
+            let cz = _mm256_set1_pd(cc[2]);
+            let cw = _mm256_set1_pd(cc[3]);
+            x0 = _mm256_fmadd_pd(t0, cx, x0);
+            x1 = _mm256_fmadd_pd(t1, cx, x1);
+            y0 = _mm256_fmadd_pd(t0, cy, y0);
+            y1 = _mm256_fmadd_pd(t1, cy, y1);
+            z0 = _mm256_fmadd_pd(t0, cz, z0);
+            z1 = _mm256_fmadd_pd(t1, cz, z1);
+            w0 = _mm256_fmadd_pd(t0, cw, w0);
+            w1 = _mm256_fmadd_pd(t1, cw, w1);
+            f = f.add(width);
+            c = c.add(1);
+        }
+    }
+    let mut out = [[0.0; LANES]; 4];
+    for (o, (a, b)) in out.iter_mut().zip([(x0, x1), (y0, y1), (z0, z1), (w0, w1)]) {
+        _mm256_storeu_pd(o.as_mut_ptr(), a);
+        _mm256_storeu_pd(o.as_mut_ptr().add(4), b);
+    }
+    out
+}
+
+/// `H`, `H_x`, `H_y` for lanes `4 * half .. 4 * half + 4` of the jet
+/// kernel's 8: per term the dual product of its powers and 12 fused
+/// multiply-adds, written into those lanes of `out` (12 accumulators fill
+/// the 16 registers, so the other half is a second pass).
+///
+/// # Safety
+/// AVX2 and FMA must be available; every factor must index `powers`;
+/// `half` is 0 or 1.
+#[target_feature(enable = "avx2,fma")]
+pub unsafe fn sum_terms_jet4(
+    layout: &TermLayout,
+    coeffs: &[[f64; 4]],
+    powers: &[DualLanes<JET_LANES>],
+    half: usize,
+    out: &mut [DualLanes<JET_LANES>; 4],
+) {
+    debug_assert!(layout.factors.iter().all(|&f| (f as usize) < powers.len()) && half < 2);
+    let pw = powers.as_ptr();
+    let off = 4 * half;
+    macro_rules! load {
+        ($f:expr) => {{
+            let e = &*pw.add($f as usize);
+            (
+                _mm256_loadu_pd(e.v.as_ptr().add(off)),
+                _mm256_loadu_pd(e.x.as_ptr().add(off)),
+                _mm256_loadu_pd(e.y.as_ptr().add(off)),
+            )
+        }};
+    }
+    macro_rules! dmul {
+        ($a:expr, $b:expr) => {{
+            let (av, ax, ay) = $a;
+            let (bv, bx, by) = $b;
+            (
+                _mm256_mul_pd(av, bv),
+                _mm256_fmadd_pd(ax, bv, _mm256_mul_pd(av, bx)),
+                _mm256_fmadd_pd(ay, bv, _mm256_mul_pd(av, by)),
+            )
+        }};
+    }
+    let z = _mm256_setzero_pd();
+    let mut hv = [z; 4];
+    let mut hx = [z; 4];
+    let mut hy = [z; 4];
+    let mut f = layout.factors.as_ptr();
+    let mut c = coeffs.as_ptr();
+    for (ci, &count) in layout.group_sizes.iter().enumerate() {
+        let width = ci + 1;
+        for _ in 0..count {
+            let mut t = load!(*f);
+            for g in 1..width {
+                t = dmul!(t, load!(*f.add(g)));
+            }
+            let (tv, tx, ty) = t;
+            let cc = &*c;
+            for q in 0..4 {
+                let cq = _mm256_set1_pd(cc[q]);
+                hv[q] = _mm256_fmadd_pd(tv, cq, hv[q]);
+                hx[q] = _mm256_fmadd_pd(tx, cq, hx[q]);
+                hy[q] = _mm256_fmadd_pd(ty, cq, hy[q]);
+            }
+            f = f.add(width);
+            c = c.add(1);
+        }
+    }
+    for q in 0..4 {
+        _mm256_storeu_pd(out[q].v.as_mut_ptr().add(off), hv[q]);
+        _mm256_storeu_pd(out[q].x.as_mut_ptr().add(off), hx[q]);
+        _mm256_storeu_pd(out[q].y.as_mut_ptr().add(off), hy[q]);
+    }
+}
+
+/// `H` and its partials at lanes `4 * half .. 4 * half + 4` from their
+/// term products ([`super::jet_products`]): [`sum_terms_jet4`]'s fused
+/// multiply-adds of each term in its order, without the products, the
+/// four homogeneous coordinates in the lanes of a point's accumulators
+/// (12 of them, the coefficients and a broadcast fit the 16 registers;
+/// the points in the lanes would spill one), written into those lanes of
+/// `out`.
+///
+/// # Safety
+/// AVX2 and FMA must be available; `half` is 0 or 1.
+#[target_feature(enable = "avx2,fma")]
+pub unsafe fn sum_products_jet4(
+    coeffs: &[[f64; 4]],
+    products: &[DualLanes<JET_LANES>],
+    half: usize,
+    out: &mut [DualLanes<JET_LANES>; 4],
+) {
+    debug_assert!(half < 2);
+    let off = 4 * half;
+    let z = _mm256_setzero_pd();
+    let mut av = [z; 4];
+    let mut ax = [z; 4];
+    let mut ay = [z; 4];
+    for (t, cc) in products.iter().zip(coeffs) {
+        let c = _mm256_loadu_pd(cc.as_ptr());
+        for l in 0..4 {
+            av[l] = _mm256_fmadd_pd(_mm256_broadcast_sd(&t.v[off + l]), c, av[l]);
+            ax[l] = _mm256_fmadd_pd(_mm256_broadcast_sd(&t.x[off + l]), c, ax[l]);
+            ay[l] = _mm256_fmadd_pd(_mm256_broadcast_sd(&t.y[off + l]), c, ay[l]);
+        }
+    }
+    for l in 0..4 {
+        let (mut v, mut x, mut y) = ([0.0; 4], [0.0; 4], [0.0; 4]);
+        _mm256_storeu_pd(v.as_mut_ptr(), av[l]);
+        _mm256_storeu_pd(x.as_mut_ptr(), ax[l]);
+        _mm256_storeu_pd(y.as_mut_ptr(), ay[l]);
+        for q in 0..4 {
+            out[q].v[off + l] = v[q];
+            out[q].x[off + l] = x[q];
+            out[q].y[off + l] = y[q];
+        }
+    }
+}
+
+/// `H` for one point: scalar term products, one 4-wide fused
+/// multiply-add per term into two alternating accumulators.
+///
+/// # Safety
+/// AVX2 and FMA must be available; every factor must index `powers`.
+#[target_feature(enable = "avx2,fma")]
+pub unsafe fn sum_terms1(
+    layout: &TermLayout,
+    coeffs: &[[f64; 4]],
+    powers: &[[f64; 1]],
+) -> [f64; 4] {
+    debug_assert!(layout.factors.iter().all(|&f| (f as usize) < powers.len()));
+    let pw = powers.as_ptr() as *const f64;
+    let mut f = layout.factors.as_ptr();
+    let mut c = coeffs.as_ptr();
+    macro_rules! term {
+        ($width:expr) => {{
+            let mut t = *pw.add(*f as usize);
+            for g in 1..$width {
+                t *= *pw.add(*f.add(g) as usize);
+            }
+            f = f.add($width);
+            let h = _mm256_loadu_pd((*c).as_ptr());
+            c = c.add(1);
+            (_mm256_set1_pd(t), h)
+        }};
+    }
+    let mut a0 = _mm256_setzero_pd();
+    let mut a1 = _mm256_setzero_pd();
+    for (ci, &count) in layout.group_sizes.iter().enumerate() {
+        let width = ci + 1;
+        for _ in 0..count / 2 {
+            let (t, h) = term!(width);
+            a0 = _mm256_fmadd_pd(t, h, a0);
+            let (t, h) = term!(width);
+            a1 = _mm256_fmadd_pd(t, h, a1);
+        }
+        if count % 2 == 1 {
+            let (t, h) = term!(width);
+            a0 = _mm256_fmadd_pd(t, h, a0);
+        }
+    }
+    let mut out = [0.0; 4];
+    _mm256_storeu_pd(out.as_mut_ptr(), _mm256_add_pd(a0, a1));
+    out
+}
