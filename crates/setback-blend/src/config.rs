@@ -387,12 +387,12 @@ impl VertexConfig {
                 faces: self.faces.len(),
             });
         }
-        finite("vertex", self.vertex.to_array())?;
-        finite("fullness", [self.fullness])?;
+        finite(|| "vertex".into(), self.vertex.to_array())?;
+        finite(|| "fullness".into(), [self.fullness])?;
         for (k, e) in self.edges.iter().enumerate() {
-            finite(&format!("edge {k} direction"), e.direction.to_array())?;
+            finite(|| format!("edge {k} direction"), e.direction.to_array())?;
             finite(
-                &format!("edge {k} radius/setback/mu/run"),
+                || format!("edge {k} radius/setback/mu/run"),
                 [e.radius, e.setback, e.mu, e.run],
             )?;
             if e.direction.length() < 1e-12 {
@@ -442,7 +442,7 @@ impl VertexConfig {
             }
         }
         for (k, f) in self.faces.iter().enumerate() {
-            finite(&format!("face {k} normal"), f.normal.to_array())?;
+            finite(|| format!("face {k} normal"), f.normal.to_array())?;
             if f.normal.length() < 1e-12 {
                 return Err(ConfigError::ZeroVector {
                     what: format!("face {k} normal"),
@@ -581,12 +581,15 @@ fn minimum_setbacks(faces: &[FaceFrame]) -> Vec<(f64, usize)> {
         .collect()
 }
 
-fn finite<const N: usize>(what: &str, values: [f64; N]) -> Result<(), ConfigError> {
+/// `Ok` if every value is finite, else the error naming `what()` (named
+/// only then: `validate` runs on every vertex).
+fn finite<const N: usize>(
+    what: impl FnOnce() -> String,
+    values: [f64; N],
+) -> Result<(), ConfigError> {
     if values.iter().all(|v| v.is_finite()) {
         Ok(())
     } else {
-        Err(ConfigError::NotFinite {
-            what: what.to_string(),
-        })
+        Err(ConfigError::NotFinite { what: what() })
     }
 }

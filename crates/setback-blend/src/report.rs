@@ -183,30 +183,28 @@ impl SetbackVertexBlend {
         let (mut kmin, mut kmax, mut hmin, mut hmax) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
         let mut inward = 0;
         let mut dens = Vec::new();
-        let jac: Vec<Vec<DVec3>> = samples
+        let jac: Vec<DVec3> = samples
             .iter()
-            .map(|ring| {
-                ring.iter()
-                    .map(|&p| {
-                        dens.push(self.patch.denominator(p));
-                        let j2 = self.patch.jet2(p);
-                        let c = j2.first.cross();
-                        if meaningful && c.dot(nbar) < 0.0 {
-                            inward += 1;
-                        }
-                        let (k, h) = j2.curvatures();
-                        if k.is_finite() && h.is_finite() {
-                            kmin = kmin.min(k * radius * radius);
-                            kmax = kmax.max(k * radius * radius);
-                            hmin = hmin.min(h * radius);
-                            hmax = hmax.max(h * radius);
-                        }
-                        c
-                    })
-                    .collect()
+            .flatten()
+            .map(|&p| {
+                dens.push(self.patch.denominator(p));
+                let j2 = self.patch.jet2(p);
+                let c = j2.first.cross();
+                if meaningful && c.dot(nbar) < 0.0 {
+                    inward += 1;
+                }
+                let (k, h) = j2.curvatures();
+                if k.is_finite() && h.is_finite() {
+                    kmin = kmin.min(k * radius * radius);
+                    kmax = kmax.max(k * radius * radius);
+                    hmin = hmin.min(h * radius);
+                    hmax = hmax.max(h * radius);
+                }
+                c
             })
             .collect();
-        let mut r = regularity::rings::assess(&jac, &dens);
+        let m = self.patch.domain().sides();
+        let mut r = regularity::rings::assess(&jac, m, 0..=rings, &dens);
         r.inward = inward;
         (r, (kmin, kmax), (hmin, hmax))
     }

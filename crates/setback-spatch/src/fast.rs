@@ -1077,10 +1077,11 @@ fn jet_products_impl<const F: bool>(
     powers: &[DualLanes<JET_LANES>],
 ) -> Vec<DualLanes<JET_LANES>> {
     let stride = layout.sides * layout.depth;
-    powers
-        .chunks_exact(stride)
-        .flat_map(|chunk| term_products::<JET_LANES, F>(layout, chunk))
-        .collect()
+    let mut products = Vec::with_capacity(powers.len() / stride * layout.order.len());
+    for chunk in powers.chunks_exact(stride) {
+        products.extend(term_products::<JET_LANES, F>(layout, chunk));
+    }
+    products
 }
 
 /// [`jets`] from the term products of [`jet_products`] (same points, one

@@ -19,7 +19,7 @@ pub mod rings;
 pub mod samplings;
 
 pub use fold_search::{search_folds, FoldSearch};
-pub use rings::{on_rings, ring_samples};
+pub use rings::{on_rings, on_rings_with, ring_samples, BoundaryJets};
 
 use glam::{DVec2, DVec3};
 use setback_spatch::{RationalSPatch, SurfaceJet};
@@ -209,8 +209,11 @@ impl RegularityCheck {
                 .filter(|&s| !side_agrees(patch, s, self.side_samples, &|t| across(s, t)))
                 .count()
         };
-        let rings = || on_rings(patch, self.rings, 0);
-        let band = || on_rings(patch, self.band_rings, self.band_from);
+        // The boundary once, at the band's points: the rings' outer ring is
+        // among them where its points a side divide the band's.
+        let boundary = (self.band_rings > 0).then(|| BoundaryJets::new(patch, self.band_rings));
+        let rings = || on_rings_with(patch, self.rings, 0, boundary.as_ref());
+        let band = || on_rings_with(patch, self.band_rings, self.band_from, boundary.as_ref());
         let ((rings, band), turned) = if patch.domain().sides() >= PARALLEL_FROM_SIDES {
             rayon::join(|| rayon::join(rings, band), turned_sides)
         } else {

@@ -34,8 +34,20 @@ pub fn ring_samples(patch: &RationalSPatch, rings: usize) -> Vec<Vec<DVec2>> {
 /// a large solid: the samples are kept once per domain and thread, see
 /// [`super::samplings`]). The outer ring lies on the boundary, where the
 /// jets come from the control points near each side alone
-/// ([`outer_ring_jets`]).
+/// ([`BoundaryJets`]).
 pub fn on_rings(patch: &RationalSPatch, rings: usize, from: usize) -> Regularity {
+    on_rings_with(patch, rings, from, None)
+}
+
+/// [`on_rings`] with the outer ring taken from `boundary` where its points
+/// include the ring's (its points a side a multiple of `rings`): the same
+/// jets at the same points.
+pub fn on_rings_with(
+    patch: &RationalSPatch,
+    rings: usize,
+    from: usize,
+    boundary: Option<&BoundaryJets>,
+) -> Regularity {
     let from = from.min(rings);
     // Ring 0 is the centre: with no ring beyond it, it is not the boundary.
     let inner_to = if rings == 0 { 1 } else { rings };
@@ -45,101 +57,235 @@ pub fn on_rings(patch: &RationalSPatch, rings: usize, from: usize) -> Regularity
     let mut dens = vec![0.0; count];
     patch.sampled_jets_into(&sampling, &mut jets, Some(&mut dens));
     if rings > 0 {
-        outer_ring_jets(patch, rings, &mut jets, &mut dens);
+        match boundary.filter(|b| b.per_side % rings == 0) {
+            Some(b) => b.append_ring(rings, &mut jets, &mut dens),
+            None => BoundaryJets::new(patch, rings).append_ring(rings, &mut jets, &mut dens),
+        }
     }
-    let m = patch.domain().sides();
-    let mut it = jets.iter().map(|j| j.cross());
-    // Ring q of `ring_samples` has m q points, ring 0 the centre alone.
-    let jac: Vec<Vec<DVec3>> = (from..=rings)
-        .map(|q| {
-            (0..(m * q).max(1))
-                .map(|_| it.next().expect("one jet per sample"))
-                .collect()
-        })
-        .collect();
-    assess(&jac, &dens)
+    let jac: Vec<DVec3> = jets.iter().map(|j| j.cross()).collect();
+    assess(&jac, patch.domain().sides(), from..=rings, &dens)
 }
 
-/// Appends the jets and denominators of the outer ring of `rings` rings
-/// (on the boundary: `rings` points a side, from each side's corner on)
-/// from the side jets ([`RationalSPatch::sampled_side_jets_into`]: the
-/// `(n + 1) + (m - 2) n` terms near the side instead of all; the same as
-/// the full sums to rounding, `setback-spatch`'s
-/// `sampled_side_jets_are_the_jets_on_the_side`).
-fn outer_ring_jets(
-    patch: &RationalSPatch,
-    rings: usize,
-    jets: &mut Vec<SurfaceJet>,
-    dens: &mut Vec<f64>,
-) {
-    let mut side = vec![SurfaceJet::default(); rings + 1];
-    let mut side_dens = vec![0.0; rings + 1];
-    for s in 0..patch.domain().sides() {
-        let sampling = side_sampling(patch, s, rings);
-        patch.sampled_side_jets_into(s, &sampling, &mut side, Some(&mut side_dens));
-        // The last point is the next side's corner, its first.
-        jets.extend_from_slice(&side[..rings]);
-        dens.extend_from_slice(&side_dens[..rings]);
+/// The jets and denominators of a patch at `per_side` points a side of its
+/// domain's boundary, from each side's corner on (side `s`'s point `j` at
+/// parameter `j / per_side`), from the side jets
+/// ([`RationalSPatch::sampled_side_jets_into`]: the `(n + 1) + (m - 2) n`
+/// terms near the side instead of all; the same as the full sums to
+/// rounding, `setback-spatch`'s `sampled_side_jets_are_the_jets_on_the_side`).
+/// The outer ring of `r` rings is every `(per_side / r)`th of them:
+/// `j / r` and `j k / (r k)` are the same parameter.
+#[derive(Clone, Debug)]
+pub struct BoundaryJets {
+    per_side: usize,
+    jets: Vec<SurfaceJet>,
+    dens: Vec<f64>,
+}
+
+impl BoundaryJets {
+    /// The jets at `per_side >= 1` points a side.
+    pub fn new(patch: &RationalSPatch, per_side: usize) -> Self {
+        let m = patch.domain().sides();
+        let mut side = vec![SurfaceJet::default(); per_side + 1];
+        let mut side_dens = vec![0.0; per_side + 1];
+        let mut jets = Vec::with_capacity(m * per_side);
+        let mut dens = Vec::with_capacity(m * per_side);
+        for s in 0..m {
+            let sampling = side_sampling(patch, s, per_side);
+            patch.sampled_side_jets_into(s, &sampling, &mut side, Some(&mut side_dens));
+            // The last point is the next side's corner, its first.
+            jets.extend_from_slice(&side[..per_side]);
+            dens.extend_from_slice(&side_dens[..per_side]);
+        }
+        BoundaryJets {
+            per_side,
+            jets,
+            dens,
+        }
+    }
+
+    /// Appends the outer ring of `rings` rings (`rings` points a side;
+    /// `rings` divides `per_side`).
+    fn append_ring(&self, rings: usize, jets: &mut Vec<SurfaceJet>, dens: &mut Vec<f64>) {
+        debug_assert_eq!(self.per_side % rings, 0);
+        let step = self.per_side / rings;
+        jets.extend(self.jets.iter().step_by(step));
+        dens.extend(self.dens.iter().step_by(step));
     }
 }
 
 /// Denominator range, smallest Jacobian relative to the median, and flips
-/// between neighbours along and across rings, from the Jacobians `jac`
-/// (one list a ring) and the denominators at the same samples.
-pub(crate) fn assess(jac: &[Vec<DVec3>], dens: &[f64]) -> Regularity {
+/// between neighbours along and across rings, from the Jacobians `jac` of
+/// `rings` of a ring sampling over `m` sides, one after the other (ring
+/// `q` has `m q` samples, ring 0 the centre alone, as [`ring_samples`]
+/// lists them), and the denominators at the same samples.
+pub(crate) fn assess(
+    jac: &[DVec3],
+    m: usize,
+    rings: std::ops::RangeInclusive<usize>,
+    dens: &[f64],
+) -> Regularity {
     let max_den = dens.iter().cloned().fold(f64::MIN, f64::max);
     let min_den = dens.iter().cloned().fold(f64::MAX, f64::min);
-    let lengths: Vec<Vec<f64>> = jac
-        .iter()
-        .map(|ring| ring.iter().map(|c| c.length()).collect())
-        .collect();
-    let mut sorted: Vec<f64> = lengths.iter().flatten().copied().collect();
+    let lengths: Vec<f64> = jac.iter().map(|c| c.length()).collect();
     // The smallest and the median in the order of `total_cmp`: the values
     // a sort would put first and in the middle, without the sort.
-    let smallest = *sorted
+    let smallest = *lengths
         .iter()
         .min_by(|a, b| a.total_cmp(b))
         .expect("a sample");
+    let mut sorted = lengths.clone();
     let mid = sorted.len() / 2;
     let median = *sorted.select_nth_unstable_by(mid, |a, b| a.total_cmp(b)).1;
-    let mut flips = 0;
-    let mut min_cosine: f64 = 1.0;
-    // A pair flips where its Jacobians point apart (or one vanishes).
-    // `(a, |a|)` and `(b, |b|)`: the lengths computed once a sample.
-    let mut pair = |(a, la): (DVec3, f64), (b, lb): (DVec3, f64)| {
-        let cosine = a.dot(b) / (la * lb).max(f64::MIN_POSITIVE);
-        min_cosine = min_cosine.min(cosine);
-        flips += usize::from(cosine <= 0.0);
-    };
-    for q in 1..jac.len() {
-        let count = jac[q].len();
-        let inner_count = jac[q - 1].len();
-        for i in 0..count {
-            let at = |q: usize, i: usize| (jac[q][i], lengths[q][i]);
-            pair(at(q, i), at(q, (i + 1) % count));
-            let inner = nearest_inner(i, count, inner_count);
-            pair(at(q, i), at(q - 1, inner));
+    let mut pairs = PairCosines::default();
+    let mut pair = |a: usize, b: usize| pairs.add(jac[a].dot(jac[b]), lengths[a] * lengths[b]);
+    let ring_len = |q: usize| (m * q).max(1);
+    let mut inner_start = 0;
+    for q in rings.start() + 1..=*rings.end() {
+        let (inner, count) = (ring_len(q - 1), ring_len(q));
+        let start = inner_start + inner;
+        for (i, nearest) in nearest_inner(count, inner).enumerate() {
+            pair(start + i, start + (i + 1) % count);
+            pair(start + i, inner_start + nearest);
         }
+        inner_start = start;
     }
     Regularity {
         min_denominator: min_den / max_den,
         min_jacobian: smallest / median,
-        flips,
-        min_cosine,
+        flips: pairs.flips,
+        min_cosine: pairs.min_cosine,
         inward: 0,
     }
 }
 
-/// The point of a ring of `inner` points nearest point `i` of the ring of
-/// `count` around it: `i * inner / count` rounded half up, in integers
-/// (what `f64::round` gives, `tests::nearest_inner_is_the_rounded_ratio`).
-fn nearest_inner(i: usize, count: usize, inner: usize) -> usize {
-    (2 * i * inner + count) / (2 * count) % inner
+/// The smallest cosine between the Jacobians of neighbouring samples and
+/// the pairs whose Jacobians point apart (or one vanishes).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct PairCosines {
+    min_cosine: f64,
+    flips: usize,
+}
+
+impl Default for PairCosines {
+    fn default() -> Self {
+        PairCosines {
+            min_cosine: 1.0,
+            flips: 0,
+        }
+    }
+}
+
+impl PairCosines {
+    /// Adds the pair of Jacobians whose dot product is `dot` and product of
+    /// lengths `lengths`: its cosine `dot / max(lengths, MIN_POSITIVE)`.
+    /// Most pairs are far from the smallest cosine so far and from a flip,
+    /// and a comparison shows it without the division: where `dot` is
+    /// above both `min_cosine * scale` by more than its rounding and
+    /// `2^-1000 * scale`, the quotient is at least `min_cosine` and
+    /// positive, and leaves both figures as they are
+    /// (`tests::pair_cosines_are_the_quotients`).
+    #[inline]
+    fn add(&mut self, dot: f64, lengths: f64) {
+        const TINY: f64 = 9.332636185032189e-302; // 2^-1000
+        let scale = lengths.max(f64::MIN_POSITIVE);
+        let bound = self.min_cosine * scale;
+        if dot >= bound + bound.abs() * 1e-12 + TINY && dot >= scale * TINY {
+            return;
+        }
+        self.add_exactly(dot, lengths);
+    }
+
+    /// [`Self::add`] by the quotient itself.
+    fn add_exactly(&mut self, dot: f64, lengths: f64) {
+        let cosine = dot / lengths.max(f64::MIN_POSITIVE);
+        self.min_cosine = self.min_cosine.min(cosine);
+        self.flips += usize::from(cosine <= 0.0);
+    }
+}
+
+/// For each point `i` of a ring of `count` points, the point of the ring of
+/// `inner < count` points inside it nearest to it: `i * inner / count`
+/// rounded half up, mod `inner`, kept as a quotient and a remainder instead
+/// of divided out each time (`tests::nearest_inner_is_the_rounded_ratio`).
+fn nearest_inner(count: usize, inner: usize) -> impl Iterator<Item = usize> {
+    // (2 i inner + count) / (2 count) = quotient + remainder / (2 count).
+    let (mut quotient, mut remainder) = (0, count);
+    (0..count).map(move |_| {
+        let nearest = if quotient == inner { 0 } else { quotient };
+        remainder += 2 * inner;
+        if remainder >= 2 * count {
+            remainder -= 2 * count;
+            quotient += 1;
+        }
+        nearest
+    })
 }
 
 #[cfg(test)]
 mod tests {
-    use super::nearest_inner;
+    use super::{nearest_inner, PairCosines};
+
+    #[test]
+    fn pair_cosines_are_the_quotients() {
+        let special = [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            1e-310,
+            -1e-310,
+            1e-300,
+            1e300,
+            f64::MIN_POSITIVE,
+            f64::MAX,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ];
+        // A small linear congruential generator: the test needs spread, not quality.
+        let mut state: u64 = 0x9e37_79b9_7f4a_7c15;
+        let mut next = move || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut skipped = 0;
+        for run in 0..400 {
+            let (mut fast, mut exact) = (PairCosines::default(), PairCosines::default());
+            for k in 0..200 {
+                let lengths = if k % 17 == 0 {
+                    special[(k / 17 + run) % special.len()]
+                } else {
+                    (next() * 2.0 + 1e-3) * 10f64.powi((run % 9) as i32 - 4)
+                };
+                // Cosines mostly near 1, some near the smallest so far or
+                // below zero, some exactly at it.
+                let cosine = match k % 5 {
+                    0 => 1.0 - next() * 0.2,
+                    1 => exact.min_cosine,
+                    2 => 2.0 * next() - 1.0,
+                    _ => 1.0 - next() * 1e-3,
+                };
+                let dot = if k % 23 == 0 {
+                    special[(k / 23 + 3 * run) % special.len()]
+                } else {
+                    cosine * lengths
+                };
+                let before = fast;
+                fast.add(dot, lengths);
+                skipped += usize::from(fast == before);
+                exact.add_exactly(dot, lengths);
+                assert_eq!(fast.flips, exact.flips, "run {run} pair {k}");
+                assert_eq!(
+                    fast.min_cosine.to_bits(),
+                    exact.min_cosine.to_bits(),
+                    "run {run} pair {k}"
+                );
+            }
+        }
+        assert!(skipped > 20_000, "most pairs skip the division: {skipped}");
+    }
 
     #[test]
     fn nearest_inner_is_the_rounded_ratio() {
@@ -147,13 +293,10 @@ mod tests {
         for m in 3..=24 {
             for q in 1..=64 {
                 let (count, inner) = (m * q, (m * (q - 1)).max(1));
-                for i in 0..count {
+                for (i, nearest) in nearest_inner(count, inner).enumerate() {
                     let ratio = i as f64 * inner as f64 / count as f64;
                     halves += usize::from(ratio.fract() == 0.5);
-                    assert_eq!(
-                        nearest_inner(i, count, inner),
-                        ratio.round() as usize % inner
-                    );
+                    assert_eq!(nearest, ratio.round() as usize % inner);
                 }
             }
         }

@@ -1,10 +1,9 @@
 //! The domain samplings of the regularity check, kept once per thread:
 //! the ring and side samples depend on the domain and the depth alone, so
-//! every vertex blend of the same sides reuses their points and, from its
-//! [`TABULATED_FROM_USE`]th use on, their power tables ([`JetSampling`],
-//! with the term products inside the domain) instead of computing them
-//! again (a sampling used a few times, like a small solid's or a lone
-//! apex's, is cheaper without the tables). The jets are the same bit for
+//! every vertex blend of the same sides reuses their points, from its
+//! [`TABULATED_FROM_USE`]th use on their power tables ([`JetSampling`]),
+//! and from its [`PRODUCTS_FROM_USE`]th the term products inside the
+//! domain, instead of computing them again. The jets are the same bit for
 //! bit either way (`setback-spatch`'s
 //! `sampled_jets_are_the_jets_bit_for_bit`).
 
@@ -22,11 +21,17 @@ pub const MAX_TABULATED_SIDES: usize = 24;
 /// The most samplings a thread keeps (they are a few per size in use).
 const MAX_KEPT: usize = 64;
 
-/// The use of a sampling from which on it is tabulated: writing the
-/// tables costs about as much as the embedding they save on each later
-/// use, so a sampling used by a few vertex blends alone (a small solid's)
-/// is cheaper without them.
-pub const TABULATED_FROM_USE: usize = 8;
+/// The use of a sampling from which on it keeps its power tables: they
+/// cost about as much as the embedding they save on one use, so a
+/// sampling used once (a lone apex's) goes without them.
+pub const TABULATED_FROM_USE: usize = 2;
+
+/// The use of a sampling inside the domain from which on it keeps its
+/// term products too: writing them (up to 2 MiB, most of it the page
+/// faults of new memory) costs what they save in some 40 uses, about
+/// `regular_pyramid`'s blends of 3 to 5 edges (`construct_loop`), so a
+/// small solid's samplings go without them.
+pub const PRODUCTS_FROM_USE: usize = 48;
 
 /// Which sample set of a patch's domain.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -87,13 +92,13 @@ fn kept(
         let mut kept = kept.borrow_mut();
         if let Some((s, uses)) = kept.get_mut(&key).filter(|(s, _)| s.domain() == domain) {
             *uses += 1;
-            if !s.is_tabulated() && *uses >= TABULATED_FROM_USE {
+            // Inside the domain every term is summed: there the products pay.
+            let inside = matches!(which, Samples::Rings { .. });
+            if inside && *uses == PRODUCTS_FROM_USE {
                 let points = s.points().to_vec();
-                *s = Rc::new(match which {
-                    // Inside the domain: every term is summed.
-                    Samples::Rings { .. } => JetSampling::with_term_products(domain, depth, points),
-                    Samples::Side { .. } => JetSampling::new(domain, depth, points),
-                });
+                *s = Rc::new(JetSampling::with_term_products(domain, depth, points));
+            } else if *uses == TABULATED_FROM_USE {
+                *s = Rc::new(JetSampling::new(domain, depth, s.points().to_vec()));
             }
             return s.clone();
         }
