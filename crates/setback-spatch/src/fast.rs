@@ -57,31 +57,35 @@ impl TermLayout {
     pub fn for_rows(indices: &MultiIndexSet, rows: impl Iterator<Item = usize>) -> Self {
         let (m, n) = (indices.sides(), indices.depth());
         let cmax = m.min(n).max(1);
-        let mut groups: Vec<Vec<(u32, Vec<u32>)>> = vec![Vec::new(); cmax];
+        let nonzero = |r: usize| indices.get(r).iter().filter(|&&e| e > 0).count();
+        // The ranks of each group, then each term's slots in that order.
+        let mut groups: Vec<Vec<u32>> = vec![Vec::new(); cmax];
         for r in rows {
-            let i = indices.get(r);
-            let f: Vec<u32> = i
+            groups[nonzero(r) - 1].push(r as u32);
+        }
+        let order: Vec<u32> = groups.concat();
+        let mut factors = Vec::with_capacity(
+            groups
                 .iter()
                 .enumerate()
-                .filter(|(_, &e)| e > 0)
-                .map(|(k, &e)| (k * n + e as usize - 1) as u32)
-                .collect();
-            groups[f.len() - 1].push((r as u32, f));
+                .map(|(c, g)| (c + 1) * g.len())
+                .sum(),
+        );
+        for &r in &order {
+            let slots = indices
+                .get(r as usize)
+                .iter()
+                .enumerate()
+                .filter(|(_, &e)| e > 0);
+            factors.extend(slots.map(|(k, &e)| (k * n + e as usize - 1) as u32));
         }
-        let mut layout = TermLayout {
+        TermLayout {
             sides: m,
             depth: n,
             group_sizes: groups.iter().map(Vec::len).collect(),
-            factors: Vec::new(),
-            order: Vec::new(),
-        };
-        for g in groups {
-            for (r, f) in g {
-                layout.order.push(r);
-                layout.factors.extend(f);
-            }
+            factors,
+            order,
         }
-        layout
     }
 
     /// `multinomial(i) * control[i]` in term order.
