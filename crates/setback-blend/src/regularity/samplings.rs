@@ -21,16 +21,16 @@ pub const MAX_TABULATED_SIDES: usize = 24;
 /// The most samplings a thread keeps (they are a few per size in use).
 const MAX_KEPT: usize = 64;
 
-/// The use of a sampling from which on it keeps its power tables: they
-/// cost about as much as the embedding they save on one use, so a
-/// sampling used once (a lone apex's) goes without them.
-pub const TABULATED_FROM_USE: usize = 2;
+/// The use of a sampling from which on it keeps its power tables: writing
+/// them (new memory, page faults) costs more than the embedding they save
+/// on a few uses, so the samplings of a small solid, used a few times a
+/// thread, go without them.
+pub const TABULATED_FROM_USE: usize = 24;
 
 /// The use of a sampling inside the domain from which on it keeps its
-/// term products too: writing them (up to 2 MiB, most of it the page
-/// faults of new memory) costs what they save in some 40 uses, about
-/// `regular_pyramid`'s blends of 3 to 5 edges (`construct_loop`), so a
-/// small solid's samplings go without them.
+/// term products too (up to [`setback_spatch::spatch::MAX_PRODUCT_BYTES`]): they
+/// cost what they save in tens of uses, worth it on the sizes a large
+/// solid has many of.
 pub const PRODUCTS_FROM_USE: usize = 48;
 
 /// Which sample set of a patch's domain.
