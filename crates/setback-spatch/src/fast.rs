@@ -688,16 +688,6 @@ fn embed_powers_jet<const L: usize, const F: bool>(
     }
 }
 
-/// The jet of `H.xyz / H.w` from `H` and its partials, lane `l`.
-#[inline(always)]
-fn project_jet<const L: usize>(h: &[DualLanes<L>; 4], l: usize) -> SurfaceJet {
-    let inv = 1.0 / h[3].v[l];
-    let point = DVec3::new(h[0].v[l], h[1].v[l], h[2].v[l]) * inv;
-    let du = (DVec3::new(h[0].x[l], h[1].x[l], h[2].x[l]) - point * h[3].x[l]) * inv;
-    let dv = (DVec3::new(h[0].y[l], h[1].y[l], h[2].y[l]) - point * h[3].y[l]) * inv;
-    SurfaceJet { point, du, dv }
-}
-
 /// Portable term sums of the jet kernel: each term's product of powers
 /// times its coefficients, in `layout`'s order.
 #[inline(always)]
@@ -768,7 +758,9 @@ fn chunk_lanes<const L: usize>(pc: &[DVec2]) -> ([f64; L], [f64; L]) {
     (x, y)
 }
 
-/// Projects chunk `c`'s sums `h` into `oc` and its denominators into `d`.
+/// Projects chunk `c`'s sums `h` into `oc` and its denominators into `d`:
+/// the jet of `H.xyz / H.w` from `H` and its partials, lane by lane, the
+/// lanes side by side (`tests::store_jets_projects_lane_by_lane`).
 #[inline(always)]
 fn store_jets<const L: usize>(
     h: &[DualLanes<L>; 4],
@@ -776,8 +768,27 @@ fn store_jets<const L: usize>(
     oc: &mut [SurfaceJet],
     denominators: &mut Option<&mut [f64]>,
 ) {
+    let w = &h[3];
+    // Plain loops: `array::from_fn` is not inlined here.
+    let mut inv = [0.0; L];
+    for l in 0..L {
+        inv[l] = 1.0 / w.v[l];
+    }
+    let (mut point, mut du, mut dv) = ([[0.0; L]; 3], [[0.0; L]; 3], [[0.0; L]; 3]);
+    for k in 0..3 {
+        for l in 0..L {
+            point[k][l] = h[k].v[l] * inv[l];
+            du[k][l] = (h[k].x[l] - point[k][l] * w.x[l]) * inv[l];
+            dv[k][l] = (h[k].y[l] - point[k][l] * w.y[l]) * inv[l];
+        }
+    }
+    let lane = |a: &[[f64; L]; 3], l: usize| DVec3::new(a[0][l], a[1][l], a[2][l]);
     for (l, o) in oc.iter_mut().enumerate() {
-        *o = project_jet(h, l);
+        *o = SurfaceJet {
+            point: lane(&point, l),
+            du: lane(&du, l),
+            dv: lane(&dv, l),
+        };
     }
     if let Some(d) = denominators.as_deref_mut() {
         for (l, w) in d[c * L..].iter_mut().take(oc.len()).enumerate() {
@@ -1271,6 +1282,42 @@ mod tests {
                     jet_error.iter().all(|e| e.length() < 1e-10 * size),
                     "m {m} n {n}: portable jets {jet_error:?}"
                 );
+            }
+        }
+    }
+
+    /// The jet of `H.xyz / H.w` from `H` and its partials, lane `l`, one
+    /// lane alone.
+    fn project_jet<const L: usize>(h: &[DualLanes<L>; 4], l: usize) -> SurfaceJet {
+        let inv = 1.0 / h[3].v[l];
+        let point = DVec3::new(h[0].v[l], h[1].v[l], h[2].v[l]) * inv;
+        let du = (DVec3::new(h[0].x[l], h[1].x[l], h[2].x[l]) - point * h[3].x[l]) * inv;
+        let dv = (DVec3::new(h[0].y[l], h[1].y[l], h[2].y[l]) - point * h[3].y[l]) * inv;
+        SurfaceJet { point, du, dv }
+    }
+
+    #[test]
+    fn store_jets_projects_lane_by_lane() {
+        let mut rng = TestRng::new(7);
+        for _ in 0..200 {
+            let mut h = [DualLanes::<JET_LANES>::ZERO; 4];
+            for (q, d) in h.iter_mut().enumerate() {
+                for l in 0..JET_LANES {
+                    let scale = if q == 3 { 1.0 } else { 10.0 };
+                    d.v[l] = rng.range(-scale, scale) + if q == 3 { 2.0 } else { 0.0 };
+                    d.x[l] = rng.range(-scale, scale);
+                    d.y[l] = rng.range(-scale, scale);
+                }
+            }
+            let mut out = [SurfaceJet::default(); JET_LANES];
+            let mut dens = [0.0; JET_LANES];
+            store_jets(&h, 0, &mut out, &mut Some(&mut dens[..]));
+            for (l, o) in out.iter().enumerate() {
+                let one = project_jet(&h, l);
+                let bits =
+                    |j: &SurfaceJet| [j.point, j.du, j.dv].map(|v| v.to_array().map(f64::to_bits));
+                assert_eq!(bits(o), bits(&one), "lane {l}");
+                assert_eq!(dens[l].to_bits(), h[3].v[l].to_bits());
             }
         }
     }
