@@ -170,8 +170,9 @@ Output formats, by extension (give -o as often as you like):
   .png   picture (--zebra, --size, --view)
   .step .stp   exact B-rep (AP214): one closed solid per piece, every
          S-patch as exact rational pieces (fitted above --step-max-degree)
-Everything is computed before the first file is written, and the files are
-written all or none (an existing file keeps its contents on failure).
+The files are made before the first one is written, and written all or
+none (an existing file keeps its contents on failure); the seam check ends
+beside them (a seam that misses its claim exits 1 with the files written).
 
 --params FILE.json sets single edges' radius and mu and single setbacks
 (used as given); an edge is its id (as messages print them) or its ends'

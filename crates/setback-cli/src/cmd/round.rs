@@ -1,10 +1,12 @@
 //! `setback round`: round every edge and vertex of a solid (a mesh file or
 //! a built-in shape) and write it in every format asked for.
 //!
-//! Everything (rounding, mesh, exact document, check, pictures) is
-//! computed and checked before the first file is written; the files are
-//! then streamed from it, all or none ([`write_targets`]), so a failure
-//! leaves no half-done output behind.
+//! The rounding, mesh, exact document, STEP file and pictures are made,
+//! and the mesh checked, before the first file is written; the files are
+//! then streamed from them, all or none ([`write_targets`]), so a failure
+//! leaves no half-done output behind. The seam check runs beside all that
+//! ([`compute_and`]): it does not hold the files back (a seam that misses
+//! its claim exits 1 with the files written).
 
 use crate::cli::RoundArgs;
 use crate::cmd::render::read_failure;
@@ -81,6 +83,27 @@ pub struct Model<'a> {
     pub source: Option<&'a SourceMap>,
 }
 
+/// What a solid's files are made from, before its seam check ends.
+pub struct Made<'a> {
+    /// The mesh (empty unless wanted).
+    pub mesh: &'a Mesh,
+    /// The exact geometry, if wanted.
+    pub document: Option<&'a GeometryDocument>,
+    /// The STEP file, if wanted.
+    pub step: Option<&'a StepOutput>,
+}
+
+impl Rounding {
+    /// What files are made from.
+    pub fn made(&self) -> Made<'_> {
+        Made {
+            mesh: &self.mesh,
+            document: self.document.as_ref(),
+            step: self.step.as_ref(),
+        }
+    }
+}
+
 /// Builds, rounds, meshes and checks `model`'s polygons (`params` names the
 /// parameter file in its errors).
 pub fn compute(
@@ -91,6 +114,30 @@ pub fn compute(
     want: Want,
     params: Option<&Path>,
 ) -> Result<Rounding, Failure> {
+    let (rounding, ()) = compute_and(
+        model,
+        build,
+        options,
+        mesh_options,
+        want,
+        params,
+        |_| Ok(()),
+    )?;
+    Ok(rounding)
+}
+
+/// [`compute`], running `then` on what is made as soon as the mesh and the
+/// STEP file are, beside the seam check (a command writes its files while
+/// the check ends), and returning what it returns too.
+pub fn compute_and<T: Send>(
+    model: &Model,
+    build: &BuildOptions,
+    options: &RoundOptions,
+    mesh_options: &SolidMeshOptions,
+    want: Want,
+    params: Option<&Path>,
+    then: impl FnOnce(&Made) -> Result<T, Failure> + Send,
+) -> Result<(Rounding, T), Failure> {
     let mut clock = Stopwatch::new(want.timings);
     let label = model.label;
     let solid = Solid::from_soup_with(model.soup, build).map_err(|e| build_failure(model, e))?;
@@ -109,23 +156,33 @@ pub fn compute(
     if want.document {
         clock.lap("exact document");
     }
-    // The mesh and the seam check read the rounding alone: they run side
-    // by side, so that a small solid's short stages fill both cores (each
-    // stage's time below is its own, and they overlap).
-    let (mesh, seams) = rayon::join(
-        || checked_mesh(model, &rounded, mesh_options, want, nv + nf),
+    // The seam check reads the rounding alone: it runs beside the mesh,
+    // the STEP file and `then`, so that a small solid's short stages fill
+    // both cores (each stage's time below is its own, and they overlap).
+    let (made, seams) = rayon::join(
+        || -> Result<_, Failure> {
+            let mut clock = Stopwatch::new(want.timings);
+            let mesh = checked_mesh(model, &rounded, mesh_options, want, nv + nf)?;
+            let step = want
+                .step
+                .map(|o| solid_step(label, &rounded, &o))
+                .transpose()?;
+            if want.step.is_some() {
+                clock.lap("STEP");
+            }
+            let made = Made {
+                mesh: &mesh,
+                document: document.as_ref(),
+                step: step.as_ref(),
+            };
+            let then = then(&made)?;
+            Ok((mesh, step, then))
+        },
         || want.check.then(|| seam_summary(&rounded, want.timings)),
     );
-    let mesh = mesh?;
-    clock.lap("mesh and seam check, side by side");
-    let step = want
-        .step
-        .map(|o| solid_step(label, &rounded, &o))
-        .transpose()?;
-    if want.step.is_some() {
-        clock.lap("STEP");
-    }
-    Ok(Rounding {
+    let (mesh, step, then) = made?;
+    clock.lap("mesh, files and seam check, side by side");
+    let rounding = Rounding {
         solid,
         rounded,
         mesh,
@@ -133,7 +190,8 @@ pub fn compute(
         document,
         seams,
         step,
-    })
+    };
+    Ok((rounding, then))
 }
 
 /// The mesh of `rounded` if `want`ed (else an empty one), refused unless
@@ -226,7 +284,7 @@ pub fn solid_look(size: (u32, u32), zebra: bool, view: Option<DVec3>) -> Look {
 
 /// The bytes of a file of `format` (the document or mesh must have been wanted).
 pub fn solid_bytes(r: &Rounding, format: OutputFormat, look: &Look) -> Result<Vec<u8>, Failure> {
-    solid_file(r, format, look)?
+    solid_file(&r.made(), format, look)?
         .into_bytes()
         .map_err(|e| Failure::new(Exit::Internal, format!("the mesh is invalid: {e}")))
 }
@@ -235,25 +293,21 @@ pub fn solid_bytes(r: &Rounding, format: OutputFormat, look: &Look) -> Result<Ve
 /// have been wanted): pictures are drawn here, the other formats written
 /// as the file is.
 pub fn solid_file<'a>(
-    r: &'a Rounding,
+    r: &Made<'a>,
     format: OutputFormat,
     look: &Look,
 ) -> Result<FileContent<'a>, Failure> {
     Ok(match format {
-        OutputFormat::Json => {
-            FileContent::Json(r.document.as_ref().expect("made for .json outputs"))
-        }
-        OutputFormat::Step => {
-            FileContent::Text(&r.step.as_ref().expect("made for .step outputs").text)
-        }
+        OutputFormat::Json => FileContent::Json(r.document.expect("made for .json outputs")),
+        OutputFormat::Step => FileContent::Text(&r.step.expect("made for .step outputs").text),
         OutputFormat::Png => {
             let mut bytes = Vec::new();
-            draw(&r.mesh, look)
+            draw(r.mesh, look)
                 .write_png(&mut bytes)
                 .map_err(|e| Failure::new(Exit::Internal, format!("PNG encoding failed: {e}")))?;
             FileContent::Bytes(bytes)
         }
-        format => FileContent::mesh(&r.mesh, format)?,
+        format => FileContent::mesh(r.mesh, format)?,
     })
 }
 
@@ -309,20 +363,31 @@ pub fn run(args: &RoundArgs) -> Outcome {
         soup: &soup,
         source: source.as_ref(),
     };
-    let r = compute(
+    let look = solid_look(args.size, args.zebra, args.view);
+    // The files are written as soon as they can be made, beside the seam
+    // check; the summary follows.
+    let (r, ()) = compute_and(
         &input,
         &build,
         &options,
         &mesh_options,
         want,
         args.params.as_deref(),
+        |made| {
+            let mut clock = Stopwatch::new(args.timings);
+            let files = targets
+                .iter()
+                .map(|t| solid_file(made, t.format, &look))
+                .collect::<Result<Vec<_>, _>>()?;
+            clock.lap("pictures");
+            write_targets(&targets, &files)?;
+            clock.lap("write");
+            // See the end of `run`.
+            std::mem::forget(files);
+            Ok(())
+        },
     )?;
     let mut clock = Stopwatch::new(args.timings);
-    let look = solid_look(args.size, args.zebra, args.view);
-    let files = targets
-        .iter()
-        .map(|t| solid_file(&r, t.format, &look))
-        .collect::<Result<Vec<_>, _>>()?;
     let Rounding {
         solid,
         rounded,
@@ -335,7 +400,7 @@ pub fn run(args: &RoundArgs) -> Outcome {
     let (nv, nf) = (solid.vertices().len(), solid.faces().len());
     let needs_mesh = want.mesh;
 
-    // The summary, then the files.
+    // The summary, then what was written.
     if !args.quiet {
         say!(
             "{label}: {nv} vertices, {} edges, {nf} faces, {} shell{}{}",
@@ -441,9 +506,7 @@ pub fn run(args: &RoundArgs) -> Outcome {
             None => say!("check: skipped (--no-check)"),
         }
     }
-    clock.lap("pictures and summary");
-    write_targets(&targets, &files)?;
-    clock.lap("write");
+    clock.lap("summary");
     for t in &targets {
         if !args.quiet {
             say!(
@@ -466,7 +529,6 @@ pub fn run(args: &RoundArgs) -> Outcome {
     // The process ends next: its exit returns the model's memory at once,
     // where freeing its allocations one by one would take a large model's
     // tens of milliseconds.
-    std::mem::forget(files);
     std::mem::forget((r, soup, source));
     outcome
 }
