@@ -53,8 +53,12 @@ pub fn on_rings_with(
     let inner_to = if rings == 0 { 1 } else { rings };
     let sampling = ring_sampling(patch, rings, from, inner_to);
     let count = sampling.points().len();
-    let mut jets = vec![SurfaceJet::default(); count];
-    let mut dens = vec![0.0; count];
+    // Room for the outer ring too: it is appended.
+    let all = count + patch.domain().sides() * rings;
+    let mut jets = Vec::with_capacity(all);
+    jets.resize(count, SurfaceJet::default());
+    let mut dens = Vec::with_capacity(all);
+    dens.resize(count, 0.0);
     patch.sampled_jets_into(&sampling, &mut jets, Some(&mut dens));
     if rings > 0 {
         match boundary.filter(|b| b.per_side % rings == 0) {
