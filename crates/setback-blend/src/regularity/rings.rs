@@ -132,14 +132,12 @@ pub(crate) fn assess(
     let min_den = dens.iter().cloned().fold(f64::MAX, f64::min);
     let lengths: Vec<f64> = jac.iter().map(|c| c.length()).collect();
     // The smallest and the median in the order of `total_cmp`: the values
-    // a sort would put first and in the middle, without the sort.
-    let smallest = *lengths
-        .iter()
-        .min_by(|a, b| a.total_cmp(b))
-        .expect("a sample");
-    let mut sorted = lengths.clone();
-    let mid = sorted.len() / 2;
-    let median = *sorted.select_nth_unstable_by(mid, |a, b| a.total_cmp(b)).1;
+    // a sort would put first and in the middle, without the sort, from
+    // integer keys in that order.
+    let mut keys: Vec<i64> = lengths.iter().map(|&l| total_order_key(l)).collect();
+    let smallest = from_total_order_key(*keys.iter().min().expect("a sample"));
+    let mid = keys.len() / 2;
+    let median = from_total_order_key(*keys.select_nth_unstable(mid).1);
     let mut pairs = PairCosines::default();
     let mut pair = |a: usize, b: usize| pairs.add(jac[a].dot(jac[b]), lengths[a] * lengths[b]);
     let ring_len = |q: usize| (m * q).max(1);
@@ -148,7 +146,8 @@ pub(crate) fn assess(
         let (inner, count) = (ring_len(q - 1), ring_len(q));
         let start = inner_start + inner;
         for (i, nearest) in nearest_inner(count, inner).enumerate() {
-            pair(start + i, start + (i + 1) % count);
+            let next = if i + 1 == count { 0 } else { i + 1 };
+            pair(start + i, start + next);
             pair(start + i, inner_start + nearest);
         }
         inner_start = start;
@@ -207,6 +206,18 @@ impl PairCosines {
     }
 }
 
+/// `x`'s key in the order of `f64::total_cmp`, as that method computes it:
+/// integers compare as the values do.
+fn total_order_key(x: f64) -> i64 {
+    let bits = x.to_bits() as i64;
+    bits ^ (((bits >> 63) as u64) >> 1) as i64
+}
+
+/// The value of a [`total_order_key`] (the map is its own inverse).
+fn from_total_order_key(key: i64) -> f64 {
+    f64::from_bits((key ^ (((key >> 63) as u64) >> 1) as i64) as u64)
+}
+
 /// For each point `i` of a ring of `count` points, the point of the ring of
 /// `inner < count` points inside it nearest to it: `i * inner / count`
 /// rounded half up, mod `inner`, kept as a quotient and a remainder instead
@@ -227,7 +238,40 @@ fn nearest_inner(count: usize, inner: usize) -> impl Iterator<Item = usize> {
 
 #[cfg(test)]
 mod tests {
-    use super::{nearest_inner, PairCosines};
+    use super::{from_total_order_key, nearest_inner, total_order_key, PairCosines};
+
+    #[test]
+    fn total_order_keys_order_as_total_cmp() {
+        let values = [
+            f64::NEG_INFINITY,
+            -1e300,
+            -1.0,
+            -1e-310,
+            -0.0,
+            0.0,
+            1e-310,
+            f64::MIN_POSITIVE,
+            0.5,
+            1.0,
+            1e300,
+            f64::INFINITY,
+            f64::NAN,
+            -f64::NAN,
+        ];
+        for &a in &values {
+            assert_eq!(
+                from_total_order_key(total_order_key(a)).to_bits(),
+                a.to_bits()
+            );
+            for &b in &values {
+                assert_eq!(
+                    total_order_key(a).cmp(&total_order_key(b)),
+                    a.total_cmp(&b),
+                    "{a} {b}"
+                );
+            }
+        }
+    }
 
     #[test]
     fn pair_cosines_are_the_quotients() {
