@@ -26,7 +26,7 @@ use crate::recipe::{setback_spread, FaceSideRule, Recipe, SpringReach, RECIPES};
 use crate::regularity::{Regularity, RegularityCheck, Sampling};
 use crate::seams::{push_vertex_seams, VertexPatchIds};
 use crate::tangents;
-use glam::{DVec2, DVec3};
+use glam::DVec3;
 use setback_spatch::{DomainPolygon, RationalSPatch, SPatchError};
 use std::f64::consts::PI;
 
@@ -229,11 +229,13 @@ impl SetbackVertexBlend {
     /// The S-patch's regularity by the construction's `check`, with the
     /// orientation of every side against its edge blend or face.
     pub fn checked_regularity(&self, check: &RegularityCheck) -> Regularity {
+        // Each edge blend along its side v = 0, its rows summed once.
         let edge_patches: Vec<_> = self.edge_blends.iter().map(|e| e.patch()).collect();
+        let edge_sides: Vec<_> = edge_patches.iter().map(|p| p.line_at_v(0.0)).collect();
         let across = |s: usize, t: f64| -> DVec3 {
             match self.plan.sides[s] {
                 // The S-patch runs the section backwards: t <-> u = 1 - t.
-                Side::Edge(k) => edge_patches[k].jet(DVec2::new(1.0 - t, 0.0)).normal(),
+                Side::Edge(k) => edge_sides[k].jet(1.0 - t).normal(),
                 Side::Face { face, .. } => self.config.faces[face].normal.normalize(),
             }
         };

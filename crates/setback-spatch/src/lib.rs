@@ -60,7 +60,7 @@ pub use glam;
 pub use jet::{Dual2, Jet2, Scalar};
 pub use multi_index::{binomial, multinomial, MultiIndexSet};
 pub use naive::NaiveSPatch;
-pub use rect::RationalTensorPatch;
+pub use rect::{LineJets, RationalTensorPatch};
 pub use refine::{RefineOptions, Refinement};
 pub use spatch::{position_flops, ControlNet, JetSampling, RationalSPatch, SPatchError, SideTerms};
 pub use surface::{PatchError, Surface, SurfaceJet, SurfaceJet2};

@@ -168,6 +168,40 @@ impl RationalTensorPatch {
         jet_from_homogeneous([dual(0), dual(1), dual(2), dual(3)])
     }
 
+    /// The patch along the line of parameter `v`: each row's sum at `v`
+    /// (and its `v`-partial) computed once, so that [`LineJets::jet`] at any
+    /// `u` costs the sum over the rows alone, [`Self::jet`] at `(u, v)` bit
+    /// for bit (`tests::line_jets_are_the_jets`).
+    pub fn line_at_v(&self, v: f64) -> LineJets<'_> {
+        let (p, q) = self.degrees();
+        if p.max(q) > STACK_DEGREE {
+            return LineJets {
+                patch: self,
+                v,
+                rows: Vec::new(),
+            };
+        }
+        let mut bv = [(0.0, 0.0); STACK_DEGREE + 1];
+        bernstein_jet(q, v, &mut bv);
+        let rows = self
+            .control
+            .iter()
+            .map(|row| {
+                let (mut inner, mut inner_v) = (DVec4::ZERO, DVec4::ZERO);
+                for (&c, &(b, b_v)) in row.iter().zip(&bv) {
+                    inner += c * b;
+                    inner_v += c * b_v;
+                }
+                (inner, inner_v)
+            })
+            .collect();
+        LineJets {
+            patch: self,
+            v,
+            rows,
+        }
+    }
+
     /// Point with exact first and second partials `R_uu`, `R_uv`, `R_vv`.
     pub fn jet2(&self, uv: DVec2) -> SurfaceJet2 {
         jet2_from_homogeneous(self.homogeneous(Jet2::var_x(uv.x), Jet2::var_y(uv.y)))
@@ -211,9 +245,74 @@ impl Surface for RationalTensorPatch {
     }
 }
 
+/// A [`RationalTensorPatch`] along one line of constant `v`
+/// ([`RationalTensorPatch::line_at_v`]).
+#[derive(Clone, Debug)]
+pub struct LineJets<'a> {
+    patch: &'a RationalTensorPatch,
+    v: f64,
+    /// Each row's sum at `v` and its `v`-partial; empty above
+    /// [`STACK_DEGREE`], where the jets are the patch's own.
+    rows: Vec<(DVec4, DVec4)>,
+}
+
+impl LineJets<'_> {
+    /// The patch's jet at `(u, v)`.
+    pub fn jet(&self, u: f64) -> SurfaceJet {
+        if self.rows.is_empty() {
+            return self.patch.jet(DVec2::new(u, self.v));
+        }
+        let mut bu = [(0.0, 0.0); STACK_DEGREE + 1];
+        bernstein_jet(self.rows.len() - 1, u, &mut bu);
+        let (mut h, mut h_u, mut h_v) = (DVec4::ZERO, DVec4::ZERO, DVec4::ZERO);
+        for (&(inner, inner_v), &(a, a_u)) in self.rows.iter().zip(&bu) {
+            h += inner * a;
+            h_u += inner * a_u;
+            h_v += inner_v * a;
+        }
+        let dual = |k: usize| Dual2 {
+            v: h[k],
+            x: h_u[k],
+            y: h_v[k],
+        };
+        jet_from_homogeneous([dual(0), dual(1), dual(2), dual(3)])
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn line_jets_are_the_jets() {
+        let mut state = 99u64;
+        let mut next = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for (p, q) in [(1, 1), (2, 2), (2, 3), (3, 1), (7, 7), (8, 2), (2, 9)] {
+            let control: Vec<Vec<DVec4>> = (0..=p)
+                .map(|_| {
+                    (0..=q)
+                        .map(|_| DVec4::new(next() - 0.5, next(), next() * 3.0, 0.5 + next()))
+                        .collect()
+                })
+                .collect();
+            let patch = RationalTensorPatch::new(control).unwrap();
+            for v in [0.0, 1.0, next(), next()] {
+                let line = patch.line_at_v(v);
+                for u in [0.0, 1.0, next(), next(), next()] {
+                    let (a, b) = (line.jet(u), patch.jet(DVec2::new(u, v)));
+                    let bits = |j: SurfaceJet| {
+                        [j.point, j.du, j.dv].map(|x| x.to_array().map(f64::to_bits))
+                    };
+                    assert_eq!(bits(a), bits(b), "({p}, {q}) at ({u}, {v})");
+                }
+            }
+        }
+    }
 
     /// A quarter of a cylinder of radius 1 around the z axis, height 2:
     /// bidegree (2, 1), the arc in u.
