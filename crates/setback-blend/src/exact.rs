@@ -555,15 +555,16 @@ impl Curved<'_> {
     fn jets(&self, ts: &[f64]) -> Vec<SurfaceJet> {
         match self {
             Curved::S(p, s) => p.side_jets(*s, ts),
+            // Along v = 0 or 1 each row's sum is the same for every t: once.
+            Curved::R(p, b @ (Boundary::V0 | Boundary::V1)) => {
+                let line = p.line_at_v(if matches!(b, Boundary::V0) { 0.0 } else { 1.0 });
+                ts.iter().map(|&t| line.jet(t)).collect()
+            }
             Curved::R(p, b) => ts
                 .iter()
                 .map(|&t| {
-                    p.jet(match b {
-                        Boundary::U0 => DVec2::new(0.0, t),
-                        Boundary::U1 => DVec2::new(1.0, t),
-                        Boundary::V0 => DVec2::new(t, 0.0),
-                        Boundary::V1 => DVec2::new(t, 1.0),
-                    })
+                    let u = if matches!(b, Boundary::U0) { 0.0 } else { 1.0 };
+                    p.jet(DVec2::new(u, t))
                 })
                 .collect(),
         }
