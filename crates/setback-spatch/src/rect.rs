@@ -149,23 +149,8 @@ impl RationalTensorPatch {
         let mut bv = [(0.0, 0.0); STACK_DEGREE + 1];
         bernstein_jet(p, uv.x, &mut bu);
         bernstein_jet(q, uv.y, &mut bv);
-        let (mut h, mut h_u, mut h_v) = (DVec4::ZERO, DVec4::ZERO, DVec4::ZERO);
-        for (row, &(a, a_u)) in self.control.iter().zip(&bu) {
-            let (mut inner, mut inner_v) = (DVec4::ZERO, DVec4::ZERO);
-            for (&c, &(b, b_v)) in row.iter().zip(&bv) {
-                inner += c * b;
-                inner_v += c * b_v;
-            }
-            h += inner * a;
-            h_u += inner * a_u;
-            h_v += inner_v * a;
-        }
-        let dual = |k: usize| Dual2 {
-            v: h[k],
-            x: h_u[k],
-            y: h_v[k],
-        };
-        jet_from_homogeneous([dual(0), dual(1), dual(2), dual(3)])
+        let rows = self.control.iter().map(|row| row_sums(row, &bv));
+        jet_from_rows(rows, &bu)
     }
 
     /// The patch along the line of parameter `v`: each row's sum at `v`
@@ -183,18 +168,7 @@ impl RationalTensorPatch {
         }
         let mut bv = [(0.0, 0.0); STACK_DEGREE + 1];
         bernstein_jet(q, v, &mut bv);
-        let rows = self
-            .control
-            .iter()
-            .map(|row| {
-                let (mut inner, mut inner_v) = (DVec4::ZERO, DVec4::ZERO);
-                for (&c, &(b, b_v)) in row.iter().zip(&bv) {
-                    inner += c * b;
-                    inner_v += c * b_v;
-                }
-                (inner, inner_v)
-            })
-            .collect();
+        let rows = self.control.iter().map(|row| row_sums(row, &bv)).collect();
         LineJets {
             patch: self,
             v,
@@ -264,43 +238,60 @@ impl LineJets<'_> {
         }
         let mut bu = [(0.0, 0.0); STACK_DEGREE + 1];
         bernstein_jet(self.rows.len() - 1, u, &mut bu);
-        let (mut h, mut h_u, mut h_v) = (DVec4::ZERO, DVec4::ZERO, DVec4::ZERO);
-        for (&(inner, inner_v), &(a, a_u)) in self.rows.iter().zip(&bu) {
-            h += inner * a;
-            h_u += inner * a_u;
-            h_v += inner_v * a;
-        }
-        let dual = |k: usize| Dual2 {
-            v: h[k],
-            x: h_u[k],
-            y: h_v[k],
-        };
-        jet_from_homogeneous([dual(0), dual(1), dual(2), dual(3)])
+        jet_from_rows(self.rows.iter().copied(), &bu)
     }
+}
+
+/// A row's sum `sum_j c_j B_j(v)` and its `v`-partial, from the Bernstein
+/// jets `bv` at `v`.
+fn row_sums(row: &[DVec4], bv: &[(f64, f64)]) -> (DVec4, DVec4) {
+    let (mut inner, mut inner_v) = (DVec4::ZERO, DVec4::ZERO);
+    for (&c, &(b, b_v)) in row.iter().zip(bv) {
+        inner += c * b;
+        inner_v += c * b_v;
+    }
+    (inner, inner_v)
+}
+
+/// The jet from the rows' sums (in row order) and the Bernstein jets `bu`
+/// at `u`.
+fn jet_from_rows(rows: impl Iterator<Item = (DVec4, DVec4)>, bu: &[(f64, f64)]) -> SurfaceJet {
+    let (mut h, mut h_u, mut h_v) = (DVec4::ZERO, DVec4::ZERO, DVec4::ZERO);
+    for ((inner, inner_v), &(a, a_u)) in rows.zip(bu) {
+        h += inner * a;
+        h_u += inner * a_u;
+        h_v += inner_v * a;
+    }
+    let dual = |k: usize| Dual2 {
+        v: h[k],
+        x: h_u[k],
+        y: h_v[k],
+    };
+    jet_from_homogeneous([dual(0), dual(1), dual(2), dual(3)])
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    /// A patch of bidegree `(p, q)` with random positive weights.
+    fn random_patch(p: usize, q: usize, next: &mut impl FnMut() -> f64) -> RationalTensorPatch {
+        let control: Vec<Vec<DVec4>> = (0..=p)
+            .map(|_| {
+                (0..=q)
+                    .map(|_| DVec4::new(next() - 0.5, next(), next() * 3.0, 0.5 + next()))
+                    .collect()
+            })
+            .collect();
+        RationalTensorPatch::new(control).unwrap()
+    }
+
     #[test]
     fn line_jets_are_the_jets() {
-        let mut state = 99u64;
-        let mut next = move || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = crate::testing::TestRng::new(99);
+        let mut next = || rng.unit();
         for (p, q) in [(1, 1), (2, 2), (2, 3), (3, 1), (7, 7), (8, 2), (2, 9)] {
-            let control: Vec<Vec<DVec4>> = (0..=p)
-                .map(|_| {
-                    (0..=q)
-                        .map(|_| DVec4::new(next() - 0.5, next(), next() * 3.0, 0.5 + next()))
-                        .collect()
-                })
-                .collect();
-            let patch = RationalTensorPatch::new(control).unwrap();
+            let patch = random_patch(p, q, &mut next);
             for v in [0.0, 1.0, next(), next()] {
                 let line = patch.line_at_v(v);
                 for u in [0.0, 1.0, next(), next(), next()] {
@@ -358,14 +349,7 @@ mod tests {
         let mut rng = crate::testing::TestRng::new(7);
         let mut next = || rng.unit();
         for (p, q) in [(2, 2), (1, 3), (4, 2), (0, 1), (7, 2), (8, 1)] {
-            let control: Vec<Vec<DVec4>> = (0..=p)
-                .map(|_| {
-                    (0..=q)
-                        .map(|_| DVec4::new(next() - 0.5, next(), next() * 3.0, 0.5 + next()))
-                        .collect()
-                })
-                .collect();
-            let patch = RationalTensorPatch::new(control).unwrap();
+            let patch = random_patch(p, q, &mut next);
             for a in 0..=6 {
                 for b in 0..=6 {
                     let uv =
