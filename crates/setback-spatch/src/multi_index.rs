@@ -201,37 +201,37 @@ impl MultiIndexSet {
     /// once per set, for every side).
     pub fn near_side(&self, k: usize) -> Vec<usize> {
         let sides = self.tables.near_sides.get_or_init(|| {
-            let mut sides = vec![Vec::new(); self.tables.sides];
-            for (r, i) in self.iter().enumerate() {
-                for_near_sides(i, self.tables.depth, |k| sides[k].push(r));
-            }
-            sides
+            (0..self.tables.sides)
+                .map(|k| {
+                    self.iter()
+                        .enumerate()
+                        .filter(|(_, i)| self.distance_to_side(i, k) <= 1)
+                        .map(|(r, _)| r)
+                        .collect()
+                })
+                .collect()
         });
         sides[k].clone()
     }
 
-    /// Distance of `index` from side `k`: `n - i_k - i_{k+1}`.
+    /// Distance of `index` from side `k`: `n - i_k - i_{k+1}` (sides mod
+    /// m; a side below m and the next one without a division, as the
+    /// per-set tables ask for every index and side).
     pub fn distance_to_side(&self, index: &[u8], k: usize) -> usize {
         let m = self.tables.sides;
-        self.tables.depth
-            - index[k % m] as usize
-            - if m > 1 {
-                index[(k + 1) % m] as usize
-            } else {
-                0
-            }
+        let k = if k < m { k } else { k % m };
+        let next = if k + 1 < m { k + 1 } else { 0 };
+        self.tables.depth - index[k] as usize - if m > 1 { index[next] as usize } else { 0 }
     }
 
     /// Ranks of the indices in no `B_k`: they shape the interior only.
     pub fn free(&self) -> Vec<usize> {
         let free = self.tables.free.get_or_init(|| {
-            let depth = self.tables.depth;
-            let near = |i: &[u8]| {
-                let mut near = false;
-                for_near_sides(i, depth, |_| near = true);
-                near
-            };
-            (0..self.len()).filter(|&r| !near(self.get(r))).collect()
+            self.iter()
+                .enumerate()
+                .filter(|(_, i)| (0..self.tables.sides).all(|k| self.distance_to_side(i, k) > 1))
+                .map(|(r, _)| r)
+                .collect()
         });
         free.clone()
     }
@@ -241,20 +241,6 @@ impl MultiIndexSet {
         self.tables
             .multinomials
             .get_or_init(|| self.iter().map(multinomial).collect())
-    }
-}
-
-/// Calls `near(k)` for every side `k` that `index` (of total `depth`) is
-/// within distance 1 of ([`MultiIndexSet::distance_to_side`]), in order:
-/// one pass over the parts, the next part without a division.
-fn for_near_sides(index: &[u8], depth: usize, mut near: impl FnMut(usize)) {
-    let m = index.len();
-    for k in 0..m {
-        let next = if k + 1 == m { 0 } else { k + 1 };
-        let on_side = index[k] as usize + if m > 1 { index[next] as usize } else { 0 };
-        if depth <= on_side + 1 {
-            near(k);
-        }
     }
 }
 
