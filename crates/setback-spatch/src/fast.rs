@@ -896,17 +896,6 @@ unsafe fn sum_terms_jet_avx2(
     out
 }
 
-/// # Safety
-/// AVX-512F, AVX2 and FMA must be available.
-#[cfg(target_arch = "x86_64")]
-unsafe fn sum_terms_jet_avx512(
-    layout: &TermLayout,
-    coeffs: &[[f64; 4]],
-    powers: &[DualLanes<JET_LANES>],
-) -> [DualLanes<JET_LANES>; 4] {
-    avx512::sum_terms_jet8(layout, coeffs, powers)
-}
-
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 unsafe fn jets_avx2(
@@ -945,7 +934,7 @@ unsafe fn jets_avx512(
         ps,
         out,
         denominators,
-        sum_terms_jet_avx512,
+        avx512::sum_terms_jet8,
     )
 }
 
@@ -986,7 +975,7 @@ unsafe fn tabulated_jets_avx512(
         table,
         out,
         denominators,
-        sum_terms_jet_avx512,
+        avx512::sum_terms_jet8,
     )
 }
 
@@ -1060,10 +1049,10 @@ unsafe fn tabulated_jets_with(
     }
 }
 
-/// The term products `l^i` (with their partials, four points a lane) of
-/// every chunk of a [`jet_powers`] table, `layout`'s terms in order: what
-/// [`tabulated_jets`] multiplies out for each term, kept, so that
-/// [`product_jets`] is the same sums bit for bit without the products.
+/// The term products `l^i` (with their partials, a chunk's 8 points in the
+/// lanes) of every chunk of a [`jet_powers`] table, `layout`'s terms in
+/// order: what [`tabulated_jets`] multiplies out for each term, kept, so
+/// that [`product_jets`] is the same sums bit for bit without the products.
 pub(crate) fn jet_products(
     layout: &TermLayout,
     powers: &[DualLanes<JET_LANES>],
