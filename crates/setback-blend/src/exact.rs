@@ -560,13 +560,10 @@ impl Curved<'_> {
                 let line = p.line_at_v(if matches!(b, Boundary::V0) { 0.0 } else { 1.0 });
                 ts.iter().map(|&t| line.jet(t)).collect()
             }
-            Curved::R(p, b) => ts
-                .iter()
-                .map(|&t| {
-                    let u = if matches!(b, Boundary::U0) { 0.0 } else { 1.0 };
-                    p.jet(DVec2::new(u, t))
-                })
-                .collect(),
+            Curved::R(p, b @ (Boundary::U0 | Boundary::U1)) => {
+                let u = if matches!(b, Boundary::U0) { 0.0 } else { 1.0 };
+                ts.iter().map(|&t| p.jet(DVec2::new(u, t))).collect()
+            }
         }
     }
 }

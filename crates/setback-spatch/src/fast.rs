@@ -1336,32 +1336,13 @@ mod tests {
             let mut direct = vec![SurfaceJet::default(); ps.len()];
             let mut tabulated = direct.clone();
             let mut from_products = direct.clone();
-            let mut dens = vec![[0.0; 3]; ps.len()];
-            let [d0, d1, d2] = [0, 1, 2].map(|k| dens.iter().map(|d| d[k]).collect::<Vec<_>>());
-            let (mut d0, mut d1, mut d2) = (d0, d1, d2);
+            let mut dens = [(); 3].map(|_| vec![0.0; ps.len()]);
+            let [d0, d1, d2] = &mut dens;
             // SAFETY: `available` lists the kernels that run here.
             unsafe {
-                jets_with(
-                    kernel,
-                    domain,
-                    layout,
-                    coeffs,
-                    ps,
-                    &mut direct,
-                    Some(&mut d0),
-                );
-                tabulated_jets_with(
-                    kernel,
-                    layout,
-                    coeffs,
-                    &table,
-                    &mut tabulated,
-                    Some(&mut d1),
-                );
-                product_jets_with(kernel, coeffs, &products, &mut from_products, Some(&mut d2));
-            }
-            for (k, d) in dens.iter_mut().enumerate() {
-                *d = [d0[k], d1[k], d2[k]];
+                jets_with(kernel, domain, layout, coeffs, ps, &mut direct, Some(d0));
+                tabulated_jets_with(kernel, layout, coeffs, &table, &mut tabulated, Some(d1));
+                product_jets_with(kernel, coeffs, &products, &mut from_products, Some(d2));
             }
             (direct, tabulated, from_products, dens)
         };
@@ -1383,7 +1364,7 @@ mod tests {
                 "{case}: {kernel:?} products"
             );
             assert!(
-                dens.iter().all(|d| d[0] == d[1] && d[1] == d[2]),
+                dens[0] == dens[1] && dens[1] == dens[2],
                 "{case}: {kernel:?}"
             );
             if kernel == JetKernel::Portable {
