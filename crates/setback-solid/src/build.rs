@@ -473,15 +473,9 @@ impl Solid {
             return Err(SolidError::SizeOutOfRange { size, extent });
         }
         // 2. The input tolerance; vertices that are the same point become one.
-        let used: Vec<DVec3> = soup
-            .polygons
-            .iter()
-            .flatten()
-            .map(|&v| vertices[v as usize])
-            .collect();
         let input = match options.input_tolerance {
             Some(t) => InputTolerance::given(t),
-            None => InputTolerance::from_points(&used),
+            None => InputTolerance::from_points(&used_vertices(soup)),
         };
         let tol = input.length;
         let mut warnings = Vec::new();
@@ -544,6 +538,19 @@ impl Solid {
         solid.set_build_record(tol, healing);
         Ok(solid)
     }
+}
+
+/// The positions some polygon uses, each once, in vertex order.
+fn used_vertices(soup: &PolygonSoup) -> Vec<DVec3> {
+    let mut used = vec![false; soup.vertices.len()];
+    for &v in soup.polygons.iter().flatten() {
+        used[v as usize] = true;
+    }
+    soup.vertices
+        .iter()
+        .zip(used)
+        .filter_map(|(&p, u)| u.then_some(p))
+        .collect()
 }
 
 fn check_indices(soup: &PolygonSoup) -> Result<(), SolidError> {

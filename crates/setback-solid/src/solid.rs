@@ -8,7 +8,7 @@ use crate::merge::MergedFace;
 use crate::polygon::newell;
 use crate::{BoundingBox, BuildWarning, SolidError};
 use glam::DVec3;
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 use std::f64::consts::{PI, TAU};
 
 /// A closed, oriented, 2-manifold polyhedral solid, possibly of several
@@ -26,7 +26,7 @@ pub struct Solid {
     shell_count: usize,
     warnings: Vec<BuildWarning>,
     /// Edge id by (from, to) vertex pair, both directions.
-    edge_index: HashMap<(u32, u32), u32>,
+    edge_index: FxHashMap<(u32, u32), u32>,
     /// Per vertex: its index in the soup it was built from.
     source_vertices: Vec<u32>,
     /// The input tolerance it was built with.
@@ -188,7 +188,7 @@ impl Solid {
             polygon: faces[f].source_polygons[0],
             reason: reason.to_owned(),
         };
-        let mut corner_of: HashMap<(u32, u32), Corner> = HashMap::new();
+        let mut corner_of: FxHashMap<(u32, u32), Corner> = FxHashMap::default();
         for (f, face) in faces.iter().enumerate() {
             for (l, lp) in face.loops.iter().enumerate() {
                 for k in 0..lp.len() {
@@ -204,7 +204,8 @@ impl Solid {
         }
 
         let mut edges = Vec::new();
-        let mut edge_index = HashMap::with_capacity(corner_of.len());
+        let mut edge_index = FxHashMap::default();
+        edge_index.reserve(corner_of.len());
         for (f, face) in faces.iter().enumerate() {
             for lp in &face.loops {
                 for k in 0..lp.len() {

@@ -76,8 +76,11 @@ impl InputTolerance {
         for p in points {
             lo = lo.min(*p);
             hi = hi.max(*p);
-            for c in p.to_array() {
-                digits = digits.max(significant_digits(c));
+            // Past the text limit the count no longer matters.
+            if digits <= MAX_TEXT_DIGITS {
+                for c in p.to_array() {
+                    digits = digits.max(significant_digits(c));
+                }
             }
         }
         let size = (hi - lo).max_element().max(0.0);

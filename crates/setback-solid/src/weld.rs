@@ -5,7 +5,7 @@
 
 use crate::tolerance::InputTolerance;
 use glam::DVec3;
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 
 /// The hash key of a finite position: its bits with `-0.0` normalised to `0.0`.
 fn key(p: DVec3) -> [u64; 3] {
@@ -20,7 +20,7 @@ fn key(p: DVec3) -> [u64; 3] {
 /// Collects positions, giving equal positions the same index.
 #[derive(Default)]
 pub(crate) struct Welder {
-    index: HashMap<[u64; 3], u32>,
+    index: FxHashMap<[u64; 3], u32>,
     /// The distinct positions, in order of first appearance.
     pub vertices: Vec<DVec3>,
 }
@@ -50,8 +50,9 @@ pub(crate) fn representatives(vertices: &[DVec3], tol: &InputTolerance) -> Vec<u
             [0; 3]
         }
     };
-    let mut exact: HashMap<[u64; 3], u32> = HashMap::with_capacity(vertices.len());
-    let mut grid: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
+    let mut exact: FxHashMap<[u64; 3], u32> = FxHashMap::default();
+    exact.reserve(vertices.len());
+    let mut grid: FxHashMap<[i64; 3], Vec<u32>> = FxHashMap::default();
     let mut out = Vec::with_capacity(vertices.len());
     for (i, &p) in vertices.iter().enumerate() {
         if let Some(&r) = exact.get(&key(p)) {

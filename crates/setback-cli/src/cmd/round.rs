@@ -141,6 +141,7 @@ pub fn compute_and<T: Send>(
     let mut clock = Stopwatch::new(want.timings);
     let label = model.label;
     let solid = Solid::from_soup_with(model.soup, build).map_err(|e| build_failure(model, e))?;
+    clock.lap("build");
     let (nv, nf) = (solid.vertices().len(), solid.faces().len());
     let show = want.progress;
 
@@ -149,7 +150,7 @@ pub fn compute_and<T: Send>(
         .map_err(|e| round_failure(model, &solid, params, e));
     b.finish_and_clear();
     let rounded = rounded?;
-    clock.lap("build and round");
+    clock.lap("round");
 
     let resolution = resolution(&rounded, mesh_options);
     let document = want.document.then(|| rounded.to_document());
