@@ -295,7 +295,7 @@ pub struct RoundArgs {
     /// No progress bar and no summary: only errors are printed.
     #[arg(long, short = 'q')]
     pub quiet: bool,
-    /// Print the wall time of each stage (read, build and round, mesh,
+    /// Print the wall time of each stage (read, build, round, mesh,
     /// seam check, write) on stderr.
     #[arg(long)]
     pub timings: bool,
