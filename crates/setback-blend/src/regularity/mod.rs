@@ -22,7 +22,7 @@ pub use fold_search::{search_folds, FoldSearch};
 pub use rings::{on_rings, on_rings_with, ring_samples, BoundaryJets};
 
 use glam::{DVec2, DVec3};
-use setback_spatch::{RationalSPatch, SurfaceJet};
+use setback_spatch::RationalSPatch;
 
 /// Regularity figures of an S-patch at one sampling.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -126,10 +126,10 @@ pub fn confirm(patch: &RationalSPatch, rings: &Regularity, search: &FoldSearch) 
 ///
 /// The denominator and the Jacobian on [`Self::rings`] rings and on the
 /// outer rings `band_from..=band_rings` of a finer sampling; the normal at
-/// [`Self::side_samples`] points of every side, which must face the way
-/// the neighbour's does (a patch can turn over at a side between the ring
-/// samples: a random convex polytope's patch, G1 to 1e-13 rad, turns
-/// over along a face side); then, only on a patch that passed those, the
+/// that sampling's `band_rings + 1` points of every side, which must face
+/// the way the neighbour's does (a patch can turn over at a side between
+/// the ring samples: a random convex polytope's patch, G1 to 1e-13 rad,
+/// turns over along a face side); then, only on a patch that passed those, the
 /// fold search, from [`Self::search_from`] edges on, or at any number
 /// where ring samples point apart ([`confirm`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -138,12 +138,11 @@ pub struct RegularityCheck {
     pub rings: usize,
     /// Rings of the finer sampling of the band along the boundary, where
     /// folds start (a 13-edge mixed apex folded at 24 rings and passed at
-    /// 8 and 12). Default 24.
+    /// 8 and 12), and the points a side where its orientation is checked;
+    /// at least 1, a multiple of `rings`. Default 24.
     pub band_rings: usize,
     /// Its innermost ring. Default 23 (the two outer rings).
     pub band_from: usize,
-    /// Samples along each side for its orientation, less one. Default 16.
-    pub side_samples: usize,
     /// The fold search; it stops at the first fold it finds.
     pub search: FoldSearch,
     /// The fewest edges at which the search runs on every patch. Default
@@ -170,7 +169,6 @@ impl RegularityCheck {
         rings: 8,
         band_rings: 24,
         band_from: 23,
-        side_samples: 16,
         search: FoldSearch::DEFAULT,
         search_from: FOLD_SEARCH_FROM,
     };
@@ -204,21 +202,19 @@ impl RegularityCheck {
         edges: usize,
         across: &(dyn Fn(usize, f64) -> DVec3 + Sync),
     ) -> Regularity {
-        let turned_sides = || {
-            (0..patch.domain().sides())
-                .filter(|&s| !side_agrees(patch, s, self.side_samples, &|t| across(s, t)))
-                .count()
-        };
         // The boundary once, at the band's points: the rings' outer ring is
-        // among them where its points a side divide the band's.
-        let boundary = (self.band_rings > 0).then(|| BoundaryJets::new(patch, self.band_rings));
-        let rings = || on_rings_with(patch, self.rings, 0, boundary.as_ref());
-        let band = || on_rings_with(patch, self.band_rings, self.band_from, boundary.as_ref());
-        let ((rings, band), turned) = if patch.domain().sides() >= PARALLEL_FROM_SIDES {
-            rayon::join(|| rayon::join(rings, band), turned_sides)
+        // among them, and the sides' orientation is checked there.
+        let boundary = BoundaryJets::new(patch, self.band_rings.max(1));
+        let rings = || on_rings_with(patch, self.rings, 0, Some(&boundary));
+        let band = || on_rings_with(patch, self.band_rings, self.band_from, Some(&boundary));
+        let (rings, band) = if patch.domain().sides() >= PARALLEL_FROM_SIDES {
+            rayon::join(rings, band)
         } else {
-            ((rings(), band()), turned_sides())
+            (rings(), band())
         };
+        let turned = (0..patch.domain().sides())
+            .filter(|&s| !side_agrees(&boundary, s, &|t| across(s, t)))
+            .count();
         let mut r = rings.worst_with(&band);
         let unflipped = Regularity { flips: 0, ..r };
         if unflipped.is_regular() && turned == 0 && (r.flips > 0 || edges >= self.search_from) {
@@ -240,23 +236,12 @@ impl Default for RegularityCheck {
     }
 }
 
-/// Whether the patch's normal along side `s`, at `samples + 1` parameters
-/// (batched jets from the control points near the side alone, at points
-/// kept once per domain and thread: [`samplings`]), points the way `across(t)`
-/// does at every one.
-pub fn side_agrees(
-    patch: &RationalSPatch,
-    s: usize,
-    samples: usize,
-    across: &dyn Fn(f64) -> DVec3,
-) -> bool {
-    let sampling = samplings::side_sampling(patch, s, samples);
-    let mut jets = vec![SurfaceJet::default(); samples + 1];
-    patch.sampled_side_jets_into(s, &sampling, &mut jets, None);
-    jets.iter().enumerate().all(|(j, a)| {
-        let t = j as f64 / samples as f64;
-        a.normal().dot(across(t)) > 0.0
-    })
+/// Whether the patch's normal at `boundary`'s points of side `s` points
+/// the way `across(t)` does at every one.
+pub fn side_agrees(boundary: &BoundaryJets, s: usize, across: &dyn Fn(f64) -> DVec3) -> bool {
+    boundary
+        .side(s)
+        .all(|(t, jet)| jet.normal().dot(across(t)) > 0.0)
 }
 
 /// `samples + 1` points along side `s` of the patch's domain, evenly in `t`.

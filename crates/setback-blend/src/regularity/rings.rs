@@ -107,6 +107,19 @@ impl BoundaryJets {
         }
     }
 
+    /// Side `s`'s `per_side + 1` parameters `t` and the jets there, from
+    /// corner `s` (`t = 0`) to corner `s + 1` (`t = 1`, the next side's
+    /// first jet).
+    pub fn side(&self, s: usize) -> impl Iterator<Item = (f64, &SurfaceJet)> {
+        let n = self.per_side;
+        let m = self.jets.len() / n;
+        let next = (s + 1) % m * n;
+        (0..=n).map(move |j| {
+            let at = if j == n { next } else { s * n + j };
+            (j as f64 / n as f64, &self.jets[at])
+        })
+    }
+
     /// Appends the outer ring of `rings` rings (`rings` points a side;
     /// `rings` divides `per_side`).
     fn append_ring(&self, rings: usize, jets: &mut Vec<SurfaceJet>, dens: &mut Vec<f64>) {
