@@ -271,10 +271,18 @@ impl IndexTables {
     }
 }
 
+/// Appends every index that is `current` up to `pos` (`current[pos..]` all
+/// 0) with `left` spread over the rest, in descending lexicographic order.
 fn push_all(flat: &mut Vec<u8>, current: &mut [u8], pos: usize, left: usize) {
+    // Nothing left to spread: the rest stays 0, one index.
+    if left == 0 {
+        flat.extend_from_slice(current);
+        return;
+    }
     if pos + 1 == current.len() {
         current[pos] = left as u8;
         flat.extend_from_slice(current);
+        current[pos] = 0;
         return;
     }
     for e in (0..=left).rev() {

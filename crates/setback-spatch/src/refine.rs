@@ -148,17 +148,23 @@ impl PatchTessellation {
             let fixed_edge = |e: (u32, u32)| uses.get(&e) != Some(&2);
             let splittable = |e: (u32, u32)| long.contains(&e);
 
-            // Every probe not yet known, evaluated in one batch.
+            // Every probe not yet known, evaluated in one batch; an edge
+            // shared by two triangles once (its midpoint is the same point
+            // from both, bit for bit).
             let mut probe_at: Vec<DVec2> = Vec::new();
             let mut flat: Vec<DVec3> = Vec::new();
             let mut probe_of: Vec<(usize, usize)> = Vec::new();
+            let mut queued: HashSet<(u32, u32)> = HashSet::default();
             for (i, t) in self.triangles.iter().enumerate() {
                 if tri_ok[i] {
                     continue;
                 }
                 for (p, w) in PROBES.iter().enumerate() {
-                    if p < 3 && (!splittable(edge(t, p)) || edge_ok.contains_key(&edge(t, p))) {
-                        continue;
+                    if p < 3 {
+                        let e = edge(t, p);
+                        if !splittable(e) || edge_ok.contains_key(&e) || !queued.insert(e) {
+                            continue;
+                        }
                     }
                     let (x, q) = self.probe(t, w);
                     probe_at.push(x);
