@@ -625,6 +625,37 @@ mod tests {
         }
     }
 
+    /// What lets a pass probe a shared edge once: both of its triangles
+    /// put its midpoint at the same domain and flat point, bit for bit,
+    /// before and after refinement.
+    #[test]
+    fn shared_edges_have_one_midpoint_probe() {
+        for m in [3, 6, 9] {
+            let patch = patch(m, 5 + m as u64);
+            let sampling = DomainSampling::with_side_counts(patch.domain(), 3, &vec![8; m]);
+            let mut t = tessellate_with(&patch, &sampling);
+            let mut checked = 0;
+            for round in 0..2 {
+                let mut seen: HashMap<(u32, u32), (DVec2, DVec3)> = HashMap::default();
+                for tri in &t.triangles {
+                    for (c, w) in PROBES[..3].iter().enumerate() {
+                        let (x, q) = t.probe(tri, w);
+                        let bits = |v: &[f64]| v.iter().map(|a| a.to_bits()).collect::<Vec<_>>();
+                        if let Some((x0, q0)) = seen.insert(edge(tri, c), (x, q)) {
+                            assert_eq!(bits(&x0.to_array()), bits(&x.to_array()), "m = {m}");
+                            assert_eq!(bits(&q0.to_array()), bits(&q.to_array()), "m = {m}");
+                            checked += 1;
+                        }
+                    }
+                }
+                if round == 0 {
+                    t.refine_to_tolerance(&patch, &options(1e-4), &vec![false; m]);
+                }
+            }
+            assert!(checked > 100, "m = {m}: {checked} shared edges");
+        }
+    }
+
     #[test]
     fn free_sides_are_split_in_order_along_the_side() {
         for m in [3, 4, 7, 12] {
