@@ -3,7 +3,7 @@
 //! Numbers are checked here, before anything is computed, so that a bad
 //! value is a usage error (exit 2) naming the flag.
 
-use clap::{Args, Parser, Subcommand};
+use clap::{ArgMatches, Args, FromArgMatches, Parser, Subcommand};
 use glam::DVec3;
 use setback_blend::config::MIN_MU;
 use std::path::PathBuf;
@@ -42,27 +42,51 @@ pub enum Command {
     /// Blend every built-in example and round a few solids; write meshes,
     /// exact JSON, pictures, parameter-study sheets and a continuity report
     /// into a folder.
-    #[command(after_help = DEMO_HELP)]
-    Demo(DemoArgs),
+    Demo(Deferred<DemoArgs>),
     /// List the built-in example vertices, or show one (as a vertex spec with --spec).
-    #[command(after_help = EXAMPLES_HELP)]
-    Examples(ExamplesArgs),
+    Examples(Deferred<ExamplesArgs>),
     /// Blend one vertex (a built-in example or a vertex spec file) and write it.
-    #[command(after_help = VERTEX_HELP, allow_negative_numbers = true)]
-    Vertex(VertexArgs),
+    Vertex(Deferred<VertexArgs>),
     /// Draw several vertex blends side by side with captions, into one PNG.
-    #[command(after_help = SHEET_HELP, allow_negative_numbers = true)]
-    Sheet(SheetArgs),
+    Sheet(Deferred<SheetArgs>),
     /// Check the continuity claims of an exact-geometry JSON file, seam by seam.
-    #[command(after_help = CHECK_HELP, allow_negative_numbers = true)]
-    Check(CheckArgs),
+    Check(Deferred<CheckArgs>),
     /// Draw an exact-geometry JSON file or a mesh file (.stl, .obj, .off) as PNG.
-    #[command(after_help = RENDER_HELP, allow_negative_numbers = true)]
-    Render(RenderArgs),
+    Render(Deferred<RenderArgs>),
     /// Round every edge and vertex of a solid (a mesh file or a built-in
     /// shape) and write it.
-    #[command(after_help = round_help(), allow_negative_numbers = true)]
-    Round(RoundArgs),
+    Round(Deferred<RoundArgs>),
+}
+
+/// A subcommand's arguments, built only when that subcommand runs or
+/// shows its help (`clap::Command::defer`): every command line would
+/// otherwise build the flags and help texts of all seven.
+#[derive(Debug)]
+pub struct Deferred<A>(pub A);
+
+impl<A> std::ops::Deref for Deferred<A> {
+    type Target = A;
+    fn deref(&self) -> &A {
+        &self.0
+    }
+}
+
+impl<A: FromArgMatches> FromArgMatches for Deferred<A> {
+    fn from_arg_matches(matches: &ArgMatches) -> Result<Self, clap::Error> {
+        A::from_arg_matches(matches).map(Deferred)
+    }
+    fn update_from_arg_matches(&mut self, matches: &ArgMatches) -> Result<(), clap::Error> {
+        self.0.update_from_arg_matches(matches)
+    }
+}
+
+impl<A: Args> Args for Deferred<A> {
+    fn augment_args(cmd: clap::Command) -> clap::Command {
+        cmd.defer(A::augment_args)
+    }
+    fn augment_args_for_update(cmd: clap::Command) -> clap::Command {
+        cmd.defer(A::augment_args_for_update)
+    }
 }
 
 const DEMO_HELP: &str = "\
@@ -206,6 +230,7 @@ Examples:
 
 /// `setback round`.
 #[derive(Debug, Args)]
+#[command(after_help = round_help(), allow_negative_numbers = true)]
 pub struct RoundArgs {
     /// A mesh file (.obj, .off, .stl) or a built-in shape (see below).
     #[arg(value_name = "MODEL")]
@@ -303,6 +328,7 @@ pub struct RoundArgs {
 
 /// `setback demo`.
 #[derive(Debug, Args)]
+#[command(after_help = DEMO_HELP)]
 pub struct DemoArgs {
     /// Folder to write into (created if missing).
     #[arg(long, value_name = "DIR", default_value = "setback-demo")]
@@ -323,6 +349,7 @@ impl Default for DemoArgs {
 
 /// `setback examples`.
 #[derive(Debug, Args)]
+#[command(after_help = EXAMPLES_HELP)]
 pub struct ExamplesArgs {
     /// Show this example in detail.
     pub name: Option<String>,
@@ -378,6 +405,7 @@ pub struct PictureArgs {
 
 /// `setback vertex`.
 #[derive(Debug, Args)]
+#[command(after_help = VERTEX_HELP, allow_negative_numbers = true)]
 pub struct VertexArgs {
     #[command(flatten)]
     pub source: VertexSource,
@@ -409,6 +437,7 @@ pub struct VertexArgs {
 
 /// `setback sheet`.
 #[derive(Debug, Args)]
+#[command(after_help = SHEET_HELP, allow_negative_numbers = true)]
 pub struct SheetArgs {
     /// A built-in example (repeat for several).
     #[arg(long, short = 'e', value_name = "NAME")]
@@ -436,6 +465,7 @@ pub struct SheetArgs {
 
 /// `setback check`.
 #[derive(Debug, Args)]
+#[command(after_help = CHECK_HELP, allow_negative_numbers = true)]
 pub struct CheckArgs {
     /// An exact-geometry JSON file.
     #[arg(value_name = "FILE.json")]
@@ -458,6 +488,7 @@ pub struct CheckArgs {
 
 /// `setback render`.
 #[derive(Debug, Args)]
+#[command(after_help = RENDER_HELP, allow_negative_numbers = true)]
 pub struct RenderArgs {
     /// An exact-geometry .json file, or a mesh: .stl, .obj, .off, .ply, .glb
     /// or .gltf (every format setback writes).
