@@ -443,6 +443,8 @@ unsafe fn homogeneous_avx2(
 mod avx2;
 #[cfg(target_arch = "x86_64")]
 mod avx512;
+#[cfg(target_arch = "x86_64")]
+pub(crate) use avx512::compensated_sums_pair;
 
 /// Dot2 (Ogita, Rump and Oishi's compensated dot product, as
 /// `accurate::dot::Dot2` computes it) of `sum_r term_r * c_r` for each of

@@ -470,15 +470,33 @@ impl RationalSPatch {
         if !fits || terms.rows.is_empty() {
             return None;
         }
-        Some(
-            terms
-                .terms
-                .chunks_exact(terms.rows.len())
-                .map(|at_t| {
-                    self.compensated_sum(terms.rows.iter().copied().zip(at_t.iter().copied()))
-                })
-                .collect(),
-        )
+        let at: Vec<&[Dual2]> = terms.terms.chunks_exact(terms.rows.len()).collect();
+        let mut jets = Vec::with_capacity(at.len());
+        for pair in at.chunks(2) {
+            match pair {
+                [s, t] => jets.extend(self.compensated_sum_pair(&terms.rows, s, t)),
+                _ => jets.push(
+                    self.compensated_sum(terms.rows.iter().copied().zip(pair[0].iter().copied())),
+                ),
+            }
+        }
+        Some(jets)
+    }
+
+    /// [`Self::compensated_sum`] over `rows` at two points, whose terms are
+    /// `s` and `t`: with AVX-512 both in one register's halves, the same
+    /// sums bit for bit.
+    fn compensated_sum_pair(&self, rows: &[usize], s: &[Dual2], t: &[Dual2]) -> [SurfaceJet; 2] {
+        #[cfg(target_arch = "x86_64")]
+        if fast::JetKernel::detected() == fast::JetKernel::Avx512 {
+            let terms = rows
+                .iter()
+                .zip(s.iter().zip(t))
+                .map(|(&r, (&s, &t))| (self.scaled[r], s, t));
+            // SAFETY: the CPU has AVX-512F, checked just above.
+            return unsafe { fast::compensated_sums_pair(terms) }.map(jet_from_homogeneous);
+        }
+        [s, t].map(|at| self.compensated_sum(rows.iter().copied().zip(at.iter().copied())))
     }
 
     /// The jet at `p` from the control points `rows` alone, each homogeneous

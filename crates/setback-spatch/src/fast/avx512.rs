@@ -141,3 +141,50 @@ pub unsafe fn sum_products_jet8(
     }
     store(&acc)
 }
+
+/// [`super::compensated_sums_avx2`] of two points' terms at once: the first
+/// point's four homogeneous coordinates in the low half of each register,
+/// the second's in the high half, lane for lane the same operations (Dot2),
+/// so each point's sums are its own bit for bit (`testing`'s
+/// `side_terms_give_the_side_jets`). `terms` gives each control point with
+/// its term at the two points.
+///
+/// # Safety
+/// AVX-512F must be available.
+#[target_feature(enable = "avx512f")]
+pub unsafe fn compensated_sums_pair(
+    terms: impl Iterator<Item = (glam::DVec4, crate::Dual2, crate::Dual2)>,
+) -> [[crate::Dual2; 4]; 2] {
+    let zero = _mm512_setzero_pd();
+    // Dot2's running sum and the sum of its errors, for v, x and y.
+    let (mut p, mut r) = ([zero; 3], [zero; 3]);
+    for (c, s, t) in terms {
+        let c = c.to_array();
+        let b = _mm512_broadcast_f64x4(_mm256_loadu_pd(c.as_ptr()));
+        for (k, (a0, a1)) in [(s.v, t.v), (s.x, t.x), (s.y, t.y)].into_iter().enumerate() {
+            let a = _mm512_insertf64x4::<1>(_mm512_set1_pd(a0), _mm256_set1_pd(a1));
+            let h = _mm512_mul_pd(a, b);
+            let product_error = _mm512_fmsub_pd(a, b, h);
+            let sum = _mm512_add_pd(p[k], h);
+            let z = _mm512_sub_pd(sum, p[k]);
+            let sum_error = _mm512_add_pd(
+                _mm512_sub_pd(p[k], _mm512_sub_pd(sum, z)),
+                _mm512_sub_pd(h, z),
+            );
+            r[k] = _mm512_add_pd(_mm512_add_pd(r[k], product_error), sum_error);
+            p[k] = sum;
+        }
+    }
+    let mut out = [[0.0; 8]; 3];
+    for k in 0..3 {
+        _mm512_storeu_pd(out[k].as_mut_ptr(), _mm512_add_pd(r[k], p[k]));
+    }
+    let point = |half: usize| {
+        std::array::from_fn(|q| crate::Dual2 {
+            v: out[0][4 * half + q],
+            x: out[1][4 * half + q],
+            y: out[2][4 * half + q],
+        })
+    };
+    [point(0), point(1)]
+}
