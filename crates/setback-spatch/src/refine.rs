@@ -113,7 +113,8 @@ impl PatchTessellation {
         let cos_max = options.max_normal_angle.cos();
         let mut out = Refinement::default();
         // What is known to pass (vertices never move, so this stays true).
-        let mut edge_ok: HashMap<(u32, u32), bool> = HashMap::default();
+        let mut edge_ok: HashMap<(u32, u32), bool> =
+            HashMap::with_capacity_and_hasher(2 * self.triangles.len(), Default::default());
         let tolerance = options.tolerance.max(self.fixed_chord_error(patch, fixed));
         let mut tri_ok = vec![false; self.triangles.len()];
         // Bisections since the given triangle (a bound on the work where the
@@ -135,26 +136,30 @@ impl PatchTessellation {
                 }
             }
             let min_edge2 = options.min_edge * options.min_edge;
-            let long: HashSet<(u32, u32)> = uses
-                .iter()
-                .filter(|&(e, &n)| {
-                    n == 2
-                        && self.positions[e.0 as usize]
-                            .distance_squared(self.positions[e.1 as usize])
-                            >= min_edge2
-                })
-                .map(|(&e, _)| e)
-                .collect();
+            let mut long: HashSet<(u32, u32)> =
+                HashSet::with_capacity_and_hasher(uses.len(), Default::default());
+            long.extend(
+                uses.iter()
+                    .filter(|&(e, &n)| {
+                        n == 2
+                            && self.positions[e.0 as usize]
+                                .distance_squared(self.positions[e.1 as usize])
+                                >= min_edge2
+                    })
+                    .map(|(&e, _)| e),
+            );
             let fixed_edge = |e: (u32, u32)| uses.get(&e) != Some(&2);
             let splittable = |e: (u32, u32)| long.contains(&e);
 
             // Every probe not yet known, evaluated in one batch; an edge
             // shared by two triangles once (its midpoint is the same point
             // from both, bit for bit).
-            let mut probe_at: Vec<DVec2> = Vec::new();
-            let mut flat: Vec<DVec3> = Vec::new();
-            let mut probe_of: Vec<(usize, usize)> = Vec::new();
-            let mut queued: HashSet<(u32, u32)> = HashSet::default();
+            let most = 4 * tri_ok.iter().filter(|&&ok| !ok).count();
+            let mut probe_at: Vec<DVec2> = Vec::with_capacity(most);
+            let mut flat: Vec<DVec3> = Vec::with_capacity(most);
+            let mut probe_of: Vec<(usize, usize)> = Vec::with_capacity(most);
+            let mut queued: HashSet<(u32, u32)> =
+                HashSet::with_capacity_and_hasher(most, Default::default());
             for (i, t) in self.triangles.iter().enumerate() {
                 if tri_ok[i] {
                     continue;
