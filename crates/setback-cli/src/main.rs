@@ -48,6 +48,7 @@ use failure::{Exit, Failure, Outcome};
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
+    tune_allocator();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => return usage_error(e),
@@ -73,6 +74,21 @@ fn main() -> ExitCode {
             ExitCode::from(failure.exit as u8)
         }
         Err(_) => ExitCode::from(Exit::Internal as u8),
+    }
+}
+
+/// glibc's allocator set for a process that allocates and frees much for
+/// a few seconds and exits: freed memory is kept for reuse rather than
+/// handed back and faulted in again, blocks up to 32 MiB come from the
+/// heap, which grows 4 MiB at a time (menger:2's page faults 15% fewer;
+/// docs/performance.md).
+fn tune_allocator() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    // SAFETY: `mallopt` sets allocator parameters, before any thread starts.
+    unsafe {
+        libc::mallopt(libc::M_TRIM_THRESHOLD, 64 << 20);
+        libc::mallopt(libc::M_MMAP_THRESHOLD, 32 << 20);
+        libc::mallopt(libc::M_TOP_PAD, 4 << 20);
     }
 }
 
