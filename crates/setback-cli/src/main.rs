@@ -80,8 +80,8 @@ fn main() -> ExitCode {
 /// glibc's allocator set for a process that allocates and frees much for
 /// a few seconds and exits: freed memory is kept for reuse rather than
 /// handed back and faulted in again, blocks up to 32 MiB come from the
-/// heap, which grows 4 MiB at a time (menger:2's page faults 15% fewer;
-/// docs/performance.md).
+/// heap, which grows 4 MiB at a time: fewer page faults and system calls
+/// (measured in docs/performance.md).
 fn tune_allocator() {
     #[cfg(all(target_os = "linux", target_env = "gnu"))]
     // SAFETY: `mallopt` sets allocator parameters, before any thread starts.

@@ -138,8 +138,9 @@ pub struct RegularityCheck {
     pub rings: usize,
     /// Rings of the finer sampling of the band along the boundary, where
     /// folds start (a 13-edge mixed apex folded at 24 rings and passed at
-    /// 8 and 12), and the points a side where its orientation is checked;
-    /// at least 1, a multiple of `rings`. Default 24.
+    /// 8 and 12), and the points a side where its orientation is checked
+    /// (at least 1; a multiple of `rings` puts the rings' outer ring among
+    /// its points). Default 24.
     pub band_rings: usize,
     /// Its innermost ring. Default 23 (the two outer rings).
     pub band_from: usize,
