@@ -455,12 +455,8 @@ impl Solid {
                 position: vertices[v],
             });
         }
-        let referenced = soup
-            .polygons
-            .iter()
-            .flatten()
-            .map(|&v| vertices[v as usize]);
-        let bounds = BoundingBox::from_points(referenced).ok_or(SolidError::Empty)?;
+        let used = used_vertices(soup);
+        let bounds = BoundingBox::from_points(used.iter().copied()).ok_or(SolidError::Empty)?;
         // Sides and magnitudes, not the diagonal: no squares to under- or
         // overflow. (A model of size 0 is a point: its edges have length
         // 0, said below.)
@@ -475,7 +471,7 @@ impl Solid {
         // 2. The input tolerance; vertices that are the same point become one.
         let input = match options.input_tolerance {
             Some(t) => InputTolerance::given(t),
-            None => InputTolerance::from_points(&used_vertices(soup)),
+            None => InputTolerance::from_points(&used),
         };
         let tol = input.length;
         let mut warnings = Vec::new();

@@ -470,14 +470,15 @@ impl RationalSPatch {
         if !fits || terms.rows.is_empty() {
             return None;
         }
-        let at: Vec<&[Dual2]> = terms.terms.chunks_exact(terms.rows.len()).collect();
-        let mut jets = Vec::with_capacity(at.len());
-        for pair in at.chunks(2) {
-            match pair {
-                [s, t] => jets.extend(self.compensated_sum_pair(&terms.rows, s, t)),
-                _ => jets.push(
-                    self.compensated_sum(terms.rows.iter().copied().zip(pair[0].iter().copied())),
-                ),
+        let (rows, n) = (&terms.rows, terms.rows.len());
+        let mut jets = Vec::with_capacity(terms.terms.len() / n);
+        // Two parameters at a time; an odd last one alone.
+        for pair in terms.terms.chunks(2 * n) {
+            if pair.len() == 2 * n {
+                let (s, t) = pair.split_at(n);
+                jets.extend(self.compensated_sum_pair(rows, s, t));
+            } else {
+                jets.push(self.compensated_sum(rows.iter().copied().zip(pair.iter().copied())));
             }
         }
         Some(jets)
