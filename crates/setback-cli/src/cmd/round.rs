@@ -322,9 +322,6 @@ fn file_vertex(source: Option<&SourceMap>, v: u32) -> String {
 
 /// Runs the subcommand.
 pub fn run(args: &RoundArgs) -> Outcome {
-    // Rayon's threads start while the file is read and the solid built,
-    // not at the rounding's first parallel stage.
-    rayon::spawn(|| {});
     let targets = targets(&args.outputs)?;
     let options = options(args)?;
     let mut clock = Stopwatch::new(args.timings);
