@@ -12,7 +12,9 @@
 //! with intrinsics and the rest is compiled for those features, and where
 //! the CPU has AVX-512 too the jets' term sums take a chunk in one
 //! register ([`JetKernel`]: the same jets bit for bit); elsewhere a
-//! portable copy without fused multiply-adds runs.
+//! portable copy without fused multiply-adds runs. The jets of a whole
+//! patch sum its gradient instead of its terms ([`gradient`]); the term
+//! sums' jets serve the terms near a side (`RationalSPatch::sampled_side_jets_into`).
 //!
 //! The operation count is [`crate::spatch::position_flops`].
 
@@ -445,6 +447,7 @@ mod avx2;
 mod avx512;
 #[cfg(target_arch = "x86_64")]
 pub(crate) use avx512::compensated_sums_pair;
+pub(crate) mod gradient; // the whole patch's jets from its gradient (Euler's identity)
 
 /// Dot2 (Ogita, Rump and Oishi's compensated dot product, as
 /// `accurate::dot::Dot2` computes it) of `sum_r term_r * c_r` for each of
@@ -1051,99 +1054,6 @@ unsafe fn tabulated_jets_with(
     }
 }
 
-/// The term products `l^i` (with their partials, a chunk's 8 points in the
-/// lanes) of every chunk of a [`jet_powers`] table, `layout`'s terms in
-/// order: what [`tabulated_jets`] multiplies out for each term, kept, so
-/// that [`product_jets`] is the same sums bit for bit without the products.
-pub(crate) fn jet_products(
-    layout: &TermLayout,
-    powers: &[DualLanes<JET_LANES>],
-) -> Vec<DualLanes<JET_LANES>> {
-    #[cfg(target_arch = "x86_64")]
-    if has_avx2_fma() {
-        // SAFETY: the CPU has the features the function was compiled for.
-        return unsafe { jet_products_avx2(layout, powers) };
-    }
-    jet_products_impl::<false>(layout, powers)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn jet_products_avx2(
-    layout: &TermLayout,
-    powers: &[DualLanes<JET_LANES>],
-) -> Vec<DualLanes<JET_LANES>> {
-    jet_products_impl::<true>(layout, powers)
-}
-
-/// [`term_products`] of every chunk, one after the other.
-#[inline(always)]
-fn jet_products_impl<const F: bool>(
-    layout: &TermLayout,
-    powers: &[DualLanes<JET_LANES>],
-) -> Vec<DualLanes<JET_LANES>> {
-    let stride = layout.sides * layout.depth;
-    let mut products = Vec::with_capacity(powers.len() / stride * layout.order.len());
-    for chunk in powers.chunks_exact(stride) {
-        products.extend(term_products::<JET_LANES, F>(layout, chunk));
-    }
-    products
-}
-
-/// [`jets`] from the term products of [`jet_products`] (same points, one
-/// product per term and chunk): the same values bit for bit.
-pub(crate) fn product_jets(
-    coeffs: &[[f64; 4]],
-    products: &[DualLanes<JET_LANES>],
-    out: &mut [SurfaceJet],
-    denominators: Option<&mut [f64]>,
-) {
-    // SAFETY: the detected kernel runs here.
-    unsafe { product_jets_with(JetKernel::detected(), coeffs, products, out, denominators) }
-}
-
-/// [`product_jets`] by `kernel`.
-///
-/// # Safety
-/// `kernel` must run on this CPU.
-unsafe fn product_jets_with(
-    kernel: JetKernel,
-    coeffs: &[[f64; 4]],
-    products: &[DualLanes<JET_LANES>],
-    out: &mut [SurfaceJet],
-    mut denominators: Option<&mut [f64]>,
-) {
-    let terms = coeffs.len();
-    assert_eq!(
-        products.len(),
-        out.len().div_ceil(JET_LANES) * terms,
-        "one product a term and chunk"
-    );
-    if let Some(d) = &denominators {
-        assert_eq!(out.len(), d.len(), "one denominator per domain point");
-    }
-    for (c, (chunk, oc)) in products
-        .chunks_exact(terms)
-        .zip(out.chunks_mut(JET_LANES))
-        .enumerate()
-    {
-        let h = match kernel {
-            #[cfg(target_arch = "x86_64")]
-            JetKernel::Avx512 => avx512::sum_products_jet8(coeffs, chunk),
-            #[cfg(target_arch = "x86_64")]
-            JetKernel::Avx2 => {
-                let mut h = [DualLanes::ZERO; 4];
-                for half in 0..2 {
-                    avx2::sum_products_jet4(coeffs, chunk, half, &mut h);
-                }
-                h
-            }
-            _ => sum_products_jet::<JET_LANES, false>(coeffs, chunk.iter().copied()),
-        };
-        store_jets(&h, c, oc, &mut denominators);
-    }
-}
-
 /// Points and exact first partials at many domain points, and, if asked
 /// for, the denominators there (from the same sums).
 pub(crate) fn jets(
@@ -1234,15 +1144,21 @@ mod tests {
                 None,
                 terms,
             );
-            let table = jet_powers_impl::<false>(&domain, n, &ps);
-            let products = jet_products_impl::<false>(&layout, &table);
-            let mut from_products = vec![SurfaceJet::default(); ps.len()];
-            let chunks = products.chunks_exact(coeffs.len());
-            for (jc, chunk) in from_products.chunks_mut(JET_LANES).zip(chunks) {
-                let h = sum_products_jet::<JET_LANES, false>(&coeffs, chunk.iter().copied());
-                store_jets(&h, 0, jc, &mut None);
-            }
-            assert_eq!(from_products, portable_jets, "m {m} n {n}: products");
+            let gradient_layout = gradient::GradientLayout::new(patch.indices());
+            let gradient_coeffs = gradient_layout.coefficients(patch.control());
+            let mut gradient_jets = vec![SurfaceJet::default(); ps.len()];
+            // SAFETY: the portable kernel runs anywhere.
+            unsafe {
+                gradient::jets_with(
+                    JetKernel::Portable,
+                    &domain,
+                    &gradient_layout,
+                    &gradient_coeffs,
+                    &ps,
+                    &mut gradient_jets,
+                    None,
+                )
+            };
             jet_kernels_agree_bit_for_bit(&patch, &layout, &coeffs, &ps, &format!("m {m} n {n}"));
             for (j, &p) in ps.iter().enumerate() {
                 let g = patch.homogeneous(p.x, p.y);
@@ -1272,6 +1188,15 @@ mod tests {
                 assert!(
                     jet_error.iter().all(|e| e.length() < 1e-10 * size),
                     "m {m} n {n}: portable jets {jet_error:?}"
+                );
+                let gradient_error = [
+                    gradient_jets[j].point - jet.point,
+                    gradient_jets[j].du - jet.du,
+                    gradient_jets[j].dv - jet.dv,
+                ];
+                assert!(
+                    gradient_error.iter().all(|e| e.length() < 1e-10 * size),
+                    "m {m} n {n}: portable gradient jets {gradient_error:?}"
                 );
             }
         }
@@ -1314,9 +1239,10 @@ mod tests {
     }
 
     /// Every kernel this CPU runs gives the same jets as the best, bit for
-    /// bit, from the points, from power tables and from term products;
+    /// bit, from the points and from power tables, both by the term sums
+    /// (`layout`, `coeffs`) and in the gradient form of the whole patch;
     /// the portable one (without fused multiply-adds) the same as itself
-    /// every way.
+    /// both ways.
     fn jet_kernels_agree_bit_for_bit(
         patch: &crate::RationalSPatch,
         layout: &TermLayout,
@@ -1325,28 +1251,28 @@ mod tests {
         case: &str,
     ) {
         let domain = patch.domain();
+        let gl = gradient::GradientLayout::new(patch.indices());
+        let gc = gl.coefficients(patch.control());
         let run = |kernel: JetKernel| {
             // The tables of the embedding the kernel computes itself.
-            let (table, products) = if kernel == JetKernel::Portable {
-                let table = jet_powers_impl::<false>(domain, layout.depth, ps);
-                let products = jet_products_impl::<false>(layout, &table);
-                (table, products)
+            let table = if kernel == JetKernel::Portable {
+                jet_powers_impl::<false>(domain, layout.depth, ps)
             } else {
-                let table = jet_powers(domain, layout.depth, ps);
-                (table.clone(), jet_products(layout, &table))
+                jet_powers(domain, layout.depth, ps)
             };
-            let mut direct = vec![SurfaceJet::default(); ps.len()];
-            let mut tabulated = direct.clone();
-            let mut from_products = direct.clone();
-            let mut dens = [(); 3].map(|_| vec![0.0; ps.len()]);
-            let [d0, d1, d2] = &mut dens;
+            // Terms from the points and the tables, then the gradient form's.
+            let mut jets = [(); 4].map(|_| vec![SurfaceJet::default(); ps.len()]);
+            let mut dens = [(); 4].map(|_| vec![0.0; ps.len()]);
+            let [j0, j1, j2, j3] = &mut jets;
+            let [d0, d1, d2, d3] = &mut dens;
             // SAFETY: `available` lists the kernels that run here.
             unsafe {
-                jets_with(kernel, domain, layout, coeffs, ps, &mut direct, Some(d0));
-                tabulated_jets_with(kernel, layout, coeffs, &table, &mut tabulated, Some(d1));
-                product_jets_with(kernel, coeffs, &products, &mut from_products, Some(d2));
+                jets_with(kernel, domain, layout, coeffs, ps, j0, Some(d0));
+                tabulated_jets_with(kernel, layout, coeffs, &table, j1, Some(d1));
+                gradient::jets_with(kernel, domain, &gl, &gc, ps, j2, Some(d2));
+                gradient::tabulated_jets_with(kernel, &gl, &gc, &table, j3, Some(d3));
             }
-            (direct, tabulated, from_products, dens)
+            (jets, dens)
         };
         let bits = |jets: &[SurfaceJet]| -> Vec<[u64; 9]> {
             jets.iter()
@@ -1356,25 +1282,33 @@ mod tests {
                 })
                 .collect()
         };
+        let dens_bits = |d: &[f64]| d.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         let mut fused = None;
         for kernel in JetKernel::available() {
-            let (direct, tabulated, from_products, dens) = run(kernel);
-            assert_eq!(bits(&direct), bits(&tabulated), "{case}: {kernel:?} tables");
+            let (jets, dens) = run(kernel);
+            assert_eq!(bits(&jets[0]), bits(&jets[1]), "{case}: {kernel:?} tables");
             assert_eq!(
-                bits(&direct),
-                bits(&from_products),
-                "{case}: {kernel:?} products"
+                bits(&jets[2]),
+                bits(&jets[3]),
+                "{case}: {kernel:?} gradient tables"
             );
-            assert!(
-                dens[0] == dens[1] && dens[1] == dens[2],
+            assert_eq!(
+                dens_bits(&dens[0]),
+                dens_bits(&dens[1]),
+                "{case}: {kernel:?}"
+            );
+            assert_eq!(
+                dens_bits(&dens[2]),
+                dens_bits(&dens[3]),
                 "{case}: {kernel:?}"
             );
             if kernel == JetKernel::Portable {
                 continue;
             }
+            let both = (bits(&jets[0]), bits(&jets[2]));
             match &fused {
-                None => fused = Some((kernel, bits(&direct))),
-                Some((best, b)) => assert_eq!(b, &bits(&direct), "{case}: {kernel:?} vs {best:?}"),
+                None => fused = Some((kernel, both)),
+                Some((best, b)) => assert_eq!(b, &both, "{case}: {kernel:?} vs {best:?}"),
             }
         }
     }

@@ -13,6 +13,7 @@
 use crate::basis::Monomials;
 use crate::curve::{affine, homogeneous, RationalBezierCurve};
 use crate::domain::DomainPolygon;
+use crate::fast::gradient::{self, GradientLayout};
 use crate::fast::{self, TermLayout};
 use crate::jet::{Dual2, Jet2, Scalar};
 use crate::multi_index::{kept_by_size, MultiIndexSet};
@@ -25,6 +26,7 @@ use glam::{DVec2, DVec3, DVec4};
 use rustc_hash::FxHashMap;
 use std::cell::RefCell;
 use std::sync::Arc;
+use std::sync::OnceLock;
 
 /// Why a control net does not make an S-patch.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -76,12 +78,29 @@ pub struct RationalSPatch {
     layout: Arc<TermLayout>,
     /// `scaled` in the order of `layout`.
     coeffs: Arc<[[f64; 4]]>,
+    /// The monomials of the gradient form of the jets (shared, see
+    /// [`gradient_layout`]).
+    gradient: Arc<GradientLayout>,
+    /// The gradient form's coefficients (`GradientLayout::coefficients`),
+    /// made at the first jets.
+    gradient_coeffs: LazyCoefficients,
+}
+
+/// Coefficients made from the control points when first asked for (a
+/// vertex blend builds patches it never evaluates); patches compare by
+/// their control points, so these compare equal.
+#[derive(Clone, Debug, Default)]
+struct LazyCoefficients(OnceLock<Arc<[[f64; 4]]>>);
+
+impl PartialEq for LazyCoefficients {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 /// Domain points prepared for the jets of many patches over one domain
 /// and depth ([`RationalSPatch::sampled_jets_into`]): the embedding and its
-/// powers, which depend on the points alone, computed once, and for few
-/// enough terms and points the products of the powers that make each term.
+/// powers, which depend on the points alone, computed once.
 #[derive(Clone, Debug)]
 pub struct JetSampling {
     domain: DomainPolygon,
@@ -90,18 +109,7 @@ pub struct JetSampling {
     /// The jet kernel's power tables, one per chunk of points; empty for
     /// [`Self::untabulated`].
     powers: Vec<fast::DualLanes<{ fast::JET_LANES }>>,
-    /// The term products of the powers, for the term layout they follow,
-    /// where they take at most [`MAX_PRODUCT_BYTES`].
-    products: Option<(Arc<TermLayout>, Vec<fast::DualLanes<{ fast::JET_LANES }>>)>,
 }
-
-/// The most bytes of term products a [`JetSampling`] keeps (up to 10
-/// sides for the regularity check's samplings, vertex blends of up to 5
-/// edges): with them a jet costs its multiply-adds alone, not its terms'
-/// products, as long as they stay in the cache; a 6-edge blend's (3 MB a
-/// sampling) were read no faster than computed (`construct_loop`, in
-/// docs/performance.md).
-pub const MAX_PRODUCT_BYTES: usize = 2 << 20;
 
 impl JetSampling {
     /// The sampling of `points` for patches of `depth` over `domain`, with
@@ -113,25 +121,7 @@ impl JetSampling {
             depth,
             points,
             powers,
-            products: None,
         }
-    }
-
-    /// [`Self::new`] with the term products too, where they take at most
-    /// [`MAX_PRODUCT_BYTES`]: for points inside the domain, whose jets sum
-    /// every term (a side's jets sum the terms near it alone).
-    pub fn with_term_products(domain: &DomainPolygon, depth: usize, points: Vec<DVec2>) -> Self {
-        let mut sampling = Self::new(domain, depth, points);
-        let indices = MultiIndexSet::new(domain.sides(), depth);
-        let chunks = sampling.points.len().div_ceil(fast::JET_LANES);
-        let bytes =
-            chunks * indices.len() * std::mem::size_of::<fast::DualLanes<{ fast::JET_LANES }>>();
-        if bytes <= MAX_PRODUCT_BYTES {
-            let (_, layout) = term_tables(&indices);
-            let products = fast::jet_products(&layout, &sampling.powers);
-            sampling.products = Some((layout, products));
-        }
-        sampling
     }
 
     /// The sampling of `points` without the power tables: the jets come
@@ -144,13 +134,7 @@ impl JetSampling {
             depth,
             points,
             powers: Vec::new(),
-            products: None,
         }
-    }
-
-    /// Whether the term products are kept ([`Self::with_term_products`]).
-    pub fn has_term_products(&self) -> bool {
-        self.products.is_some()
     }
 
     /// Whether the power tables are kept ([`Self::new`]).
@@ -290,6 +274,7 @@ impl RationalSPatch {
             .collect();
         let (monomials, layout) = term_tables(&indices);
         let coeffs = layout.coefficients(&indices, &control);
+        let gradient = gradient_layout(&indices);
         Ok(RationalSPatch {
             domain,
             indices,
@@ -298,6 +283,8 @@ impl RationalSPatch {
             monomials,
             layout,
             coeffs: coeffs.into(),
+            gradient,
+            gradient_coeffs: LazyCoefficients::default(),
         })
     }
 
@@ -563,14 +550,23 @@ impl RationalSPatch {
         }))
     }
 
+    /// The coefficients of the gradient form of the jets.
+    fn gradient_coefficients(&self) -> &[[f64; 4]] {
+        let make = || self.gradient.coefficients(&self.control).into();
+        self.gradient_coeffs.0.get_or_init(make)
+    }
+
     /// Points and exact first partials at many domain points:
     /// `out[j] = self.jet(ps[j])` to rounding, several points at a time by
-    /// the `f64` fast path (dual-number arithmetic vectorised across points).
+    /// the `f64` fast path, from the patch's gradient in the embedding
+    /// (Euler's identity: plain monomials of degree `n - 1`, the partials
+    /// from the embedding's once a point; see `fast::gradient`).
     ///
     /// # Panics
     /// If `out.len() != ps.len()`.
     pub fn jets_into(&self, ps: &[DVec2], out: &mut [SurfaceJet]) {
-        fast::jets(&self.domain, &self.layout, &self.coeffs, ps, out, None)
+        let (g, c) = (&self.gradient, self.gradient_coefficients());
+        gradient::jets(&self.domain, g, c, ps, out, None)
     }
 
     /// [`Self::jets`], and the denominators `sum_i w_i B_i(l(p))` at the
@@ -578,21 +574,15 @@ impl RationalSPatch {
     pub fn jets_and_denominators(&self, ps: &[DVec2]) -> (Vec<SurfaceJet>, Vec<f64>) {
         let mut out = vec![SurfaceJet::default(); ps.len()];
         let mut denominators = vec![0.0; ps.len()];
-        fast::jets(
-            &self.domain,
-            &self.layout,
-            &self.coeffs,
-            ps,
-            &mut out,
-            Some(&mut denominators),
-        );
+        let (g, c) = (&self.gradient, self.gradient_coefficients());
+        gradient::jets(&self.domain, g, c, ps, &mut out, Some(&mut denominators));
         (out, denominators)
     }
 
     /// [`Self::jets_and_denominators`] at the points of `sampling`, bit for
     /// bit, into `out` and `denominators` (one per point): from the
-    /// sampling's term products or power tables where it is over this
-    /// patch's domain and depth, else from its points. Test:
+    /// sampling's power tables where it is over this patch's domain and
+    /// depth, else from its points. Test:
     /// `sampled_jets_are_the_jets_bit_for_bit`.
     ///
     /// # Panics
@@ -604,28 +594,11 @@ impl RationalSPatch {
         denominators: Option<&mut [f64]>,
     ) {
         assert_eq!(out.len(), sampling.points.len(), "one jet per point");
-        if !sampling.serves(&self.domain, self.depth()) {
-            let ps = &sampling.points;
-            return fast::jets(
-                &self.domain,
-                &self.layout,
-                &self.coeffs,
-                ps,
-                out,
-                denominators,
-            );
-        }
-        match &sampling.products {
-            Some((layout, products)) if Arc::ptr_eq(layout, &self.layout) => {
-                fast::product_jets(&self.coeffs, products, out, denominators)
-            }
-            _ => fast::tabulated_jets(
-                &self.layout,
-                &self.coeffs,
-                &sampling.powers,
-                out,
-                denominators,
-            ),
+        let (g, c) = (&self.gradient, self.gradient_coefficients());
+        if sampling.serves(&self.domain, self.depth()) {
+            gradient::tabulated_jets(g, c, &sampling.powers, out, denominators)
+        } else {
+            gradient::jets(&self.domain, g, c, &sampling.points, out, denominators)
         }
     }
 
@@ -732,6 +705,19 @@ fn term_tables(indices: &MultiIndexSet) -> TermTables {
             Arc::new(Monomials::new(indices)),
             Arc::new(TermLayout::new(indices)),
         )
+    })
+}
+
+thread_local! {
+    /// [`gradient_layout`] by `(sides, depth)`.
+    static GRADIENT_LAYOUTS: RefCell<FxHashMap<(usize, usize), Arc<GradientLayout>>> =
+        RefCell::new(FxHashMap::default());
+}
+
+/// The gradient form of `indices`' jets, kept per thread like [`term_tables`].
+fn gradient_layout(indices: &MultiIndexSet) -> Arc<GradientLayout> {
+    kept_by_size(&GRADIENT_LAYOUTS, size_key(indices), kept(indices), || {
+        Arc::new(GradientLayout::new(indices))
     })
 }
 

@@ -289,10 +289,8 @@ mod tests {
             // 11 points: two full chunks and a short one.
             let ps: Vec<DVec2> = (0..11).map(|_| random_inside(&domain, &mut rng)).collect();
             let tabulated = crate::JetSampling::new(&domain, depth, ps.clone());
-            let products = crate::JetSampling::with_term_products(&domain, depth, ps.clone());
             let untabulated = crate::JetSampling::untabulated(&domain, depth, ps.clone());
             assert!(tabulated.is_tabulated() && !untabulated.is_tabulated());
-            assert!(products.has_term_products() && !tabulated.has_term_products());
             let other = random_domain(m, &mut rng);
             for patch in [
                 random_patch(domain.clone(), depth, &mut rng),
@@ -300,7 +298,7 @@ mod tests {
                 random_patch(other, depth, &mut rng),
             ] {
                 let (jets, dens) = patch.jets_and_denominators(&ps);
-                for sampling in [&tabulated, &products, &untabulated] {
+                for sampling in [&tabulated, &untabulated] {
                     let mut out = vec![crate::SurfaceJet::default(); ps.len()];
                     let mut d = vec![0.0; ps.len()];
                     patch.sampled_jets_into(sampling, &mut out, Some(&mut d));

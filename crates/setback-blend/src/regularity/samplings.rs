@@ -1,10 +1,9 @@
 //! The domain samplings of the regularity check, kept once per thread:
 //! the ring and side samples depend on the domain and the depth alone, so
 //! every vertex blend of the same sides reuses their points, from its
-//! [`TABULATED_FROM_USE`]th use on their power tables ([`JetSampling`]),
-//! and from its [`PRODUCTS_FROM_USE`]th the term products inside the
-//! domain, instead of computing them again. The jets are the same bit for
-//! bit either way (`setback-spatch`'s
+//! [`TABULATED_FROM_USE`]th use on their power tables ([`JetSampling`])
+//! instead of computing them again. The jets are the same bit for bit
+//! either way (`setback-spatch`'s
 //! `sampled_jets_are_the_jets_bit_for_bit`).
 
 use glam::DVec2;
@@ -26,12 +25,6 @@ const MAX_KEPT: usize = 64;
 /// on a few uses, so the samplings of a small solid, used a few times a
 /// thread, go without them.
 pub const TABULATED_FROM_USE: usize = 24;
-
-/// The use of a sampling inside the domain from which on it keeps its
-/// term products too (up to [`setback_spatch::spatch::MAX_PRODUCT_BYTES`]): they
-/// cost what they save in tens of uses, worth it on the sizes a large
-/// solid has many of.
-pub const PRODUCTS_FROM_USE: usize = 48;
 
 /// Which sample set of a patch's domain.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -92,12 +85,7 @@ fn kept(
         let mut kept = kept.borrow_mut();
         if let Some((s, uses)) = kept.get_mut(&key).filter(|(s, _)| s.domain() == domain) {
             *uses += 1;
-            // Inside the domain every term is summed: there the products pay.
-            let inside = matches!(which, Samples::Rings { .. });
-            if inside && *uses == PRODUCTS_FROM_USE {
-                let points = s.points().to_vec();
-                *s = Rc::new(JetSampling::with_term_products(domain, depth, points));
-            } else if *uses == TABULATED_FROM_USE {
+            if *uses == TABULATED_FROM_USE {
                 *s = Rc::new(JetSampling::new(domain, depth, s.points().to_vec()));
             }
             return s.clone();

@@ -1,6 +1,7 @@
 //! The term sums written with AVX2 + FMA intrinsics: the compiler's own
 //! vectorisation of the portable loops shuffles more than it computes.
 
+use super::gradient::GradientLayout;
 use super::{DualLanes, TermLayout, JET_LANES, LANES};
 use std::arch::x86_64::*;
 
@@ -150,50 +151,6 @@ pub unsafe fn sum_terms_jet4(
     }
 }
 
-/// `H` and its partials at lanes `4 * half .. 4 * half + 4` from their
-/// term products ([`super::jet_products`]): [`sum_terms_jet4`]'s fused
-/// multiply-adds of each term in its order, without the products, the
-/// four homogeneous coordinates in the lanes of a point's accumulators
-/// (12 of them, the coefficients and a broadcast fit the 16 registers;
-/// the points in the lanes would spill one), written into those lanes of
-/// `out`.
-///
-/// # Safety
-/// AVX2 and FMA must be available; `half` is 0 or 1.
-#[target_feature(enable = "avx2,fma")]
-pub unsafe fn sum_products_jet4(
-    coeffs: &[[f64; 4]],
-    products: &[DualLanes<JET_LANES>],
-    half: usize,
-    out: &mut [DualLanes<JET_LANES>; 4],
-) {
-    debug_assert!(half < 2);
-    let off = 4 * half;
-    let z = _mm256_setzero_pd();
-    let mut av = [z; 4];
-    let mut ax = [z; 4];
-    let mut ay = [z; 4];
-    for (t, cc) in products.iter().zip(coeffs) {
-        let c = _mm256_loadu_pd(cc.as_ptr());
-        for l in 0..4 {
-            av[l] = _mm256_fmadd_pd(_mm256_broadcast_sd(&t.v[off + l]), c, av[l]);
-            ax[l] = _mm256_fmadd_pd(_mm256_broadcast_sd(&t.x[off + l]), c, ax[l]);
-            ay[l] = _mm256_fmadd_pd(_mm256_broadcast_sd(&t.y[off + l]), c, ay[l]);
-        }
-    }
-    for l in 0..4 {
-        let (mut v, mut x, mut y) = ([0.0; 4], [0.0; 4], [0.0; 4]);
-        _mm256_storeu_pd(v.as_mut_ptr(), av[l]);
-        _mm256_storeu_pd(x.as_mut_ptr(), ax[l]);
-        _mm256_storeu_pd(y.as_mut_ptr(), ay[l]);
-        for q in 0..4 {
-            out[q].v[off + l] = v[q];
-            out[q].x[off + l] = x[q];
-            out[q].y[off + l] = y[q];
-        }
-    }
-}
-
 /// `H` for one point: scalar term products, one 4-wide fused
 /// multiply-add per term into two alternating accumulators.
 ///
@@ -239,4 +196,63 @@ pub unsafe fn sum_terms1(
     let mut out = [0.0; 4];
     _mm256_storeu_pd(out.as_mut_ptr(), _mm256_add_pd(a0, a1));
     out
+}
+
+/// [`super::gradient::gradient_sum`] for a chunk's 8 points in two
+/// halves of 4: each `G_k` for both halves at once (8 accumulators, each
+/// coefficient broadcast into two multiply-adds, `j` in order), kept in
+/// `g`; then for each coordinate `H += l_k G_k`, `k` in order (6
+/// accumulators): 16 registers hold no more.
+///
+/// # Safety
+/// AVX2 and FMA must be available.
+#[target_feature(enable = "avx2,fma")]
+pub unsafe fn gradient_sum8(
+    layout: &GradientLayout,
+    coeffs: &[[f64; 4]],
+    mono: &[[f64; JET_LANES]],
+    powers: &[DualLanes<JET_LANES>],
+    g: &mut [[[f64; JET_LANES]; 4]],
+) -> [DualLanes<JET_LANES>; 4] {
+    let (per, m, n) = (layout.monomials(), layout.sides, layout.depth);
+    assert!(coeffs.len() == per * m && mono.len() == per && powers.len() >= m * n);
+    assert_eq!(g.len(), m);
+    let mp = mono.as_ptr() as *const f64;
+    let z = _mm256_setzero_pd();
+    for (k, gk) in g.iter_mut().enumerate() {
+        let ck = coeffs.as_ptr().add(k * per) as *const f64;
+        let mut a = [[z; 2]; 4];
+        for j in 0..per {
+            let lo = _mm256_loadu_pd(mp.add(j * JET_LANES));
+            let hi = _mm256_loadu_pd(mp.add(j * JET_LANES + 4));
+            for (q, aq) in a.iter_mut().enumerate() {
+                let c = _mm256_broadcast_sd(&*ck.add(4 * j + q));
+                aq[0] = _mm256_fmadd_pd(c, lo, aq[0]);
+                aq[1] = _mm256_fmadd_pd(c, hi, aq[1]);
+            }
+        }
+        for (gq, aq) in gk.iter_mut().zip(a) {
+            _mm256_storeu_pd(gq.as_mut_ptr(), aq[0]);
+            _mm256_storeu_pd(gq.as_mut_ptr().add(4), aq[1]);
+        }
+    }
+    let depth = _mm256_set1_pd(n as f64);
+    let mut h = [DualLanes::<JET_LANES>::ZERO; 4];
+    for (q, hq) in h.iter_mut().enumerate() {
+        for half in 0..2 {
+            let off = 4 * half;
+            let (mut v, mut x, mut y) = (z, z, z);
+            for (k, gk) in g.iter().enumerate() {
+                let lk = &powers[k * n];
+                let gq = _mm256_loadu_pd(gk[q].as_ptr().add(off));
+                v = _mm256_fmadd_pd(_mm256_loadu_pd(lk.v.as_ptr().add(off)), gq, v);
+                x = _mm256_fmadd_pd(_mm256_loadu_pd(lk.x.as_ptr().add(off)), gq, x);
+                y = _mm256_fmadd_pd(_mm256_loadu_pd(lk.y.as_ptr().add(off)), gq, y);
+            }
+            _mm256_storeu_pd(hq.v.as_mut_ptr().add(off), v);
+            _mm256_storeu_pd(hq.x.as_mut_ptr().add(off), _mm256_mul_pd(x, depth));
+            _mm256_storeu_pd(hq.y.as_mut_ptr().add(off), _mm256_mul_pd(y, depth));
+        }
+    }
+    h
 }

@@ -5,6 +5,7 @@
 //! registers the 12 accumulators, a term's dual product and a factor fit
 //! without spilling.
 
+use super::gradient::GradientLayout;
 use super::{DualLanes, TermLayout, JET_LANES};
 use std::arch::x86_64::*;
 
@@ -123,25 +124,6 @@ pub unsafe fn sum_terms_jet8(
     store(&acc)
 }
 
-/// `H` and its partials at the 8 points of a chunk from their term
-/// products ([`super::jet_products`]): [`sum_terms_jet8`]'s fused
-/// multiply-adds of each term in its order, without the products.
-///
-/// # Safety
-/// AVX-512F must be available.
-#[target_feature(enable = "avx512f,avx2,fma")]
-pub unsafe fn sum_products_jet8(
-    coeffs: &[[f64; 4]],
-    products: &[DualLanes<JET_LANES>],
-) -> [DualLanes<JET_LANES>; 4] {
-    let z = _mm512_setzero_pd();
-    let mut acc = [(z, z, z); 4];
-    for (t, c) in products.iter().zip(coeffs) {
-        accumulate(&mut acc, load(t), c);
-    }
-    store(&acc)
-}
-
 /// [`super::compensated_sums_avx2`] of two points' terms at once: the first
 /// point's four homogeneous coordinates in the low half of each register,
 /// the second's in the high half, lane for lane the same operations (Dot2),
@@ -187,4 +169,64 @@ pub unsafe fn compensated_sums_pair(
         })
     };
     [point(0), point(1)]
+}
+
+/// [`super::gradient::gradient_sum`] for a chunk's 8 points in one
+/// register: two `G_k` at a time (8 accumulators, each coefficient
+/// broadcast into a multiply-add with the monomial, `j` in order), then
+/// `H += l_k G_k` for each, `k` in order, into 12 accumulators (no
+/// scratch: 32 registers hold them).
+///
+/// # Safety
+/// AVX-512F must be available.
+#[target_feature(enable = "avx512f,avx2,fma")]
+pub unsafe fn gradient_sum8(
+    layout: &GradientLayout,
+    coeffs: &[[f64; 4]],
+    mono: &[[f64; JET_LANES]],
+    powers: &[DualLanes<JET_LANES>],
+    _g: &mut [[[f64; JET_LANES]; 4]],
+) -> [DualLanes<JET_LANES>; 4] {
+    let (per, m, n) = (layout.monomials(), layout.sides, layout.depth);
+    assert!(coeffs.len() == per * m && mono.len() == per && powers.len() >= m * n);
+    let mp = mono.as_ptr() as *const f64;
+    let z = _mm512_setzero_pd();
+    let mut h = [(z, z, z); 4];
+    for k in (0..m).step_by(2) {
+        let both = k + 1 < m;
+        let c0 = coeffs.as_ptr().add(k * per) as *const f64;
+        let c1 = c0.add(4 * per);
+        let mut a = [z; 8];
+        if both {
+            for j in 0..per {
+                let mj = _mm512_loadu_pd(mp.add(j * JET_LANES));
+                for q in 0..4 {
+                    a[q] = _mm512_fmadd_pd(_mm512_set1_pd(*c0.add(4 * j + q)), mj, a[q]);
+                    a[4 + q] = _mm512_fmadd_pd(_mm512_set1_pd(*c1.add(4 * j + q)), mj, a[4 + q]);
+                }
+            }
+        } else {
+            for j in 0..per {
+                let mj = _mm512_loadu_pd(mp.add(j * JET_LANES));
+                for q in 0..4 {
+                    a[q] = _mm512_fmadd_pd(_mm512_set1_pd(*c0.add(4 * j + q)), mj, a[q]);
+                }
+            }
+        }
+        for s in 0..1 + usize::from(both) {
+            let (lv, lx, ly) = load(&powers[(k + s) * n]);
+            for q in 0..4 {
+                let g = a[4 * s + q];
+                h[q].0 = _mm512_fmadd_pd(lv, g, h[q].0);
+                h[q].1 = _mm512_fmadd_pd(lx, g, h[q].1);
+                h[q].2 = _mm512_fmadd_pd(ly, g, h[q].2);
+            }
+        }
+    }
+    let depth = _mm512_set1_pd(n as f64);
+    for hq in &mut h {
+        hq.1 = _mm512_mul_pd(hq.1, depth);
+        hq.2 = _mm512_mul_pd(hq.2, depth);
+    }
+    store(&h)
 }

@@ -1,0 +1,419 @@
+//! The jets of a whole S-patch from its gradient in the embedding
+//! (Euler's identity), the jet kernel's form for every term.
+//!
+//! `H(l) = sum_{|i| = n} C(n, i) h_i l^i` is homogeneous of degree `n` in
+//! `l`, so with `G_k = (dH / dl_k) / n = sum_{|j| = n - 1} C(n - 1, j)
+//! h_{j + e_k} l^j`:
+//!
+//! ```text
+//! H = sum_k l_k G_k,     H_x = n sum_k (l_k)_x G_k,     H_y = n sum_k (l_k)_y G_k.
+//! ```
+//!
+//! The monomials `l^j` are plain numbers, not dual ones: the partials come
+//! in once a point through `(l_k)_x, (l_k)_y`. A point costs `4 m C(m + n
+//! - 2, n - 1)` multiply-adds for the `G_k` and `12 m` to finish, against
+//! `17` operations a term (a dual product and 12 multiply-adds) summing the
+//! terms: at `n = 3`, 597 against 952 at `m = 6`, 9032 against 13872 at
+//! `m = 16`. Every kernel runs the same operations in the same order (the
+//! `G_k` in `j` order, then the sums in `k` order), so the fused ones
+//! agree bit for bit (`fast`'s `jet_kernels_agree_bit_for_bit`).
+
+use super::{chunk_lanes, embed_powers_jet, madd, store_jets, DualLanes, JetKernel, JET_LANES};
+use crate::domain::DomainPolygon;
+use crate::multi_index::MultiIndexSet;
+use crate::surface::SurfaceJet;
+use glam::{DVec2, DVec4};
+
+/// The monomials `l^j` of degree `n - 1` and, for each `k`, the term
+/// `j + e_k` of degree `n` each one's gradient coefficient comes from.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct GradientLayout {
+    pub sides: usize,
+    pub depth: usize,
+    /// Monomial `j`'s `n - 1` factors `l_k` (power-table slots `k n`, a
+    /// part repeated as often as its exponent, parts in order) are
+    /// `factors[(n - 1) j..(n - 1) (j + 1)]`.
+    factors: Vec<u32>,
+    /// `C(n - 1, j)` per monomial.
+    multinomials: Vec<f64>,
+    /// The rank of `j + e_k` among the patch's indices, at `k J + j`.
+    terms: Vec<u32>,
+}
+
+impl GradientLayout {
+    /// The layout for the patches of `indices` (depth at least 1).
+    pub fn new(indices: &MultiIndexSet) -> Self {
+        let (m, n) = (indices.sides(), indices.depth());
+        let lower = MultiIndexSet::new(m, n - 1);
+        let mut factors = Vec::with_capacity(lower.len() * (n - 1));
+        for j in lower.iter() {
+            for (k, &e) in j.iter().enumerate() {
+                factors.extend(std::iter::repeat_n((k * n) as u32, e as usize));
+            }
+        }
+        let mut terms = Vec::with_capacity(m * lower.len());
+        let mut raised = vec![0u8; m];
+        for k in 0..m {
+            for j in lower.iter() {
+                raised.copy_from_slice(j);
+                raised[k] += 1;
+                let rank = indices.rank(&raised).expect("j + e_k has depth n");
+                terms.push(rank as u32);
+            }
+        }
+        GradientLayout {
+            sides: m,
+            depth: n,
+            factors,
+            multinomials: lower.multinomials().to_vec(),
+            terms,
+        }
+    }
+
+    /// Monomials per point.
+    pub fn monomials(&self) -> usize {
+        self.multinomials.len()
+    }
+
+    /// `C(n - 1, j) h_{j + e_k}` at `k J + j`: the coefficients of the `G_k`.
+    pub fn coefficients(&self, control: &[DVec4]) -> Vec<[f64; 4]> {
+        let per = self.monomials();
+        let mut out = Vec::with_capacity(self.terms.len());
+        for terms in self.terms.chunks_exact(per) {
+            let scaled = terms.iter().zip(&self.multinomials);
+            out.extend(scaled.map(|(&r, &c)| (control[r as usize] * c).to_array()));
+        }
+        out
+    }
+
+    /// The monomials' values at a chunk's points from its power table, each
+    /// the product of its factors in order (1 for depth 1).
+    #[inline(always)]
+    fn monomials_into<const L: usize>(&self, powers: &[DualLanes<L>], mono: &mut [[f64; L]]) {
+        let value = |f: u32| &powers[f as usize].v;
+        match self.depth - 1 {
+            0 => mono.fill([1.0; L]),
+            1 => {
+                for (out, &f) in mono.iter_mut().zip(&self.factors) {
+                    *out = *value(f);
+                }
+            }
+            2 => {
+                for (out, f) in mono.iter_mut().zip(self.factors.chunks_exact(2)) {
+                    let (a, b) = (value(f[0]), value(f[1]));
+                    for l in 0..L {
+                        out[l] = a[l] * b[l];
+                    }
+                }
+            }
+            w => {
+                for (out, f) in mono.iter_mut().zip(self.factors.chunks_exact(w)) {
+                    let mut p = *value(f[0]);
+                    for &g in &f[1..] {
+                        for l in 0..L {
+                            p[l] *= value(g)[l];
+                        }
+                    }
+                    *out = p;
+                }
+            }
+        }
+    }
+}
+
+/// `H`, `H_x`, `H_y` at a chunk's points from its monomials and power
+/// table: for each `k` in order, `G_k` (one accumulator per homogeneous
+/// coordinate, `j` in order) and then `H += l_k G_k` with its partials;
+/// the partials times `n` at the end. What [`gradient_sum`] computes, by
+/// the best kernel, which may keep the `G_k` in the scratch (`m` entries).
+pub(crate) type GradientSum<const L: usize> = unsafe fn(
+    &GradientLayout,
+    &[[f64; 4]],
+    &[[f64; L]],
+    &[DualLanes<L>],
+    &mut [[[f64; L]; 4]],
+) -> [DualLanes<L>; 4];
+
+/// Portable [`GradientSum`] (fused multiply-adds with `F`).
+#[inline(always)]
+pub(crate) fn gradient_sum<const L: usize, const F: bool>(
+    layout: &GradientLayout,
+    coeffs: &[[f64; 4]],
+    mono: &[[f64; L]],
+    powers: &[DualLanes<L>],
+) -> [DualLanes<L>; 4] {
+    let per = layout.monomials();
+    let mut h = [DualLanes::<L>::ZERO; 4];
+    for (k, ck) in coeffs.chunks_exact(per).enumerate() {
+        let mut g = [[0.0; L]; 4];
+        for (c, mj) in ck.iter().zip(mono) {
+            for q in 0..4 {
+                for l in 0..L {
+                    g[q][l] = madd::<F>(c[q], mj[l], g[q][l]);
+                }
+            }
+        }
+        let lk = &powers[k * layout.depth];
+        for q in 0..4 {
+            for l in 0..L {
+                h[q].v[l] = madd::<F>(lk.v[l], g[q][l], h[q].v[l]);
+                h[q].x[l] = madd::<F>(lk.x[l], g[q][l], h[q].x[l]);
+                h[q].y[l] = madd::<F>(lk.y[l], g[q][l], h[q].y[l]);
+            }
+        }
+    }
+    let n = layout.depth as f64;
+    for hq in &mut h {
+        for l in 0..L {
+            hq.x[l] *= n;
+            hq.y[l] *= n;
+        }
+    }
+    h
+}
+
+/// The monomials of a chunk and room for its `G_k`, the scratch of its sums.
+struct Scratch {
+    mono: Vec<[f64; JET_LANES]>,
+    g: Vec<[[f64; JET_LANES]; 4]>,
+}
+
+impl Scratch {
+    fn new(layout: &GradientLayout) -> Self {
+        Scratch {
+            mono: vec![[0.0; JET_LANES]; layout.monomials()],
+            g: vec![[[0.0; JET_LANES]; 4]; layout.sides],
+        }
+    }
+
+    /// The sums `H` of a chunk from its power table.
+    ///
+    /// # Safety
+    /// `sum` must run on this CPU.
+    #[inline(always)]
+    unsafe fn sums(
+        &mut self,
+        layout: &GradientLayout,
+        coeffs: &[[f64; 4]],
+        powers: &[DualLanes<JET_LANES>],
+        sum: GradientSum<JET_LANES>,
+    ) -> [DualLanes<JET_LANES>; 4] {
+        layout.monomials_into(powers, &mut self.mono);
+        sum(layout, coeffs, &self.mono, powers, &mut self.g)
+    }
+}
+
+/// Jets (and denominators) at `ps` from the points.
+#[inline(always)]
+fn jets_impl<const F: bool>(
+    domain: &DomainPolygon,
+    layout: &GradientLayout,
+    coeffs: &[[f64; 4]],
+    ps: &[DVec2],
+    out: &mut [SurfaceJet],
+    mut denominators: Option<&mut [f64]>,
+    sum: GradientSum<JET_LANES>,
+) {
+    const L: usize = JET_LANES;
+    let areas = domain.areas();
+    let mut sigma = vec![DualLanes::<L>::ZERO; areas.len()];
+    let mut powers = vec![DualLanes::<L>::ZERO; areas.len() * layout.depth];
+    let mut scratch = Scratch::new(layout);
+    for (c, (pc, oc)) in ps.chunks(L).zip(out.chunks_mut(L)).enumerate() {
+        let (x, y) = chunk_lanes::<L>(pc);
+        let origin = domain.origin();
+        embed_powers_jet::<L, F>(origin, areas, layout.depth, &x, &y, &mut sigma, &mut powers);
+        // SAFETY: `sum` runs here (see the callers).
+        let h = unsafe { scratch.sums(layout, coeffs, &powers, sum) };
+        store_jets(&h, c, oc, &mut denominators);
+    }
+}
+
+/// [`jets_impl`] from power tables (`m n` entries a chunk).
+#[inline(always)]
+fn tabulated_jets_impl<const F: bool>(
+    layout: &GradientLayout,
+    coeffs: &[[f64; 4]],
+    table: &[DualLanes<JET_LANES>],
+    out: &mut [SurfaceJet],
+    mut denominators: Option<&mut [f64]>,
+    sum: GradientSum<JET_LANES>,
+) {
+    let stride = layout.sides * layout.depth;
+    let mut scratch = Scratch::new(layout);
+    for (c, (powers, oc)) in table
+        .chunks_exact(stride)
+        .zip(out.chunks_mut(JET_LANES))
+        .enumerate()
+    {
+        // SAFETY: as in `jets_impl`.
+        let h = unsafe { scratch.sums(layout, coeffs, powers, sum) };
+        store_jets(&h, c, oc, &mut denominators);
+    }
+}
+
+/// Portable [`GradientSum`] without fused multiply-adds.
+///
+/// # Safety
+/// None: `unsafe` for the signature alone.
+unsafe fn sum_portable(
+    layout: &GradientLayout,
+    coeffs: &[[f64; 4]],
+    mono: &[[f64; JET_LANES]],
+    powers: &[DualLanes<JET_LANES>],
+    _g: &mut [[[f64; JET_LANES]; 4]],
+) -> [DualLanes<JET_LANES>; 4] {
+    gradient_sum::<JET_LANES, false>(layout, coeffs, mono, powers)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn jets_avx2(
+    domain: &DomainPolygon,
+    layout: &GradientLayout,
+    coeffs: &[[f64; 4]],
+    ps: &[DVec2],
+    out: &mut [SurfaceJet],
+    denominators: Option<&mut [f64]>,
+) {
+    let sum = super::avx2::gradient_sum8;
+    jets_impl::<true>(domain, layout, coeffs, ps, out, denominators, sum)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx2,fma")]
+unsafe fn jets_avx512(
+    domain: &DomainPolygon,
+    layout: &GradientLayout,
+    coeffs: &[[f64; 4]],
+    ps: &[DVec2],
+    out: &mut [SurfaceJet],
+    denominators: Option<&mut [f64]>,
+) {
+    let sum = super::avx512::gradient_sum8;
+    jets_impl::<true>(domain, layout, coeffs, ps, out, denominators, sum)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn tabulated_jets_avx2(
+    layout: &GradientLayout,
+    coeffs: &[[f64; 4]],
+    table: &[DualLanes<JET_LANES>],
+    out: &mut [SurfaceJet],
+    denominators: Option<&mut [f64]>,
+) {
+    let sum = super::avx2::gradient_sum8;
+    tabulated_jets_impl::<true>(layout, coeffs, table, out, denominators, sum)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx2,fma")]
+unsafe fn tabulated_jets_avx512(
+    layout: &GradientLayout,
+    coeffs: &[[f64; 4]],
+    table: &[DualLanes<JET_LANES>],
+    out: &mut [SurfaceJet],
+    denominators: Option<&mut [f64]>,
+) {
+    let sum = super::avx512::gradient_sum8;
+    tabulated_jets_impl::<true>(layout, coeffs, table, out, denominators, sum)
+}
+
+/// Points and exact first partials of the whole patch at `ps` (and the
+/// denominators there, if asked for), by the best kernel.
+pub(crate) fn jets(
+    domain: &DomainPolygon,
+    layout: &GradientLayout,
+    coeffs: &[[f64; 4]],
+    ps: &[DVec2],
+    out: &mut [SurfaceJet],
+    denominators: Option<&mut [f64]>,
+) {
+    // SAFETY: the detected kernel runs here.
+    unsafe {
+        jets_with(
+            JetKernel::detected(),
+            domain,
+            layout,
+            coeffs,
+            ps,
+            out,
+            denominators,
+        )
+    }
+}
+
+/// [`jets`] by `kernel`.
+///
+/// # Safety
+/// `kernel` must run on this CPU.
+pub(super) unsafe fn jets_with(
+    kernel: JetKernel,
+    domain: &DomainPolygon,
+    layout: &GradientLayout,
+    coeffs: &[[f64; 4]],
+    ps: &[DVec2],
+    out: &mut [SurfaceJet],
+    denominators: Option<&mut [f64]>,
+) {
+    assert_eq!(ps.len(), out.len(), "one output per domain point");
+    if let Some(d) = &denominators {
+        assert_eq!(ps.len(), d.len(), "one denominator per domain point");
+    }
+    match kernel {
+        #[cfg(target_arch = "x86_64")]
+        JetKernel::Avx512 => jets_avx512(domain, layout, coeffs, ps, out, denominators),
+        #[cfg(target_arch = "x86_64")]
+        JetKernel::Avx2 => jets_avx2(domain, layout, coeffs, ps, out, denominators),
+        _ => jets_impl::<false>(domain, layout, coeffs, ps, out, denominators, sum_portable),
+    }
+}
+
+/// [`jets`] from the power tables of [`super::jet_powers`] (same domain,
+/// depth and points): the same values bit for bit.
+pub(crate) fn tabulated_jets(
+    layout: &GradientLayout,
+    coeffs: &[[f64; 4]],
+    table: &[DualLanes<JET_LANES>],
+    out: &mut [SurfaceJet],
+    denominators: Option<&mut [f64]>,
+) {
+    // SAFETY: the detected kernel runs here.
+    unsafe {
+        tabulated_jets_with(
+            JetKernel::detected(),
+            layout,
+            coeffs,
+            table,
+            out,
+            denominators,
+        )
+    }
+}
+
+/// [`tabulated_jets`] by `kernel`.
+///
+/// # Safety
+/// `kernel` must run on this CPU.
+pub(super) unsafe fn tabulated_jets_with(
+    kernel: JetKernel,
+    layout: &GradientLayout,
+    coeffs: &[[f64; 4]],
+    table: &[DualLanes<JET_LANES>],
+    out: &mut [SurfaceJet],
+    denominators: Option<&mut [f64]>,
+) {
+    let chunks = table.len() / (layout.sides * layout.depth);
+    assert_eq!(chunks, out.len().div_ceil(JET_LANES), "one table a chunk");
+    if let Some(d) = &denominators {
+        assert_eq!(out.len(), d.len(), "one denominator per domain point");
+    }
+    match kernel {
+        #[cfg(target_arch = "x86_64")]
+        JetKernel::Avx512 => tabulated_jets_avx512(layout, coeffs, table, out, denominators),
+        #[cfg(target_arch = "x86_64")]
+        JetKernel::Avx2 => tabulated_jets_avx2(layout, coeffs, table, out, denominators),
+        _ => tabulated_jets_impl::<false>(layout, coeffs, table, out, denominators, sum_portable),
+    }
+}
