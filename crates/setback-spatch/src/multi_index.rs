@@ -10,7 +10,6 @@
 //! `k+1 (mod m)`. (The exact-geometry JSON numbers them from 1.)
 
 use rustc_hash::FxHashMap;
-use smallvec::SmallVec;
 use std::cell::RefCell;
 use std::sync::{Arc, OnceLock};
 use std::thread::LocalKey;
@@ -34,8 +33,9 @@ struct IndexTables {
     depth: usize,
     /// Flattened indices, `sides` entries each, in rank order.
     flat: Vec<u8>,
-    /// `compositions[r][p]` = number of compositions of `r` into `p` parts.
-    compositions: Vec<Vec<usize>>,
+    /// `compositions[r * (sides + 2) + p]` = number of compositions of `r`
+    /// into `p` parts.
+    compositions: Vec<usize>,
     /// [`multinomial`] of every index, in rank order.
     multinomials: OnceLock<Vec<f64>>,
     /// [`MultiIndexSet::near_side`] of every side.
@@ -159,14 +159,19 @@ impl MultiIndexSet {
         }
         let mut left = self.tables.depth;
         let mut rank = 0;
+        let stride = self.tables.sides + 2;
         for (k, &e) in index
             .iter()
             .enumerate()
             .take(self.tables.sides.saturating_sub(1))
         {
+            // Past the last non-zero entry nothing is ranked before.
+            if left == 0 {
+                break;
+            }
             let e = e as usize;
             if left > e {
-                rank += self.tables.compositions[left - e - 1][self.tables.sides - k];
+                rank += self.tables.compositions[(left - e - 1) * stride + self.tables.sides - k];
             }
             left -= e;
         }
@@ -176,12 +181,20 @@ impl MultiIndexSet {
     /// The rank of `sum_j count_j e_{k_j}` given as `(part, count)` pairs
     /// (parts taken mod m, repeated parts add up).
     pub fn rank_of(&self, parts: &[(usize, usize)]) -> Option<usize> {
-        let mut index: SmallVec<[u8; 64]> = SmallVec::from_elem(0, self.tables.sides);
+        let m = self.tables.sides;
+        // On the stack up to 64 sides (a vertex blend's, of up to 32 edges).
+        let (mut small, mut large) = ([0u8; 64], Vec::new());
+        let index = if m <= small.len() {
+            &mut small[..m]
+        } else {
+            large.resize(m, 0);
+            &mut large[..]
+        };
         for &(k, c) in parts {
-            let slot = &mut index[k % self.tables.sides];
+            let slot = &mut index[if k < m { k } else { k % m }];
             *slot = slot.checked_add(u8::try_from(c).ok()?)?;
         }
-        self.rank(&index)
+        self.rank(index)
     }
 
     /// Ranks of the boundary row of side `k`: `(n-j) e_k + j e_{k+1}` for
@@ -246,8 +259,8 @@ impl MultiIndexSet {
 
 impl IndexTables {
     fn new(sides: usize, depth: usize) -> Self {
-        let mut compositions = vec![vec![0usize; sides + 2]; depth + 1];
-        for (r, row) in compositions.iter_mut().enumerate() {
+        let mut compositions = vec![0usize; (sides + 2) * (depth + 1)];
+        for (r, row) in compositions.chunks_exact_mut(sides + 2).enumerate() {
             for (p, c) in row.iter_mut().enumerate() {
                 *c = if p == 0 {
                     usize::from(r == 0)
@@ -256,9 +269,8 @@ impl IndexTables {
                 };
             }
         }
-        let mut flat = Vec::with_capacity(compositions[depth][sides] * sides);
-        let mut current = vec![0u8; sides];
-        push_all(&mut flat, &mut current, 0, depth);
+        let mut flat = Vec::with_capacity(compositions[depth * (sides + 2) + sides] * sides);
+        push_all(&mut flat, sides, depth);
         IndexTables {
             sides,
             depth,
@@ -271,25 +283,24 @@ impl IndexTables {
     }
 }
 
-/// Appends every index that is `current` up to `pos` (`current[pos..]` all
-/// 0) with `left` spread over the rest, in descending lexicographic order.
-fn push_all(flat: &mut Vec<u8>, current: &mut [u8], pos: usize, left: usize) {
-    // Nothing left to spread: the rest stays 0, one index.
-    if left == 0 {
-        flat.extend_from_slice(current);
-        return;
+/// Appends every index of `sides >= 1` parts summing to `depth`, in
+/// descending lexicographic order: from `depth e_1` on, the next is the
+/// last part before the final one that is not 0 giving one unit to the
+/// part after it, which gathers all the units after it too.
+fn push_all(flat: &mut Vec<u8>, sides: usize, depth: usize) {
+    let mut current = vec![0u8; sides];
+    current[0] = depth as u8;
+    let last = sides - 1;
+    loop {
+        flat.extend_from_slice(&current);
+        let Some(j) = (0..last).rev().find(|&j| current[j] > 0) else {
+            return;
+        };
+        current[j] -= 1;
+        let rest = current[j + 1..].iter().sum::<u8>() + 1;
+        current[j + 1..].fill(0);
+        current[j + 1] = rest;
     }
-    if pos + 1 == current.len() {
-        current[pos] = left as u8;
-        flat.extend_from_slice(current);
-        current[pos] = 0;
-        return;
-    }
-    for e in (0..=left).rev() {
-        current[pos] = e as u8;
-        push_all(flat, current, pos + 1, left - e);
-    }
-    current[pos] = 0;
 }
 
 /// `n choose k` (exact for the sizes used here).

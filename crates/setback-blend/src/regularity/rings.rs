@@ -9,10 +9,20 @@ use setback_spatch::{RationalSPatch, SurfaceJet};
 /// domain polygon scaled by `q / rings` about its centre, with `q` points
 /// per side (ring 0 is the centre).
 pub fn ring_samples(patch: &RationalSPatch, rings: usize) -> Vec<Vec<DVec2>> {
+    ring_samples_in(patch, rings, 0..rings + 1)
+}
+
+/// Rings `which` of [`ring_samples`] alone (the band's two of 24 without
+/// the 22 inside them).
+pub fn ring_samples_in(
+    patch: &RationalSPatch,
+    rings: usize,
+    which: std::ops::Range<usize>,
+) -> Vec<Vec<DVec2>> {
     let domain = patch.domain();
     let m = domain.sides();
     let centre = domain.centre();
-    (0..=rings)
+    which
         .map(|q| {
             if q == 0 {
                 return vec![centre];

@@ -56,8 +56,9 @@ pub(crate) fn ring_sampling(
     to: usize,
 ) -> Rc<JetSampling> {
     kept(patch, Samples::Rings { rings, from, to }, || {
-        let samples = super::ring_samples(patch, rings);
-        samples.into_iter().take(to).skip(from).flatten().collect()
+        let to = to.min(rings + 1);
+        let samples = super::rings::ring_samples_in(patch, rings, from.min(to)..to);
+        samples.into_iter().flatten().collect()
     })
 }
 
