@@ -543,9 +543,57 @@ pub(crate) fn points(
     points_impl::<false>(domain, layout, coeffs, ps, out)
 }
 
-/// The term sum of the jet kernel (portable or AVX2).
-type JetTerms =
-    unsafe fn(&TermLayout, &[[f64; 4]], &[DualLanes<JET_LANES>]) -> [DualLanes<JET_LANES>; 4];
+/// How a chunk's power table becomes `H` and its partials: a patch's
+/// terms ([`TermSums`]) or its gradient ([`gradient::GradientSums`]).
+pub(crate) trait JetSums {
+    /// The sides and depth of the power tables it reads.
+    fn shape(&self) -> (usize, usize);
+
+    /// `H`, `H_x`, `H_y` at a chunk's points from its power table, by
+    /// `kernel`.
+    ///
+    /// # Safety
+    /// `kernel` must run on this CPU.
+    unsafe fn sums(
+        &mut self,
+        kernel: JetKernel,
+        powers: &[DualLanes<JET_LANES>],
+    ) -> [DualLanes<JET_LANES>; 4];
+}
+
+/// The terms of `layout` with their coefficients, summed term by term.
+pub(crate) struct TermSums<'a> {
+    pub layout: &'a TermLayout,
+    pub coeffs: &'a [[f64; 4]],
+}
+
+impl JetSums for TermSums<'_> {
+    fn shape(&self) -> (usize, usize) {
+        (self.layout.sides, self.layout.depth)
+    }
+
+    #[inline(always)]
+    unsafe fn sums(
+        &mut self,
+        kernel: JetKernel,
+        powers: &[DualLanes<JET_LANES>],
+    ) -> [DualLanes<JET_LANES>; 4] {
+        let (layout, coeffs) = (self.layout, self.coeffs);
+        match kernel {
+            #[cfg(target_arch = "x86_64")]
+            JetKernel::Avx512 => avx512::sum_terms_jet8(layout, coeffs, powers),
+            #[cfg(target_arch = "x86_64")]
+            JetKernel::Avx2 => {
+                let mut out = [DualLanes::ZERO; 4];
+                for half in 0..2 {
+                    avx2::sum_terms_jet4(layout, coeffs, powers, half, &mut out);
+                }
+                out
+            }
+            _ => sum_terms_jet::<JET_LANES, false>(layout, coeffs, powers),
+        }
+    }
+}
 
 /// Lanes of the batched jet kernel: one AVX-512 register, two AVX2 ones.
 pub(crate) const JET_LANES: usize = 8;
@@ -802,34 +850,28 @@ fn store_jets<const L: usize>(
     }
 }
 
+/// Jets (and denominators) at `ps` by `sums`, each chunk's power table
+/// from its points (fused multiply-adds with `F`).
 #[inline(always)]
-fn jets_impl<const F: bool>(
+fn jets_impl<const F: bool, S: JetSums>(
+    kernel: JetKernel,
     domain: &DomainPolygon,
-    layout: &TermLayout,
-    coeffs: &[[f64; 4]],
+    sums: &mut S,
     ps: &[DVec2],
     out: &mut [SurfaceJet],
     mut denominators: Option<&mut [f64]>,
-    terms: JetTerms,
 ) {
     const L: usize = JET_LANES;
     let areas = domain.areas();
-    let m = areas.len();
-    let mut sigma = vec![DualLanes::<L>::ZERO; m];
-    let mut powers = vec![DualLanes::<L>::ZERO; m * layout.depth];
+    let depth = sums.shape().1;
+    let mut sigma = vec![DualLanes::<L>::ZERO; areas.len()];
+    let mut powers = vec![DualLanes::<L>::ZERO; areas.len() * depth];
     for (c, (pc, oc)) in ps.chunks(L).zip(out.chunks_mut(L)).enumerate() {
         let (x, y) = chunk_lanes::<L>(pc);
-        embed_powers_jet::<L, F>(
-            domain.origin(),
-            areas,
-            layout.depth,
-            &x,
-            &y,
-            &mut sigma,
-            &mut powers,
-        );
-        // SAFETY: `terms` is the portable sum or, from `jets_avx2`, the AVX2 one.
-        let h = unsafe { terms(layout, coeffs, &powers) };
+        let origin = domain.origin();
+        embed_powers_jet::<L, F>(origin, areas, depth, &x, &y, &mut sigma, &mut powers);
+        // SAFETY: `kernel` runs here (see the callers).
+        let h = unsafe { sums.sums(kernel, &powers) };
         store_jets(&h, c, oc, &mut denominators);
     }
 }
@@ -856,91 +898,47 @@ fn jet_powers_impl<const F: bool>(
 
 /// [`jets_impl`] from the power tables of [`jet_powers_impl`].
 #[inline(always)]
-fn tabulated_jets_impl(
-    layout: &TermLayout,
-    coeffs: &[[f64; 4]],
+fn tabulated_jets_impl<S: JetSums>(
+    kernel: JetKernel,
+    sums: &mut S,
     table: &[DualLanes<JET_LANES>],
     out: &mut [SurfaceJet],
     mut denominators: Option<&mut [f64]>,
-    terms: JetTerms,
 ) {
-    let stride = layout.sides * layout.depth;
+    let (m, depth) = sums.shape();
     for (c, (powers, oc)) in table
-        .chunks_exact(stride)
+        .chunks_exact(m * depth)
         .zip(out.chunks_mut(JET_LANES))
         .enumerate()
     {
         // SAFETY: as in `jets_impl`.
-        let h = unsafe { terms(layout, coeffs, powers) };
+        let h = unsafe { sums.sums(kernel, powers) };
         store_jets(&h, c, oc, &mut denominators);
     }
 }
 
-/// # Safety
-/// None (unsafe only to share the signature of the AVX2 sum).
-unsafe fn sum_terms_jet_portable(
-    layout: &TermLayout,
-    coeffs: &[[f64; 4]],
-    powers: &[DualLanes<JET_LANES>],
-) -> [DualLanes<JET_LANES>; 4] {
-    sum_terms_jet::<JET_LANES, false>(layout, coeffs, powers)
-}
-
-/// # Safety
-/// AVX2 and FMA must be available.
-#[cfg(target_arch = "x86_64")]
-unsafe fn sum_terms_jet_avx2(
-    layout: &TermLayout,
-    coeffs: &[[f64; 4]],
-    powers: &[DualLanes<JET_LANES>],
-) -> [DualLanes<JET_LANES>; 4] {
-    let mut out = [DualLanes::ZERO; 4];
-    for half in 0..2 {
-        avx2::sum_terms_jet4(layout, coeffs, powers, half, &mut out);
-    }
-    out
-}
-
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn jets_avx2(
+unsafe fn jets_avx2<S: JetSums>(
     domain: &DomainPolygon,
-    layout: &TermLayout,
-    coeffs: &[[f64; 4]],
+    sums: &mut S,
     ps: &[DVec2],
     out: &mut [SurfaceJet],
     denominators: Option<&mut [f64]>,
 ) {
-    jets_impl::<true>(
-        domain,
-        layout,
-        coeffs,
-        ps,
-        out,
-        denominators,
-        sum_terms_jet_avx2,
-    )
+    jets_impl::<true, S>(JetKernel::Avx2, domain, sums, ps, out, denominators)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx2,fma")]
-unsafe fn jets_avx512(
+unsafe fn jets_avx512<S: JetSums>(
     domain: &DomainPolygon,
-    layout: &TermLayout,
-    coeffs: &[[f64; 4]],
+    sums: &mut S,
     ps: &[DVec2],
     out: &mut [SurfaceJet],
     denominators: Option<&mut [f64]>,
 ) {
-    jets_impl::<true>(
-        domain,
-        layout,
-        coeffs,
-        ps,
-        out,
-        denominators,
-        avx512::sum_terms_jet8,
-    )
+    jets_impl::<true, S>(JetKernel::Avx512, domain, sums, ps, out, denominators)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -955,33 +953,24 @@ unsafe fn jet_powers_avx2(
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn tabulated_jets_avx2(
-    layout: &TermLayout,
-    coeffs: &[[f64; 4]],
+unsafe fn tabulated_jets_avx2<S: JetSums>(
+    sums: &mut S,
     table: &[DualLanes<JET_LANES>],
     out: &mut [SurfaceJet],
     denominators: Option<&mut [f64]>,
 ) {
-    tabulated_jets_impl(layout, coeffs, table, out, denominators, sum_terms_jet_avx2)
+    tabulated_jets_impl(JetKernel::Avx2, sums, table, out, denominators)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx2,fma")]
-unsafe fn tabulated_jets_avx512(
-    layout: &TermLayout,
-    coeffs: &[[f64; 4]],
+unsafe fn tabulated_jets_avx512<S: JetSums>(
+    sums: &mut S,
     table: &[DualLanes<JET_LANES>],
     out: &mut [SurfaceJet],
     denominators: Option<&mut [f64]>,
 ) {
-    tabulated_jets_impl(
-        layout,
-        coeffs,
-        table,
-        out,
-        denominators,
-        avx512::sum_terms_jet8,
-    )
+    tabulated_jets_impl(JetKernel::Avx512, sums, table, out, denominators)
 }
 
 /// The power tables of the jet kernel at `ps` for patches of `depth` over
@@ -1002,82 +991,62 @@ pub(crate) fn jet_powers(
 /// [`jets`] from the power tables of [`jet_powers`] (same domain, depth
 /// and points): the same values bit for bit, without the embedding.
 pub(crate) fn tabulated_jets(
-    layout: &TermLayout,
-    coeffs: &[[f64; 4]],
+    sums: &mut impl JetSums,
     table: &[DualLanes<JET_LANES>],
     out: &mut [SurfaceJet],
     denominators: Option<&mut [f64]>,
 ) {
     // SAFETY: the detected kernel runs here.
-    unsafe {
-        tabulated_jets_with(
-            JetKernel::detected(),
-            layout,
-            coeffs,
-            table,
-            out,
-            denominators,
-        )
-    }
+    unsafe { tabulated_jets_with(JetKernel::detected(), sums, table, out, denominators) }
 }
 
 /// [`tabulated_jets`] by `kernel`.
 ///
 /// # Safety
 /// `kernel` must run on this CPU.
-unsafe fn tabulated_jets_with(
+unsafe fn tabulated_jets_with<S: JetSums>(
     kernel: JetKernel,
-    layout: &TermLayout,
-    coeffs: &[[f64; 4]],
+    sums: &mut S,
     table: &[DualLanes<JET_LANES>],
     out: &mut [SurfaceJet],
     denominators: Option<&mut [f64]>,
 ) {
-    let chunks = table.len() / (layout.sides * layout.depth);
+    let (m, depth) = sums.shape();
+    let chunks = table.len() / (m * depth);
     assert_eq!(chunks, out.len().div_ceil(JET_LANES), "one table a chunk");
     if let Some(d) = &denominators {
         assert_eq!(out.len(), d.len(), "one denominator per domain point");
     }
     match kernel {
         #[cfg(target_arch = "x86_64")]
-        JetKernel::Avx512 => tabulated_jets_avx512(layout, coeffs, table, out, denominators),
+        JetKernel::Avx512 => tabulated_jets_avx512(sums, table, out, denominators),
         #[cfg(target_arch = "x86_64")]
-        JetKernel::Avx2 => tabulated_jets_avx2(layout, coeffs, table, out, denominators),
-        _ => tabulated_jets_impl(
-            layout,
-            coeffs,
-            table,
-            out,
-            denominators,
-            sum_terms_jet_portable,
-        ),
+        JetKernel::Avx2 => tabulated_jets_avx2(sums, table, out, denominators),
+        _ => tabulated_jets_impl(kernel, sums, table, out, denominators),
     }
 }
 
-/// Points and exact first partials at many domain points, and, if asked
-/// for, the denominators there (from the same sums).
+/// Points and exact first partials at many domain points by `sums`, and,
+/// if asked for, the denominators there (from the same sums).
 pub(crate) fn jets(
     domain: &DomainPolygon,
-    layout: &TermLayout,
-    coeffs: &[[f64; 4]],
+    sums: &mut impl JetSums,
     ps: &[DVec2],
     out: &mut [SurfaceJet],
     denominators: Option<&mut [f64]>,
 ) {
-    let kernel = JetKernel::detected();
     // SAFETY: the detected kernel runs here.
-    unsafe { jets_with(kernel, domain, layout, coeffs, ps, out, denominators) }
+    unsafe { jets_with(JetKernel::detected(), domain, sums, ps, out, denominators) }
 }
 
 /// [`jets`] by `kernel`.
 ///
 /// # Safety
 /// `kernel` must run on this CPU.
-unsafe fn jets_with(
+unsafe fn jets_with<S: JetSums>(
     kernel: JetKernel,
     domain: &DomainPolygon,
-    layout: &TermLayout,
-    coeffs: &[[f64; 4]],
+    sums: &mut S,
     ps: &[DVec2],
     out: &mut [SurfaceJet],
     denominators: Option<&mut [f64]>,
@@ -1088,18 +1057,10 @@ unsafe fn jets_with(
     }
     match kernel {
         #[cfg(target_arch = "x86_64")]
-        JetKernel::Avx512 => jets_avx512(domain, layout, coeffs, ps, out, denominators),
+        JetKernel::Avx512 => jets_avx512(domain, sums, ps, out, denominators),
         #[cfg(target_arch = "x86_64")]
-        JetKernel::Avx2 => jets_avx2(domain, layout, coeffs, ps, out, denominators),
-        _ => jets_impl::<false>(
-            domain,
-            layout,
-            coeffs,
-            ps,
-            out,
-            denominators,
-            sum_terms_jet_portable,
-        ),
+        JetKernel::Avx2 => jets_avx2(domain, sums, ps, out, denominators),
+        _ => jets_impl::<false, S>(kernel, domain, sums, ps, out, denominators),
     }
 }
 
@@ -1134,31 +1095,17 @@ mod tests {
             let mut dispatched = vec![DVec3::ZERO; ps.len()];
             points(&domain, &layout, &coeffs, &ps, &mut dispatched);
             let mut portable_jets = vec![SurfaceJet::default(); ps.len()];
-            let terms = sum_terms_jet_portable;
-            jets_impl::<false>(
-                &domain,
-                &layout,
-                &coeffs,
-                &ps,
-                &mut portable_jets,
-                None,
-                terms,
-            );
+            let terms = &mut TermSums {
+                layout: &layout,
+                coeffs: &coeffs,
+            };
+            let kernel = JetKernel::Portable;
+            jets_impl::<false, _>(kernel, &domain, terms, &ps, &mut portable_jets, None);
             let gradient_layout = gradient::GradientLayout::new(patch.indices());
             let gradient_coeffs = gradient_layout.coefficients(patch.control());
             let mut gradient_jets = vec![SurfaceJet::default(); ps.len()];
-            // SAFETY: the portable kernel runs anywhere.
-            unsafe {
-                gradient::jets_with(
-                    JetKernel::Portable,
-                    &domain,
-                    &gradient_layout,
-                    &gradient_coeffs,
-                    &ps,
-                    &mut gradient_jets,
-                    None,
-                )
-            };
+            let sums = &mut gradient::GradientSums::new(&gradient_layout, &gradient_coeffs);
+            jets_impl::<false, _>(kernel, &domain, sums, &ps, &mut gradient_jets, None);
             jet_kernels_agree_bit_for_bit(&patch, &layout, &coeffs, &ps, &format!("m {m} n {n}"));
             for (j, &p) in ps.iter().enumerate() {
                 let g = patch.homogeneous(p.x, p.y);
@@ -1180,24 +1127,17 @@ mod tests {
                     "m {m} n {n}: dispatched"
                 );
                 let jet = patch.jet(p);
-                let jet_error = [
-                    portable_jets[j].point - jet.point,
-                    portable_jets[j].du - jet.du,
-                    portable_jets[j].dv - jet.dv,
-                ];
-                assert!(
-                    jet_error.iter().all(|e| e.length() < 1e-10 * size),
-                    "m {m} n {n}: portable jets {jet_error:?}"
-                );
-                let gradient_error = [
-                    gradient_jets[j].point - jet.point,
-                    gradient_jets[j].du - jet.du,
-                    gradient_jets[j].dv - jet.dv,
-                ];
-                assert!(
-                    gradient_error.iter().all(|e| e.length() < 1e-10 * size),
-                    "m {m} n {n}: portable gradient jets {gradient_error:?}"
-                );
+                for (form, jets) in [("terms", &portable_jets), ("gradient", &gradient_jets)] {
+                    let error = [
+                        jets[j].point - jet.point,
+                        jets[j].du - jet.du,
+                        jets[j].dv - jet.dv,
+                    ];
+                    assert!(
+                        error.iter().all(|e| e.length() < 1e-10 * size),
+                        "m {m} n {n}: portable jets by {form} {error:?}"
+                    );
+                }
             }
         }
     }
@@ -1267,10 +1207,12 @@ mod tests {
             let [d0, d1, d2, d3] = &mut dens;
             // SAFETY: `available` lists the kernels that run here.
             unsafe {
-                jets_with(kernel, domain, layout, coeffs, ps, j0, Some(d0));
-                tabulated_jets_with(kernel, layout, coeffs, &table, j1, Some(d1));
-                gradient::jets_with(kernel, domain, &gl, &gc, ps, j2, Some(d2));
-                gradient::tabulated_jets_with(kernel, &gl, &gc, &table, j3, Some(d3));
+                let terms = &mut TermSums { layout, coeffs };
+                jets_with(kernel, domain, terms, ps, j0, Some(d0));
+                tabulated_jets_with(kernel, terms, &table, j1, Some(d1));
+                let sums = &mut gradient::GradientSums::new(&gl, &gc);
+                jets_with(kernel, domain, sums, ps, j2, Some(d2));
+                tabulated_jets_with(kernel, sums, &table, j3, Some(d3));
             }
             (jets, dens)
         };

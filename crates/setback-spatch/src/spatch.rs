@@ -13,7 +13,7 @@
 use crate::basis::Monomials;
 use crate::curve::{affine, homogeneous, RationalBezierCurve};
 use crate::domain::DomainPolygon;
-use crate::fast::gradient::{self, GradientLayout};
+use crate::fast::gradient::{GradientLayout, GradientSums};
 use crate::fast::{self, TermLayout};
 use crate::jet::{Dual2, Jet2, Scalar};
 use crate::multi_index::{kept_by_size, MultiIndexSet};
@@ -550,10 +550,11 @@ impl RationalSPatch {
         }))
     }
 
-    /// The coefficients of the gradient form of the jets.
-    fn gradient_coefficients(&self) -> &[[f64; 4]] {
+    /// The sums of the jets in gradient form, their coefficients made at
+    /// the first.
+    fn gradient_sums(&self) -> GradientSums<'_> {
         let make = || self.gradient.coefficients(&self.control).into();
-        self.gradient_coeffs.0.get_or_init(make)
+        GradientSums::new(&self.gradient, self.gradient_coeffs.0.get_or_init(make))
     }
 
     /// Points and exact first partials at many domain points:
@@ -565,8 +566,7 @@ impl RationalSPatch {
     /// # Panics
     /// If `out.len() != ps.len()`.
     pub fn jets_into(&self, ps: &[DVec2], out: &mut [SurfaceJet]) {
-        let (g, c) = (&self.gradient, self.gradient_coefficients());
-        gradient::jets(&self.domain, g, c, ps, out, None)
+        fast::jets(&self.domain, &mut self.gradient_sums(), ps, out, None)
     }
 
     /// [`Self::jets`], and the denominators `sum_i w_i B_i(l(p))` at the
@@ -574,8 +574,8 @@ impl RationalSPatch {
     pub fn jets_and_denominators(&self, ps: &[DVec2]) -> (Vec<SurfaceJet>, Vec<f64>) {
         let mut out = vec![SurfaceJet::default(); ps.len()];
         let mut denominators = vec![0.0; ps.len()];
-        let (g, c) = (&self.gradient, self.gradient_coefficients());
-        gradient::jets(&self.domain, g, c, ps, &mut out, Some(&mut denominators));
+        let sums = &mut self.gradient_sums();
+        fast::jets(&self.domain, sums, ps, &mut out, Some(&mut denominators));
         (out, denominators)
     }
 
@@ -594,11 +594,11 @@ impl RationalSPatch {
         denominators: Option<&mut [f64]>,
     ) {
         assert_eq!(out.len(), sampling.points.len(), "one jet per point");
-        let (g, c) = (&self.gradient, self.gradient_coefficients());
+        let sums = &mut self.gradient_sums();
         if sampling.serves(&self.domain, self.depth()) {
-            gradient::tabulated_jets(g, c, &sampling.powers, out, denominators)
+            fast::tabulated_jets(sums, &sampling.powers, out, denominators)
         } else {
-            gradient::jets(&self.domain, g, c, &sampling.points, out, denominators)
+            fast::jets(&self.domain, sums, &sampling.points, out, denominators)
         }
     }
 
@@ -624,11 +624,14 @@ impl RationalSPatch {
         let layouts = side_layouts(&self.indices);
         let layout = &layouts[k % self.sides()];
         let coeffs = layout.coefficients(&self.indices, &self.control);
+        let sums = &mut fast::TermSums {
+            layout,
+            coeffs: &coeffs,
+        };
         if sampling.serves(&self.domain, self.depth()) {
-            fast::tabulated_jets(layout, &coeffs, &sampling.powers, out, denominators)
+            fast::tabulated_jets(sums, &sampling.powers, out, denominators)
         } else {
-            let ps = &sampling.points;
-            fast::jets(&self.domain, layout, &coeffs, ps, out, denominators)
+            fast::jets(&self.domain, sums, &sampling.points, out, denominators)
         }
     }
 

@@ -174,8 +174,8 @@ pub unsafe fn compensated_sums_pair(
 /// [`super::gradient::gradient_sum`] for a chunk's 8 points in one
 /// register: two `G_k` at a time (8 accumulators, each coefficient
 /// broadcast into a multiply-add with the monomial, `j` in order), then
-/// `H += l_k G_k` for each, `k` in order, into 12 accumulators (no
-/// scratch: 32 registers hold them).
+/// `H += l_k G_k` for each, `k` in order, into 12 accumulators (32
+/// registers hold them).
 ///
 /// # Safety
 /// AVX-512F must be available.
@@ -185,7 +185,6 @@ pub unsafe fn gradient_sum8(
     coeffs: &[[f64; 4]],
     mono: &[[f64; JET_LANES]],
     powers: &[DualLanes<JET_LANES>],
-    _g: &mut [[[f64; JET_LANES]; 4]],
 ) -> [DualLanes<JET_LANES>; 4] {
     let (per, m, n) = (layout.monomials(), layout.sides, layout.depth);
     assert!(coeffs.len() == per * m && mono.len() == per && powers.len() >= m * n);

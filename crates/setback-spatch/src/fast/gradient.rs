@@ -18,11 +18,9 @@
 //! `G_k` in `j` order, then the sums in `k` order), so the fused ones
 //! agree bit for bit (`fast`'s `jet_kernels_agree_bit_for_bit`).
 
-use super::{chunk_lanes, embed_powers_jet, madd, store_jets, DualLanes, JetKernel, JET_LANES};
-use crate::domain::DomainPolygon;
+use super::{madd, DualLanes, JetKernel, JetSums, JET_LANES};
 use crate::multi_index::MultiIndexSet;
-use crate::surface::SurfaceJet;
-use glam::{DVec2, DVec4};
+use glam::DVec4;
 
 /// The monomials `l^j` of degree `n - 1` and, for each `k`, the term
 /// `j + e_k` of degree `n` each one's gradient coefficient comes from.
@@ -157,17 +155,9 @@ fn raised_ranks(indices: &MultiIndexSet, lower: &MultiIndexSet) -> Vec<u32> {
 /// `H`, `H_x`, `H_y` at a chunk's points from its monomials and power
 /// table: for each `k` in order, `G_k` (one accumulator per homogeneous
 /// coordinate, `j` in order) and then `H += l_k G_k` with its partials;
-/// the partials times `n` at the end. What [`gradient_sum`] computes, by
-/// the best kernel, which may keep the `G_k` in the scratch (`m` entries).
-pub(crate) type GradientSum<const L: usize> = unsafe fn(
-    &GradientLayout,
-    &[[f64; 4]],
-    &[[f64; L]],
-    &[DualLanes<L>],
-    &mut [[[f64; L]; 4]],
-) -> [DualLanes<L>; 4];
-
-/// Portable [`GradientSum`] (fused multiply-adds with `F`).
+/// the partials times `n` at the end. Portable (fused multiply-adds with
+/// `F`); the AVX2 and AVX-512 kernels (`gradient_sum8`) run the same
+/// operations.
 #[inline(always)]
 pub(crate) fn gradient_sum<const L: usize, const F: bool>(
     layout: &GradientLayout,
@@ -205,249 +195,50 @@ pub(crate) fn gradient_sum<const L: usize, const F: bool>(
     h
 }
 
-/// The monomials of a chunk and room for its `G_k`, the scratch of its sums.
-struct Scratch {
+/// A whole patch's [`JetSums`] in gradient form, with the scratch of a
+/// chunk: its monomials and room for its `G_k`.
+pub(crate) struct GradientSums<'a> {
+    layout: &'a GradientLayout,
+    coeffs: &'a [[f64; 4]],
     mono: Vec<[f64; JET_LANES]>,
     g: Vec<[[f64; JET_LANES]; 4]>,
 }
 
-impl Scratch {
-    fn new(layout: &GradientLayout) -> Self {
-        Scratch {
+impl<'a> GradientSums<'a> {
+    /// The sums of the patch whose gradient coefficients are `coeffs`.
+    pub fn new(layout: &'a GradientLayout, coeffs: &'a [[f64; 4]]) -> Self {
+        GradientSums {
+            layout,
+            coeffs,
             mono: vec![[0.0; JET_LANES]; layout.monomials()],
             g: vec![[[0.0; JET_LANES]; 4]; layout.sides],
         }
     }
+}
 
-    /// The sums `H` of a chunk from its power table.
-    ///
-    /// # Safety
-    /// `sum` must run on this CPU.
+impl JetSums for GradientSums<'_> {
+    fn shape(&self) -> (usize, usize) {
+        (self.layout.sides, self.layout.depth)
+    }
+
     #[inline(always)]
     unsafe fn sums(
         &mut self,
-        layout: &GradientLayout,
-        coeffs: &[[f64; 4]],
+        kernel: JetKernel,
         powers: &[DualLanes<JET_LANES>],
-        sum: GradientSum<JET_LANES>,
     ) -> [DualLanes<JET_LANES>; 4] {
+        let (layout, coeffs) = (self.layout, self.coeffs);
         layout.monomials_into(powers, &mut self.mono);
-        sum(layout, coeffs, &self.mono, powers, &mut self.g)
-    }
-}
-
-/// Jets (and denominators) at `ps` from the points.
-#[inline(always)]
-fn jets_impl<const F: bool>(
-    domain: &DomainPolygon,
-    layout: &GradientLayout,
-    coeffs: &[[f64; 4]],
-    ps: &[DVec2],
-    out: &mut [SurfaceJet],
-    mut denominators: Option<&mut [f64]>,
-    sum: GradientSum<JET_LANES>,
-) {
-    const L: usize = JET_LANES;
-    let areas = domain.areas();
-    let mut sigma = vec![DualLanes::<L>::ZERO; areas.len()];
-    let mut powers = vec![DualLanes::<L>::ZERO; areas.len() * layout.depth];
-    let mut scratch = Scratch::new(layout);
-    for (c, (pc, oc)) in ps.chunks(L).zip(out.chunks_mut(L)).enumerate() {
-        let (x, y) = chunk_lanes::<L>(pc);
-        let origin = domain.origin();
-        embed_powers_jet::<L, F>(origin, areas, layout.depth, &x, &y, &mut sigma, &mut powers);
-        // SAFETY: `sum` runs here (see the callers).
-        let h = unsafe { scratch.sums(layout, coeffs, &powers, sum) };
-        store_jets(&h, c, oc, &mut denominators);
-    }
-}
-
-/// [`jets_impl`] from power tables (`m n` entries a chunk).
-#[inline(always)]
-fn tabulated_jets_impl<const F: bool>(
-    layout: &GradientLayout,
-    coeffs: &[[f64; 4]],
-    table: &[DualLanes<JET_LANES>],
-    out: &mut [SurfaceJet],
-    mut denominators: Option<&mut [f64]>,
-    sum: GradientSum<JET_LANES>,
-) {
-    let stride = layout.sides * layout.depth;
-    let mut scratch = Scratch::new(layout);
-    for (c, (powers, oc)) in table
-        .chunks_exact(stride)
-        .zip(out.chunks_mut(JET_LANES))
-        .enumerate()
-    {
-        // SAFETY: as in `jets_impl`.
-        let h = unsafe { scratch.sums(layout, coeffs, powers, sum) };
-        store_jets(&h, c, oc, &mut denominators);
-    }
-}
-
-/// Portable [`GradientSum`] without fused multiply-adds.
-///
-/// # Safety
-/// None: `unsafe` for the signature alone.
-unsafe fn sum_portable(
-    layout: &GradientLayout,
-    coeffs: &[[f64; 4]],
-    mono: &[[f64; JET_LANES]],
-    powers: &[DualLanes<JET_LANES>],
-    _g: &mut [[[f64; JET_LANES]; 4]],
-) -> [DualLanes<JET_LANES>; 4] {
-    gradient_sum::<JET_LANES, false>(layout, coeffs, mono, powers)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn jets_avx2(
-    domain: &DomainPolygon,
-    layout: &GradientLayout,
-    coeffs: &[[f64; 4]],
-    ps: &[DVec2],
-    out: &mut [SurfaceJet],
-    denominators: Option<&mut [f64]>,
-) {
-    let sum = super::avx2::gradient_sum8;
-    jets_impl::<true>(domain, layout, coeffs, ps, out, denominators, sum)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx2,fma")]
-unsafe fn jets_avx512(
-    domain: &DomainPolygon,
-    layout: &GradientLayout,
-    coeffs: &[[f64; 4]],
-    ps: &[DVec2],
-    out: &mut [SurfaceJet],
-    denominators: Option<&mut [f64]>,
-) {
-    let sum = super::avx512::gradient_sum8;
-    jets_impl::<true>(domain, layout, coeffs, ps, out, denominators, sum)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn tabulated_jets_avx2(
-    layout: &GradientLayout,
-    coeffs: &[[f64; 4]],
-    table: &[DualLanes<JET_LANES>],
-    out: &mut [SurfaceJet],
-    denominators: Option<&mut [f64]>,
-) {
-    let sum = super::avx2::gradient_sum8;
-    tabulated_jets_impl::<true>(layout, coeffs, table, out, denominators, sum)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx2,fma")]
-unsafe fn tabulated_jets_avx512(
-    layout: &GradientLayout,
-    coeffs: &[[f64; 4]],
-    table: &[DualLanes<JET_LANES>],
-    out: &mut [SurfaceJet],
-    denominators: Option<&mut [f64]>,
-) {
-    let sum = super::avx512::gradient_sum8;
-    tabulated_jets_impl::<true>(layout, coeffs, table, out, denominators, sum)
-}
-
-/// Points and exact first partials of the whole patch at `ps` (and the
-/// denominators there, if asked for), by the best kernel.
-pub(crate) fn jets(
-    domain: &DomainPolygon,
-    layout: &GradientLayout,
-    coeffs: &[[f64; 4]],
-    ps: &[DVec2],
-    out: &mut [SurfaceJet],
-    denominators: Option<&mut [f64]>,
-) {
-    // SAFETY: the detected kernel runs here.
-    unsafe {
-        jets_with(
-            JetKernel::detected(),
-            domain,
-            layout,
-            coeffs,
-            ps,
-            out,
-            denominators,
-        )
-    }
-}
-
-/// [`jets`] by `kernel`.
-///
-/// # Safety
-/// `kernel` must run on this CPU.
-pub(super) unsafe fn jets_with(
-    kernel: JetKernel,
-    domain: &DomainPolygon,
-    layout: &GradientLayout,
-    coeffs: &[[f64; 4]],
-    ps: &[DVec2],
-    out: &mut [SurfaceJet],
-    denominators: Option<&mut [f64]>,
-) {
-    assert_eq!(ps.len(), out.len(), "one output per domain point");
-    if let Some(d) = &denominators {
-        assert_eq!(ps.len(), d.len(), "one denominator per domain point");
-    }
-    match kernel {
-        #[cfg(target_arch = "x86_64")]
-        JetKernel::Avx512 => jets_avx512(domain, layout, coeffs, ps, out, denominators),
-        #[cfg(target_arch = "x86_64")]
-        JetKernel::Avx2 => jets_avx2(domain, layout, coeffs, ps, out, denominators),
-        _ => jets_impl::<false>(domain, layout, coeffs, ps, out, denominators, sum_portable),
-    }
-}
-
-/// [`jets`] from the power tables of [`super::jet_powers`] (same domain,
-/// depth and points): the same values bit for bit.
-pub(crate) fn tabulated_jets(
-    layout: &GradientLayout,
-    coeffs: &[[f64; 4]],
-    table: &[DualLanes<JET_LANES>],
-    out: &mut [SurfaceJet],
-    denominators: Option<&mut [f64]>,
-) {
-    // SAFETY: the detected kernel runs here.
-    unsafe {
-        tabulated_jets_with(
-            JetKernel::detected(),
-            layout,
-            coeffs,
-            table,
-            out,
-            denominators,
-        )
-    }
-}
-
-/// [`tabulated_jets`] by `kernel`.
-///
-/// # Safety
-/// `kernel` must run on this CPU.
-pub(super) unsafe fn tabulated_jets_with(
-    kernel: JetKernel,
-    layout: &GradientLayout,
-    coeffs: &[[f64; 4]],
-    table: &[DualLanes<JET_LANES>],
-    out: &mut [SurfaceJet],
-    denominators: Option<&mut [f64]>,
-) {
-    let chunks = table.len() / (layout.sides * layout.depth);
-    assert_eq!(chunks, out.len().div_ceil(JET_LANES), "one table a chunk");
-    if let Some(d) = &denominators {
-        assert_eq!(out.len(), d.len(), "one denominator per domain point");
-    }
-    match kernel {
-        #[cfg(target_arch = "x86_64")]
-        JetKernel::Avx512 => tabulated_jets_avx512(layout, coeffs, table, out, denominators),
-        #[cfg(target_arch = "x86_64")]
-        JetKernel::Avx2 => tabulated_jets_avx2(layout, coeffs, table, out, denominators),
-        _ => tabulated_jets_impl::<false>(layout, coeffs, table, out, denominators, sum_portable),
+        let mono = &self.mono;
+        match kernel {
+            #[cfg(target_arch = "x86_64")]
+            JetKernel::Avx512 => super::avx512::gradient_sum8(layout, coeffs, mono, powers),
+            #[cfg(target_arch = "x86_64")]
+            JetKernel::Avx2 => {
+                super::avx2::gradient_sum8(layout, coeffs, mono, powers, &mut self.g)
+            }
+            _ => gradient_sum::<JET_LANES, false>(layout, coeffs, mono, powers),
+        }
     }
 }
 
