@@ -26,7 +26,6 @@ use glam::{DVec2, DVec3, DVec4};
 use rustc_hash::FxHashMap;
 use std::cell::RefCell;
 use std::sync::Arc;
-use std::sync::OnceLock;
 
 /// Why a control net does not make an S-patch.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -79,23 +78,9 @@ pub struct RationalSPatch {
     /// `scaled` in the order of `layout`.
     coeffs: Arc<[[f64; 4]]>,
     /// The monomials of the gradient form of the jets (shared, see
-    /// [`gradient_layout`]).
+    /// [`gradient_layout`]); its coefficients are made for each batch of
+    /// jets, not kept (at 12 sides 2.6 times the terms').
     gradient: Arc<GradientLayout>,
-    /// The gradient form's coefficients (`GradientLayout::coefficients`),
-    /// made at the first jets.
-    gradient_coeffs: LazyCoefficients,
-}
-
-/// Coefficients made from the control points when first asked for (a
-/// vertex blend builds patches it never evaluates); patches compare by
-/// their control points, so these compare equal.
-#[derive(Clone, Debug, Default)]
-struct LazyCoefficients(OnceLock<Arc<[[f64; 4]]>>);
-
-impl PartialEq for LazyCoefficients {
-    fn eq(&self, _: &Self) -> bool {
-        true
-    }
 }
 
 /// Domain points prepared for the jets of many patches over one domain
@@ -284,7 +269,6 @@ impl RationalSPatch {
             layout,
             coeffs: coeffs.into(),
             gradient,
-            gradient_coeffs: LazyCoefficients::default(),
         })
     }
 
@@ -550,11 +534,9 @@ impl RationalSPatch {
         }))
     }
 
-    /// The sums of the jets in gradient form, their coefficients made at
-    /// the first.
+    /// The sums of the jets in gradient form.
     fn gradient_sums(&self) -> GradientSums<'_> {
-        let make = || self.gradient.coefficients(&self.control).into();
-        GradientSums::new(&self.gradient, self.gradient_coeffs.0.get_or_init(make))
+        GradientSums::new(&self.gradient, &self.control)
     }
 
     /// Points and exact first partials at many domain points:

@@ -195,21 +195,21 @@ pub(crate) fn gradient_sum<const L: usize, const F: bool>(
     h
 }
 
-/// A whole patch's [`JetSums`] in gradient form, with the scratch of a
-/// chunk: its monomials and room for its `G_k`.
+/// A whole patch's [`JetSums`] in gradient form: its coefficients, and the
+/// scratch of a chunk (its monomials and room for its `G_k`).
 pub(crate) struct GradientSums<'a> {
     layout: &'a GradientLayout,
-    coeffs: &'a [[f64; 4]],
+    coeffs: Vec<[f64; 4]>,
     mono: Vec<[f64; JET_LANES]>,
     g: Vec<[[f64; JET_LANES]; 4]>,
 }
 
 impl<'a> GradientSums<'a> {
-    /// The sums of the patch whose gradient coefficients are `coeffs`.
-    pub fn new(layout: &'a GradientLayout, coeffs: &'a [[f64; 4]]) -> Self {
+    /// The sums of the patch of homogeneous control points `control`.
+    pub fn new(layout: &'a GradientLayout, control: &[DVec4]) -> Self {
         GradientSums {
             layout,
-            coeffs,
+            coeffs: layout.coefficients(control),
             mono: vec![[0.0; JET_LANES]; layout.monomials()],
             g: vec![[[0.0; JET_LANES]; 4]; layout.sides],
         }
@@ -227,7 +227,7 @@ impl JetSums for GradientSums<'_> {
         kernel: JetKernel,
         powers: &[DualLanes<JET_LANES>],
     ) -> [DualLanes<JET_LANES>; 4] {
-        let (layout, coeffs) = (self.layout, self.coeffs);
+        let (layout, coeffs) = (self.layout, &self.coeffs[..]);
         layout.monomials_into(powers, &mut self.mono);
         let mono = &self.mono;
         match kernel {
