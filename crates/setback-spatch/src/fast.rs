@@ -1103,7 +1103,7 @@ mod tests {
             jets_impl::<false, _>(kernel, &domain, terms, &ps, &mut portable_jets, None);
             let gradient_layout = gradient::GradientLayout::new(patch.indices());
             let mut gradient_jets = vec![SurfaceJet::default(); ps.len()];
-            let sums = &mut gradient::GradientSums::new(&gradient_layout, patch.control());
+            let sums = &mut gradient::GradientSums::new(gradient_layout.into(), patch.control());
             jets_impl::<false, _>(kernel, &domain, sums, &ps, &mut gradient_jets, None);
             jet_kernels_agree_bit_for_bit(&patch, &layout, &coeffs, &ps, &format!("m {m} n {n}"));
             for (j, &p) in ps.iter().enumerate() {
@@ -1190,7 +1190,7 @@ mod tests {
         case: &str,
     ) {
         let domain = patch.domain();
-        let gl = gradient::GradientLayout::new(patch.indices());
+        let gl = std::sync::Arc::new(gradient::GradientLayout::new(patch.indices()));
         let run = |kernel: JetKernel| {
             // The tables of the embedding the kernel computes itself.
             let table = if kernel == JetKernel::Portable {
@@ -1208,7 +1208,7 @@ mod tests {
                 let terms = &mut TermSums { layout, coeffs };
                 jets_with(kernel, domain, terms, ps, j0, Some(d0));
                 tabulated_jets_with(kernel, terms, &table, j1, Some(d1));
-                let sums = &mut gradient::GradientSums::new(&gl, patch.control());
+                let sums = &mut gradient::GradientSums::new(gl.clone(), patch.control());
                 jets_with(kernel, domain, sums, ps, j2, Some(d2));
                 tabulated_jets_with(kernel, sums, &table, j3, Some(d3));
             }

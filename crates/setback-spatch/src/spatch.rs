@@ -77,10 +77,6 @@ pub struct RationalSPatch {
     layout: Arc<TermLayout>,
     /// `scaled` in the order of `layout`.
     coeffs: Arc<[[f64; 4]]>,
-    /// The monomials of the gradient form of the jets (shared, see
-    /// [`gradient_layout`]); its coefficients are made for each batch of
-    /// jets, not kept (at 12 sides 2.6 times the terms').
-    gradient: Arc<GradientLayout>,
 }
 
 /// Domain points prepared for the jets of many patches over one domain
@@ -259,7 +255,6 @@ impl RationalSPatch {
             .collect();
         let (monomials, layout) = term_tables(&indices);
         let coeffs = layout.coefficients(&indices, &control);
-        let gradient = gradient_layout(&indices);
         Ok(RationalSPatch {
             domain,
             indices,
@@ -268,7 +263,6 @@ impl RationalSPatch {
             monomials,
             layout,
             coeffs: coeffs.into(),
-            gradient,
         })
     }
 
@@ -534,9 +528,12 @@ impl RationalSPatch {
         }))
     }
 
-    /// The sums of the jets in gradient form.
-    fn gradient_sums(&self) -> GradientSums<'_> {
-        GradientSums::new(&self.gradient, &self.control)
+    /// The sums of the jets in gradient form: the layout of the patch's
+    /// size (shared, see [`gradient_layout`], built at a size's first
+    /// jets on a thread), the coefficients made for each batch of jets,
+    /// not kept (at 12 sides 2.6 times the terms').
+    fn gradient_sums(&self) -> GradientSums {
+        GradientSums::new(gradient_layout(&self.indices), &self.control)
     }
 
     /// Points and exact first partials at many domain points:

@@ -21,6 +21,7 @@
 use super::{madd, DualLanes, JetKernel, JetSums, JET_LANES};
 use crate::multi_index::MultiIndexSet;
 use glam::DVec4;
+use std::sync::Arc;
 
 /// The monomials `l^j` of degree `n - 1` and, for each `k`, the term
 /// `j + e_k` of degree `n` each one's gradient coefficient comes from.
@@ -197,26 +198,26 @@ pub(crate) fn gradient_sum<const L: usize, const F: bool>(
 
 /// A whole patch's [`JetSums`] in gradient form: its coefficients, and the
 /// scratch of a chunk (its monomials and room for its `G_k`).
-pub(crate) struct GradientSums<'a> {
-    layout: &'a GradientLayout,
+pub(crate) struct GradientSums {
+    layout: Arc<GradientLayout>,
     coeffs: Vec<[f64; 4]>,
     mono: Vec<[f64; JET_LANES]>,
     g: Vec<[[f64; JET_LANES]; 4]>,
 }
 
-impl<'a> GradientSums<'a> {
+impl GradientSums {
     /// The sums of the patch of homogeneous control points `control`.
-    pub fn new(layout: &'a GradientLayout, control: &[DVec4]) -> Self {
+    pub fn new(layout: Arc<GradientLayout>, control: &[DVec4]) -> Self {
         GradientSums {
-            layout,
             coeffs: layout.coefficients(control),
             mono: vec![[0.0; JET_LANES]; layout.monomials()],
             g: vec![[[0.0; JET_LANES]; 4]; layout.sides],
+            layout,
         }
     }
 }
 
-impl JetSums for GradientSums<'_> {
+impl JetSums for GradientSums {
     fn shape(&self) -> (usize, usize) {
         (self.layout.sides, self.layout.depth)
     }
@@ -227,7 +228,7 @@ impl JetSums for GradientSums<'_> {
         kernel: JetKernel,
         powers: &[DualLanes<JET_LANES>],
     ) -> [DualLanes<JET_LANES>; 4] {
-        let (layout, coeffs) = (self.layout, &self.coeffs[..]);
+        let (layout, coeffs) = (&*self.layout, &self.coeffs[..]);
         layout.monomials_into(powers, &mut self.mono);
         let mono = &self.mono;
         match kernel {
