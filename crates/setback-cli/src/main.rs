@@ -40,6 +40,7 @@ mod report; // a vertex blend's continuity report as text
 mod source; // a vertex from the catalog or a spec file
 mod step; // STEP output of solids and vertex blends
 mod stopwatch; // wall-clock laps of a command's stages (--timings)
+mod threads; // the thread pool: the main thread in it, the others kept awake
 mod write; // output files: formats by extension, meshes, pictures
 
 use clap::{CommandFactory, Parser};
@@ -49,7 +50,7 @@ use std::process::ExitCode;
 
 fn main() -> ExitCode {
     tune_allocator();
-    start_threads();
+    threads::start();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => return usage_error(e),
@@ -91,18 +92,6 @@ fn tune_allocator() {
         libc::mallopt(libc::M_MMAP_THRESHOLD, 32 << 20);
         libc::mallopt(libc::M_TOP_PAD, 4 << 20);
     }
-}
-
-/// Rayon's pool, with the main thread as one of its threads: a parallel
-/// stage the main thread starts runs on it and one more thread (on two
-/// cores), rather than on two others while it waits, and the pool's other
-/// threads start while the arguments are parsed and the input read
-/// (measured in docs/performance.md). Fails only if a pool exists, which
-/// is then used as it is.
-fn start_threads() {
-    let _ = rayon::ThreadPoolBuilder::new()
-        .use_current_thread()
-        .build_global();
 }
 
 fn run(cli: Cli) -> Outcome {

@@ -230,12 +230,32 @@ pub fn write_all_with(
     // Every file is written: now move them into place.
     while !staged.0.is_empty() {
         let (temporary, destination, path) = staged.0.remove(0);
-        if let Err(e) = std::fs::rename(&temporary, &destination) {
+        if let Err(e) = replace(&temporary, &destination) {
             let _ = std::fs::remove_file(&temporary);
             return Err(Failure::unwritable(path, e));
         }
     }
     Ok(())
+}
+
+/// Moves `temporary` onto `destination`, atomically: a reader sees the
+/// old file or the new one. An existing destination is swapped with the
+/// temporary (Linux's `renameat2` with `RENAME_EXCHANGE`) and its old
+/// contents unlinked under the temporary's name: ext4 writes a file
+/// renamed over another to disk at once (`auto_da_alloc`), which made
+/// writing a small model's file several times slower (docs/performance.md,
+/// "Threads and files"). Where the file system cannot swap, or nothing is
+/// there yet, a plain rename.
+fn replace(temporary: &Path, destination: &Path) -> io::Result<()> {
+    #[cfg(target_os = "linux")]
+    {
+        use rustix::fs::{renameat_with, RenameFlags, CWD};
+        if renameat_with(CWD, temporary, CWD, destination, RenameFlags::EXCHANGE).is_ok() {
+            let _ = std::fs::remove_file(temporary);
+            return Ok(());
+        }
+    }
+    std::fs::rename(temporary, destination)
 }
 
 /// Temporaries written but not yet renamed; removed when dropped (on

@@ -777,6 +777,13 @@ fn a_replaced_output_keeps_its_permissions_and_links() {
     std::os::unix::fs::symlink("a.json", d.join("link.json")).unwrap();
     ok(d, &["vertex", "-e", "suitcase", "-o", "link.json"]);
     check_exact(&d.join("a.json"));
+    // The old contents are gone with the temporary they were swapped into.
+    let mut names: Vec<String> = std::fs::read_dir(d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["a.json", "link.json"], "no temporaries left");
     let link = std::fs::symlink_metadata(d.join("link.json")).unwrap();
     assert!(link.file_type().is_symlink(), "the link is still a link");
     let mode = std::fs::metadata(d.join("a.json"))
