@@ -65,17 +65,15 @@ pub struct RationalSPatch {
     domain: DomainPolygon,
     indices: MultiIndexSet,
     /// Homogeneous control points `[w b, w]`, in rank order. Shared, like
-    /// `scaled` and `coeffs`: a patch is immutable, and a clone (every
-    /// vertex blend's, into the exact model the seam check reads) copies
-    /// no control net.
+    /// `coeffs`: a patch is immutable, and a clone (every vertex blend's,
+    /// into the exact model the seam check reads) copies no control net.
     control: Arc<[DVec4]>,
-    /// `multinomial(i) * control[i]`: the coefficients the evaluator sums.
-    scaled: Arc<[DVec4]>,
     /// The monomials `l^i`, sparse (shared, see [`term_tables`]).
     monomials: Arc<Monomials>,
     /// The terms regrouped for the `f64` fast path (shared).
     layout: Arc<TermLayout>,
-    /// `scaled` in the order of `layout`.
+    /// `multinomial(i) * control[i]`, the coefficients the evaluators sum,
+    /// in the order of `layout` ([`Self::scaled`] gives them by rank).
     coeffs: Arc<[[f64; 4]]>,
 }
 
@@ -247,19 +245,12 @@ impl RationalSPatch {
                 index: indices.get(r).to_vec(),
             });
         }
-        let scaled = indices
-            .multinomials()
-            .iter()
-            .zip(&control)
-            .map(|(&c, h)| *h * c)
-            .collect();
         let (monomials, layout) = term_tables(&indices);
         let coeffs = layout.coefficients(&indices, &control);
         Ok(RationalSPatch {
             domain,
             indices,
             control: control.into(),
-            scaled,
             monomials,
             layout,
             coeffs: coeffs.into(),
@@ -306,6 +297,16 @@ impl RationalSPatch {
         &self.control
     }
 
+    /// `multinomial(i) * control[i]` by rank `r`, the coefficients the
+    /// evaluators sum: made where they are summed rather than kept beside
+    /// `coeffs`, which holds the same products in term order (a third less
+    /// memory a patch; the same bits, as the product is the same).
+    #[inline]
+    fn scaled(&self) -> impl Fn(usize) -> DVec4 + '_ {
+        let multinomials = self.indices.multinomials();
+        move |r| self.control[r] * multinomials[r]
+    }
+
     /// Affine point and weight of rank `r`.
     pub fn point_weight(&self, r: usize) -> (DVec3, f64) {
         affine(self.control[r])
@@ -318,8 +319,9 @@ impl RationalSPatch {
         self.monomials.powers_into(&self.domain, x, y, &mut powers);
         let zero = T::constant(0.0);
         let mut acc = [zero; 4];
-        for (r, c) in self.scaled.iter().enumerate() {
-            let term = self.monomials.term(r, &powers);
+        let scaled = self.scaled();
+        for r in 0..self.control.len() {
+            let (c, term) = (scaled(r), self.monomials.term(r, &powers));
             acc[0] = acc[0] + term.scale(c.x);
             acc[1] = acc[1] + term.scale(c.y);
             acc[2] = acc[2] + term.scale(c.z);
@@ -381,7 +383,7 @@ impl RationalSPatch {
     /// many points.
     pub fn jet(&self, p: DVec2) -> SurfaceJet {
         let mut powers = smallvec::SmallVec::new();
-        self.compensated_jet(p, 0..self.scaled.len(), &mut powers)
+        self.compensated_jet(p, 0..self.control.len(), &mut powers)
     }
 
     /// Points and exact first partials along side `k` (0-based, from corner
@@ -455,10 +457,11 @@ impl RationalSPatch {
     fn compensated_sum_pair(&self, rows: &[usize], s: &[Dual2], t: &[Dual2]) -> [SurfaceJet; 2] {
         #[cfg(target_arch = "x86_64")]
         if fast::JetKernel::detected() == fast::JetKernel::Avx512 {
+            let scaled = self.scaled();
             let terms = rows
                 .iter()
                 .zip(s.iter().zip(t))
-                .map(|(&r, (&s, &t))| (self.scaled[r], s, t));
+                .map(|(&r, (&s, &t))| (scaled(r), s, t));
             // SAFETY: the CPU has AVX-512F, checked just above.
             return unsafe { fast::compensated_sums_pair(terms) }.map(jet_from_homogeneous);
         }
@@ -488,7 +491,8 @@ impl RationalSPatch {
     fn compensated_sum(&self, terms: impl Iterator<Item = (usize, Dual2)>) -> SurfaceJet {
         #[cfg(target_arch = "x86_64")]
         if fast::has_avx2_fma() {
-            let terms = terms.map(|(r, term)| (self.scaled[r], term));
+            let scaled = self.scaled();
+            let terms = terms.map(|(r, term)| (scaled(r), term));
             // SAFETY: the CPU has AVX2 and FMA, checked just above.
             return jet_from_homogeneous(unsafe { fast::compensated_sums_avx2(terms) });
         }
@@ -514,8 +518,9 @@ impl RationalSPatch {
     fn compensated_sum_portable(&self, terms: impl Iterator<Item = (usize, Dual2)>) -> SurfaceJet {
         // Value, d/dx, d/dy of each homogeneous coordinate.
         let mut acc = [[Dot2::<f64>::zero(); 3]; 4];
+        let scaled = self.scaled();
         for (r, term) in terms {
-            for (sums, ck) in acc.iter_mut().zip(self.scaled[r].to_array()) {
+            for (sums, ck) in acc.iter_mut().zip(scaled(r).to_array()) {
                 sums[0] = sums[0] + (term.v, ck);
                 sums[1] = sums[1] + (term.x, ck);
                 sums[2] = sums[2] + (term.y, ck);
@@ -643,6 +648,7 @@ impl RationalSPatch {
     /// tabulate many patches that share a sampling.
     pub fn weighted_basis_into(&self, p: DVec2, out: &mut [f64]) {
         let l = self.domain.embed(p);
+        let scaled = self.scaled();
         for (r, o) in out.iter_mut().enumerate().take(self.control.len()) {
             let term: f64 = self
                 .monomials
@@ -650,7 +656,7 @@ impl RationalSPatch {
                 .iter()
                 .map(|&(k, e)| l[k as usize].powi(e as i32))
                 .product();
-            *o = term * self.scaled[r].w;
+            *o = term * scaled(r).w;
         }
     }
 }
@@ -784,13 +790,14 @@ mod tests {
                     .monomials
                     .powers_into(&patch.domain, x, y, &mut powers);
                 let terms =
-                    || (0..patch.scaled.len()).map(|r| (r, patch.monomials.term(r, &powers)));
+                    || (0..patch.control.len()).map(|r| (r, patch.monomials.term(r, &powers)));
                 // SAFETY: the CPU has FMA, checked above.
                 let fused = unsafe { patch.compensated_sum_fma(terms()) };
                 let portable = patch.compensated_sum_portable(terms());
                 assert_eq!(fused, portable, "m {m} n {depth}");
                 if crate::fast::has_avx2_fma() {
-                    let terms = terms().map(|(r, t)| (patch.scaled[r], t));
+                    let scaled = patch.scaled();
+                    let terms = terms().map(|(r, t)| (scaled(r), t));
                     // SAFETY: the CPU has AVX2 and FMA, checked just above.
                     let sums = unsafe { crate::fast::compensated_sums_avx2(terms) };
                     let bits = |j: crate::SurfaceJet| {
