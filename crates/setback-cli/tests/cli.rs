@@ -39,6 +39,16 @@ fn check_exact(path: &Path) -> usize {
     checks.len()
 }
 
+/// The names in folder `dir`, sorted.
+fn file_names(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
 fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
     let path = dir.join(name);
     std::fs::write(&path, text).unwrap();
@@ -751,12 +761,7 @@ fn several_outputs_are_written_all_or_none() {
         &["c.png", "folder"],
     );
     assert_eq!(read(d.join("a.stl")), b"old");
-    let mut names: Vec<String> = std::fs::read_dir(d)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    assert_eq!(names, ["a.stl", "c.png"], "no temporaries left");
+    assert_eq!(file_names(d), ["a.stl", "c.png"], "no temporaries left");
     // And when everything can be written, it is.
     ok(
         d,
@@ -778,12 +783,11 @@ fn a_replaced_output_keeps_its_permissions_and_links() {
     ok(d, &["vertex", "-e", "suitcase", "-o", "link.json"]);
     check_exact(&d.join("a.json"));
     // The old contents are gone with the temporary they were swapped into.
-    let mut names: Vec<String> = std::fs::read_dir(d)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    assert_eq!(names, ["a.json", "link.json"], "no temporaries left");
+    assert_eq!(
+        file_names(d),
+        ["a.json", "link.json"],
+        "no temporaries left"
+    );
     let link = std::fs::symlink_metadata(d.join("link.json")).unwrap();
     assert!(link.file_type().is_symlink(), "the link is still a link");
     let mode = std::fs::metadata(d.join("a.json"))
