@@ -6,7 +6,7 @@ use setback_blend::{catalog, ExactModel, GeometryDocument, Tolerances};
 use std::path::{Path, PathBuf};
 
 mod common;
-use common::{fails, ok, read, setback_in, stl_triangles, tmp};
+use common::{fails, files, ok, read, setback_in, stl_triangles, tmp};
 
 fn png_size(path: impl AsRef<Path>) -> (u32, u32) {
     let decoder = png::Decoder::new(std::io::Cursor::new(read(path)));
@@ -37,16 +37,6 @@ fn check_exact(path: &Path) -> usize {
         assert!(c.meets(&Tolerances::default(), model.size()), "{c:?}");
     }
     checks.len()
-}
-
-/// The names in folder `dir`, sorted.
-fn file_names(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    names
 }
 
 fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
@@ -761,7 +751,7 @@ fn several_outputs_are_written_all_or_none() {
         &["c.png", "folder"],
     );
     assert_eq!(read(d.join("a.stl")), b"old");
-    assert_eq!(file_names(d), ["a.stl", "c.png"], "no temporaries left");
+    assert_eq!(files(d), ["a.stl", "c.png"], "no temporaries left");
     // And when everything can be written, it is.
     ok(
         d,
@@ -783,11 +773,7 @@ fn a_replaced_output_keeps_its_permissions_and_links() {
     ok(d, &["vertex", "-e", "suitcase", "-o", "link.json"]);
     check_exact(&d.join("a.json"));
     // The old contents are gone with the temporary they were swapped into.
-    assert_eq!(
-        file_names(d),
-        ["a.json", "link.json"],
-        "no temporaries left"
-    );
+    assert_eq!(files(d), ["a.json", "link.json"], "no temporaries left");
     let link = std::fs::symlink_metadata(d.join("link.json")).unwrap();
     assert!(link.file_type().is_symlink(), "the link is still a link");
     let mode = std::fs::metadata(d.join("a.json"))

@@ -66,6 +66,7 @@ pub fn fails(dir: &Path, args: &[&str], code: i32, needles: &[&str]) -> Run {
     r
 }
 
+/// The names in folder `dir`, sorted.
 pub fn files(dir: &Path) -> Vec<String> {
     let mut names: Vec<String> = std::fs::read_dir(dir)
         .unwrap()
