@@ -182,7 +182,8 @@ impl MultiIndexSet {
     /// (parts taken mod m, repeated parts add up).
     pub fn rank_of(&self, parts: &[(usize, usize)]) -> Option<usize> {
         let m = self.tables.sides;
-        // On the stack up to 64 sides (a vertex blend's, of up to 32 edges).
+        // On the stack up to 64 sides (a vertex blend's, of up to 32 edges):
+        // a plain array, as `SmallVec`'s checks cost in this hot call.
         let (mut small, mut large) = ([0u8; 64], Vec::new());
         let index = if m <= small.len() {
             &mut small[..m]
