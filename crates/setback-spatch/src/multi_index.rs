@@ -55,6 +55,10 @@ impl PartialEq for IndexTables {
 /// to 48 sides); larger ones are built each time.
 pub const MAX_SHARED_LEN: usize = 20_000;
 
+/// The most `(part, count)` pairs [`MultiIndexSet::rank_of`] ranks from
+/// the parts alone (a vertex blend names its control points by 1 to 3).
+pub const SPARSE_PARTS: usize = 8;
+
 /// A per-thread cache of tables by `(sides, depth)`.
 pub(crate) type SizeCache<T> = LocalKey<RefCell<FxHashMap<(usize, usize), T>>>;
 
@@ -179,23 +183,72 @@ impl MultiIndexSet {
     }
 
     /// The rank of `sum_j count_j e_{k_j}` given as `(part, count)` pairs
-    /// (parts taken mod m, repeated parts add up).
+    /// (parts taken mod m, repeated parts add up), or `None` if the counts
+    /// do not sum to the depth.
+    ///
+    /// Up to [`SPARSE_PARTS`] pairs it is ranked from the parts alone, in
+    /// as many steps as there are parts: between two non-zero parts with
+    /// `L` units left, the zero entries `a..=b` add `sum_k N(L - 1, m - k)`
+    /// to the rank in [`Self::rank`]'s sum, which the hockey-stick identity
+    /// makes `N(L, m - a) - N(L, m - b - 1)`. Test:
+    /// `rank_of_is_the_rank_of_the_index`.
     pub fn rank_of(&self, parts: &[(usize, usize)]) -> Option<usize> {
-        let m = self.tables.sides;
-        // On the stack up to 64 sides (a vertex blend's, of up to 32 edges):
-        // a plain array, as `SmallVec`'s checks cost in this hot call.
-        let (mut small, mut large) = ([0u8; 64], Vec::new());
-        let index = if m <= small.len() {
-            &mut small[..m]
-        } else {
-            large.resize(m, 0);
-            &mut large[..]
-        };
+        if parts.len() > SPARSE_PARTS {
+            return self.rank_of_dense(parts);
+        }
+        let (m, n) = (self.tables.sides, self.tables.depth);
+        // The non-zero parts by position, repeats added up (a few parts:
+        // plain scans and an insertion, no search).
+        let (mut sorted, mut len) = ([(0usize, 0usize); SPARSE_PARTS], 0);
         for &(k, c) in parts {
-            let slot = &mut index[if k < m { k } else { k % m }];
+            let k = if k < m { k } else { k % m };
+            if c == 0 {
+                continue;
+            }
+            if let Some(same) = sorted[..len].iter_mut().find(|(q, _)| *q == k) {
+                same.1 = same.1.checked_add(c)?;
+                continue;
+            }
+            let mut at = len;
+            while at > 0 && sorted[at - 1].0 > k {
+                sorted[at] = sorted[at - 1];
+                at -= 1;
+            }
+            sorted[at] = (k, c);
+            len += 1;
+        }
+        let sum = sorted[..len]
+            .iter()
+            .try_fold(0usize, |s, &(_, c)| s.checked_add(c));
+        if sum != Some(n) {
+            return None;
+        }
+        let stride = m + 2;
+        let compositions = |r: usize, p: usize| self.tables.compositions[r * stride + p];
+        let (mut rank, mut left, mut next) = (0, n, 0);
+        for &(p, e) in &sorted[..len] {
+            if p > next {
+                rank += compositions(left, m - next) - compositions(left, m - p);
+            }
+            // The last position adds nothing (the sum stops before it).
+            if p + 1 < m && left > e {
+                rank += compositions(left - e - 1, m - p);
+            }
+            left -= e;
+            next = p + 1;
+        }
+        Some(rank)
+    }
+
+    /// [`Self::rank_of`] through the dense index, for many pairs.
+    fn rank_of_dense(&self, parts: &[(usize, usize)]) -> Option<usize> {
+        let m = self.tables.sides;
+        let mut index = vec![0u8; m];
+        for &(k, c) in parts {
+            let slot = &mut index[k % m];
             *slot = slot.checked_add(u8::try_from(c).ok()?)?;
         }
-        self.rank(index)
+        self.rank(&index)
     }
 
     /// Ranks of the boundary row of side `k`: `(n-j) e_k + j e_{k+1}` for
@@ -214,18 +267,29 @@ impl MultiIndexSet {
     /// which alone fix the value and first derivatives along it (listed
     /// once per set, for every side).
     pub fn near_side(&self, k: usize) -> Vec<usize> {
-        let sides = self.tables.near_sides.get_or_init(|| {
-            (0..self.tables.sides)
-                .map(|k| {
-                    self.iter()
-                        .enumerate()
-                        .filter(|(_, i)| self.distance_to_side(i, k) <= 1)
-                        .map(|(r, _)| r)
-                        .collect()
-                })
-                .collect()
-        });
-        sides[k].clone()
+        self.near_sides()[k].clone()
+    }
+
+    /// [`Self::near_side`] of every side, in one pass over the set: an
+    /// index is near side `k` only if part `k` or `k + 1` is non-zero (or
+    /// the depth is at most 1), so each index tries the sides beside its
+    /// non-zero parts alone. Ranks only grow and an index tries a side at
+    /// most twice in a row, so each list is in rank order without repeats.
+    fn near_sides(&self) -> &[Vec<usize>] {
+        self.tables.near_sides.get_or_init(|| {
+            let m = self.tables.sides;
+            let mut sides = vec![Vec::new(); m];
+            for (r, i) in self.iter().enumerate() {
+                let beside = (0..m).filter(|&p| self.tables.depth <= 1 || i[p] > 0);
+                for k in beside.flat_map(|p| [(p + m - 1) % m, p]) {
+                    let near = &mut sides[k];
+                    if near.last() != Some(&r) && self.distance_to_side(i, k) <= 1 {
+                        near.push(r);
+                    }
+                }
+            }
+            sides
+        })
     }
 
     /// Distance of `index` from side `k`: `n - i_k - i_{k+1}` (sides mod
@@ -241,11 +305,11 @@ impl MultiIndexSet {
     /// Ranks of the indices in no `B_k`: they shape the interior only.
     pub fn free(&self) -> Vec<usize> {
         let free = self.tables.free.get_or_init(|| {
-            self.iter()
-                .enumerate()
-                .filter(|(_, i)| (0..self.tables.sides).all(|k| self.distance_to_side(i, k) > 1))
-                .map(|(r, _)| r)
-                .collect()
+            let mut near_any = vec![false; self.len()];
+            for &r in self.near_sides().iter().flatten() {
+                near_any[r] = true;
+            }
+            (0..self.len()).filter(|&r| !near_any[r]).collect()
         });
         free.clone()
     }
@@ -317,7 +381,8 @@ pub fn binomial(n: usize, k: usize) -> usize {
 pub fn multinomial(index: &[u8]) -> f64 {
     let mut left: usize = index.iter().map(|&e| e as usize).sum();
     let mut out = 1.0;
-    for &e in index {
+    // A zero part's factor is 1: skipped, the same product.
+    for &e in index.iter().filter(|&&e| e > 0) {
         out *= binomial(left, e as usize) as f64;
         left -= e as usize;
     }
@@ -363,6 +428,76 @@ mod tests {
         assert_eq!(free, vec![&[1, 0, 1, 0, 1, 0][..], &[0, 1, 0, 1, 0, 1][..]]);
         assert_eq!(set.rank(&[3, 0, 0]), None);
         assert_eq!(set.rank(&[1, 0, 0, 0, 0, 0]), None);
+    }
+
+    /// Every index, given by its non-zero parts in any order, split in
+    /// two and with zero counts mixed in, ranks as [`MultiIndexSet::rank`]
+    /// ranks it; counts of the wrong sum rank as nothing.
+    #[test]
+    fn rank_of_is_the_rank_of_the_index() {
+        for (m, n) in [
+            (1, 3),
+            (2, 2),
+            (3, 3),
+            (6, 3),
+            (7, 4),
+            (12, 3),
+            (5, 1),
+            (4, 0),
+        ] {
+            let set = MultiIndexSet::new(m, n);
+            for (r, i) in set.iter().enumerate() {
+                let mut parts: Vec<(usize, usize)> = i
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, &e)| e > 0)
+                    .map(|(k, &e)| (k, e as usize))
+                    .collect();
+                parts.reverse();
+                assert_eq!(set.rank_of(&parts), Some(r), "m {m} n {n} {i:?}");
+                // The first part split in two, one of them past m, and a zero count.
+                if let Some(&(k, e)) = parts.first() {
+                    let mut split = vec![(k + m, 1), (0, 0)];
+                    split.extend(parts.iter().skip(1).copied());
+                    split.push((k, e - 1));
+                    assert_eq!(set.rank_of(&split), Some(r), "m {m} n {n} {i:?} split");
+                }
+            }
+            assert_eq!(set.rank_of(&[(0, n + 1)]), None);
+            if n > 0 {
+                assert_eq!(set.rank_of(&[(0, n - 1)]), None);
+            }
+            let many: Vec<(usize, usize)> = (0..SPARSE_PARTS + 1).map(|k| (k, 0)).collect();
+            let dense = [many.as_slice(), &[(m - 1, n)]].concat();
+            assert_eq!(set.rank_of(&dense), set.rank_of(&[(m - 1, n)]));
+        }
+    }
+
+    /// The one-pass lists are their definitions: `B_k` the indices within
+    /// distance 1 of side `k`, the free ones those in no `B_k`.
+    #[test]
+    fn near_sides_and_free_are_their_definitions() {
+        for (m, n) in [
+            (1, 2),
+            (2, 3),
+            (3, 1),
+            (3, 0),
+            (4, 2),
+            (6, 3),
+            (7, 4),
+            (16, 3),
+        ] {
+            let set = MultiIndexSet::new(m, n);
+            let near = |k: usize, i: &[u8]| set.distance_to_side(i, k) <= 1;
+            for k in 0..m {
+                let by_scan: Vec<usize> = (0..set.len()).filter(|&r| near(k, set.get(r))).collect();
+                assert_eq!(set.near_side(k), by_scan, "m {m} n {n} side {k}");
+            }
+            let free: Vec<usize> = (0..set.len())
+                .filter(|&r| (0..m).all(|k| !near(k, set.get(r))))
+                .collect();
+            assert_eq!(set.free(), free, "m {m} n {n}");
+        }
     }
 
     #[test]

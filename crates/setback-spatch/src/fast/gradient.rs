@@ -112,44 +112,18 @@ impl GradientLayout {
 }
 
 /// The rank among `indices` (depth `n`) of `j + e_k` for every part `k`
-/// and every `j` of `lower` (depth `n - 1`), at `k J + j`. An index is
-/// looked up by its parts in order, one byte each (`n <= 8` parts of
-/// fewer than 256 sides, else ranked one by one).
+/// and every `j` of `lower` (depth `n - 1`), at `k J + j`. Adding `e_k`
+/// keeps the (lexicographic) order and reaches exactly the indices whose
+/// part `k` is at least 1, so for each `k` these are those indices' ranks
+/// in increasing order: one scan of the set a part, nothing ranked.
 fn raised_ranks(indices: &MultiIndexSet, lower: &MultiIndexSet) -> Vec<u32> {
-    let (m, n) = (indices.sides(), indices.depth());
+    let m = indices.sides();
     let mut terms = Vec::with_capacity(m * lower.len());
-    let mut raised = vec![0u8; m];
-    if n > 8 || m > 256 {
-        for k in 0..m {
-            for j in lower.iter() {
-                raised.copy_from_slice(j);
-                raised[k] += 1;
-                terms.push(indices.rank(&raised).expect("j + e_k has depth n") as u32);
-            }
-        }
-        return terms;
+    for k in 0..m {
+        let with_k = indices.iter().enumerate().filter(|(_, i)| i[k] > 0);
+        terms.extend(with_k.map(|(r, _)| r as u32));
     }
-    // The parts of an index in order, packed: `l_a l_b l_c` as `a, b, c`.
-    let pack = |parts: &mut dyn Iterator<Item = u8>| parts.fold(0u64, |key, k| key << 8 | k as u64);
-    let parts = |index: &[u8]| -> Vec<u8> {
-        let each = index.iter().enumerate();
-        each.flat_map(|(k, &e)| std::iter::repeat_n(k as u8, e as usize))
-            .collect()
-    };
-    let ranks: rustc_hash::FxHashMap<u64, u32> = indices
-        .iter()
-        .enumerate()
-        .map(|(r, i)| (pack(&mut parts(i).into_iter()), r as u32))
-        .collect();
-    let lower_parts: Vec<Vec<u8>> = lower.iter().map(parts).collect();
-    for k in 0..m as u8 {
-        for p in &lower_parts {
-            // `k` among the parts of `j`, in order.
-            let at = p.partition_point(|&q| q <= k);
-            let mut raised = p[..at].iter().chain([&k]).chain(&p[at..]).copied();
-            terms.push(ranks[&pack(&mut raised)]);
-        }
-    }
+    debug_assert_eq!(terms.len(), m * lower.len(), "one j + e_k per part and j");
     terms
 }
 
@@ -247,8 +221,7 @@ impl JetSums for GradientSums {
 mod tests {
     use super::*;
 
-    /// The packed lookup gives each `j + e_k` its rank, as ranking it does
-    /// (and beyond 8 parts, where the ranks are computed one by one).
+    /// The scan gives each `j + e_k` its rank, as ranking it does.
     #[test]
     fn raised_ranks_are_the_ranks() {
         for (m, n) in [(3, 1), (6, 3), (16, 3), (5, 4), (9, 7), (4, 9)] {
