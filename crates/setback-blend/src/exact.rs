@@ -9,12 +9,12 @@
 
 use glam::{DVec2, DVec3, DVec4};
 use rayon::prelude::*;
+use rustc_hash::FxHashMap as HashMap;
 use serde::{Deserialize, Serialize};
 use setback_spatch::{
     homogeneous, DomainPolygon, MultiIndexSet, RationalSPatch, RationalTensorPatch, SideTerms,
     Surface, SurfaceJet,
 };
-use std::collections::HashMap;
 
 /// The value of the `format` field.
 pub const FORMAT: &str = "setback-geometry";
@@ -572,7 +572,7 @@ impl ExactModel {
     /// Validates a document.
     pub fn new(doc: &GeometryDocument) -> Result<Self, DocumentError> {
         let mut patches = Vec::with_capacity(doc.patches.len());
-        let mut by_id = HashMap::new();
+        let mut by_id = HashMap::default();
         for rec in &doc.patches {
             let err = |what: String| DocumentError::Patch {
                 id: rec.id.clone(),
@@ -594,7 +594,7 @@ impl ExactModel {
         patches: Vec<(String, ExactPatch)>,
         seams: Vec<SeamRecord>,
     ) -> Result<Self, DocumentError> {
-        let mut by_id = HashMap::with_capacity(patches.len());
+        let mut by_id = HashMap::with_capacity_and_hasher(patches.len(), Default::default());
         for (i, (id, _)) in patches.iter().enumerate() {
             if by_id.insert(id.clone(), i).is_some() {
                 return Err(DocumentError::Patch {
@@ -774,7 +774,7 @@ struct SideTables {
 impl SideTables {
     fn new(model: &ExactModel, ts: &[f64], reversed: &[f64]) -> Self {
         let shape_of = shared_shapes(model);
-        let mut tables = HashMap::new();
+        let mut tables = HashMap::default();
         for seam in &model.seams {
             for (end, backwards) in [(&seam.a, false), (&seam.b, seam.reversed)] {
                 let (Some(side), Some(&i)) = (end.side, model.by_id.get(&end.patch)) else {
@@ -811,7 +811,7 @@ fn shared_shapes(model: &ExactModel) -> Vec<Option<usize>> {
         )),
         _ => None,
     };
-    let mut shapes: HashMap<_, (usize, usize)> = HashMap::new();
+    let mut shapes: HashMap<_, (usize, usize)> = HashMap::default();
     let keys: Vec<_> = model.patches.iter().map(|(_, p)| key(p)).collect();
     for k in keys.iter().flatten() {
         let next = shapes.len();

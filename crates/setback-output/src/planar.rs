@@ -69,7 +69,7 @@ pub fn triangulate_region(
         ConstrainedDelaunayTriangulation::new();
     // spade vertex index -> mesh id.
     let mut ids: Vec<u32> = Vec::new();
-    let mut handles = std::collections::HashMap::new();
+    let mut handles = rustc_hash::FxHashMap::default();
     for lp in region.loops {
         if lp.len() < 3 {
             return Err(PlanarError::ShortLoop(lp.len()));

@@ -33,12 +33,12 @@ use crate::mesh::{Mesh, MeshGroup, PatchKind};
 use crate::planar::{triangulate_region, PlanarError, PlanarRegion};
 use glam::{DVec2, DVec3};
 use rayon::prelude::*;
+use rustc_hash::FxHashMap as HashMap;
 use setback_solid::{BoundaryPiece, Progress, RoundedSolid};
 use setback_spatch::{
     tessellate_with, BasisTable, DomainSampling, PatchTessellation, RationalSPatch,
     RationalTensorPatch, RefineOptions,
 };
-use std::collections::HashMap;
 use std::f64::consts::PI;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -390,7 +390,7 @@ fn build(
         })
         .collect();
     // One sampling per distinct key (sides, interior count, side counts).
-    let mut key_index: HashMap<&(usize, usize, Vec<usize>), usize> = HashMap::new();
+    let mut key_index: HashMap<&(usize, usize, Vec<usize>), usize> = HashMap::default();
     let mut members: Vec<Vec<usize>> = Vec::new();
     for (v, key) in keys.iter().enumerate() {
         let next = key_index.len();
@@ -841,7 +841,7 @@ fn mesh_face(
 ) -> Result<FaceMesh, SolidMeshError> {
     let loops = grids.face_loops(f);
     // Local numbering of the loop vertices.
-    let mut local: HashMap<u32, u32> = HashMap::new();
+    let mut local: HashMap<u32, u32> = HashMap::default();
     let mut global: Vec<u32> = Vec::new();
     let mut points: Vec<DVec3> = Vec::new();
     let local_loops: Vec<Vec<u32>> = loops

@@ -162,16 +162,28 @@ impl RoundedSolid {
         } else {
             "b"
         };
-        format!("e{e}{end}")
+        patch_id("e", e, end)
     }
 }
 
 /// `v{i}`: the S-patch of vertex `i`.
 fn vertex_id(v: u32) -> String {
-    format!("v{v}")
+    patch_id("v", v, "")
 }
 
 /// `f{k}`: the plane of face `k`.
 fn face_id(f: u32) -> String {
-    format!("f{f}")
+    patch_id("f", f, "")
+}
+
+/// `{kind}{number}{end}`, written directly: a solid's ids number in the
+/// tens of thousands, and `format!`'s machinery was most of their cost.
+fn patch_id(kind: &str, number: u32, end: &str) -> String {
+    let mut digits = itoa::Buffer::new();
+    let digits = digits.format(number);
+    let mut id = String::with_capacity(kind.len() + digits.len() + end.len());
+    id.push_str(kind);
+    id.push_str(digits);
+    id.push_str(end);
+    id
 }
