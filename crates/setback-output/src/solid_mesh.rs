@@ -565,14 +565,14 @@ fn build(
     for (v, (t, &base)) in spatches.iter().zip(&layout.spatch).enumerate() {
         group(
             &mut mesh,
-            format!("v{v}"),
+            RoundedSolid::vertex_id(v as u32),
             PatchKind::VertexBlend,
             &mut t.triangles.iter().map(|t| t.map(|i| i + base)),
         );
     }
     for (e, &k) in counts.iter().enumerate() {
         let edge = solid.edges()[e];
-        for (end, v) in [("a", edge.a), ("b", edge.b)] {
+        for v in [edge.a, edge.b] {
             let g = grids.grid(e as u32, v);
             let along = layout.along[e];
             let mut tris = (0..k).flat_map(|i| {
@@ -584,7 +584,7 @@ fn build(
             });
             group(
                 &mut mesh,
-                format!("e{e}{end}"),
+                rounded.edge_piece_id(e as u32, v),
                 PatchKind::EdgeBlend,
                 &mut tris,
             );
@@ -607,7 +607,7 @@ fn build(
         };
         group(
             &mut mesh,
-            format!("f{f}"),
+            RoundedSolid::face_id(f as u32),
             PatchKind::Face,
             &mut tris.iter().map(|t| t.map(shift)),
         );

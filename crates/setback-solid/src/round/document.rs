@@ -33,7 +33,11 @@ impl RoundedSolid {
             input_tolerance: self.solid().input_tolerance(),
             max_displacement: self.solid().healing().max_displacement,
         });
-        let (vid, eid, fid) = (vertex_id, |e, v| self.edge_piece_id(e, v), face_id);
+        let (vid, eid, fid) = (
+            Self::vertex_id,
+            |e, v| self.edge_piece_id(e, v),
+            Self::face_id,
+        );
         for (v, rv) in self.vertices.iter().enumerate() {
             doc.push_spatch(&vid(v as u32), rv.blend.patch());
         }
@@ -90,7 +94,7 @@ impl RoundedSolid {
     pub fn to_exact_model(&self) -> ExactModel {
         let spatches = self.vertices.par_iter().enumerate().map(|(v, rv)| {
             let patch = ExactPatch::SPatch(Box::new(rv.blend.patch().clone()));
-            (vertex_id(v as u32), patch)
+            (Self::vertex_id(v as u32), patch)
         });
         let pieces = self
             .solid
@@ -111,7 +115,7 @@ impl RoundedSolid {
                 origin: self.solid.vertices()[face.loops[0][0] as usize],
                 normal: face.normal.normalize(),
             };
-            (face_id(f as u32), plane)
+            (Self::face_id(f as u32), plane)
         });
         let patches = spatches.chain(pieces).chain(planes).collect();
         let mut seams = GeometryDocument::new();
@@ -122,7 +126,11 @@ impl RoundedSolid {
 
     /// Every seam of the document, in its order (see [`Self::to_document`]).
     fn push_seams(&self, doc: &mut GeometryDocument) {
-        let (vid, eid, fid) = (vertex_id, |e, v| self.edge_piece_id(e, v), face_id);
+        let (vid, eid, fid) = (
+            Self::vertex_id,
+            |e, v| self.edge_piece_id(e, v),
+            Self::face_id,
+        );
         // Each vertex's seams into a document of its own, the vertices in
         // parallel, then all in the vertices' order.
         let per_vertex: Vec<_> = self
@@ -155,8 +163,9 @@ impl RoundedSolid {
         }
     }
 
-    /// `e{j}a` or `e{j}b`: the piece of edge `e`'s blend at its end `v`.
-    fn edge_piece_id(&self, e: u32, v: u32) -> String {
+    /// `e{j}a` or `e{j}b`: the id of the piece of edge `e`'s blend at its
+    /// end `v`, in the exact document and in the meshes' groups.
+    pub fn edge_piece_id(&self, e: u32, v: u32) -> String {
         let end = if self.solid.edges()[e as usize].a == v {
             "a"
         } else {
@@ -164,16 +173,18 @@ impl RoundedSolid {
         };
         patch_id("e", e, end)
     }
-}
 
-/// `v{i}`: the S-patch of vertex `i`.
-fn vertex_id(v: u32) -> String {
-    patch_id("v", v, "")
-}
+    /// `v{i}`: the id of vertex `i`'s S-patch, in the exact document and in
+    /// the meshes' groups.
+    pub fn vertex_id(v: u32) -> String {
+        patch_id("v", v, "")
+    }
 
-/// `f{k}`: the plane of face `k`.
-fn face_id(f: u32) -> String {
-    patch_id("f", f, "")
+    /// `f{k}`: the id of face `k`'s plane, in the exact document and in the
+    /// meshes' groups.
+    pub fn face_id(f: u32) -> String {
+        patch_id("f", f, "")
+    }
 }
 
 /// `{kind}{number}{end}`, written directly: a solid's ids number in the
