@@ -65,6 +65,30 @@ pub struct VertexConfig {
     pub scale_mu: bool,
 }
 
+/// A configuration up to a translation ([`VertexConfig::translation_key`]).
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct TranslationKey(Vec<u64>);
+
+/// The smallest power of two at or above `x >= 0` (0 for 0, the least
+/// normal number below it; `x` itself if that is not finite or the power
+/// would not be).
+fn power_of_two_at_or_above(x: f64) -> f64 {
+    const FRACTION: u64 = (1 << 52) - 1;
+    if x == 0.0 || !x.is_finite() {
+        return x;
+    }
+    if x < f64::MIN_POSITIVE {
+        return f64::MIN_POSITIVE;
+    }
+    let bits = x.to_bits();
+    let exponent = bits >> 52;
+    match (bits & FRACTION, exponent) {
+        (0, _) => x,
+        (_, e) if e + 1 >= 0x7ff => x,
+        (_, e) => f64::from_bits((e + 1) << 52),
+    }
+}
+
 /// What is wrong with a vertex configuration.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum ConfigError {
@@ -308,13 +332,41 @@ impl VertexConfig {
         self.edges.len()
     }
 
-    /// A size for relative tolerances: the largest setback + run + radius.
+    /// A size for relative tolerances: the largest setback + run + radius,
+    /// or a thousandth of [`Self::coordinate_scale`] if that is larger.
     pub fn size(&self) -> f64 {
         self.edges
             .iter()
             .map(|e| e.setback + e.run + e.radius)
             .fold(0.0, f64::max)
-            .max(self.vertex.abs().max_element() * 1e-3)
+            .max(self.coordinate_scale() * 1e-3)
+    }
+
+    /// The power of two at or above the vertex's largest coordinate (0 at
+    /// the origin): what the rounding of the blend's points grows with (a
+    /// coordinate's rounding unit is the same up to the next power of two).
+    /// It is all the construction reads of where the vertex is, besides
+    /// adding it to points: configurations with one [`Self::translation_key`]
+    /// get blends that are translations of each other. Test:
+    /// `coordinate_scale_is_the_power_of_two_at_or_above`.
+    pub fn coordinate_scale(&self) -> f64 {
+        power_of_two_at_or_above(self.vertex.abs().max_element())
+    }
+
+    /// Everything of the configuration but where its vertex is, bit for
+    /// bit, with its [`Self::coordinate_scale`]: two configurations with the
+    /// same key differ by a translation alone, and the blend of one, moved
+    /// ([`crate::SetbackVertexBlend::translated_to`]), is the other's.
+    pub fn translation_key(&self) -> TranslationKey {
+        let mut bits = vec![self.edges.len() as u64, self.coordinate_scale().to_bits()];
+        bits.extend([self.fullness.to_bits(), u64::from(self.scale_mu)]);
+        for (e, f) in self.edges.iter().zip(&self.faces) {
+            bits.extend(e.direction.to_array().map(f64::to_bits));
+            bits.extend([e.radius, e.setback, e.mu, e.run].map(f64::to_bits));
+            bits.extend(f.normal.to_array().map(f64::to_bits));
+            bits.push(f.sides as u64);
+        }
+        TranslationKey(bits)
     }
 
     /// Checks everything and returns the derived edge and face frames.
@@ -591,5 +643,37 @@ fn finite<const N: usize>(
         Ok(())
     } else {
         Err(ConfigError::NotFinite { what: what() })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn coordinate_scale_is_the_power_of_two_at_or_above() {
+        let cases = [
+            (0.0, 0.0),
+            (1.0, 1.0),
+            (1.5, 2.0),
+            (3.0, 4.0),
+            (4.0, 4.0),
+            (4.000000000000001, 8.0),
+            (9.0, 16.0),
+            (0.3, 0.5),
+            (1e-310, f64::MIN_POSITIVE),
+            (f64::MAX, f64::MAX),
+            (f64::INFINITY, f64::INFINITY),
+        ];
+        for (x, scale) in cases {
+            assert_eq!(power_of_two_at_or_above(x), scale, "{x:e}");
+        }
+        let config = |vertex| VertexConfig {
+            vertex,
+            ..crate::catalog::regular_pyramid(4)
+        };
+        let at = |x: f64, y: f64, z: f64| config(DVec3::new(x, y, z)).coordinate_scale();
+        assert_eq!(at(-5.0, 2.0, 7.9), 8.0);
+        assert_eq!(at(0.0, -0.0, 0.0), 0.0);
     }
 }

@@ -11,7 +11,7 @@
 
 use crate::config::EdgeFrame;
 use glam::{DVec3, DVec4};
-use setback_spatch::{homogeneous, RationalTensorPatch};
+use setback_spatch::{homogeneous, translate, RationalTensorPatch};
 
 /// The circular blend of one edge, from its setback onwards.
 #[derive(Clone, Debug, PartialEq)]
@@ -61,6 +61,17 @@ impl EdgeBlend {
             radius,
             axis: (centre, frame.t),
             control,
+        }
+    }
+
+    /// The same blend moved by `by`: its axis and every homogeneous control
+    /// point [`translate`]d, so that points it shares bit for bit with the
+    /// S-patch stay shared.
+    pub fn translated(&self, by: DVec3) -> Self {
+        EdgeBlend {
+            axis: (self.axis.0 + by, self.axis.1),
+            control: self.control.map(|column| column.map(|h| translate(h, by))),
+            ..*self
         }
     }
 

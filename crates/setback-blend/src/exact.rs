@@ -560,9 +560,10 @@ impl Curved<'_> {
                 let line = p.line_at_v(if matches!(b, Boundary::V0) { 0.0 } else { 1.0 });
                 ts.iter().map(|&t| line.jet(t)).collect()
             }
+            // Along u = 0 or 1 one or two rows count.
             Curved::R(p, b @ (Boundary::U0 | Boundary::U1)) => {
-                let u = if matches!(b, Boundary::U0) { 0.0 } else { 1.0 };
-                ts.iter().map(|&t| p.jet(DVec2::new(u, t))).collect()
+                let line = p.line_at_u(if matches!(b, Boundary::U0) { 0.0 } else { 1.0 });
+                ts.iter().map(|&t| line.jet(t)).collect()
             }
         }
     }

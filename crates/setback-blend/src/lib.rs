@@ -40,7 +40,9 @@ pub mod spec; // the vertex spec JSON file
 pub mod tangents; // the cross-boundary tangents' lengths, in one place
 pub mod vertex; // the setback vertex blend: stages and result
 
-pub use config::{ConfigError, EdgeFrame, EdgeSpec, FaceFrame, FaceSides, FaceSpec, VertexConfig};
+pub use config::{
+    ConfigError, EdgeFrame, EdgeSpec, FaceFrame, FaceSides, FaceSpec, TranslationKey, VertexConfig,
+};
 pub use edge::EdgeBlend;
 pub use exact::{
     Continuity, DocumentError, ExactModel, ExactPatch, GeometryDocument, HealingRecord,

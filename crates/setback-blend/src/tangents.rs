@@ -107,7 +107,7 @@ const FULL_STAGGER: f64 = 0.05;
 pub(crate) fn reach_spring_curves(b: &mut NetBuilder, input: &NetInput, reach: SpringReach) {
     let config = input.config;
     let me = config.edges.len();
-    let scale = config.size().max(config.vertex.abs().max_element());
+    let scale = config.size().max(config.coordinate_scale());
     let sound = |k: usize| input.effective_mu[k] * config.edges[k].run > 1e-6 * scale;
     for (s, side) in input.plan.sides.iter().enumerate() {
         let Side::Face {

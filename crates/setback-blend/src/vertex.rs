@@ -154,6 +154,43 @@ impl SetbackVertexBlend {
         first_regular(&frames, planned)
     }
 
+    /// The blend of `config`, this blend's configuration moved by a
+    /// translation alone (the same [`VertexConfig::translation_key`]),
+    /// without building it: every point of the patch, the edge blends and
+    /// the contact-line crossings moved, the rest kept. The construction's
+    /// choices depend on the vertex only through its coordinate scale, so
+    /// this is the blend `config` gets, but for the rounding of its points.
+    /// `None` for a configuration with another key or one that does not
+    /// validate (its vertex out of range), or points the move takes out of
+    /// the finite numbers. Test:
+    /// `a_moved_blend_is_the_blend_of_the_moved_configuration`.
+    pub fn translated_to(&self, config: &VertexConfig) -> Option<Self> {
+        if config.translation_key() != self.config.translation_key() || config.validate().is_err() {
+            return None;
+        }
+        let by = config.vertex - self.config.vertex;
+        let face_frames = self
+            .face_frames
+            .iter()
+            .map(|f| FaceFrame {
+                crossing: f.crossing.map(|c| c + by),
+                ..*f
+            })
+            .collect();
+        Some(SetbackVertexBlend {
+            config: config.clone(),
+            edge_frames: self.edge_frames.clone(),
+            face_frames,
+            plan: self.plan.clone(),
+            patch: self.patch.translated(by).ok()?,
+            edge_blends: self.edge_blends.iter().map(|e| e.translated(by)).collect(),
+            effective_mu: self.effective_mu.clone(),
+            recipe: self.recipe,
+            rules: self.rules.clone(),
+            shared_mismatch: self.shared_mismatch,
+        })
+    }
+
     /// The input.
     pub fn config(&self) -> &VertexConfig {
         &self.config

@@ -234,3 +234,62 @@ fn tolerances_floored_for_coordinates_far_from_the_origin() {
     let broken = ExactModel::new(&doc).unwrap();
     assert!(broken.check(50).iter().any(|c| !c.meets(&floored, size)));
 }
+
+/// Every example built at one vertex and moved to another of the same
+/// coordinate scale is the blend built there, but for rounding: the same
+/// recipe, plan and rules, every control point within 1e-12 of the
+/// coordinate scale (the two constructions round differently), and every seam of the moved blend exactly G1 by the exact
+/// model. A move to another coordinate scale, or to another configuration,
+/// is refused.
+#[test]
+fn a_moved_blend_is_the_blend_of_the_moved_configuration() {
+    let (from, to) = (
+        glam::DVec3::new(5.0, -6.5, 7.25),
+        glam::DVec3::new(-4.5, 6.0, 5.125),
+    );
+    for ex in catalog::examples() {
+        let name = ex.name;
+        let at = |vertex| setback_blend::VertexConfig {
+            vertex,
+            ..ex.config.clone()
+        };
+        let (a, b) = (at(from), at(to));
+        assert_eq!(a.translation_key(), b.translation_key(), "{name}");
+        let built = SetbackVertexBlend::new(&b).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let moved = SetbackVertexBlend::new(&a)
+            .unwrap()
+            .translated_to(&b)
+            .expect("the same key");
+        assert_eq!(moved.config(), &b, "{name}");
+        assert_eq!(moved.recipe().0, built.recipe().0, "{name}");
+        assert_eq!(moved.plan(), built.plan(), "{name}");
+        assert_eq!(moved.rules(), built.rules(), "{name}");
+        // The construction's rounding at coordinates of 8 (the scale of both).
+        let rounding = 1e-12 * 8.0;
+        let points = |x: &SetbackVertexBlend| {
+            let mut p: Vec<glam::DVec4> = x.patch().control().to_vec();
+            p.extend(x.edge_blends().iter().flat_map(|e| e.control.concat()));
+            p
+        };
+        for (p, q) in points(&moved).iter().zip(points(&built)) {
+            let off = (p.truncate() / p.w - q.truncate() / q.w)
+                .abs()
+                .max_element();
+            assert!(off <= rounding, "{name}: a point is {off:e} off");
+        }
+        let model = ExactModel::new(&moved.to_document()).unwrap();
+        let tolerances = Tolerances {
+            gap: GAP,
+            angle: ANGLE,
+        }
+        .floored(&model);
+        for c in model.check(50) {
+            assert!(c.meets(&tolerances, model.size()), "{name}: {c:?}");
+        }
+        let farther = at(glam::DVec3::new(9.0, 0.0, 0.0));
+        assert!(moved.translated_to(&farther).is_none(), "{name}");
+        let mut other = b.clone();
+        other.edges[0].radius *= 1.0 + f64::EPSILON;
+        assert!(moved.translated_to(&other).is_none(), "{name}");
+    }
+}

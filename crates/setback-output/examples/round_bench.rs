@@ -21,6 +21,7 @@ fn model(name: &str) -> PolygonSoup {
         "menger" => shapes::menger_sponge(n as u32),
         "box_grid" => shapes::box_grid(n, 1.0, 0.5),
         "pyramid" => shapes::regular_pyramid(n, 1.0, 1.5),
+        "perforated" => shapes::perforated_plate(n),
         _ => panic!("unknown model {name}"),
     }
 }
@@ -89,6 +90,7 @@ fn main() {
         ("menger:3", 0.1, 0.001),
         ("box_grid:10", 0.1, 0.01),
         ("box_grid:32", 0.1, 0.01),
+        ("perforated:40", 0.1, 0.01),
     ];
     println!("| model | vertices | edges | faces | radius | tolerance | k | mesh vertices | triangles | solid (s) | round (s) | mesh (s) | STL (s) | total (s) | peak RSS (MiB) | closed 2-manifold | mesh volume |");
     println!("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|");

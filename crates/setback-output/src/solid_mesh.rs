@@ -294,6 +294,22 @@ pub fn mesh_rounded_solid(
     mesh_rounded_solid_with_progress(rounded, options, &|_, _| {})
 }
 
+/// For each vertex, `Some((u, by))` if its S-patch is an earlier vertex
+/// `u`'s translated by `by` ([`RoundedSolid::moved_copies`]) with the same
+/// sampling `keys`: then its tessellation is `u`'s moved, but for rounding
+/// the one it would get. Test: `moved_copies_are_meshed_as_their_own` in
+/// `tests/solid_mesh.rs`.
+fn moved_copies(
+    rounded: &RoundedSolid,
+    keys: &[(usize, usize, Vec<usize>)],
+) -> Vec<Option<(usize, DVec3)>> {
+    let copies = rounded.moved_copies();
+    let same_sampling = |v: usize, (u, _): &(usize, DVec3)| keys[*u] == keys[v];
+    (copies.into_iter().enumerate())
+        .map(|(v, copy)| copy.filter(|c| same_sampling(v, c)))
+        .collect()
+}
+
 /// Where each patch's own vertices start in the mesh.
 struct Layout {
     /// Per vertex: first id of its S-patch samples.
@@ -389,10 +405,16 @@ fn build(
             (sides.len(), inner, sides)
         })
         .collect();
+    // A moved copy of an earlier S-patch gets that one's tessellation moved.
+    let copies = moved_copies(rounded, &keys);
     // One sampling per distinct key (sides, interior count, side counts).
     let mut key_index: HashMap<&(usize, usize, Vec<usize>), usize> = HashMap::default();
     let mut members: Vec<Vec<usize>> = Vec::new();
-    for (v, key) in keys.iter().enumerate() {
+    for (v, key) in keys
+        .iter()
+        .enumerate()
+        .filter(|&(v, _)| copies[v].is_none())
+    {
         let next = key_index.len();
         let i = *key_index.entry(key).or_insert(next);
         if i == members.len() {
@@ -457,9 +479,18 @@ fn build(
             spatches[v] = Some(t);
         }
     }
+    let moved: Vec<Option<PatchTessellation>> = copies
+        .par_iter()
+        .map(|copy| {
+            let (of, by) = (*copy)?;
+            tick(1);
+            Some(spatches[of].as_ref().expect("an original").translated(by))
+        })
+        .collect();
     let spatches: Vec<PatchTessellation> = spatches
         .into_iter()
-        .map(|t| t.expect("every vertex is in one chunk"))
+        .zip(moved)
+        .map(|(t, moved)| t.or(moved).expect("every vertex is in one chunk or a copy"))
         .collect();
 
     // Along counts: the arc's segment length times the aspect.

@@ -338,3 +338,53 @@ fn flat_and_straight_regions_are_not_refined() {
     let dev = setback_output::solid_mesh::mesh_deviation(&r, &options).unwrap();
     assert!(dev.max() <= r.tolerance() * (1.0 + 1e-9), "{dev:?}");
 }
+
+/// A grid of boxes has few vertex configurations up to translation: the
+/// S-patch of every vertex whose blend is an earlier one's moved gets that
+/// one's triangles, its points moved by the same translation, bit for bit;
+/// and the mesh is still a closed manifold within the tolerance of every
+/// exact patch, its own included.
+#[test]
+fn moved_copies_are_meshed_as_their_own() {
+    let s = solid(&shapes::box_grid(3, 1.0, 0.5));
+    let r = rounded("box_grid:3", &s, 0.1);
+    let m = mesh("box_grid:3", &r, 0.002);
+    let group = |v: usize| {
+        let name = RoundedSolid::vertex_id(v as u32);
+        let g = m.groups.iter().find(|g| g.name == name).expect("a group");
+        m.triangles[g.triangles.clone()].to_vec()
+    };
+    let mut first = std::collections::HashMap::new();
+    let mut moved = 0;
+    for (v, rv) in r.vertices.iter().enumerate() {
+        let u = *first
+            .entry(rv.blend.config().translation_key())
+            .or_insert(v);
+        let by = rv.blend.config().vertex - r.vertices[u].blend.config().vertex;
+        if u == v
+            || !rv
+                .blend
+                .patch()
+                .is_translation_of(r.vertices[u].blend.patch(), by)
+        {
+            continue;
+        }
+        moved += 1;
+        let (ours, theirs) = (group(v), group(u));
+        assert_eq!(ours.len(), theirs.len(), "vertex {v} from {u}");
+        for (a, b) in ours.iter().zip(&theirs) {
+            for c in 0..3 {
+                let (p, q) = (m.positions[a[c] as usize], m.positions[b[c] as usize]);
+                assert_eq!(p, q + by, "vertex {v} from {u}");
+            }
+        }
+    }
+    assert!(moved >= 2 * r.vertices.len() / 3, "{moved} moved");
+    assert!(m.manifold_report().is_closed_manifold());
+    let options = SolidMeshOptions {
+        tolerance: Some(0.002),
+        ..SolidMeshOptions::default()
+    };
+    let dev = setback_output::solid_mesh::mesh_deviation(&r, &options).unwrap();
+    assert!(dev.max() <= 0.002 * (1.0 + 1e-9), "{dev:?}");
+}

@@ -132,6 +132,18 @@ pub fn menger_sponge(level: u32) -> PolygonSoup {
     })
 }
 
+/// A plate of `(2 holes + 1)^2` unit cells, one cell thick, with a square
+/// through-hole at every cell of odd row and odd column: `holes^2` holes
+/// in rows and columns, as in a perforated plate (its two large faces, with
+/// all the holes, are the hard case of a face's checks).
+pub fn perforated_plate(holes: usize) -> PolygonSoup {
+    let side = 2 * holes + 1;
+    let axis: Vec<f64> = (0..=side).map(|i| i as f64).collect();
+    grid_cells([&axis, &axis, &[0.0, 1.0]], |[i, j, _]| {
+        i % 2 == 0 || j % 2 == 0
+    })
+}
+
 /// The corner where three square bars meet: the union of the boxes
 /// `[0, length] × [0, width]²`, `[0, width] × [0, length] × [0, width]` and
 /// `[0, width]² × [0, length]`. Vertex `(width, width, width)` has three

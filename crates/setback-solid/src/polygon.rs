@@ -64,33 +64,22 @@ pub(crate) fn self_intersection(points: &[DVec2], tol: f64) -> Option<(usize, us
             return Some((i.min(j), i.max(j)));
         }
     }
-    // Other pairs: sweep along x so only edges with overlapping x ranges meet.
-    let mut order: Vec<usize> = (0..n).collect();
-    let x_range = |i: usize| {
-        let (a, b) = seg(i);
-        (a.x.min(b.x) - tol, a.x.max(b.x) + tol)
-    };
-    order.sort_by(|&i, &j| x_range(i).0.total_cmp(&x_range(j).0));
-    let mut found: Option<(usize, usize)> = None;
-    for (k, &i) in order.iter().enumerate() {
-        let end = x_range(i).1;
-        for &j in &order[k + 1..] {
-            if x_range(j).0 > end {
-                break;
-            }
-            let adjacent = (i + 1) % n == j || (j + 1) % n == i;
-            if adjacent {
-                continue;
-            }
+    // Other pairs: only edges whose boxes, widened by `tol`, meet can.
+    let boxes: Vec<(DVec2, DVec2)> = (0..n)
+        .map(|i| {
             let (a, b) = seg(i);
-            let (c, d) = seg(j);
-            if segments_meet(a, b, c, d, tol) {
-                let pair = (i.min(j), i.max(j));
-                found = Some(found.map_or(pair, |f| f.min(pair)));
-            }
-        }
-    }
-    found
+            (a.min(b) - DVec2::splat(tol), a.max(b) + DVec2::splat(tol))
+        })
+        .collect();
+    let adjacent = |(i, j): (usize, usize)| (i + 1) % n == j || (j + 1) % n == i;
+    box_pairs(&boxes)
+        .into_iter()
+        .filter(|&pair| !adjacent(pair))
+        .filter(|&(i, j)| {
+            let ((a, b), (c, d)) = (seg(i), seg(j));
+            segments_meet(a, b, c, d, tol)
+        })
+        .min()
 }
 
 /// Whether segments `ab` and `cd` share a point, up to distance `tol`.
@@ -273,7 +262,7 @@ pub(crate) fn check_region(
             return Err(fault("turns inside out", parts, l[0]));
         }
     }
-    crossings(&flat, &outside, eps, size).map_err(|[s, t]| {
+    crossings(&flat, &outside, eps).map_err(|[s, t]| {
         let how = match t {
             Part::Container { .. } => "leaves the face",
             Part::Region { .. } => "crosses itself",
@@ -284,8 +273,13 @@ pub(crate) fn check_region(
         fault(how, [s, t], flat[lp][seg])
     })?;
     // No crossings: one point per loop tells where the whole loop lies.
+    let margin = 1e-9 * size;
+    let (region, container) = (
+        LoopBoxes::new(&flat, margin),
+        LoopBoxes::new(&outside, margin),
+    );
     for (i, l) in flat.iter().enumerate() {
-        if !outside.is_empty() && !inside_loops(l[0], &outside) {
+        if !outside.is_empty() && !container.inside(l[0]) {
             let (lp, seg) = nearest_segment(l[0], &outside);
             let parts = [Part::Region { lp: i, seg: 0 }, Part::Container { lp, seg }];
             return Err(fault("leaves the face", parts, l[0]));
@@ -293,11 +287,10 @@ pub(crate) fn check_region(
         if i == 0 {
             continue;
         }
-        let others = flat.iter().enumerate().filter(|&(j, _)| j != i);
         let mut wrong = None;
-        if !inside_loops(l[0], &flat[..1]) {
+        if !winds(l[0], &flat[0]) {
             wrong = Some(("has a hole outside its outer boundary", 0));
-        } else if let Some((j, _)) = others.skip(1).find(|(_, h)| winds(l[0], h)) {
+        } else if let Some(j) = region.winding(l[0]).find(|&j| j != 0 && j != i) {
             wrong = Some(("has holes inside each other", j));
         }
         if let Some((how, j)) = wrong {
@@ -317,10 +310,47 @@ fn signed_area(l: &[DVec2]) -> f64 {
         / 2.0
 }
 
-/// Whether `q` is inside the region the closed `loops` bound together
-/// (crossing parity over all of them).
-fn inside_loops(q: DVec2, loops: &[Vec<DVec2>]) -> bool {
-    loops.iter().filter(|l| winds(q, l)).count() % 2 == 1
+/// Closed loops with their boxes in a [`BoxGrid`], for the loops a point
+/// is inside: only a loop whose box (widened by a margin far above the
+/// rounding of [`winds`]) holds the point can wind around it, as a ray
+/// from a point outside a loop's box crosses it an even number of times.
+struct LoopBoxes<'a> {
+    loops: &'a [Vec<DVec2>],
+    boxes: Vec<(DVec2, DVec2)>,
+    grid: BoxGrid,
+}
+
+impl<'a> LoopBoxes<'a> {
+    fn new(loops: &'a [Vec<DVec2>], margin: f64) -> Self {
+        let boxes: Vec<(DVec2, DVec2)> = (loops.iter())
+            .map(|l| {
+                let start = (l.first().copied().unwrap_or_default(), DVec2::ZERO);
+                let (lo, hi) = l
+                    .iter()
+                    .fold((start.0, start.0), |(lo, hi), &p| (lo.min(p), hi.max(p)));
+                (lo - DVec2::splat(margin), hi + DVec2::splat(margin))
+            })
+            .collect();
+        let grid = BoxGrid::new(&boxes);
+        LoopBoxes { loops, boxes, grid }
+    }
+
+    /// The loops that wind around `q` ([`winds`]), in order.
+    fn winding(&self, q: DVec2) -> impl Iterator<Item = usize> + '_ {
+        let holds = move |&j: &usize| {
+            let (lo, hi) = self.boxes[j];
+            lo.x <= q.x && q.x <= hi.x && lo.y <= q.y && q.y <= hi.y
+        };
+        (self.grid.at(q).iter().copied())
+            .filter(holds)
+            .filter(move |&j| winds(q, &self.loops[j]))
+    }
+
+    /// Whether `q` is inside the region the loops bound together (crossing
+    /// parity over all of them).
+    fn inside(&self, q: DVec2) -> bool {
+        self.winding(q).count() % 2 == 1
+    }
 }
 
 /// Whether a ray from `q` in +x crosses the closed loop `l` an odd number of times.
@@ -359,20 +389,17 @@ fn farthest_segment(l: &[DVec2], k: usize) -> usize {
         .unwrap_or(k)
 }
 
-/// The first pair of segments that meet: of the region with each other
-/// (neighbours only where they fold back), or of the region with the
-/// container (the region's segment first).
-fn crossings(
-    flat: &[Vec<DVec2>],
-    outside: &[Vec<DVec2>],
-    eps: f64,
-    size: f64,
-) -> Result<(), [Part; 2]> {
-    struct Seg {
-        a: DVec2,
-        b: DVec2,
-        part: Part,
-    }
+/// One segment of [`crossings`], with the part it is.
+struct Seg {
+    a: DVec2,
+    b: DVec2,
+    part: Part,
+}
+
+/// The segments of the region's loops, then of the container's, sorted by
+/// their smallest x (the order that decides which of several meetings
+/// [`crossings`] reports).
+fn segments(flat: &[Vec<DVec2>], outside: &[Vec<DVec2>]) -> Vec<Seg> {
     let mut segs: Vec<Seg> = Vec::new();
     for (loops, region) in [(flat, true), (outside, false)] {
         for (lp, l) in loops.iter().enumerate() {
@@ -391,46 +418,221 @@ fn crossings(
         }
     }
     segs.sort_by(|s, t| s.a.x.min(s.b.x).total_cmp(&t.a.x.min(t.b.x)));
-    for i in 0..segs.len() {
-        let s = &segs[i];
-        let xmax = s.a.x.max(s.b.x);
-        for t in segs[i + 1..].iter() {
-            if t.a.x.min(t.b.x) > xmax + 1e-12 * size {
-                break;
-            }
-            let hit = match (s.part, t.part) {
-                (Part::Container { .. }, Part::Container { .. }) => false,
-                (Part::Region { lp: l1, seg: k1 }, Part::Region { lp: l2, seg: k2 })
-                    if l1 == l2 && {
-                        let n = flat[l1].len();
-                        (k1 + 1) % n == k2 || (k2 + 1) % n == k1
-                    } =>
-                {
-                    // Sharing an end: only a fold back along the same line is wrong.
-                    let n = flat[l1].len();
-                    let (p, q, r) = if (k1 + 1) % n == k2 {
-                        (s.a, s.b, t.b)
-                    } else {
-                        (t.a, t.b, s.b)
-                    };
-                    (q - p).perp_dot(r - p).abs() <= eps && (r - q).dot(p - q) > 0.0
-                }
-                _ => segments_meet_oriented(s.a, s.b, t.a, t.b, eps),
+    segs
+}
+
+/// The first pair of segments that meet: of the region with each other
+/// (neighbours only where they fold back), or of the region with the
+/// container (the region's segment first). First means the least pair of
+/// indices in [`segments`]' order; only pairs whose boxes meet can meet
+/// ([`box_pairs`]).
+fn crossings(flat: &[Vec<DVec2>], outside: &[Vec<DVec2>], eps: f64) -> Result<(), [Part; 2]> {
+    let segs = segments(flat, outside);
+    let boxes: Vec<(DVec2, DVec2)> = segs.iter().map(|s| (s.a.min(s.b), s.a.max(s.b))).collect();
+    let mut pairs = box_pairs(&boxes);
+    pairs.sort_unstable();
+    let meet = |s: &Seg, t: &Seg| match (s.part, t.part) {
+        (Part::Container { .. }, Part::Container { .. }) => false,
+        (Part::Region { lp: l1, seg: k1 }, Part::Region { lp: l2, seg: k2 })
+            if l1 == l2 && {
+                let n = flat[l1].len();
+                (k1 + 1) % n == k2 || (k2 + 1) % n == k1
+            } =>
+        {
+            // Sharing an end: only a fold back along the same line is wrong.
+            let n = flat[l1].len();
+            let (p, q, r) = if (k1 + 1) % n == k2 {
+                (s.a, s.b, t.b)
+            } else {
+                (t.a, t.b, s.b)
             };
-            if hit {
-                return Err(match s.part {
-                    Part::Container { .. } => [t.part, s.part],
-                    Part::Region { .. } => [s.part, t.part],
-                });
+            (q - p).perp_dot(r - p).abs() <= eps && (r - q).dot(p - q) > 0.0
+        }
+        _ => segments_meet_oriented(s.a, s.b, t.a, t.b, eps),
+    };
+    match pairs.into_iter().find(|&(i, j)| meet(&segs[i], &segs[j])) {
+        None => Ok(()),
+        Some((i, j)) => {
+            let (s, t) = (&segs[i], &segs[j]);
+            Err(match s.part {
+                Part::Container { .. } => [t.part, s.part],
+                Part::Region { .. } => [s.part, t.part],
+            })
+        }
+    }
+}
+
+/// Closed boxes `(min, max)` bucketed in a uniform grid of about one box a
+/// cell over their extent: each box in every cell it covers, in order.
+struct BoxGrid {
+    lo: DVec2,
+    extent: DVec2,
+    k: usize,
+    cells: Vec<Vec<usize>>,
+}
+
+impl BoxGrid {
+    fn new(boxes: &[(DVec2, DVec2)]) -> Self {
+        let start = boxes.first().copied().unwrap_or_default();
+        let (lo, hi) = (boxes.iter()).fold(start, |(lo, hi), &(a, b)| (lo.min(a), hi.max(b)));
+        let k = (boxes.len() as f64).sqrt().ceil().max(1.0) as usize;
+        let mut grid = BoxGrid {
+            lo,
+            extent: hi - lo,
+            k,
+            cells: vec![Vec::new(); k * k],
+        };
+        for (i, &(a, b)) in boxes.iter().enumerate() {
+            let ((x0, y0), (x1, y1)) = (grid.cell_of(a), grid.cell_of(b));
+            for x in x0..=x1 {
+                for y in y0..=y1 {
+                    grid.cells[x * k + y].push(i);
+                }
+            }
+        }
+        grid
+    }
+
+    /// The cell holding `p` (the nearest one for a point outside).
+    fn cell_of(&self, p: DVec2) -> (usize, usize) {
+        let axis = |x: f64, lo: f64, extent: f64| -> usize {
+            if extent > 0.0 && x > lo {
+                (((x - lo) / extent * self.k as f64) as usize).min(self.k - 1)
+            } else {
+                0
+            }
+        };
+        (
+            axis(p.x, self.lo.x, self.extent.x),
+            axis(p.y, self.lo.y, self.extent.y),
+        )
+    }
+
+    /// The boxes of the cell holding `p`: every box that holds `p` among them.
+    fn at(&self, p: DVec2) -> &[usize] {
+        let (x, y) = self.cell_of(p);
+        &self.cells[x * self.k + y]
+    }
+}
+
+/// Every pair `(i, j)`, `i < j`, of `boxes` (closed, `(min, max)`) that
+/// meet, once each: a pair is taken in the [`BoxGrid`] cell that holds the
+/// lowest corner of its overlap. A face's segments lie along its loops, so
+/// this is about linear in their number where a sweep in x alone is
+/// quadratic in each column of holes of an axis-aligned face (test:
+/// `box_pairs_are_the_meeting_boxes`).
+fn box_pairs(boxes: &[(DVec2, DVec2)]) -> Vec<(usize, usize)> {
+    let grid = BoxGrid::new(boxes);
+    let mut pairs = Vec::new();
+    for (c, members) in grid.cells.iter().enumerate() {
+        for (n, &i) in members.iter().enumerate() {
+            for &j in &members[n + 1..] {
+                let ((a0, a1), (b0, b1)) = (boxes[i], boxes[j]);
+                let meet = a0.x <= b1.x && b0.x <= a1.x && a0.y <= b1.y && b0.y <= a1.y;
+                let (x, y) = grid.cell_of(a0.max(b0));
+                if meet && x * grid.k + y == c {
+                    pairs.push((i.min(j), i.max(j)));
+                }
             }
         }
     }
-    Ok(())
+    pairs
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Whole numbers below `n` from a small linear congruential generator
+    /// seeded with `seed`: points on a coarse lattice, so that many shapes
+    /// touch.
+    fn lattice(seed: u64) -> impl FnMut(u64) -> f64 {
+        let mut state = seed;
+        move |n| {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 33) % n) as f64
+        }
+    }
+
+    /// The loops that wind around a point, found through their boxes, are
+    /// those [`winds`] finds among all: random rectangles and triangles,
+    /// nested and apart, queried at random points, at their corners and on
+    /// their sides.
+    #[test]
+    fn loop_boxes_find_the_loops_around_a_point() {
+        let mut next = lattice(0x2545_f491_4f6c_dd1d);
+        for case in 0..30 {
+            let loops: Vec<Vec<DVec2>> = (0..1 + case * 3)
+                .map(|k| {
+                    let a = DVec2::new(next(16), next(16));
+                    let d = DVec2::new(1.0 + next(6), 1.0 + next(6));
+                    if k % 3 == 2 {
+                        vec![a, a + DVec2::new(d.x, 0.0), a + d * 0.5]
+                    } else {
+                        vec![a, a + DVec2::new(d.x, 0.0), a + d, a + DVec2::new(0.0, d.y)]
+                    }
+                })
+                .collect();
+            let boxes = LoopBoxes::new(&loops, 1e-9 * 32.0);
+            let mut queries: Vec<DVec2> = (0..40)
+                .map(|_| DVec2::new(next(80) / 4.0, next(80) / 4.0))
+                .collect();
+            queries.extend(loops.iter().flat_map(|l| [l[0], (l[0] + l[1]) * 0.5]));
+            for q in queries {
+                let all: Vec<usize> = (0..loops.len()).filter(|&j| winds(q, &loops[j])).collect();
+                assert_eq!(
+                    boxes.winding(q).collect::<Vec<_>>(),
+                    all,
+                    "case {case} at {q}"
+                );
+                assert_eq!(boxes.inside(q), all.len() % 2 == 1);
+            }
+        }
+    }
+
+    /// The grid's pairs are exactly the meeting boxes, each once: random
+    /// boxes on a coarse lattice (so that many touch at an edge or a corner),
+    /// points and zero-width boxes among them, one box over all, and
+    /// boxes in one column (the case a sweep in x alone is quadratic in).
+    #[test]
+    fn box_pairs_are_the_meeting_boxes() {
+        let mut next = lattice(0x9e37_79b9_7f4a_7c15);
+        for case in 0..40 {
+            let count = 1 + case * 7;
+            let mut boxes: Vec<(DVec2, DVec2)> = (0..count)
+                .map(|_| {
+                    let a = DVec2::new(next(20), next(20));
+                    let b = a + DVec2::new(next(4), next(4));
+                    (a, b)
+                })
+                .collect();
+            if case % 3 == 0 {
+                boxes.push((DVec2::splat(-1.0), DVec2::splat(30.0)));
+            }
+            if case % 5 == 0 {
+                boxes.extend(
+                    (0..20).map(|i| (DVec2::new(3.0, i as f64), DVec2::new(3.0, i as f64 + 1.0))),
+                );
+            }
+            let meets = |(a0, a1): (DVec2, DVec2), (b0, b1): (DVec2, DVec2)| {
+                a0.x <= b1.x && b0.x <= a1.x && a0.y <= b1.y && b0.y <= a1.y
+            };
+            let mut all = Vec::new();
+            for i in 0..boxes.len() {
+                for j in i + 1..boxes.len() {
+                    if meets(boxes[i], boxes[j]) {
+                        all.push((i, j));
+                    }
+                }
+            }
+            let mut got = box_pairs(&boxes);
+            got.sort_unstable();
+            assert_eq!(got, all, "case {case}");
+        }
+        assert!(box_pairs(&[]).is_empty());
+    }
 
     /// Twice the signed area of a 2D polygon (positive when counter-clockwise).
     fn signed_area2(points: &[DVec2]) -> f64 {

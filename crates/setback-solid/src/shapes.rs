@@ -13,7 +13,7 @@ use std::collections::HashMap;
 use std::f64::consts::TAU;
 
 pub use crate::cells::{
-    box_union, grid_cells, menger_sponge, plate_with_post, polycube, three_beam,
+    box_union, grid_cells, menger_sponge, perforated_plate, plate_with_post, polycube, three_beam,
 };
 pub use crate::hull::{convex_hull, random_convex_polytope};
 
@@ -212,7 +212,7 @@ pub fn corner_post() -> PolygonSoup {
 
 /// The built-in shapes of [`by_name`]: `(name, what it is)`. A `:N` takes
 /// a whole number, with the default and the accepted range given.
-pub const NAMES: [(&str, &str); 11] = [
+pub const NAMES: [(&str, &str); 12] = [
     ("cube", "the unit cube"),
     (
         "menger:LEVEL",
@@ -251,12 +251,16 @@ pub const NAMES: [(&str, &str); 11] = [
         "corner_post",
         "unit cube on an L of three: edges run straight on through a vertex",
     ),
+    (
+        "perforated:N",
+        "plate of (2N+1)^2 unit cells, 1 thick, with N x N square holes (default 3, 1 to 64)",
+    ),
 ];
 
 /// A built-in shape by name (see [`NAMES`]), for demos, tests and the
 /// command line: `cube`, `menger:LEVEL`, `box_grid:K`, `pyramid:N`,
 /// `l_bracket`, `stepped_block:N`, `plus_prism`, `three_beam`,
-/// `plate_with_post`, `hollow_cube`, `corner_post`. Underscores and hyphens are optional
+/// `plate_with_post`, `hollow_cube`, `corner_post`, `perforated:N`. Underscores and hyphens are optional
 /// (`lbracket`, `three-beam`), and so is `:N` (`menger` is `menger:1`).
 /// `None` for an unknown name or a number that is not a whole number in
 /// range.
@@ -295,6 +299,7 @@ pub fn by_name(name: &str) -> Option<PolygonSoup> {
         "platewithpost" if plain => plate_with_post(4.0, 1.0, 2.0, 3.0),
         "hollowcube" if plain => hollow_cube(3.0, 1.0),
         "cornerpost" if plain => corner_post(),
+        "perforated" => perforated_plate(number(3, 1..=64)?),
         _ => return None,
     })
 }
@@ -371,6 +376,8 @@ mod tests {
         assert_eq!(by_name("menger:0").unwrap().polygons.len(), 6);
         assert_eq!(by_name("three-beam"), by_name("three_beam"));
         assert_eq!(by_name("Box_Grid:2").unwrap().polygons.len(), 24);
+        let plate = crate::Solid::from_soup(&by_name("perforated:4").unwrap()).unwrap();
+        assert_eq!(plate.genus(), 16);
         for bad in [
             "menger:5",
             "menger:x",

@@ -150,6 +150,11 @@ pub fn suite() -> Vec<(String, Solid, f64)> {
         ),
         ("menger1".to_string(), solid(&shapes::menger_sponge(1)), 0.1),
         ("menger2".to_string(), solid(&shapes::menger_sponge(2)), 0.1),
+        (
+            "perforated3".to_string(),
+            solid(&shapes::perforated_plate(3)),
+            0.1,
+        ),
     ]);
     out
 }
@@ -495,4 +500,49 @@ fn check_seams_only(r: &setback_solid::RoundedSolid) {
             c.index
         );
     }
+}
+
+/// A grid of boxes has eight vertex configurations up to translation among
+/// its 216 vertices (at coordinate scales 1, 2 and 4): every vertex whose
+/// configuration an earlier vertex's moved gets that vertex's blend moved,
+/// bit for bit, which is its own blend but for rounding (the same recipe,
+/// every control point within 1e-12 of the coordinate scale); every seam of
+/// the rounded solid is exactly G1.
+#[test]
+fn congruent_vertices_share_one_build() {
+    let r = round(
+        &solid(&shapes::box_grid(3, 1.0, 0.5)),
+        &RoundOptions::new(0.1),
+    )
+    .unwrap();
+    let mut first = std::collections::HashMap::new();
+    let mut moved = 0;
+    for (v, rv) in r.vertices.iter().enumerate() {
+        let config = rv.blend.config();
+        let f = *first.entry(config.translation_key()).or_insert(v);
+        if f == v {
+            continue;
+        }
+        moved += 1;
+        let expected = r.vertices[f].blend.translated_to(config).unwrap();
+        let bits = |b: &setback_blend::SetbackVertexBlend| {
+            let points = b.patch().control().iter().map(|h| h.to_array());
+            points.map(|a| a.map(f64::to_bits)).collect::<Vec<_>>()
+        };
+        assert_eq!(bits(&rv.blend), bits(&expected), "vertex {v} from {f}");
+        assert_eq!(rv.blend.edge_blends(), expected.edge_blends(), "vertex {v}");
+        let own = setback_blend::SetbackVertexBlend::new(config).unwrap();
+        assert_eq!(own.recipe().0, rv.blend.recipe().0, "vertex {v}");
+        let scale = config.coordinate_scale();
+        for (p, q) in own.patch().control().iter().zip(rv.blend.patch().control()) {
+            let off = (p.truncate() / p.w - q.truncate() / q.w)
+                .abs()
+                .max_element();
+            assert!(off <= 1e-12 * scale, "vertex {v}: a point is {off:e} off");
+        }
+    }
+    assert!(moved >= 2 * r.vertices.len() / 3, "{moved} moved");
+    let copies = r.moved_copies();
+    assert_eq!(copies.iter().flatten().count(), moved);
+    check_exact_rounded("box_grid:3", &r);
 }

@@ -15,6 +15,17 @@ pub fn affine(h: DVec4) -> (DVec3, f64) {
     (h.truncate() / h.w, h.w)
 }
 
+/// A homogeneous point moved by `by`: `[w b + w by, w]`, each coordinate
+/// rounded once (a fused multiply-add), so that equal points stay equal.
+pub fn translate(h: DVec4, by: DVec3) -> DVec4 {
+    DVec4::new(
+        h.w.mul_add(by.x, h.x),
+        h.w.mul_add(by.y, h.y),
+        h.w.mul_add(by.z, h.z),
+        h.w,
+    )
+}
+
 /// The derivative of `h.xyz / h.w` given `h` and its derivative `dh`.
 pub fn project_derivative(h: DVec4, dh: DVec4) -> DVec3 {
     (dh.truncate() * h.w - h.truncate() * dh.w) / (h.w * h.w)

@@ -54,13 +54,13 @@ mod testing; // test support: complex step, random nets and points
 pub mod triangle; // rational triangular Bezier patches
 
 pub use basis::SPatchBasis;
-pub use curve::{affine, homogeneous, project_derivative, RationalBezierCurve};
+pub use curve::{affine, homogeneous, project_derivative, translate, RationalBezierCurve};
 pub use domain::{DomainError, DomainPolygon};
 pub use glam;
 pub use jet::{Dual2, Jet2, Scalar};
 pub use multi_index::{binomial, multinomial, MultiIndexSet};
 pub use naive::NaiveSPatch;
-pub use rect::{LineJets, RationalTensorPatch};
+pub use rect::{ColumnJets, LineJets, RationalTensorPatch};
 pub use refine::{RefineOptions, Refinement};
 pub use spatch::{position_flops, ControlNet, JetSampling, RationalSPatch, SPatchError, SideTerms};
 pub use surface::{PatchError, Surface, SurfaceJet, SurfaceJet2};

@@ -9,7 +9,7 @@
 //! `control[i][j]` is homogeneous `[w b, w]`; `i = 0..=p` runs along `u`,
 //! `j = 0..=q` along `v`.
 
-use crate::curve::{homogeneous, RationalBezierCurve};
+use crate::curve::{homogeneous, translate, RationalBezierCurve};
 use crate::jet::{Dual2, Jet2, Scalar};
 use crate::surface::{
     jet2_from_homogeneous, jet_from_homogeneous, PatchError, Surface, SurfaceJet, SurfaceJet2,
@@ -96,6 +96,17 @@ impl RationalTensorPatch {
         )
     }
 
+    /// The same patch moved by `by`: every homogeneous control point
+    /// [`translate`]d; an error if one leaves the finite numbers.
+    pub fn translated(&self, by: DVec3) -> Result<Self, PatchError> {
+        let control = self.control.iter();
+        Self::new(
+            control
+                .map(|row| row.iter().map(|&h| translate(h, by)).collect())
+                .collect(),
+        )
+    }
+
     /// The bidegree `(p, q)`: degree in `u`, degree in `v`.
     pub fn degrees(&self) -> (usize, usize) {
         (self.control.len() - 1, self.control[0].len() - 1)
@@ -150,7 +161,7 @@ impl RationalTensorPatch {
         bernstein_jet(p, uv.x, &mut bu);
         bernstein_jet(q, uv.y, &mut bv);
         let rows = self.control.iter().map(|row| row_sums(row, &bv));
-        jet_from_rows(rows, &bu)
+        jet_from_rows(rows.zip(bu))
     }
 
     /// The patch along the line of parameter `v`: each row's sum at `v`
@@ -174,6 +185,87 @@ impl RationalTensorPatch {
             v,
             rows,
         }
+    }
+
+    /// The patch along the line of parameter `u`: the Bernstein jets at `u`
+    /// computed once, and the rows whose value and `u`-partial there are
+    /// both zero (all rows but one or two at `u` = 0 or 1) left out of the
+    /// sums, so that [`ColumnJets::jet`] at any `v` is [`Self::jet`] at
+    /// `(u, v)` but for the sign of a zero coordinate
+    /// (`tests::column_jets_are_the_jets`).
+    pub fn line_at_u(&self, u: f64) -> ColumnJets<'_> {
+        let (p, q) = self.degrees();
+        if p.max(q) > STACK_DEGREE {
+            return ColumnJets {
+                patch: self,
+                u,
+                rows: Vec::new(),
+            };
+        }
+        let mut bu = [(0.0, 0.0); STACK_DEGREE + 1];
+        bernstein_jet(p, u, &mut bu);
+        let rows = (0..=p)
+            .map(|i| (i, bu[i]))
+            .filter(|&(_, b)| b != (0.0, 0.0));
+        ColumnJets {
+            patch: self,
+            u,
+            rows: rows.collect(),
+        }
+    }
+
+    /// The points at every `(us[i], vs[j])`, as `out[i][j]`: [`Self::point`]
+    /// at each, bit for bit (the same sums in the same order), with each
+    /// row's sum at a `v` formed once for all the `us`: about `k (p + 1)
+    /// (q + 1) + k^2 (p + 1)` products for `k` by `k` points instead of `k^2
+    /// (p + 1) (q + 1)`. Test: `grids_are_the_points_and_jets`.
+    pub fn points_on_grid(&self, us: &[f64], vs: &[f64]) -> Vec<Vec<DVec3>> {
+        let (p, q) = self.degrees();
+        let bu: Vec<SmallVec<[f64; 8]>> = us.iter().map(|&u| bernstein(p, u)).collect();
+        let mut out = vec![Vec::with_capacity(vs.len()); us.len()];
+        for &v in vs {
+            let bv = bernstein(q, v);
+            let rows: Vec<DVec4> = (self.control.iter())
+                .map(|row| {
+                    row.iter()
+                        .zip(&bv)
+                        .fold(DVec4::ZERO, |s, (&c, &b)| s + c * b)
+                })
+                .collect();
+            for (points, a) in out.iter_mut().zip(&bu) {
+                let h = rows
+                    .iter()
+                    .zip(a)
+                    .fold(DVec4::ZERO, |h, (&r, &a)| h + r * a);
+                points.push(h.truncate() / h.w);
+            }
+        }
+        out
+    }
+
+    /// The jets at every `(us[i], vs[j])`, as `out[i][j]`: [`Self::jet`] at
+    /// each (bit for bit up to degree [`STACK_DEGREE`] in both directions;
+    /// above, the same values but for the sign of a zero), with each row's
+    /// sum and `v`-partial at a `v` formed once for all the `us`. Test:
+    /// `grids_are_the_points_and_jets`.
+    pub fn jets_on_grid(&self, us: &[f64], vs: &[f64]) -> Vec<Vec<SurfaceJet>> {
+        let (p, q) = self.degrees();
+        let bernstein_jets = |n: usize, t: f64| {
+            let mut b = vec![(0.0, 0.0); n + 1];
+            bernstein_jet(n, t, &mut b);
+            b
+        };
+        let bu: Vec<Vec<(f64, f64)>> = us.iter().map(|&u| bernstein_jets(p, u)).collect();
+        let mut out = vec![Vec::with_capacity(vs.len()); us.len()];
+        for &v in vs {
+            let bv = bernstein_jets(q, v);
+            let rows: Vec<(DVec4, DVec4)> =
+                self.control.iter().map(|row| row_sums(row, &bv)).collect();
+            for (jets, a) in out.iter_mut().zip(&bu) {
+                jets.push(jet_from_rows(rows.iter().copied().zip(a.iter().copied())));
+            }
+        }
+        out
     }
 
     /// Point with exact first and second partials `R_uu`, `R_uv`, `R_vv`.
@@ -238,7 +330,33 @@ impl LineJets<'_> {
         }
         let mut bu = [(0.0, 0.0); STACK_DEGREE + 1];
         bernstein_jet(self.rows.len() - 1, u, &mut bu);
-        jet_from_rows(self.rows.iter().copied(), &bu)
+        jet_from_rows(self.rows.iter().copied().zip(bu))
+    }
+}
+
+/// A [`RationalTensorPatch`] along one line of constant `u`
+/// ([`RationalTensorPatch::line_at_u`]).
+#[derive(Clone, Debug)]
+pub struct ColumnJets<'a> {
+    patch: &'a RationalTensorPatch,
+    u: f64,
+    /// The rows that count at `u`, with their Bernstein value and
+    /// `u`-partial there; empty above [`STACK_DEGREE`], where the jets are
+    /// the patch's own.
+    rows: Vec<(usize, (f64, f64))>,
+}
+
+impl ColumnJets<'_> {
+    /// The patch's jet at `(u, v)`.
+    pub fn jet(&self, v: f64) -> SurfaceJet {
+        if self.rows.is_empty() {
+            return self.patch.jet(DVec2::new(self.u, v));
+        }
+        let q = self.patch.degrees().1;
+        let mut bv = [(0.0, 0.0); STACK_DEGREE + 1];
+        bernstein_jet(q, v, &mut bv);
+        let control = &self.patch.control;
+        jet_from_rows((self.rows.iter()).map(|&(i, bu)| (row_sums(&control[i], &bv), bu)))
     }
 }
 
@@ -253,11 +371,11 @@ fn row_sums(row: &[DVec4], bv: &[(f64, f64)]) -> (DVec4, DVec4) {
     (inner, inner_v)
 }
 
-/// The jet from the rows' sums (in row order) and the Bernstein jets `bu`
-/// at `u`.
-fn jet_from_rows(rows: impl Iterator<Item = (DVec4, DVec4)>, bu: &[(f64, f64)]) -> SurfaceJet {
+/// The jet from the rows' sums (in row order), each with its row's
+/// Bernstein value and `u`-partial at `u`.
+fn jet_from_rows(rows: impl Iterator<Item = ((DVec4, DVec4), (f64, f64))>) -> SurfaceJet {
     let (mut h, mut h_u, mut h_v) = (DVec4::ZERO, DVec4::ZERO, DVec4::ZERO);
-    for ((inner, inner_v), &(a, a_u)) in rows.zip(bu) {
+    for ((inner, inner_v), (a, a_u)) in rows {
         h += inner * a;
         h_u += inner * a_u;
         h_v += inner_v * a;
@@ -300,6 +418,59 @@ mod tests {
                         [j.point, j.du, j.dv].map(|x| x.to_array().map(f64::to_bits))
                     };
                     assert_eq!(bits(a), bits(b), "({p}, {q}) at ({u}, {v})");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn column_jets_are_the_jets() {
+        let mut rng = crate::testing::TestRng::new(98);
+        let mut next = || rng.unit();
+        for (p, q) in [(1, 1), (2, 2), (2, 3), (3, 1), (7, 7), (8, 2), (2, 9)] {
+            let patch = random_patch(p, q, &mut next);
+            for u in [0.0, 1.0, next(), next()] {
+                let line = patch.line_at_u(u);
+                for v in [0.0, 1.0, next(), next(), next()] {
+                    let (a, b) = (line.jet(v), patch.jet(DVec2::new(u, v)));
+                    assert_eq!(a, b, "({p}, {q}) at ({u}, {v})");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn grids_are_the_points_and_jets() {
+        let mut rng = crate::testing::TestRng::new(97);
+        let mut next = || rng.unit();
+        for (p, q) in [
+            (1, 1),
+            (2, 2),
+            (3, 1),
+            (7, 7),
+            (8, 2),
+            (2, 9),
+            (22, 22),
+            (30, 30),
+        ] {
+            let patch = random_patch(p, q, &mut next);
+            let us = [0.0, next(), 0.5, next(), 1.0];
+            let vs = [1.0, next(), 0.0, next()];
+            let (points, jets) = (patch.points_on_grid(&us, &vs), patch.jets_on_grid(&us, &vs));
+            for (i, &u) in us.iter().enumerate() {
+                for (j, &v) in vs.iter().enumerate() {
+                    let uv = DVec2::new(u, v);
+                    let bits = |x: DVec3| x.to_array().map(f64::to_bits);
+                    assert_eq!(
+                        bits(points[i][j]),
+                        bits(patch.point(uv)),
+                        "({p}, {q}) at {uv}"
+                    );
+                    assert_eq!(jets[i][j], patch.jet(uv), "({p}, {q}) at {uv}");
+                    if p.max(q) <= STACK_DEGREE {
+                        let jet_bits = |j: SurfaceJet| [j.point, j.du, j.dv].map(bits);
+                        assert_eq!(jet_bits(jets[i][j]), jet_bits(patch.jet(uv)));
+                    }
                 }
             }
         }

@@ -11,7 +11,7 @@
 //! multiply-adds, and the division waits until the end.
 
 use crate::basis::Monomials;
-use crate::curve::{affine, homogeneous, RationalBezierCurve};
+use crate::curve::{affine, homogeneous, translate, RationalBezierCurve};
 use crate::domain::DomainPolygon;
 use crate::fast::gradient::{GradientLayout, GradientSums};
 use crate::fast::{self, TermLayout};
@@ -270,6 +270,39 @@ impl RationalSPatch {
             .map(|(&p, &w)| homogeneous(p, w))
             .collect();
         Self::new(domain, depth, control)
+    }
+
+    /// The same patch moved by `by`: the weights kept, every homogeneous
+    /// control point [`translate`]d, the evaluation tables shared. An error
+    /// if a point leaves the finite numbers. Test:
+    /// `translated_patch_is_the_patch_moved`.
+    pub fn translated(&self, by: DVec3) -> Result<Self, SPatchError> {
+        let control: Vec<DVec4> = self.control.iter().map(|&h| translate(h, by)).collect();
+        if let Some(r) = control.iter().position(|h| !h.is_finite()) {
+            return Err(SPatchError::NotFinite {
+                index: self.indices.get(r).to_vec(),
+            });
+        }
+        let coeffs = self.layout.coefficients(&self.indices, &control);
+        Ok(RationalSPatch {
+            domain: self.domain.clone(),
+            indices: self.indices.clone(),
+            control: control.into(),
+            monomials: self.monomials.clone(),
+            layout: self.layout.clone(),
+            coeffs: coeffs.into(),
+        })
+    }
+
+    /// Whether this patch is `other` [`translated`](Self::translated) by
+    /// `by`, bit for bit.
+    pub fn is_translation_of(&self, other: &RationalSPatch, by: DVec3) -> bool {
+        self.domain == other.domain
+            && self.depth() == other.depth()
+            && self.control.len() == other.control.len()
+            && (self.control.iter())
+                .zip(other.control.iter())
+                .all(|(h, g)| *h == translate(*g, by))
     }
 
     /// Number of sides m.
@@ -808,5 +841,44 @@ mod tests {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod translation_tests {
+    use crate::testing::{net_size, random_domain, random_inside, random_patch, TestRng};
+    use glam::DVec3;
+
+    /// A translated patch is the patch moved: its points are the points
+    /// plus the move (to the rounding of the coordinates), its derivatives
+    /// the same, its weights and tables kept; a move to infinity is refused.
+    #[test]
+    fn translated_patch_is_the_patch_moved() {
+        let mut rng = TestRng::new(7);
+        for (m, depth) in [(3, 3), (6, 3), (5, 4), (12, 3)] {
+            let domain = random_domain(m, &mut rng);
+            let patch = random_patch(domain.clone(), depth, &mut rng);
+            let by = DVec3::new(rng.range(-50.0, 50.0), 3.0, rng.range(-1e3, 1e3));
+            let moved = patch.translated(by).expect("finite");
+            assert!(moved.is_translation_of(&patch, by) && !patch.is_translation_of(&moved, by));
+            for (h, g) in patch.control().iter().zip(moved.control()) {
+                assert_eq!(h.w, g.w);
+            }
+            let scale = net_size(&patch) + by.abs().max_element();
+            for _ in 0..20 {
+                let p = random_inside(&domain, &mut rng);
+                let (a, b) = (patch.jet(p), moved.jet(p));
+                let gap = (b.point - (a.point + by)).length();
+                assert!(
+                    gap < 1e-12 * scale,
+                    "m {m}: the point moved by {gap:e} besides"
+                );
+                let turn = |u: DVec3, v: DVec3| (u - v).length() / u.length();
+                assert!(turn(a.du, b.du) < 1e-9 && turn(a.dv, b.dv) < 1e-9, "m {m}");
+            }
+        }
+        let domain = random_domain(4, &mut rng);
+        let patch = random_patch(domain, 3, &mut rng);
+        assert!(patch.translated(DVec3::splat(f64::MAX)).is_err());
     }
 }

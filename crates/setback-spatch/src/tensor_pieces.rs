@@ -53,7 +53,7 @@
 //! the boundaries on the polygon sides carry no rounding from them.
 //!
 //! Tests: `pieces_agree_with_the_s_patch` (points and first partials at
-//! random points, m = 3..8), `seams_share_control_points`,
+//! random points, m = 3..8, 10, 12), `seams_share_control_points`,
 //! `sides_are_the_s_patch_boundary_curves`, `weights_are_positive`.
 
 use crate::multi_index::multinomial;
@@ -61,6 +61,7 @@ use crate::rect::RationalTensorPatch;
 use crate::spatch::RationalSPatch;
 use crate::surface::PatchError;
 use glam::{DVec2, DVec4};
+use std::ops::{AddAssign, Mul};
 
 /// The bidegree `N = n (m - 2)` (in each direction) of the exact pieces of
 /// an S-patch of `sides` sides and depth `depth`.
@@ -151,26 +152,36 @@ impl Scaled {
 
     /// The product: a two-dimensional convolution of the scaled coefficients.
     fn times(&self, other: &Scaled) -> Scaled {
-        let (d, e) = (self.degree, other.degree);
-        let degree = d + e;
-        let w = degree + 1;
-        let mut coeffs = vec![0.0; w * w];
-        for a in 0..=d {
-            for b in 0..=d {
-                let f = self.coeffs[a * (d + 1) + b];
-                if f == 0.0 {
-                    continue;
-                }
-                for c in 0..=e {
-                    let row = &other.coeffs[c * (e + 1)..(c + 1) * (e + 1)];
-                    let out = &mut coeffs[(a + c) * w + b..(a + c) * w + b + e + 1];
-                    for (o, g) in out.iter_mut().zip(row) {
-                        *o += f * g;
-                    }
+        let degree = self.degree + other.degree;
+        let mut coeffs = vec![0.0; (degree + 1) * (degree + 1)];
+        add_convolution(&mut coeffs, self, &other.coeffs, other.degree);
+        Scaled { degree, coeffs }
+    }
+}
+
+/// Adds `f g` to `out`, scaled coefficients of bidegree `f.degree + e`, for
+/// `g` of bidegree `e` with coefficients of any kind (numbers, homogeneous
+/// points): the two-dimensional convolution, skipping `f`'s zeros.
+fn add_convolution<T>(out: &mut [T], f: &Scaled, g: &[T], e: usize)
+where
+    T: Copy + AddAssign + Mul<f64, Output = T>,
+{
+    let d = f.degree;
+    let w = d + e + 1;
+    for a in 0..=d {
+        for b in 0..=d {
+            let fab = f.coeffs[a * (d + 1) + b];
+            if fab == 0.0 {
+                continue;
+            }
+            for c in 0..=e {
+                let row = &g[c * (e + 1)..(c + 1) * (e + 1)];
+                let out = &mut out[(a + c) * w + b..(a + c) * w + b + e + 1];
+                for (o, &g) in out.iter_mut().zip(row) {
+                    *o += g * fab;
                 }
             }
         }
-        Scaled { degree, coeffs }
     }
 }
 
@@ -226,8 +237,8 @@ impl RationalSPatch {
     }
 
     /// `[X, W] = sum_i C(n, i) h_i pi^i` in Bernstein form, from the areas'
-    /// corner values. The products `pi^i` are shared along the multi-index
-    /// tree (each multiset of corners is visited once).
+    /// corner values, nested as `sum_k pi_k (sum_{k' >= k} pi_k' (...))`
+    /// ([`Self::nested_sum`]).
     fn piece_from_areas(&self, sigmas: &[[f64; 4]]) -> Result<RationalTensorPatch, PatchError> {
         let m = self.sides();
         let n = self.depth();
@@ -241,15 +252,14 @@ impl RationalSPatch {
             })
             .collect();
         let degree = piece_degree(m, n);
-        let mut sum = vec![DVec4::ZERO; (degree + 1) * (degree + 1)];
         let mut index = vec![0u8; m];
-        self.accumulate_products(&pis, &Scaled::one(), 0, n, &mut index, &mut sum);
+        let sum = self.nested_sum(&pis, 0, n, &mut index);
         let control = (0..=degree)
             .map(|a| {
                 (0..=degree)
                     .map(|b| {
                         let scale = binomial_f64(degree, a) * binomial_f64(degree, b);
-                        sum[a * (degree + 1) + b] / scale
+                        sum.coeffs[a * (degree + 1) + b] / scale
                     })
                     .collect()
             })
@@ -257,34 +267,60 @@ impl RationalSPatch {
         RationalTensorPatch::new(control)
     }
 
-    /// Depth-first over the multisets of corners: `product` is `pi^index`
-    /// with `remaining` corners still to choose, from `start` on.
-    fn accumulate_products(
+    /// `sum_j C(n, index + j) h_(index + j) pi^j` over the multisets `j` of
+    /// `remaining` corners from `start` on, in scaled Bernstein form: the
+    /// polynomial `F(start, r) = sum_{k >= start} pi_k F(k, r - 1)` with
+    /// `index + e_k`, ending at the weighted control point. Each product is
+    /// of one `pi_k` (degree `m - 2`) with a sum of lower degree, a few
+    /// times fewer operations than forming every `pi^j` (at `m` = 12, `n` =
+    /// 3, about 7 M multiply-adds a piece against 22 M).
+    fn nested_sum(
         &self,
         pis: &[Scaled],
-        product: &Scaled,
         start: usize,
         remaining: usize,
         index: &mut [u8],
-        sum: &mut [DVec4],
-    ) {
+    ) -> ScaledPoints {
         if remaining == 0 {
             let r = self
                 .indices()
                 .rank(index)
                 .expect("a multiset of depth n is an index of the net");
-            let h = self.control()[r] * multinomial(index);
-            for (s, &c) in sum.iter_mut().zip(&product.coeffs) {
-                *s += h * c;
-            }
-            return;
+            return ScaledPoints {
+                degree: 0,
+                coeffs: vec![self.control()[r] * multinomial(index)],
+            };
         }
+        let mut sum = ScaledPoints::zero(remaining * pis[0].degree);
         for k in start..pis.len() {
             index[k] += 1;
-            let next = product.times(&pis[k]);
-            self.accumulate_products(pis, &next, k, remaining - 1, index, sum);
+            let inner = self.nested_sum(pis, k, remaining - 1, index);
+            sum.add_product(&pis[k], &inner);
             index[k] -= 1;
         }
+        sum
+    }
+}
+
+/// A polynomial of points, like [`Scaled`]: scaled Bernstein coefficients
+/// of bidegree `(d, d)`, each a homogeneous point.
+struct ScaledPoints {
+    degree: usize,
+    coeffs: Vec<DVec4>,
+}
+
+impl ScaledPoints {
+    fn zero(degree: usize) -> Self {
+        ScaledPoints {
+            degree,
+            coeffs: vec![DVec4::ZERO; (degree + 1) * (degree + 1)],
+        }
+    }
+
+    /// Adds `f g`, of this degree ([`add_convolution`]).
+    fn add_product(&mut self, f: &Scaled, g: &ScaledPoints) {
+        debug_assert_eq!(f.degree + g.degree, self.degree, "the product's degree");
+        add_convolution(&mut self.coeffs, f, &g.coeffs, g.degree);
     }
 }
 
@@ -316,7 +352,7 @@ mod tests {
     #[test]
     fn pieces_agree_with_the_s_patch() {
         let mut rng = TestRng::new(41);
-        for m in 3..=8 {
+        for m in (3..=8).chain([10, 12]) {
             for n in 1..=3 {
                 for domain in domains(m, &mut rng) {
                     let s = random_patch(domain, n, &mut rng);

@@ -269,6 +269,21 @@ pub struct PatchTessellation {
     pub boundary: Vec<Vec<u32>>,
 }
 
+impl PatchTessellation {
+    /// The same tessellation moved by `by`: the tessellation of a patch
+    /// [`RationalSPatch::translated`] by `by`, but for the rounding of its
+    /// points (the domain points, normals, triangles and sides kept).
+    pub fn translated(&self, by: DVec3) -> Self {
+        PatchTessellation {
+            domain_points: self.domain_points.clone(),
+            positions: self.positions.iter().map(|&p| p + by).collect(),
+            normals: self.normals.clone(),
+            triangles: self.triangles.clone(),
+            boundary: self.boundary.clone(),
+        }
+    }
+}
+
 /// Tessellates `patch` with `segments` per side (single-patch path).
 pub fn tessellate(patch: &RationalSPatch, segments: usize) -> PatchTessellation {
     tessellate_with(patch, &DomainSampling::new(patch.domain(), segments))

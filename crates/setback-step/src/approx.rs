@@ -20,7 +20,7 @@
 //! plane and edge blend are exact): they lie within the measured distance
 //! of the fitted surface. Tests: `tests/approx.rs`.
 
-use glam::{DVec2, DVec3};
+use glam::DVec3;
 use setback_spatch::RationalTensorPatch;
 
 /// Measured difference between a fit and the exact piece.
@@ -149,16 +149,7 @@ impl Fitter {
 
     /// The polynomial patch fitted to the points of `exact`.
     pub fn fit(&self, exact: &RationalTensorPatch) -> RationalTensorPatch {
-        let points: Vec<Vec<DVec3>> = self
-            .nodes
-            .iter()
-            .map(|&u| {
-                self.nodes
-                    .iter()
-                    .map(|&v| exact.point(DVec2::new(u, v)))
-                    .collect()
-            })
-            .collect();
+        let points = exact.points_on_grid(&self.nodes, &self.nodes);
         let control = self
             .fit_grid(&points)
             .into_iter()
@@ -227,11 +218,11 @@ impl Fitter {
 /// The fit's deviation from `exact` on a `MEASURE_SAMPLES` square grid.
 pub fn measure(fit: &RationalTensorPatch, exact: &RationalTensorPatch) -> Deviation {
     let n = MEASURE_SAMPLES - 1;
+    let ts: Vec<f64> = (0..=n).map(|i| i as f64 / n as f64).collect();
+    let (fitted, exact) = (fit.jets_on_grid(&ts, &ts), exact.jets_on_grid(&ts, &ts));
     let mut dev = Deviation::default();
-    for i in 0..=n {
-        for j in 0..=n {
-            let uv = DVec2::new(i as f64 / n as f64, j as f64 / n as f64);
-            let (a, b) = (fit.jet(uv), exact.jet(uv));
+    for (fitted, exact) in fitted.iter().zip(&exact) {
+        for (a, b) in fitted.iter().zip(exact) {
             let (na, nb) = (a.normal(), b.normal());
             dev = dev.max(Deviation {
                 position: a.point.distance(b.point),

@@ -88,6 +88,22 @@ pub struct WrittenPiece {
 }
 
 impl WrittenPiece {
+    /// The piece of the S-patch moved by `by`: the exact piece and the fit
+    /// moved, their control points [`setback_spatch::translate`]d.
+    pub fn translated(&self, by: glam::DVec3) -> Result<WrittenPiece, StepError> {
+        let moved = |p: &RationalTensorPatch| {
+            p.translated(by)
+                .map_err(|e| StepError::Geometry(format!("a moved piece: {e}")))
+        };
+        Ok(WrittenPiece {
+            exact: TensorPiece {
+                patch: moved(&self.exact.patch)?,
+                ..self.exact.clone()
+            },
+            fit: self.fit.as_ref().map(moved).transpose()?,
+        })
+    }
+
     /// The surface written.
     pub fn surface(&self) -> &RationalTensorPatch {
         self.fit.as_ref().unwrap_or(&self.exact.patch)
@@ -300,21 +316,19 @@ pub fn rounded_solid_faces(
     options: &StepOptions,
 ) -> Result<(Vec<FaceSpec>, Vec<VertexPieces>), StepError> {
     let size = diagonal(solid.solid().vertices().iter().copied());
-    let per_vertex = solid
-        .vertices
-        .par_iter()
-        .enumerate()
-        .map(|(v, rv)| {
+    let written = written_per_vertex(solid, options, size)?;
+    let per_vertex: Vec<_> = (written.into_par_iter().enumerate())
+        .map(|(v, (pieces, report))| {
+            let rv = &solid.vertices[v];
             let (patch, _) = blend_parts(&rv.blend);
-            let (pieces, report) = written_pieces(v, patch, options, size)?;
             let mut faces = spatch_faces(patch, pieces);
             for (k, &e) in rv.edges.iter().enumerate() {
                 let piece = solid.edge_piece(e, v as u32);
                 faces.push(edge_face(piece, patch, rv.blend.edge_side(k)));
             }
-            Ok((faces, report))
+            (faces, report)
         })
-        .collect::<Result<Vec<_>, StepError>>()?;
+        .collect();
     let mut faces = Vec::new();
     let mut reports = Vec::with_capacity(per_vertex.len());
     for (f, r) in per_vertex {
@@ -337,6 +351,41 @@ pub fn rounded_solid_faces(
         });
     }
     Ok((faces, reports))
+}
+
+/// Every vertex's S-patch pieces as written, in vertex order: converted
+/// (and fitted) once for each original, moved for each of its copies
+/// ([`RoundedSolid::moved_copies`]).
+fn written_per_vertex(
+    solid: &RoundedSolid,
+    options: &StepOptions,
+    size: f64,
+) -> Result<Vec<(Vec<WrittenPiece>, VertexPieces)>, StepError> {
+    let copies = solid.moved_copies();
+    let originals = (0..solid.vertices.len())
+        .into_par_iter()
+        .map(|v| match copies[v] {
+            Some(_) => Ok(None),
+            None => written_pieces(v, solid.vertices[v].blend.patch(), options, size).map(Some),
+        })
+        .collect::<Result<Vec<_>, StepError>>()?;
+    let moved = (copies.par_iter().enumerate())
+        .map(|(v, copy)| {
+            let Some((u, by)) = *copy else {
+                return Ok(None);
+            };
+            let (pieces, report) = originals[u].as_ref().expect("an original");
+            let pieces = pieces.iter().map(|p| p.translated(by));
+            let report = VertexPieces {
+                vertex: v,
+                ..*report
+            };
+            Ok(Some((pieces.collect::<Result<Vec<_>, _>>()?, report)))
+        })
+        .collect::<Result<Vec<_>, StepError>>()?;
+    Ok((originals.into_iter().zip(moved))
+        .map(|(original, moved)| original.or(moved).expect("an original or a copy"))
+        .collect())
 }
 
 /// One loop of a trimmed plane face as curves.

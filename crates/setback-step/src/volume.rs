@@ -13,7 +13,6 @@
 //! volume (a cube of Bezier faces, a quarter cylinder).
 
 use crate::brep::{Curve, Face, Shell, Surface};
-use glam::DVec2;
 use rayon::prelude::*;
 
 /// Gauss-Legendre points per cell: the rule integrates polynomials of
@@ -102,10 +101,11 @@ fn fluxes(shell: &Shell, points: usize, cells: usize) -> Vec<f64> {
 fn flux(shell: &Shell, face: &Face, rule: &[(f64, f64)]) -> f64 {
     match &face.surface {
         Surface::Bezier(patch) => {
+            let nodes: Vec<f64> = rule.iter().map(|&(t, _)| t).collect();
+            let jets = patch.jets_on_grid(&nodes, &nodes);
             let mut sum = 0.0;
-            for &(u, wu) in rule {
-                for &(v, wv) in rule {
-                    let j = patch.jet(DVec2::new(u, v));
+            for (row, &(_, wu)) in jets.iter().zip(rule) {
+                for (j, &(_, wv)) in row.iter().zip(rule) {
                     sum += wu * wv * j.point.dot(j.du.cross(j.dv));
                 }
             }

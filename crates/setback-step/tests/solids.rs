@@ -40,3 +40,19 @@ fn volume_rule_has_converged() {
         );
     }
 }
+
+/// A grid of nine separate unit cubes: most vertex blends are moved copies
+/// of others (`RoundedSolid::moved_copies`), whose pieces are the
+/// original's moved; the shell still closes, and its volume is nine times
+/// the rounded cube's.
+#[test]
+fn a_box_grid_is_nine_rounded_cubes() {
+    let grid = rounded("box_grid:3", 0.1);
+    assert!(grid.moved_copies().iter().flatten().count() >= 48);
+    let options = StepOptions::default();
+    let model = StepModel::rounded_solid(&grid, &options).unwrap();
+    assert!(model.shell.closed);
+    let cube = StepModel::rounded_solid(&rounded("cube", 0.1), &options).unwrap();
+    let (v, one) = (model.volume.unwrap(), cube.volume.unwrap());
+    assert!(((v - 9.0 * one) / v).abs() < 1e-12, "{v} vs 9 x {one}");
+}

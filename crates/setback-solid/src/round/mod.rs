@@ -17,9 +17,11 @@
 //!    would. Every edge's remaining run is split in the middle:
 //!    `run = (L - d_a - d_b) / 2` at both ends.
 //! 3. **Vertex blends.** [`SetbackVertexBlend::new`] per vertex with those
-//!    setbacks and runs. Its `edge_blends[k]` is exactly the piece of edge
-//!    `k`'s blend from the setback to the middle of the edge, so an edge's
-//!    blend is the two pieces of its end vertices, meeting at the middle
+//!    setbacks and runs, once per configuration up to translation (a vertex
+//!    like an earlier one gets that blend moved). Its `edge_blends[k]` is
+//!    exactly the piece of edge `k`'s blend from the setback to the middle
+//!    of the edge, so an edge's blend is the two pieces of its end
+//!    vertices, meeting at the middle
 //!    section (the same circle there, seen from opposite ends: one piece's
 //!    `v1` boundary is the other's reversed).
 //! 4. **Faces.** Every face's trimmed boundary (contact lines and S-patch
@@ -50,7 +52,7 @@ use face::{boundary_polyline, face_walk};
 use glam::DVec3;
 use planner::{Planner, Prep, Settled, REGULARITY_RINGS};
 use rayon::prelude::*;
-use setback_blend::{EdgeBlend, SetbackVertexBlend};
+use setback_blend::{EdgeBlend, SetbackVertexBlend, VertexConfig};
 use std::cmp::Reverse;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -125,22 +127,8 @@ pub fn round_with_progress(
             .map(|e| planner.settle(e, &preps, 1.0))
             .collect(),
     )?;
-    // 3. Vertex blends, the most edges first: a solid's one many-edged
-    // apex starts at once, not after the small vertices (the results, and
-    // the first error, in vertex order).
-    let done = AtomicUsize::new(0);
-    let mut order: Vec<u32> = (0..nv as u32).collect();
-    order.sort_by_key(|&v| Reverse(solid.ring(v).edges.len()));
-    let mut built: Vec<_> = order
-        .par_iter()
-        .map(|&v| {
-            let b = planner.blend(v, &preps[v as usize], &settled, 1.0);
-            progress(done.fetch_add(1, Ordering::Relaxed) + 1, nv);
-            (v, b)
-        })
-        .collect();
-    built.sort_unstable_by_key(|&(v, _)| v);
-    let blends: Vec<SetbackVertexBlend> = first_error(built.into_iter().map(|(_, b)| b).collect())?;
+    // 3. Vertex blends.
+    let blends = vertex_blends(&planner, &preps, &settled, progress)?;
     // 4. Faces.
     let bad_face = (0..solid.faces().len() as u32)
         .into_par_iter()
@@ -219,6 +207,75 @@ pub fn round_with_progress(
         edges,
         notes,
     })
+}
+
+/// Stage 3: every vertex's blend, each configuration built once. A vertex
+/// whose configuration is an earlier vertex's moved (the same
+/// [`VertexConfig::translation_key`]: a grid of boxes or a sponge has few
+/// configurations among many vertices) gets that vertex's blend moved
+/// ([`SetbackVertexBlend::translated_to`]), which is its own blend but for
+/// rounding. The builds run the most edges first, so that a solid's one
+/// many-edged apex starts at once, not after the small vertices; the
+/// results, and the first error, are in vertex order. Test:
+/// `congruent_vertices_share_one_build` in `tests/round.rs`.
+fn vertex_blends(
+    planner: &Planner,
+    preps: &[Prep],
+    settled: &[Settled],
+    progress: Progress,
+) -> Result<Vec<SetbackVertexBlend>, RoundError> {
+    let nv = preps.len();
+    let configs: Vec<VertexConfig> = (0..nv as u32)
+        .into_par_iter()
+        .map(|v| planner.settled_config(v, &preps[v as usize], &|e| &settled[e as usize]))
+        .collect();
+    let first = first_with_key(configs.iter());
+    let done = AtomicUsize::new(0);
+    let tick = || progress(done.fetch_add(1, Ordering::Relaxed) + 1, nv);
+    let mut order: Vec<u32> = (0..nv as u32).filter(|&v| first[v as usize] == v).collect();
+    order.sort_by_key(|&v| Reverse(configs[v as usize].edges.len()));
+    let mut own: Vec<Option<Result<SetbackVertexBlend, RoundError>>> = vec![None; nv];
+    let built: Vec<_> = order
+        .par_iter()
+        .map(|&v| {
+            let b = planner.build(v, &configs[v as usize]);
+            tick();
+            (v, b)
+        })
+        .collect();
+    for (v, b) in built {
+        own[v as usize] = Some(b);
+    }
+    // A vertex whose first failed has no result: the first's error comes
+    // before it.
+    let moved: Vec<Option<Result<SetbackVertexBlend, RoundError>>> = (0..nv)
+        .into_par_iter()
+        .map(|v| {
+            let f = first[v] as usize;
+            let Some(Ok(from)) = own[f].as_ref().filter(|_| f != v) else {
+                return None;
+            };
+            let blend = from
+                .translated_to(&configs[v])
+                .map(Ok)
+                .unwrap_or_else(|| planner.build(v as u32, &configs[v]));
+            tick();
+            Some(blend)
+        })
+        .collect();
+    own.into_iter()
+        .zip(moved)
+        .filter_map(|(own, moved)| own.or(moved))
+        .collect()
+}
+
+/// For each configuration, the first one with its translation key.
+fn first_with_key<'a>(configs: impl Iterator<Item = &'a VertexConfig>) -> Vec<u32> {
+    let mut first = rustc_hash::FxHashMap::default();
+    configs
+        .enumerate()
+        .map(|(v, c)| *first.entry(c.translation_key()).or_insert(v as u32))
+        .collect()
 }
 
 /// Refuses a tessellated curved surface: an edge too flat to blend among
@@ -310,6 +367,25 @@ impl RoundedSolid {
         self.face_boundary(f)
             .iter()
             .map(|lp| boundary_polyline(lp, &|e, v| self.edge_piece(e, v), &blend_of, samples))
+            .collect()
+    }
+
+    /// For each vertex, `Some((u, by))` if its S-patch is an earlier vertex
+    /// `u`'s translated by `by`, bit for bit, as `round` makes the blends of
+    /// vertices alike up to a translation (`vertex_blends`): what is
+    /// computed from `u`'s S-patch serves this one moved. The first such
+    /// `u`, among the vertices with the same
+    /// [`VertexConfig::translation_key`].
+    pub fn moved_copies(&self) -> Vec<Option<(usize, DVec3)>> {
+        let firsts = first_with_key(self.vertices.iter().map(|rv| rv.blend.config()));
+        (0..self.vertices.len())
+            .into_par_iter()
+            .map(|v| {
+                let u = firsts[v] as usize;
+                let (a, b) = (&self.vertices[u].blend, &self.vertices[v].blend);
+                let by = b.config().vertex - a.config().vertex;
+                (u != v && b.patch().is_translation_of(a.patch(), by)).then_some((u, by))
+            })
             .collect()
     }
 

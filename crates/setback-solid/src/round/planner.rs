@@ -295,23 +295,13 @@ impl<'a> Planner<'a> {
         }
     }
 
-    /// Vertex `v`'s blend with the settled setbacks.
-    pub(super) fn blend(
-        &self,
-        v: u32,
-        prep: &Prep,
-        settled: &[Settled],
-        _scale: f64,
-    ) -> Result<SetbackVertexBlend, RoundError> {
-        self.blend_with(v, prep, &|e| &settled[e as usize])
-    }
-
-    pub(super) fn blend_with<'s>(
+    /// Vertex `v`'s configuration with the settled setbacks and runs.
+    pub(super) fn settled_config<'s>(
         &self,
         v: u32,
         prep: &Prep,
         settled_of: &dyn Fn(u32) -> &'s Settled,
-    ) -> Result<SetbackVertexBlend, RoundError> {
+    ) -> VertexConfig {
         let mut config = prep.config.clone();
         for (k, &e) in self.solid.ring(v).edges.iter().enumerate() {
             let s = settled_of(e);
@@ -324,7 +314,26 @@ impl<'a> Planner<'a> {
             // setback convention), whatever the run.
             config.edges[k].mu = (prep.config.edges[k].mu * d / s.run).min(MAX_PIECE_MU);
         }
-        let blend = SetbackVertexBlend::new(&config).map_err(|b| self.vertex_error(v, b))?;
+        config
+    }
+
+    /// Vertex `v`'s blend with the settled setbacks.
+    pub(super) fn blend_with<'s>(
+        &self,
+        v: u32,
+        prep: &Prep,
+        settled_of: &dyn Fn(u32) -> &'s Settled,
+    ) -> Result<SetbackVertexBlend, RoundError> {
+        self.build(v, &self.settled_config(v, prep, settled_of))
+    }
+
+    /// Vertex `v`'s blend of `config`, its settled configuration.
+    pub(super) fn build(
+        &self,
+        v: u32,
+        config: &VertexConfig,
+    ) -> Result<SetbackVertexBlend, RoundError> {
+        let blend = SetbackVertexBlend::new(config).map_err(|b| self.vertex_error(v, b))?;
         let faces = &self.solid.ring(v).faces;
         // The construction keeps an automatic face's spring curve on it.
         for (k, &f) in faces.iter().enumerate() {
