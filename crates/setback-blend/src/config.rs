@@ -8,6 +8,7 @@
 //! vertices.
 
 use glam::DVec3;
+use setback_spatch::AxisRotation;
 use std::f64::consts::{PI, TAU};
 
 /// How many S-patch sides a face gets.
@@ -354,19 +355,58 @@ impl VertexConfig {
     }
 
     /// Everything of the configuration but where its vertex is, bit for
-    /// bit, with its [`Self::coordinate_scale`]: two configurations with the
-    /// same key differ by a translation alone, and the blend of one, moved
-    /// ([`crate::SetbackVertexBlend::translated_to`]), is the other's.
+    /// bit (a zero's sign aside), with its [`Self::coordinate_scale`]: two
+    /// configurations with the same key differ by a translation alone, and
+    /// the blend of one, moved ([`crate::SetbackVertexBlend::moved_to`]),
+    /// is the other's.
     pub fn translation_key(&self) -> TranslationKey {
-        let mut bits = vec![self.edges.len() as u64, self.coordinate_scale().to_bits()];
-        bits.extend([self.fullness.to_bits(), u64::from(self.scale_mu)]);
-        for (e, f) in self.edges.iter().zip(&self.faces) {
-            bits.extend(e.direction.to_array().map(f64::to_bits));
-            bits.extend([e.radius, e.setback, e.mu, e.run].map(f64::to_bits));
-            bits.extend(f.normal.to_array().map(f64::to_bits));
-            bits.push(f.sides as u64);
+        TranslationKey(self.key_bits(AxisRotation::IDENTITY).collect())
+    }
+
+    /// The [`Self::translation_key`] of this configuration turned by the
+    /// axis rotation that makes it least, and that rotation (the first of
+    /// [`AxisRotation::all`] if several do): configurations alike up to a
+    /// translation and an axis rotation get one key, as the vertices of a
+    /// Menger sponge or a grid of boxes do, and each turns into the key's
+    /// by its rotation. Test: `congruent_configurations_share_a_key`.
+    pub fn congruence(&self) -> (TranslationKey, AxisRotation) {
+        let rotation = AxisRotation::all()
+            .min_by(|a, b| self.key_bits(*a).cmp(self.key_bits(*b)))
+            .expect("24 rotations");
+        (TranslationKey(self.key_bits(rotation).collect()), rotation)
+    }
+
+    /// The configuration turned by `rotation` about the origin: its vertex,
+    /// edge directions and face normals (exactly: a signed permutation).
+    pub fn rotated(&self, rotation: AxisRotation) -> Self {
+        let mut turned = self.clone();
+        turned.vertex = rotation.apply(self.vertex);
+        for e in &mut turned.edges {
+            e.direction = rotation.apply(e.direction);
         }
-        TranslationKey(bits)
+        for f in &mut turned.faces {
+            f.normal = rotation.apply(f.normal);
+        }
+        turned
+    }
+
+    /// The key's numbers for the configuration turned by `rotation`; a
+    /// zero's sign dropped (a rotation negates coordinates, zeros too).
+    fn key_bits(&self, rotation: AxisRotation) -> impl Iterator<Item = u64> + '_ {
+        let vector = move |v: DVec3| rotation.apply(v).to_array().map(|x| (x + 0.0).to_bits());
+        let head = [
+            self.edges.len() as u64,
+            self.coordinate_scale().to_bits(),
+            self.fullness.to_bits(),
+            u64::from(self.scale_mu),
+        ];
+        let per_edge = self.edges.iter().zip(&self.faces).flat_map(move |(e, f)| {
+            let [dx, dy, dz] = vector(e.direction);
+            let [nx, ny, nz] = vector(f.normal);
+            let [r, d, mu, run] = [e.radius, e.setback, e.mu, e.run].map(f64::to_bits);
+            [dx, dy, dz, r, d, mu, run, nx, ny, nz, f.sides as u64]
+        });
+        head.into_iter().chain(per_edge)
     }
 
     /// Checks everything and returns the derived edge and face frames.
@@ -675,5 +715,42 @@ mod tests {
         let at = |x: f64, y: f64, z: f64| config(DVec3::new(x, y, z)).coordinate_scale();
         assert_eq!(at(-5.0, 2.0, 7.9), 8.0);
         assert_eq!(at(0.0, -0.0, 0.0), 0.0);
+    }
+
+    /// A configuration turned by any axis rotation and moved has the
+    /// configuration's congruence key, and its rotation turns it into the
+    /// key's; the mirror image of an asymmetric vertex, or one radius
+    /// changed by a rounding unit, has another key.
+    #[test]
+    fn congruent_configurations_share_a_key() {
+        let config = VertexConfig {
+            vertex: DVec3::new(3.0, -1.0, 2.0),
+            ..crate::catalog::example("suitcase-unequal")
+                .expect("in the catalog")
+                .config
+        };
+        let (key, to_key) = config.congruence();
+        assert_eq!(key, config.rotated(to_key).translation_key());
+        for r in AxisRotation::all() {
+            let mut other = config.rotated(r);
+            other.vertex += DVec3::new(0.5, 0.25, -0.5);
+            let (k, to) = other.congruence();
+            assert_eq!(k, key, "{r:?}");
+            assert_eq!(other.rotated(to).translation_key(), key, "{r:?}");
+        }
+        let mut mirrored = config.clone();
+        for e in &mut mirrored.edges {
+            e.direction.x = -e.direction.x;
+        }
+        for f in &mut mirrored.faces {
+            f.normal.x = -f.normal.x;
+        }
+        mirrored.edges.reverse();
+        mirrored.faces.reverse();
+        mirrored.faces.rotate_left(1);
+        assert_ne!(mirrored.congruence().0, key);
+        let mut nudged = config.clone();
+        nudged.edges[0].radius *= 1.0 + f64::EPSILON;
+        assert_ne!(nudged.congruence().0, key);
     }
 }

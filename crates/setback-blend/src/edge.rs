@@ -11,7 +11,7 @@
 
 use crate::config::EdgeFrame;
 use glam::{DVec3, DVec4};
-use setback_spatch::{homogeneous, translate, RationalTensorPatch};
+use setback_spatch::{homogeneous, translate, AxisRotation, RationalTensorPatch};
 
 /// The circular blend of one edge, from its setback onwards.
 #[derive(Clone, Debug, PartialEq)]
@@ -64,13 +64,16 @@ impl EdgeBlend {
         }
     }
 
-    /// The same blend moved by `by`: its axis and every homogeneous control
-    /// point [`translate`]d, so that points it shares bit for bit with the
-    /// S-patch stay shared.
-    pub fn translated(&self, by: DVec3) -> Self {
+    /// The same blend turned by `rotation` about the origin and moved by
+    /// `by`: its axis and every homogeneous control point turned and
+    /// [`translate`]d, so that points it shares bit for bit with the
+    /// S-patch ([`RationalSPatch::moved`](setback_spatch::RationalSPatch::moved)) stay shared.
+    pub fn moved(&self, rotation: AxisRotation, by: DVec3) -> Self {
+        let (point, direction) = self.axis;
         EdgeBlend {
-            axis: (self.axis.0 + by, self.axis.1),
-            control: self.control.map(|column| column.map(|h| translate(h, by))),
+            axis: (rotation.apply(point) + by, rotation.apply(direction)),
+            control: (self.control)
+                .map(|column| column.map(|h| translate(rotation.apply_homogeneous(h), by))),
             ..*self
         }
     }

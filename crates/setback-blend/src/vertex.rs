@@ -154,36 +154,54 @@ impl SetbackVertexBlend {
         first_regular(&frames, planned)
     }
 
-    /// The blend of `config`, this blend's configuration moved by a
-    /// translation alone (the same [`VertexConfig::translation_key`]),
-    /// without building it: every point of the patch, the edge blends and
-    /// the contact-line crossings moved, the rest kept. The construction's
-    /// choices depend on the vertex only through its coordinate scale, so
-    /// this is the blend `config` gets, but for the rounding of its points.
-    /// `None` for a configuration with another key or one that does not
-    /// validate (its vertex out of range), or points the move takes out of
-    /// the finite numbers. Test:
-    /// `a_moved_blend_is_the_blend_of_the_moved_configuration`.
-    pub fn translated_to(&self, config: &VertexConfig) -> Option<Self> {
-        if config.translation_key() != self.config.translation_key() || config.validate().is_err() {
+    /// The blend of `config`, this blend's configuration turned by an axis
+    /// rotation and moved by a translation (the same
+    /// [`VertexConfig::congruence`] key), without building it: every point
+    /// of the patch, the edge blends, the frames and the contact-line
+    /// crossings turned and moved, the rest kept. The construction's
+    /// choices depend on the vertex's place only through its coordinate
+    /// scale, which such a move keeps, and on its measures, which a
+    /// rotation keeps: this is the blend `config` gets, but for the
+    /// rounding of its points (and of a measure at its threshold). `None`
+    /// for a configuration with another key or one that does not validate
+    /// (its vertex out of range), or points the move takes out of the
+    /// finite numbers. Tests:
+    /// `a_moved_blend_is_the_blend_of_the_moved_configuration`,
+    /// `a_turned_blend_is_the_blend_of_the_turned_configuration`.
+    pub fn moved_to(&self, config: &VertexConfig) -> Option<Self> {
+        let (key, to_key) = config.congruence();
+        let (own_key, own_to_key) = self.config.congruence();
+        if key != own_key || config.validate().is_err() {
             return None;
         }
-        let by = config.vertex - self.config.vertex;
-        let face_frames = self
-            .face_frames
-            .iter()
+        let rotation = to_key.inverse().after(&own_to_key);
+        let by = config.vertex - rotation.apply(self.config.vertex);
+        let turn = |v: DVec3| rotation.apply(v);
+        let edge_frames = (self.edge_frames.iter())
+            .map(|f| EdgeFrame {
+                t: turn(f.t),
+                q_after: turn(f.q_after),
+                q_before: turn(f.q_before),
+                ..*f
+            })
+            .collect();
+        let face_frames = (self.face_frames.iter())
             .map(|f| FaceFrame {
-                crossing: f.crossing.map(|c| c + by),
+                crossing: f.crossing.map(|c| turn(c) + by),
                 ..*f
             })
             .collect();
         Some(SetbackVertexBlend {
             config: config.clone(),
-            edge_frames: self.edge_frames.clone(),
+            edge_frames,
             face_frames,
             plan: self.plan.clone(),
-            patch: self.patch.translated(by).ok()?,
-            edge_blends: self.edge_blends.iter().map(|e| e.translated(by)).collect(),
+            patch: self.patch.moved(rotation, by).ok()?,
+            edge_blends: self
+                .edge_blends
+                .iter()
+                .map(|e| e.moved(rotation, by))
+                .collect(),
             effective_mu: self.effective_mu.clone(),
             recipe: self.recipe,
             rules: self.rules.clone(),

@@ -238,8 +238,8 @@ fn tolerances_floored_for_coordinates_far_from_the_origin() {
 /// Every example built at one vertex and moved to another of the same
 /// coordinate scale is the blend built there, but for rounding: the same
 /// recipe, plan and rules, every control point within 1e-12 of the
-/// coordinate scale (the two constructions round differently), and every seam of the moved blend exactly G1 by the exact
-/// model. A move to another coordinate scale, or to another configuration,
+/// coordinate scale (the two constructions round differently), and every
+/// seam of the moved blend exactly G1 by the exact model. A move to another coordinate scale, or to another configuration,
 /// is refused.
 #[test]
 fn a_moved_blend_is_the_blend_of_the_moved_configuration() {
@@ -258,7 +258,7 @@ fn a_moved_blend_is_the_blend_of_the_moved_configuration() {
         let built = SetbackVertexBlend::new(&b).unwrap_or_else(|e| panic!("{name}: {e}"));
         let moved = SetbackVertexBlend::new(&a)
             .unwrap()
-            .translated_to(&b)
+            .moved_to(&b)
             .expect("the same key");
         assert_eq!(moved.config(), &b, "{name}");
         assert_eq!(moved.recipe().0, built.recipe().0, "{name}");
@@ -287,9 +287,60 @@ fn a_moved_blend_is_the_blend_of_the_moved_configuration() {
             assert!(c.meets(&tolerances, model.size()), "{name}: {c:?}");
         }
         let farther = at(glam::DVec3::new(9.0, 0.0, 0.0));
-        assert!(moved.translated_to(&farther).is_none(), "{name}");
+        assert!(moved.moved_to(&farther).is_none(), "{name}");
         let mut other = b.clone();
         other.edges[0].radius *= 1.0 + f64::EPSILON;
-        assert!(moved.translated_to(&other).is_none(), "{name}");
+        assert!(moved.moved_to(&other).is_none(), "{name}");
+    }
+}
+
+/// Every example turned by each of the 24 axis rotations and moved: the
+/// blend built once and turned ([`SetbackVertexBlend::moved_to`]) is the
+/// blend built for the turned configuration but for rounding (the same
+/// recipe, plan and rules, every control point within 1e-9 of the
+/// vertex's size), and every seam of the turned blend is exactly G1 by the
+/// exact model.
+#[test]
+fn a_turned_blend_is_the_blend_of_the_turned_configuration() {
+    let at = glam::DVec3::new(1.5, -3.0, 2.25);
+    for ex in catalog::examples() {
+        let name = ex.name;
+        let config = setback_blend::VertexConfig {
+            vertex: at,
+            ..ex.config.clone()
+        };
+        let built = SetbackVertexBlend::new(&config).unwrap_or_else(|e| panic!("{name}: {e}"));
+        for (k, rotation) in setback_spatch::AxisRotation::all().enumerate() {
+            let mut turned = config.rotated(rotation);
+            turned.vertex += glam::DVec3::new(0.25, 0.5, -0.125);
+            let moved = built.moved_to(&turned).expect("the same key");
+            assert_eq!(moved.config(), &turned, "{name}");
+            if k % 6 != 5 {
+                continue;
+            }
+            let own = SetbackVertexBlend::new(&turned).unwrap();
+            assert_eq!(moved.recipe().0, own.recipe().0, "{name} {rotation:?}");
+            assert_eq!(moved.plan(), own.plan(), "{name}");
+            assert_eq!(moved.rules(), own.rules(), "{name}");
+            let size = turned.size();
+            let points = |x: &SetbackVertexBlend| {
+                let mut p: Vec<glam::DVec4> = x.patch().control().to_vec();
+                p.extend(x.edge_blends().iter().flat_map(|e| e.control.concat()));
+                p
+            };
+            for (p, q) in points(&moved).iter().zip(points(&own)) {
+                let off = (p.truncate() / p.w - q.truncate() / q.w).length();
+                assert!(off <= 1e-9 * size, "{name}: a point is {off:e} off");
+            }
+            let model = ExactModel::new(&moved.to_document()).unwrap();
+            let tolerances = Tolerances {
+                gap: GAP,
+                angle: ANGLE,
+            }
+            .floored(&model);
+            for c in model.check(50) {
+                assert!(c.meets(&tolerances, model.size()), "{name}: {c:?}");
+            }
+        }
     }
 }

@@ -34,7 +34,7 @@ use crate::planar::{triangulate_region, PlanarError, PlanarRegion};
 use glam::{DVec2, DVec3};
 use rayon::prelude::*;
 use rustc_hash::FxHashMap as HashMap;
-use setback_solid::{BoundaryPiece, Progress, RoundedSolid};
+use setback_solid::{BoundaryPiece, MovedCopy, Progress, RoundedSolid};
 use setback_spatch::{
     tessellate_with, BasisTable, DomainSampling, PatchTessellation, RationalSPatch,
     RationalTensorPatch, RefineOptions,
@@ -294,17 +294,17 @@ pub fn mesh_rounded_solid(
     mesh_rounded_solid_with_progress(rounded, options, &|_, _| {})
 }
 
-/// For each vertex, `Some((u, by))` if its S-patch is an earlier vertex
-/// `u`'s translated by `by` ([`RoundedSolid::moved_copies`]) with the same
-/// sampling `keys`: then its tessellation is `u`'s moved, but for rounding
-/// the one it would get. Test: `moved_copies_are_meshed_as_their_own` in
+/// For each vertex, `Some(copy)` if its S-patch is an earlier vertex's
+/// turned and moved ([`RoundedSolid::moved_copies`]) with the same
+/// sampling `keys`: then its tessellation is that one's turned and moved,
+/// but for rounding the one it would get. Test: `moved_copies_are_meshed_as_their_own` in
 /// `tests/solid_mesh.rs`.
 fn moved_copies(
     rounded: &RoundedSolid,
     keys: &[(usize, usize, Vec<usize>)],
-) -> Vec<Option<(usize, DVec3)>> {
+) -> Vec<Option<MovedCopy>> {
     let copies = rounded.moved_copies();
-    let same_sampling = |v: usize, (u, _): &(usize, DVec3)| keys[*u] == keys[v];
+    let same_sampling = |v: usize, c: &MovedCopy| keys[c.of] == keys[v];
     (copies.into_iter().enumerate())
         .map(|(v, copy)| copy.filter(|c| same_sampling(v, c)))
         .collect()
@@ -482,9 +482,10 @@ fn build(
     let moved: Vec<Option<PatchTessellation>> = copies
         .par_iter()
         .map(|copy| {
-            let (of, by) = (*copy)?;
+            let c = (*copy)?;
             tick(1);
-            Some(spatches[of].as_ref().expect("an original").translated(by))
+            let original = spatches[c.of].as_ref().expect("an original");
+            Some(original.moved(c.rotation, c.by))
         })
         .collect();
     let spatches: Vec<PatchTessellation> = spatches

@@ -339,11 +339,11 @@ fn flat_and_straight_regions_are_not_refined() {
     assert!(dev.max() <= r.tolerance() * (1.0 + 1e-9), "{dev:?}");
 }
 
-/// A grid of boxes has few vertex configurations up to translation: the
-/// S-patch of every vertex whose blend is an earlier one's moved gets that
-/// one's triangles, its points moved by the same translation, bit for bit;
-/// and the mesh is still a closed manifold within the tolerance of every
-/// exact patch, its own included.
+/// A grid of boxes has few vertex configurations up to an axis rotation
+/// and a translation: the S-patch of every vertex whose blend is an earlier
+/// one's turned and moved gets that one's triangles, its points turned and
+/// moved the same way, bit for bit; and the mesh is still a closed
+/// manifold within the tolerance of every exact patch, its own included.
 #[test]
 fn moved_copies_are_meshed_as_their_own() {
     let s = solid(&shapes::box_grid(3, 1.0, 0.5));
@@ -354,32 +354,34 @@ fn moved_copies_are_meshed_as_their_own() {
         let g = m.groups.iter().find(|g| g.name == name).expect("a group");
         m.triangles[g.triangles.clone()].to_vec()
     };
-    let mut first = std::collections::HashMap::new();
-    let mut moved = 0;
-    for (v, rv) in r.vertices.iter().enumerate() {
-        let u = *first
-            .entry(rv.blend.config().translation_key())
-            .or_insert(v);
-        let by = rv.blend.config().vertex - r.vertices[u].blend.config().vertex;
-        if u == v
-            || !rv
-                .blend
-                .patch()
-                .is_translation_of(r.vertices[u].blend.patch(), by)
-        {
-            continue;
-        }
-        moved += 1;
+    let copies = r.moved_copies();
+    let mut turned = 0;
+    for (v, copy) in copies.iter().enumerate() {
+        let Some(c) = copy else { continue };
+        let u = c.of;
+        assert!(u < v);
+        let moved = r.vertices[u].blend.patch().moved(c.rotation, c.by).unwrap();
+        assert!(r.vertices[v].blend.patch().is_move_of(
+            r.vertices[u].blend.patch(),
+            c.rotation,
+            c.by
+        ));
+        assert_eq!(moved.control(), r.vertices[v].blend.patch().control());
+        turned += usize::from(c.rotation != setback_spatch::AxisRotation::IDENTITY);
         let (ours, theirs) = (group(v), group(u));
         assert_eq!(ours.len(), theirs.len(), "vertex {v} from {u}");
         for (a, b) in ours.iter().zip(&theirs) {
-            for c in 0..3 {
-                let (p, q) = (m.positions[a[c] as usize], m.positions[b[c] as usize]);
-                assert_eq!(p, q + by, "vertex {v} from {u}");
+            for k in 0..3 {
+                let (p, q) = (m.positions[a[k] as usize], m.positions[b[k] as usize]);
+                assert_eq!(p, c.rotation.apply(q) + c.by, "vertex {v} from {u}");
             }
         }
     }
-    assert!(moved >= 2 * r.vertices.len() / 3, "{moved} moved");
+    let moved = copies.iter().flatten().count();
+    assert!(
+        moved >= 2 * r.vertices.len() / 3 && turned > 0,
+        "{moved} moved, {turned} turned"
+    );
     assert!(m.manifold_report().is_closed_manifold());
     let options = SolidMeshOptions {
         tolerance: Some(0.002),

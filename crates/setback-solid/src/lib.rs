@@ -79,8 +79,8 @@ pub use build::{BuildOptions, BuildWarning, ModelChange, SolidError};
 pub use heal::Healing;
 pub use read::{read_bytes, read_bytes_mapped, read_path, read_path_mapped, Format, ReadError};
 pub use round::{
-    round, round_with_progress, BoundaryPiece, Progress, RoundError, RoundNote, RoundOptions,
-    RoundedEdge, RoundedSolid, RoundedVertex, Setback,
+    round, round_with_progress, BoundaryPiece, MovedCopy, Progress, RoundError, RoundNote,
+    RoundOptions, RoundedEdge, RoundedSolid, RoundedVertex, Setback,
 };
 pub use round_params::{Params, ParamsError};
 pub use solid::{Edge, Face, Solid, StarEdge, StarFace, VertexRing, VertexStar};

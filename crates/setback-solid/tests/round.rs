@@ -502,12 +502,14 @@ fn check_seams_only(r: &setback_solid::RoundedSolid) {
     }
 }
 
-/// A grid of boxes has eight vertex configurations up to translation among
-/// its 216 vertices (at coordinate scales 1, 2 and 4): every vertex whose
-/// configuration an earlier vertex's moved gets that vertex's blend moved,
-/// bit for bit, which is its own blend but for rounding (the same recipe,
-/// every control point within 1e-12 of the coordinate scale); every seam of
-/// the rounded solid is exactly G1.
+/// A grid of boxes has few vertex configurations up to an axis rotation
+/// and a translation among its 216 vertices: every vertex whose
+/// configuration is an earlier vertex's turned and moved gets that
+/// vertex's blend turned and moved, bit for bit, which is its own blend but
+/// for rounding (the same recipe, every control point within 1e-9 of the
+/// vertex's size), and is one of the solid's moved copies (more than the
+/// vertices alike up to a translation alone); every seam of the rounded
+/// solid is exactly G1.
 #[test]
 fn congruent_vertices_share_one_build() {
     let r = round(
@@ -516,15 +518,19 @@ fn congruent_vertices_share_one_build() {
     )
     .unwrap();
     let mut first = std::collections::HashMap::new();
-    let mut moved = 0;
+    let mut first_moved = std::collections::HashMap::new();
+    let (mut turned, mut moved) = (0, 0);
     for (v, rv) in r.vertices.iter().enumerate() {
         let config = rv.blend.config();
-        let f = *first.entry(config.translation_key()).or_insert(v);
+        let f = *first.entry(config.congruence().0).or_insert(v);
+        if *first_moved.entry(config.translation_key()).or_insert(v) != v {
+            moved += 1;
+        }
         if f == v {
             continue;
         }
-        moved += 1;
-        let expected = r.vertices[f].blend.translated_to(config).unwrap();
+        turned += 1;
+        let expected = r.vertices[f].blend.moved_to(config).unwrap();
         let bits = |b: &setback_blend::SetbackVertexBlend| {
             let points = b.patch().control().iter().map(|h| h.to_array());
             points.map(|a| a.map(f64::to_bits)).collect::<Vec<_>>()
@@ -533,16 +539,18 @@ fn congruent_vertices_share_one_build() {
         assert_eq!(rv.blend.edge_blends(), expected.edge_blends(), "vertex {v}");
         let own = setback_blend::SetbackVertexBlend::new(config).unwrap();
         assert_eq!(own.recipe().0, rv.blend.recipe().0, "vertex {v}");
-        let scale = config.coordinate_scale();
         for (p, q) in own.patch().control().iter().zip(rv.blend.patch().control()) {
-            let off = (p.truncate() / p.w - q.truncate() / q.w)
-                .abs()
-                .max_element();
-            assert!(off <= 1e-12 * scale, "vertex {v}: a point is {off:e} off");
+            let off = (p.truncate() / p.w - q.truncate() / q.w).length();
+            assert!(
+                off <= 1e-9 * config.size(),
+                "vertex {v}: a point is {off:e} off"
+            );
         }
     }
-    assert!(moved >= 2 * r.vertices.len() / 3, "{moved} moved");
-    let copies = r.moved_copies();
-    assert_eq!(copies.iter().flatten().count(), moved);
+    assert!(
+        turned > moved && moved >= 2 * r.vertices.len() / 3,
+        "{turned} turned, {moved} moved"
+    );
+    assert_eq!(r.moved_copies().iter().flatten().count(), turned);
     check_exact_rounded("box_grid:3", &r);
 }

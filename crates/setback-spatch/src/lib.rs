@@ -35,6 +35,7 @@
 
 #![warn(missing_docs)]
 
+pub mod axis_rotation; // the 24 rotations that map the axes onto the axes, exact
 pub mod basis; // the S-patch basis functions without weights
 pub mod convert; // exact conversions of 3- and 4-sided S-patches (paper section 2)
 pub mod curve; // rational Bezier curves in homogeneous form
@@ -53,6 +54,7 @@ pub mod tessellate; // triangulating S-patches with exact shared seams
 mod testing; // test support: complex step, random nets and points
 pub mod triangle; // rational triangular Bezier patches
 
+pub use axis_rotation::AxisRotation;
 pub use basis::SPatchBasis;
 pub use curve::{affine, homogeneous, project_derivative, translate, RationalBezierCurve};
 pub use domain::{DomainError, DomainPolygon};

@@ -9,6 +9,7 @@
 //! `control[i][j]` is homogeneous `[w b, w]`; `i = 0..=p` runs along `u`,
 //! `j = 0..=q` along `v`.
 
+use crate::axis_rotation::AxisRotation;
 use crate::curve::{homogeneous, translate, RationalBezierCurve};
 use crate::jet::{Dual2, Jet2, Scalar};
 use crate::surface::{
@@ -96,13 +97,14 @@ impl RationalTensorPatch {
         )
     }
 
-    /// The same patch moved by `by`: every homogeneous control point
-    /// [`translate`]d; an error if one leaves the finite numbers.
-    pub fn translated(&self, by: DVec3) -> Result<Self, PatchError> {
-        let control = self.control.iter();
+    /// The same patch turned by `rotation` about the origin and moved by
+    /// `by`: every homogeneous control point turned and [`translate`]d; an
+    /// error if one leaves the finite numbers.
+    pub fn moved(&self, rotation: AxisRotation, by: DVec3) -> Result<Self, PatchError> {
+        let moved = |h: &DVec4| translate(rotation.apply_homogeneous(*h), by);
         Self::new(
-            control
-                .map(|row| row.iter().map(|&h| translate(h, by)).collect())
+            (self.control.iter())
+                .map(|row| row.iter().map(moved).collect())
                 .collect(),
         )
     }

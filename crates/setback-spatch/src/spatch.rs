@@ -10,6 +10,7 @@
 //! exponents, so a term costs `n - 1` products of a power table plus four
 //! multiply-adds, and the division waits until the end.
 
+use crate::axis_rotation::AxisRotation;
 use crate::basis::Monomials;
 use crate::curve::{affine, homogeneous, translate, RationalBezierCurve};
 use crate::domain::DomainPolygon;
@@ -272,12 +273,17 @@ impl RationalSPatch {
         Self::new(domain, depth, control)
     }
 
-    /// The same patch moved by `by`: the weights kept, every homogeneous
-    /// control point [`translate`]d, the evaluation tables shared. An error
-    /// if a point leaves the finite numbers. Test:
-    /// `translated_patch_is_the_patch_moved`.
-    pub fn translated(&self, by: DVec3) -> Result<Self, SPatchError> {
-        let control: Vec<DVec4> = self.control.iter().map(|&h| translate(h, by)).collect();
+    /// The same patch turned by `rotation` about the origin and moved by
+    /// `by`: the weights kept, every homogeneous control point turned and
+    /// [`translate`]d, the evaluation tables shared. The turn is exact, so
+    /// the turned patch's points and derivatives are the turned ones bit for
+    /// bit; the move rounds. An error if a point leaves the finite numbers.
+    /// Tests: `translated_patch_is_the_patch_moved`,
+    /// `rotated_patch_is_the_patch_turned`.
+    pub fn moved(&self, rotation: AxisRotation, by: DVec3) -> Result<Self, SPatchError> {
+        let control: Vec<DVec4> = (self.control.iter())
+            .map(|&h| translate(rotation.apply_homogeneous(h), by))
+            .collect();
         if let Some(r) = control.iter().position(|h| !h.is_finite()) {
             return Err(SPatchError::NotFinite {
                 index: self.indices.get(r).to_vec(),
@@ -294,15 +300,15 @@ impl RationalSPatch {
         })
     }
 
-    /// Whether this patch is `other` [`translated`](Self::translated) by
-    /// `by`, bit for bit.
-    pub fn is_translation_of(&self, other: &RationalSPatch, by: DVec3) -> bool {
+    /// Whether this patch is `other` [`moved`](Self::moved) by `rotation`
+    /// and `by`, bit for bit.
+    pub fn is_move_of(&self, other: &RationalSPatch, rotation: AxisRotation, by: DVec3) -> bool {
         self.domain == other.domain
             && self.depth() == other.depth()
             && self.control.len() == other.control.len()
             && (self.control.iter())
                 .zip(other.control.iter())
-                .all(|(h, g)| *h == translate(*g, by))
+                .all(|(h, g)| *h == translate(rotation.apply_homogeneous(*g), by))
     }
 
     /// Number of sides m.
@@ -847,6 +853,7 @@ mod tests {
 #[cfg(test)]
 mod translation_tests {
     use crate::testing::{net_size, random_domain, random_inside, random_patch, TestRng};
+    use crate::AxisRotation;
     use glam::DVec3;
 
     /// A translated patch is the patch moved: its points are the points
@@ -859,8 +866,9 @@ mod translation_tests {
             let domain = random_domain(m, &mut rng);
             let patch = random_patch(domain.clone(), depth, &mut rng);
             let by = DVec3::new(rng.range(-50.0, 50.0), 3.0, rng.range(-1e3, 1e3));
-            let moved = patch.translated(by).expect("finite");
-            assert!(moved.is_translation_of(&patch, by) && !patch.is_translation_of(&moved, by));
+            let moved = patch.moved(AxisRotation::IDENTITY, by).expect("finite");
+            let id = AxisRotation::IDENTITY;
+            assert!(moved.is_move_of(&patch, id, by) && !patch.is_move_of(&moved, id, by));
             for (h, g) in patch.control().iter().zip(moved.control()) {
                 assert_eq!(h.w, g.w);
             }
@@ -879,6 +887,30 @@ mod translation_tests {
         }
         let domain = random_domain(4, &mut rng);
         let patch = random_patch(domain, 3, &mut rng);
-        assert!(patch.translated(DVec3::splat(f64::MAX)).is_err());
+        assert!(patch
+            .moved(AxisRotation::IDENTITY, DVec3::splat(f64::MAX))
+            .is_err());
+    }
+
+    /// A patch turned by an axis rotation has the turned points and
+    /// derivatives, bit for bit, inside the domain and on its sides.
+    #[test]
+    fn rotated_patch_is_the_patch_turned() {
+        let mut rng = TestRng::new(11);
+        for (m, depth) in [(3, 3), (6, 3), (5, 4)] {
+            let domain = random_domain(m, &mut rng);
+            let patch = random_patch(domain.clone(), depth, &mut rng);
+            for rotation in AxisRotation::all() {
+                let turned = patch.moved(rotation, DVec3::ZERO).expect("finite");
+                assert!(turned.is_move_of(&patch, rotation, DVec3::ZERO));
+                for _ in 0..10 {
+                    let p = random_inside(&domain, &mut rng);
+                    let (a, b) = (patch.jet(p), turned.jet(p));
+                    assert_eq!(b.point, rotation.apply(a.point), "m {m} {rotation:?}");
+                    assert_eq!(b.du, rotation.apply(a.du), "m {m} {rotation:?}");
+                    assert_eq!(b.dv, rotation.apply(a.dv), "m {m} {rotation:?}");
+                }
+            }
+        }
     }
 }

@@ -23,6 +23,7 @@
 //! samples once, and then evaluates any number of patches over the same
 //! domain and depth as one dense matrix product.
 
+use crate::axis_rotation::AxisRotation;
 use crate::basis::SPatchBasis;
 use crate::domain::DomainPolygon;
 use crate::spatch::RationalSPatch;
@@ -270,14 +271,17 @@ pub struct PatchTessellation {
 }
 
 impl PatchTessellation {
-    /// The same tessellation moved by `by`: the tessellation of a patch
-    /// [`RationalSPatch::translated`] by `by`, but for the rounding of its
-    /// points (the domain points, normals, triangles and sides kept).
-    pub fn translated(&self, by: DVec3) -> Self {
+    /// The same tessellation turned by `rotation` and moved by `by`: the
+    /// tessellation of a patch [`RationalSPatch::moved`] so, but for the
+    /// rounding of its points (the normals turned; the domain points,
+    /// triangles and sides kept).
+    pub fn moved(&self, rotation: AxisRotation, by: DVec3) -> Self {
         PatchTessellation {
             domain_points: self.domain_points.clone(),
-            positions: self.positions.iter().map(|&p| p + by).collect(),
-            normals: self.normals.clone(),
+            positions: (self.positions.iter())
+                .map(|&p| rotation.apply(p) + by)
+                .collect(),
+            normals: self.normals.iter().map(|&n| rotation.apply(n)).collect(),
             triangles: self.triangles.clone(),
             boundary: self.boundary.clone(),
         }

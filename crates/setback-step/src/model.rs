@@ -24,7 +24,8 @@ use rayon::prelude::*;
 use setback_blend::{EdgeBlend, SetbackVertexBlend};
 use setback_solid::{BoundaryPiece, RoundedSolid};
 use setback_spatch::{
-    piece_degree, RationalBezierCurve, RationalSPatch, RationalTensorPatch, TensorPiece,
+    piece_degree, AxisRotation, RationalBezierCurve, RationalSPatch, RationalTensorPatch,
+    TensorPiece,
 };
 
 /// Open CASCADE's largest B-spline degree (`Geom_BSplineSurface::MaxDegree`).
@@ -88,11 +89,16 @@ pub struct WrittenPiece {
 }
 
 impl WrittenPiece {
-    /// The piece of the S-patch moved by `by`: the exact piece and the fit
-    /// moved, their control points [`setback_spatch::translate`]d.
-    pub fn translated(&self, by: glam::DVec3) -> Result<WrittenPiece, StepError> {
+    /// The piece of the S-patch turned by `rotation` and moved by `by`: the
+    /// exact piece and the fit turned and moved
+    /// ([`RationalTensorPatch::moved`]).
+    pub fn moved(
+        &self,
+        rotation: AxisRotation,
+        by: glam::DVec3,
+    ) -> Result<WrittenPiece, StepError> {
         let moved = |p: &RationalTensorPatch| {
-            p.translated(by)
+            p.moved(rotation, by)
                 .map_err(|e| StepError::Geometry(format!("a moved piece: {e}")))
         };
         Ok(WrittenPiece {
@@ -371,11 +377,11 @@ fn written_per_vertex(
         .collect::<Result<Vec<_>, StepError>>()?;
     let moved = (copies.par_iter().enumerate())
         .map(|(v, copy)| {
-            let Some((u, by)) = *copy else {
+            let Some(c) = *copy else {
                 return Ok(None);
             };
-            let (pieces, report) = originals[u].as_ref().expect("an original");
-            let pieces = pieces.iter().map(|p| p.translated(by));
+            let (pieces, report) = originals[c.of].as_ref().expect("an original");
+            let pieces = pieces.iter().map(|p| p.moved(c.rotation, c.by));
             let report = VertexPieces {
                 vertex: v,
                 ..*report

@@ -53,6 +53,7 @@ use glam::DVec3;
 use planner::{Planner, Prep, Settled, REGULARITY_RINGS};
 use rayon::prelude::*;
 use setback_blend::{EdgeBlend, SetbackVertexBlend, VertexConfig};
+use setback_spatch::AxisRotation;
 use std::cmp::Reverse;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -210,11 +211,11 @@ pub fn round_with_progress(
 }
 
 /// Stage 3: every vertex's blend, each configuration built once. A vertex
-/// whose configuration is an earlier vertex's moved (the same
-/// [`VertexConfig::translation_key`]: a grid of boxes or a sponge has few
-/// configurations among many vertices) gets that vertex's blend moved
-/// ([`SetbackVertexBlend::translated_to`]), which is its own blend but for
-/// rounding. The builds run the most edges first, so that a solid's one
+/// whose configuration is an earlier vertex's turned by an axis rotation
+/// and moved (the same [`VertexConfig::congruence`] key: a grid of boxes
+/// or a sponge has few configurations among many vertices) gets that
+/// vertex's blend turned and moved ([`SetbackVertexBlend::moved_to`]),
+/// which is its own blend but for rounding. The builds run the most edges first, so that a solid's one
 /// many-edged apex starts at once, not after the small vertices; the
 /// results, and the first error, are in vertex order. Test:
 /// `congruent_vertices_share_one_build` in `tests/round.rs`.
@@ -229,10 +230,12 @@ fn vertex_blends(
         .into_par_iter()
         .map(|v| planner.settled_config(v, &preps[v as usize], &|e| &settled[e as usize]))
         .collect();
-    let first = first_with_key(configs.iter());
+    let first: Vec<usize> = first_congruent(&configs).into_iter().map(|f| f.0).collect();
     let done = AtomicUsize::new(0);
     let tick = || progress(done.fetch_add(1, Ordering::Relaxed) + 1, nv);
-    let mut order: Vec<u32> = (0..nv as u32).filter(|&v| first[v as usize] == v).collect();
+    let mut order: Vec<u32> = (0..nv as u32)
+        .filter(|&v| first[v as usize] == v as usize)
+        .collect();
     order.sort_by_key(|&v| Reverse(configs[v as usize].edges.len()));
     let mut own: Vec<Option<Result<SetbackVertexBlend, RoundError>>> = vec![None; nv];
     let built: Vec<_> = order
@@ -251,12 +254,12 @@ fn vertex_blends(
     let moved: Vec<Option<Result<SetbackVertexBlend, RoundError>>> = (0..nv)
         .into_par_iter()
         .map(|v| {
-            let f = first[v] as usize;
+            let f = first[v];
             let Some(Ok(from)) = own[f].as_ref().filter(|_| f != v) else {
                 return None;
             };
             let blend = from
-                .translated_to(&configs[v])
+                .moved_to(&configs[v])
                 .map(Ok)
                 .unwrap_or_else(|| planner.build(v as u32, &configs[v]));
             tick();
@@ -269,13 +272,31 @@ fn vertex_blends(
         .collect()
 }
 
-/// For each configuration, the first one with its translation key.
-fn first_with_key<'a>(configs: impl Iterator<Item = &'a VertexConfig>) -> Vec<u32> {
+/// For each configuration, the first one with its congruence key, and the
+/// rotation that turns it into the key's ([`VertexConfig::congruence`]).
+fn first_congruent<C: std::borrow::Borrow<VertexConfig> + Sync>(
+    configs: &[C],
+) -> Vec<(usize, AxisRotation)> {
+    let keys: Vec<_> = configs
+        .par_iter()
+        .map(|c| c.borrow().congruence())
+        .collect();
     let mut first = rustc_hash::FxHashMap::default();
-    configs
-        .enumerate()
-        .map(|(v, c)| *first.entry(c.translation_key()).or_insert(v as u32))
+    (keys.into_iter().enumerate())
+        .map(|(v, (key, to_key))| (*first.entry(key).or_insert(v), to_key))
         .collect()
+}
+
+/// A vertex blend that is an earlier vertex's turned about the origin and
+/// moved, bit for bit ([`RoundedSolid::moved_copies`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MovedCopy {
+    /// The earlier vertex.
+    pub of: usize,
+    /// The turn, before the move.
+    pub rotation: AxisRotation,
+    /// The move.
+    pub by: DVec3,
 }
 
 /// Refuses a tessellated curved surface: an edge too flat to blend among
@@ -370,21 +391,29 @@ impl RoundedSolid {
             .collect()
     }
 
-    /// For each vertex, `Some((u, by))` if its S-patch is an earlier vertex
-    /// `u`'s translated by `by`, bit for bit, as `round` makes the blends of
-    /// vertices alike up to a translation (`vertex_blends`): what is
-    /// computed from `u`'s S-patch serves this one moved. The first such
-    /// `u`, among the vertices with the same
-    /// [`VertexConfig::translation_key`].
-    pub fn moved_copies(&self) -> Vec<Option<(usize, DVec3)>> {
-        let firsts = first_with_key(self.vertices.iter().map(|rv| rv.blend.config()));
+    /// For each vertex, `Some(copy)` if its S-patch is an earlier vertex's
+    /// turned and moved, bit for bit, as `round` makes the blends of
+    /// vertices alike up to an axis rotation and a translation
+    /// (`vertex_blends`): what is computed from that S-patch serves this one
+    /// turned and moved. The earlier vertex is the first with the same
+    /// [`VertexConfig::congruence`] key.
+    pub fn moved_copies(&self) -> Vec<Option<MovedCopy>> {
+        let configs: Vec<&VertexConfig> =
+            self.vertices.iter().map(|rv| rv.blend.config()).collect();
+        let firsts = first_congruent(&configs);
         (0..self.vertices.len())
             .into_par_iter()
             .map(|v| {
-                let u = firsts[v] as usize;
+                let (u, to_key) = firsts[v];
                 let (a, b) = (&self.vertices[u].blend, &self.vertices[v].blend);
-                let by = b.config().vertex - a.config().vertex;
-                (u != v && b.patch().is_translation_of(a.patch(), by)).then_some((u, by))
+                let rotation = to_key.inverse().after(&firsts[u].1);
+                let by = b.config().vertex - rotation.apply(a.config().vertex);
+                let copy = MovedCopy {
+                    of: u,
+                    rotation,
+                    by,
+                };
+                (u != v && b.patch().is_move_of(a.patch(), rotation, by)).then_some(copy)
             })
             .collect()
     }
