@@ -453,9 +453,11 @@ pub enum ExactPatch {
 pub struct ExactModel {
     /// Patches in file order with their ids.
     pub patches: Vec<(String, ExactPatch)>,
-    /// The seams.
-    pub seams: Vec<SeamRecord>,
+    seams: Vec<SeamRecord>,
     by_id: HashMap<String, usize>,
+    /// Per seam, where its two patches are in `patches`: the ids resolved
+    /// once, not at every check.
+    ends: Vec<[usize; 2]>,
 }
 
 /// The result of sampling one seam.
@@ -614,28 +616,38 @@ impl ExactModel {
         by_id: HashMap<String, usize>,
         seams: Vec<SeamRecord>,
     ) -> Result<Self, DocumentError> {
-        let model = ExactModel {
+        // The seams in parallel; the error is the first seam's.
+        let resolved: Vec<Result<[usize; 2], DocumentError>> = seams
+            .par_iter()
+            .enumerate()
+            .map(|(index, seam)| {
+                let at = |end: &SeamEnd| {
+                    (by_id.get(&end.patch).copied())
+                        .ok_or_else(|| format!("no patch {:?}", end.patch))
+                };
+                let curved = |end: &SeamEnd| {
+                    let i = at(end)?;
+                    curved_end(&patches[i].1, end).map(|_| i)
+                };
+                let ends = curved(&seam.a).and_then(|a| match at(&seam.b)? {
+                    b if matches!(patches[b].1, ExactPatch::Plane { .. }) => Ok([a, b]),
+                    _ => Ok([a, curved(&seam.b)?]),
+                });
+                ends.map_err(|what| DocumentError::Seam { index, what })
+            })
+            .collect();
+        Ok(ExactModel {
+            ends: resolved.into_iter().collect::<Result<_, _>>()?,
             patches,
             seams,
             by_id,
-        };
-        // The seams in parallel; the error is the first seam's.
-        let first_error = model
-            .seams
-            .par_iter()
-            .enumerate()
-            .find_map_first(|(index, seam)| {
-                let fault = |end: &SeamEnd| {
-                    let what = model.curved(end).err()?;
-                    Some(DocumentError::Seam { index, what })
-                };
-                let plane_b = matches!(model.patch(&seam.b.patch), Some(ExactPatch::Plane { .. }));
-                fault(&seam.a).or_else(|| if plane_b { None } else { fault(&seam.b) })
-            });
-        match first_error {
-            Some(e) => Err(e),
-            None => Ok(model),
-        }
+        })
+    }
+
+    /// The seams, in the file's order (a [`SeamCheck`]'s `index` is its
+    /// position here).
+    pub fn seams(&self) -> &[SeamRecord] {
+        &self.seams
     }
 
     /// The patch with id `id`.
@@ -684,13 +696,6 @@ impl ExactModel {
         size_of(&self.boxes())
     }
 
-    fn curved(&self, end: &SeamEnd) -> Result<Curved<'_>, String> {
-        let patch = self
-            .patch(&end.patch)
-            .ok_or_else(|| format!("no patch {:?}", end.patch))?;
-        curved_end(patch, end)
-    }
-
     /// Samples every seam at `samples + 1` parameters, the seams in
     /// parallel (each seam's result depends on that seam alone, so the
     /// report is the same on any number of threads). The S-patch sides'
@@ -705,7 +710,7 @@ impl ExactModel {
             .par_iter()
             .enumerate()
             .map(|(index, seam)| {
-                let (ia, ib) = (self.by_id[&seam.a.patch], self.by_id[&seam.b.patch]);
+                let [ia, ib] = self.ends[index];
                 let jets = |end: &SeamEnd, i: usize, backwards: bool| {
                     let at = if backwards { &reversed } else { &ts };
                     match curved_end(&self.patches[i].1, end).expect("validated") {
@@ -776,9 +781,10 @@ impl SideTables {
     fn new(model: &ExactModel, ts: &[f64], reversed: &[f64]) -> Self {
         let shape_of = shared_shapes(model);
         let mut tables = HashMap::default();
-        for seam in &model.seams {
-            for (end, backwards) in [(&seam.a, false), (&seam.b, seam.reversed)] {
-                let (Some(side), Some(&i)) = (end.side, model.by_id.get(&end.patch)) else {
+        for (seam, ends) in model.seams.iter().zip(&model.ends) {
+            let ends = [(&seam.a, false, ends[0]), (&seam.b, seam.reversed, ends[1])];
+            for (end, backwards, i) in ends {
+                let Some(side) = end.side else {
                     continue;
                 };
                 if let (Some(shape), ExactPatch::SPatch(p)) = (shape_of[i], &model.patches[i].1) {

@@ -32,8 +32,8 @@ fn check_exact_rounded(name: &str, r: &setback_solid::RoundedSolid) {
             c.meets(&tol, size),
             "{name}: seam {} ({} / {}): gap {:e}, angle {:e}, consistent {}",
             c.index,
-            model.seams[c.index].a.describe(),
-            model.seams[c.index].b.describe(),
+            model.seams()[c.index].a.describe(),
+            model.seams()[c.index].b.describe(),
             c.max_gap,
             c.max_angle,
             c.consistent
@@ -69,7 +69,7 @@ fn exact_model_checks_as_the_document_does() {
             .collect::<Vec<_>>()
     };
     assert_eq!(ids(&model), ids(&from_doc));
-    assert_eq!(model.seams, from_doc.seams);
+    assert_eq!(model.seams(), from_doc.seams());
     let (size, tol) = (model.size(), Tolerances::default());
     let (ours, theirs) = (model.check(16), from_doc.check(16));
     assert_eq!(ours.len(), theirs.len());
@@ -90,7 +90,7 @@ fn exact_model_checks_as_the_document_does() {
         .check(16)
         .into_iter()
         .filter(|c| !c.meets(&tol, size))
-        .map(|c| model.seams[c.index].a.describe())
+        .map(|c| model.seams()[c.index].a.describe())
         .collect();
     assert!(!failed.is_empty(), "the corrupted patch passes");
     assert!(

@@ -39,8 +39,8 @@ pub fn run(args: &CheckArgs) -> Outcome {
             .map(|c| {
                 serde_json::json!({
                     "seam": c.index,
-                    "a": model.seams[c.index].a.describe(),
-                    "b": model.seams[c.index].b.describe(),
+                    "a": model.seams()[c.index].a.describe(),
+                    "b": model.seams()[c.index].b.describe(),
                     "claim": claim(c),
                     "max_gap": c.max_gap,
                     "max_angle": c.max_angle,
@@ -115,8 +115,8 @@ fn table(model: &ExactModel, checks: &[SeamCheck], tol: &Tolerances, size: f64) 
     for c in checks {
         rows.push([
             c.index.to_string(),
-            model.seams[c.index].a.describe(),
-            model.seams[c.index].b.describe(),
+            model.seams()[c.index].a.describe(),
+            model.seams()[c.index].b.describe(),
             claim(c).into(),
             number(c.max_gap),
             number(c.max_angle),
