@@ -265,27 +265,9 @@ fn a_moved_blend_is_the_blend_of_the_moved_configuration() {
         assert_eq!(moved.plan(), built.plan(), "{name}");
         assert_eq!(moved.rules(), built.rules(), "{name}");
         // The construction's rounding at coordinates of 8 (the scale of both).
-        let rounding = 1e-12 * 8.0;
-        let points = |x: &SetbackVertexBlend| {
-            let mut p: Vec<glam::DVec4> = x.patch().control().to_vec();
-            p.extend(x.edge_blends().iter().flat_map(|e| e.control.concat()));
-            p
-        };
-        for (p, q) in points(&moved).iter().zip(points(&built)) {
-            let off = (p.truncate() / p.w - q.truncate() / q.w)
-                .abs()
-                .max_element();
-            assert!(off <= rounding, "{name}: a point is {off:e} off");
-        }
-        let model = ExactModel::new(&moved.to_document()).unwrap();
-        let tolerances = Tolerances {
-            gap: GAP,
-            angle: ANGLE,
-        }
-        .floored(&model);
-        for c in model.check(50) {
-            assert!(c.meets(&tolerances, model.size()), "{name}: {c:?}");
-        }
+        let off = farthest_point(&moved, &built);
+        assert!(off <= 1e-12 * 8.0, "{name}: a point is {off:e} off");
+        assert_every_seam_g1(name, &moved);
         let farther = at(glam::DVec3::new(9.0, 0.0, 0.0));
         assert!(moved.moved_to(&farther).is_none(), "{name}");
         let mut other = b.clone();
@@ -322,25 +304,43 @@ fn a_turned_blend_is_the_blend_of_the_turned_configuration() {
             assert_eq!(moved.recipe().0, own.recipe().0, "{name} {rotation:?}");
             assert_eq!(moved.plan(), own.plan(), "{name}");
             assert_eq!(moved.rules(), own.rules(), "{name}");
-            let size = turned.size();
-            let points = |x: &SetbackVertexBlend| {
-                let mut p: Vec<glam::DVec4> = x.patch().control().to_vec();
-                p.extend(x.edge_blends().iter().flat_map(|e| e.control.concat()));
-                p
-            };
-            for (p, q) in points(&moved).iter().zip(points(&own)) {
-                let off = (p.truncate() / p.w - q.truncate() / q.w).length();
-                assert!(off <= 1e-9 * size, "{name}: a point is {off:e} off");
-            }
-            let model = ExactModel::new(&moved.to_document()).unwrap();
-            let tolerances = Tolerances {
-                gap: GAP,
-                angle: ANGLE,
-            }
-            .floored(&model);
-            for c in model.check(50) {
-                assert!(c.meets(&tolerances, model.size()), "{name}: {c:?}");
-            }
+            let off = farthest_point(&moved, &own);
+            assert!(
+                off <= 1e-9 * turned.size(),
+                "{name}: a point is {off:e} off"
+            );
+            assert_every_seam_g1(name, &moved);
         }
+    }
+}
+
+/// The largest coordinate difference between two blends' corresponding
+/// control points (the S-patch's, then the edge blends').
+fn farthest_point(a: &SetbackVertexBlend, b: &SetbackVertexBlend) -> f64 {
+    let points = |x: &SetbackVertexBlend| {
+        let mut p: Vec<glam::DVec4> = x.patch().control().to_vec();
+        p.extend(x.edge_blends().iter().flat_map(|e| e.control.concat()));
+        p
+    };
+    (points(a).iter().zip(points(b)))
+        .map(|(p, q)| {
+            (p.truncate() / p.w - q.truncate() / q.w)
+                .abs()
+                .max_element()
+        })
+        .fold(0.0, f64::max)
+}
+
+/// Every seam of the blend's exact document is G1 within the floored
+/// tolerances.
+fn assert_every_seam_g1(name: &str, blend: &SetbackVertexBlend) {
+    let model = ExactModel::new(&blend.to_document()).unwrap();
+    let tolerances = Tolerances {
+        gap: GAP,
+        angle: ANGLE,
+    }
+    .floored(&model);
+    for c in model.check(50) {
+        assert!(c.meets(&tolerances, model.size()), "{name}: {c:?}");
     }
 }
