@@ -476,35 +476,24 @@ impl RationalSPatch {
         if !fits || terms.rows.is_empty() {
             return None;
         }
-        let (rows, n) = (&terms.rows, terms.rows.len());
+        let n = terms.rows.len();
+        // The rows' scaled points once for every parameter.
+        let scaled = self.scaled();
+        let points: smallvec::SmallVec<[DVec4; 64]> =
+            terms.rows.iter().map(|&r| scaled(r)).collect();
         let mut jets = Vec::with_capacity(terms.terms.len() / n);
         // Two parameters at a time; an odd last one alone.
         for pair in terms.terms.chunks(2 * n) {
             if pair.len() == 2 * n {
                 let (s, t) = pair.split_at(n);
-                jets.extend(self.compensated_sum_pair(rows, s, t));
+                jets.extend(compensated_sum_pair(&points, s, t));
             } else {
-                jets.push(self.compensated_sum(rows.iter().copied().zip(pair.iter().copied())));
+                jets.push(compensated_sum(
+                    points.iter().copied().zip(pair.iter().copied()),
+                ));
             }
         }
         Some(jets)
-    }
-
-    /// [`Self::compensated_sum`] over `rows` at two points, whose terms are
-    /// `s` and `t`: with AVX-512 both in one register's halves, the same
-    /// sums bit for bit.
-    fn compensated_sum_pair(&self, rows: &[usize], s: &[Dual2], t: &[Dual2]) -> [SurfaceJet; 2] {
-        #[cfg(target_arch = "x86_64")]
-        if fast::JetKernel::detected() == fast::JetKernel::Avx512 {
-            let scaled = self.scaled();
-            let terms = rows
-                .iter()
-                .zip(s.iter().zip(t))
-                .map(|(&r, (&s, &t))| (scaled(r), s, t));
-            // SAFETY: the CPU has AVX-512F, checked just above.
-            return unsafe { fast::compensated_sums_pair(terms) }.map(jet_from_homogeneous);
-        }
-        [s, t].map(|at| self.compensated_sum(rows.iter().copied().zip(at.iter().copied())))
     }
 
     /// The jet at `p` from the control points `rows` alone, each homogeneous
@@ -518,58 +507,8 @@ impl RationalSPatch {
     ) -> SurfaceJet {
         let (x, y) = (Dual2::var_x(p.x), Dual2::var_y(p.y));
         self.monomials.powers_into(&self.domain, x, y, powers);
-        self.compensated_sum(rows.map(|r| (r, self.monomials.term(r, powers))))
-    }
-
-    /// The jet of `sum_r term_r * scaled[r]` over `(r, term_r)`, each
-    /// homogeneous coordinate and its partials summed with Dot2. Dot2's
-    /// error-free product takes one fused multiply-add where the CPU has
-    /// them (else the same exact product, from `libm`'s `fma`), and with
-    /// AVX2 the four coordinates go in one register: the sums are the same
-    /// bit for bit every way.
-    fn compensated_sum(&self, terms: impl Iterator<Item = (usize, Dual2)>) -> SurfaceJet {
-        #[cfg(target_arch = "x86_64")]
-        if fast::has_avx2_fma() {
-            let scaled = self.scaled();
-            let terms = terms.map(|(r, term)| (scaled(r), term));
-            // SAFETY: the CPU has AVX2 and FMA, checked just above.
-            return jet_from_homogeneous(unsafe { fast::compensated_sums_avx2(terms) });
-        }
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("fma") {
-            // SAFETY: the CPU has FMA, checked just above.
-            return unsafe { self.compensated_sum_fma(terms) };
-        }
-        self.compensated_sum_portable(terms)
-    }
-
-    /// [`Self::compensated_sum`] compiled with hardware FMA.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "fma")]
-    unsafe fn compensated_sum_fma(
-        &self,
-        terms: impl Iterator<Item = (usize, Dual2)>,
-    ) -> SurfaceJet {
-        self.compensated_sum_portable(terms)
-    }
-
-    #[inline(always)]
-    fn compensated_sum_portable(&self, terms: impl Iterator<Item = (usize, Dual2)>) -> SurfaceJet {
-        // Value, d/dx, d/dy of each homogeneous coordinate.
-        let mut acc = [[Dot2::<f64>::zero(); 3]; 4];
         let scaled = self.scaled();
-        for (r, term) in terms {
-            for (sums, ck) in acc.iter_mut().zip(scaled(r).to_array()) {
-                sums[0] = sums[0] + (term.v, ck);
-                sums[1] = sums[1] + (term.x, ck);
-                sums[2] = sums[2] + (term.y, ck);
-            }
-        }
-        jet_from_homogeneous(acc.map(|[v, x, y]| Dual2 {
-            v: v.dot(),
-            x: x.dot(),
-            y: y.dot(),
-        }))
+        compensated_sum(rows.map(|r| (scaled(r), self.monomials.term(r, powers))))
     }
 
     /// The sums of the jets in gradient form: the layout of the patch's
@@ -804,6 +743,67 @@ pub fn position_flops(sides: usize, depth: usize) -> usize {
     (9 * m - 5) + m * (n - 1) + terms + 3
 }
 
+/// The jet of `sum_r term_r * point_r` over `(point_r, term_r)` (the
+/// control points scaled by their multinomials), each homogeneous
+/// coordinate and its partials summed with Dot2. Dot2's error-free product
+/// takes one fused multiply-add where the CPU has them (else the same exact
+/// product, from `libm`'s `fma`), and with AVX2 the four coordinates go in
+/// one register: the sums are the same bit for bit every way.
+fn compensated_sum(terms: impl Iterator<Item = (DVec4, Dual2)>) -> SurfaceJet {
+    #[cfg(target_arch = "x86_64")]
+    if fast::has_avx2_fma() {
+        // SAFETY: the CPU has AVX2 and FMA, checked just above.
+        return jet_from_homogeneous(unsafe { fast::compensated_sums_avx2(terms) });
+    }
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("fma") {
+        // SAFETY: the CPU has FMA, checked just above.
+        return unsafe { compensated_sum_fma(terms) };
+    }
+    compensated_sum_portable(terms)
+}
+
+/// [`compensated_sum`] at two parameters, whose terms are `s` and `t`, over
+/// the same `points`: with AVX-512 both in one register's halves, the same
+/// sums bit for bit.
+fn compensated_sum_pair(points: &[DVec4], s: &[Dual2], t: &[Dual2]) -> [SurfaceJet; 2] {
+    #[cfg(target_arch = "x86_64")]
+    if fast::JetKernel::detected() == fast::JetKernel::Avx512 {
+        let terms = points
+            .iter()
+            .zip(s.iter().zip(t))
+            .map(|(&c, (&s, &t))| (c, s, t));
+        // SAFETY: the CPU has AVX-512F, checked just above.
+        return unsafe { fast::compensated_sums_pair(terms) }.map(jet_from_homogeneous);
+    }
+    [s, t].map(|at| compensated_sum(points.iter().copied().zip(at.iter().copied())))
+}
+
+/// [`compensated_sum`] compiled with hardware FMA.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "fma")]
+unsafe fn compensated_sum_fma(terms: impl Iterator<Item = (DVec4, Dual2)>) -> SurfaceJet {
+    compensated_sum_portable(terms)
+}
+
+#[inline(always)]
+fn compensated_sum_portable(terms: impl Iterator<Item = (DVec4, Dual2)>) -> SurfaceJet {
+    // Value, d/dx, d/dy of each homogeneous coordinate.
+    let mut acc = [[Dot2::<f64>::zero(); 3]; 4];
+    for (point, term) in terms {
+        for (sums, ck) in acc.iter_mut().zip(point.to_array()) {
+            sums[0] = sums[0] + (term.v, ck);
+            sums[1] = sums[1] + (term.x, ck);
+            sums[2] = sums[2] + (term.y, ck);
+        }
+    }
+    jet_from_homogeneous(acc.map(|[v, x, y]| Dual2 {
+        v: v.dot(),
+        x: x.dot(),
+        y: y.dot(),
+    }))
+}
+
 #[cfg(all(test, target_arch = "x86_64"))]
 mod tests {
     use crate::testing::{random_domain, random_inside, random_patch, TestRng};
@@ -828,17 +828,17 @@ mod tests {
                 patch
                     .monomials
                     .powers_into(&patch.domain, x, y, &mut powers);
-                let terms =
-                    || (0..patch.control.len()).map(|r| (r, patch.monomials.term(r, &powers)));
+                let scaled = patch.scaled();
+                let terms = || {
+                    (0..patch.control.len()).map(|r| (scaled(r), patch.monomials.term(r, &powers)))
+                };
                 // SAFETY: the CPU has FMA, checked above.
-                let fused = unsafe { patch.compensated_sum_fma(terms()) };
-                let portable = patch.compensated_sum_portable(terms());
+                let fused = unsafe { super::compensated_sum_fma(terms()) };
+                let portable = super::compensated_sum_portable(terms());
                 assert_eq!(fused, portable, "m {m} n {depth}");
                 if crate::fast::has_avx2_fma() {
-                    let scaled = patch.scaled();
-                    let terms = terms().map(|(r, t)| (scaled(r), t));
                     // SAFETY: the CPU has AVX2 and FMA, checked just above.
-                    let sums = unsafe { crate::fast::compensated_sums_avx2(terms) };
+                    let sums = unsafe { crate::fast::compensated_sums_avx2(terms()) };
                     let bits = |j: crate::SurfaceJet| {
                         [j.point, j.du, j.dv].map(|v| v.to_array().map(f64::to_bits))
                     };
