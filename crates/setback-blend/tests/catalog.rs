@@ -239,8 +239,8 @@ fn tolerances_floored_for_coordinates_far_from_the_origin() {
 /// coordinate scale is the blend built there, but for rounding: the same
 /// recipe, plan and rules, every control point within 1e-12 of the
 /// coordinate scale (the two constructions round differently), and every
-/// seam of the moved blend exactly G1 by the exact model. A move to another coordinate scale, or to another configuration,
-/// is refused.
+/// seam of the moved blend exactly G1 by the exact model. A move to another
+/// coordinate scale, or to another configuration, is refused.
 #[test]
 fn a_moved_blend_is_the_blend_of_the_moved_configuration() {
     let (from, to) = (

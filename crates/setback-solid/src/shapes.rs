@@ -260,8 +260,9 @@ pub const NAMES: [(&str, &str); 12] = [
 /// A built-in shape by name (see [`NAMES`]), for demos, tests and the
 /// command line: `cube`, `menger:LEVEL`, `box_grid:K`, `pyramid:N`,
 /// `l_bracket`, `stepped_block:N`, `plus_prism`, `three_beam`,
-/// `plate_with_post`, `hollow_cube`, `corner_post`, `perforated:N`. Underscores and hyphens are optional
-/// (`lbracket`, `three-beam`), and so is `:N` (`menger` is `menger:1`).
+/// `plate_with_post`, `hollow_cube`, `corner_post`, `perforated:N`.
+/// Underscores and hyphens are optional (`lbracket`, `three-beam`), and so
+/// is `:N` (`menger` is `menger:1`).
 /// `None` for an unknown name or a number that is not a whole number in
 /// range.
 ///

@@ -215,9 +215,10 @@ pub fn round_with_progress(
 /// and moved (the same [`VertexConfig::congruence`] key: a grid of boxes
 /// or a sponge has few configurations among many vertices) gets that
 /// vertex's blend turned and moved ([`SetbackVertexBlend::moved_to`]),
-/// which is its own blend but for rounding. The builds run the most edges first, so that a solid's one
-/// many-edged apex starts at once, not after the small vertices; the
-/// results, and the first error, are in vertex order. Test:
+/// which is its own blend but for rounding. The builds run the most edges
+/// first, so that a solid's one many-edged apex starts at once, not after
+/// the small vertices; the results, and the first error, are in vertex
+/// order. Test:
 /// `congruent_vertices_share_one_build` in `tests/round.rs`.
 fn vertex_blends(
     planner: &Planner,
