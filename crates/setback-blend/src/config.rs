@@ -370,10 +370,24 @@ impl VertexConfig {
     /// Menger sponge or a grid of boxes do, and each turns into the key's
     /// by its rotation. Test: `congruent_configurations_share_a_key`.
     pub fn congruence(&self) -> (TranslationKey, AxisRotation) {
-        let rotation = AxisRotation::all()
-            .min_by(|a, b| self.key_bits(*a).cmp(self.key_bits(*b)))
-            .expect("24 rotations");
-        (TranslationKey(self.key_bits(rotation).collect()), rotation)
+        // The head is the same under every rotation: the edges decide, each
+        // rotation's compared lazily against the least so far.
+        let identity = AxisRotation::IDENTITY;
+        let mut least = (identity, self.edge_bits(identity).collect::<Vec<u64>>());
+        for rotation in AxisRotation::all().skip(1) {
+            if self.edge_bits(rotation).lt(least.1.iter().copied()) {
+                least = (rotation, self.edge_bits(rotation).collect());
+            }
+        }
+        let key = self.head_bits().into_iter().chain(least.1).collect();
+        (TranslationKey(key), least.0)
+    }
+
+    /// Whether this configuration turned by `rotation` is `other` up to a
+    /// translation (the same [`Self::translation_key`]).
+    pub fn turns_into(&self, rotation: AxisRotation, other: &VertexConfig) -> bool {
+        let identity = AxisRotation::IDENTITY;
+        self.key_bits(rotation).eq(other.key_bits(identity))
     }
 
     /// The configuration turned by `rotation` about the origin: its vertex,
@@ -393,20 +407,28 @@ impl VertexConfig {
     /// The key's numbers for the configuration turned by `rotation`; a
     /// zero's sign dropped (a rotation negates coordinates, zeros too).
     fn key_bits(&self, rotation: AxisRotation) -> impl Iterator<Item = u64> + '_ {
-        let vector = move |v: DVec3| rotation.apply(v).to_array().map(|x| (x + 0.0).to_bits());
-        let head = [
+        self.head_bits().into_iter().chain(self.edge_bits(rotation))
+    }
+
+    /// The key's numbers that no rotation changes.
+    fn head_bits(&self) -> [u64; 4] {
+        [
             self.edges.len() as u64,
             self.coordinate_scale().to_bits(),
             self.fullness.to_bits(),
             u64::from(self.scale_mu),
-        ];
-        let per_edge = self.edges.iter().zip(&self.faces).flat_map(move |(e, f)| {
+        ]
+    }
+
+    /// The key's numbers of each edge and the face after it, turned.
+    fn edge_bits(&self, rotation: AxisRotation) -> impl Iterator<Item = u64> + '_ {
+        let vector = move |v: DVec3| rotation.apply(v).to_array().map(|x| (x + 0.0).to_bits());
+        self.edges.iter().zip(&self.faces).flat_map(move |(e, f)| {
             let [dx, dy, dz] = vector(e.direction);
             let [nx, ny, nz] = vector(f.normal);
             let [r, d, mu, run] = [e.radius, e.setback, e.mu, e.run].map(f64::to_bits);
             [dx, dy, dz, r, d, mu, run, nx, ny, nz, f.sides as u64]
-        });
-        head.into_iter().chain(per_edge)
+        })
     }
 
     /// Checks everything and returns the derived edge and face frames.

@@ -27,7 +27,7 @@ use crate::regularity::{Regularity, RegularityCheck, Sampling};
 use crate::seams::{push_vertex_seams, VertexPatchIds};
 use crate::tangents;
 use glam::DVec3;
-use setback_spatch::{DomainPolygon, RationalSPatch, SPatchError};
+use setback_spatch::{AxisRotation, DomainPolygon, RationalSPatch, SPatchError};
 use std::f64::consts::PI;
 
 pub use crate::recipe::tangent_easing;
@@ -171,10 +171,20 @@ impl SetbackVertexBlend {
     pub fn moved_to(&self, config: &VertexConfig) -> Option<Self> {
         let (key, to_key) = config.congruence();
         let (own_key, own_to_key) = self.config.congruence();
-        if key != own_key || config.validate().is_err() {
+        if key != own_key {
             return None;
         }
-        let rotation = to_key.inverse().after(&own_to_key);
+        self.turned_to(config, to_key.inverse().after(&own_to_key))
+    }
+
+    /// [`Self::moved_to`] where the rotation is known: the blend of
+    /// `config`, this blend's configuration turned by `rotation` and moved
+    /// ([`VertexConfig::turns_into`]); `None` if it is not, or as
+    /// [`Self::moved_to`].
+    pub fn turned_to(&self, config: &VertexConfig, rotation: AxisRotation) -> Option<Self> {
+        if !self.config.turns_into(rotation, config) || config.validate().is_err() {
+            return None;
+        }
         let by = config.vertex - rotation.apply(self.config.vertex);
         let turn = |v: DVec3| rotation.apply(v);
         let edge_frames = (self.edge_frames.iter())

@@ -214,7 +214,7 @@ pub fn round_with_progress(
 /// whose configuration is an earlier vertex's turned by an axis rotation
 /// and moved (the same [`VertexConfig::congruence`] key: a grid of boxes
 /// or a sponge has few configurations among many vertices) gets that
-/// vertex's blend turned and moved ([`SetbackVertexBlend::moved_to`]),
+/// vertex's blend turned and moved ([`SetbackVertexBlend::turned_to`]),
 /// which is its own blend but for rounding. The builds run the most edges
 /// first, so that a solid's one many-edged apex starts at once, not after
 /// the small vertices; the results, and the first error, are in vertex
@@ -231,11 +231,11 @@ fn vertex_blends(
         .into_par_iter()
         .map(|v| planner.settled_config(v, &preps[v as usize], &|e| &settled[e as usize]))
         .collect();
-    let first: Vec<usize> = first_congruent(&configs).into_iter().map(|f| f.0).collect();
+    let first = first_congruent(&configs);
     let done = AtomicUsize::new(0);
     let tick = || progress(done.fetch_add(1, Ordering::Relaxed) + 1, nv);
     let mut order: Vec<u32> = (0..nv as u32)
-        .filter(|&v| first[v as usize] == v as usize)
+        .filter(|&v| first[v as usize].0 == v as usize)
         .collect();
     order.sort_by_key(|&v| Reverse(configs[v as usize].edges.len()));
     let mut own: Vec<Option<Result<SetbackVertexBlend, RoundError>>> = vec![None; nv];
@@ -255,12 +255,12 @@ fn vertex_blends(
     let moved: Vec<Option<Result<SetbackVertexBlend, RoundError>>> = (0..nv)
         .into_par_iter()
         .map(|v| {
-            let f = first[v];
+            let (f, to_key) = first[v];
             let Some(Ok(from)) = own[f].as_ref().filter(|_| f != v) else {
                 return None;
             };
             let blend = from
-                .moved_to(&configs[v])
+                .turned_to(&configs[v], to_key.inverse().after(&first[f].1))
                 .map(Ok)
                 .unwrap_or_else(|| planner.build(v as u32, &configs[v]));
             tick();
