@@ -297,8 +297,10 @@ pub fn mesh_rounded_solid(
 /// For each vertex, `Some(copy)` if its S-patch is an earlier vertex's
 /// turned and moved ([`RoundedSolid::moved_copies`]) with the same
 /// sampling `keys`: then its tessellation is that one's turned and moved,
-/// but for rounding the one it would get. Test: `moved_copies_are_meshed_as_their_own` in
-/// `tests/solid_mesh.rs`.
+/// the one it would get on its own but for rounding (and for a refinement
+/// verdict that rounding decides, at a probe exactly at its bound;
+/// `docs/performance.md`, "Whole solids"). Test:
+/// `moved_copies_are_meshed_as_their_own` in `tests/solid_mesh.rs`.
 fn moved_copies(
     rounded: &RoundedSolid,
     keys: &[(usize, usize, Vec<usize>)],
