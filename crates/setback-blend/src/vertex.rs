@@ -297,11 +297,11 @@ impl SetbackVertexBlend {
         // Each edge blend along its side v = 0, its rows summed once.
         let edge_patches: Vec<_> = self.edge_blends.iter().map(|e| e.patch()).collect();
         let edge_sides: Vec<_> = edge_patches.iter().map(|p| p.line_at_v(0.0)).collect();
-        let across = |s: usize, t: f64| -> DVec3 {
+        let across = |s: usize, ts: &[f64]| -> Vec<DVec3> {
             match self.plan.sides[s] {
                 // The S-patch runs the section backwards: t <-> u = 1 - t.
-                Side::Edge(k) => edge_sides[k].jet(1.0 - t).normal(),
-                Side::Face { face, .. } => self.config.faces[face].normal.normalize(),
+                Side::Edge(k) => ts.iter().map(|t| edge_sides[k].normal(1.0 - t)).collect(),
+                Side::Face { face, .. } => vec![self.config.faces[face].normal; ts.len()],
             }
         };
         check.regularity(&self.patch, self.config.edges.len(), &across)
@@ -334,10 +334,9 @@ impl SetbackVertexBlend {
         let corner = self.face_frames[k].angle;
         let flat = self.face_frames[k].is_flat();
         let tol = 1e-9 * self.config.size();
-        let ts: Vec<f64> = (1..64).map(|j| j as f64 / 64.0).collect();
         self.patch
             .boundary_curve(s)
-            .points_at(&ts)
+            .points_at(&SPRING_CURVE_SAMPLES)
             .iter()
             .all(|&p| {
                 let p = p - v;
@@ -396,6 +395,18 @@ fn within_corner(p: DVec3, from: DVec3, to: DVec3, normal: DVec3, corner: f64, f
         _ => by_angle(),
     }
 }
+
+/// The parameters at which [`SetbackVertexBlend::spring_curve_inside`]
+/// samples a spring curve: `j / 64`, `j = 1..=63`, its ends left out.
+const SPRING_CURVE_SAMPLES: [f64; 63] = {
+    let mut ts = [0.0; 63];
+    let mut j = 0;
+    while j < 63 {
+        ts[j] = (j + 1) as f64 / 64.0;
+        j += 1;
+    }
+    ts
+};
 
 /// How far off a corner's rays (in radians) [`within_corner`] trusts the
 /// signs of cross products: far above their rounding, and nearer the rays

@@ -86,6 +86,24 @@ impl RationalBezierCurve {
     /// divisions of many points overlap (a spring curve's check samples 63).
     /// Test: `points_at_is_point_bit_for_bit`.
     pub fn points_at(&self, ts: &[f64]) -> Vec<DVec3> {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: the CPU has AVX, checked just above.
+            return unsafe { self.points_at_avx(ts) };
+        }
+        self.points_at_lanes(ts)
+    }
+
+    /// [`Self::points_at`] with the lanes four to a register: the same
+    /// products and sums (no fused multiply-add), so the same bits.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    unsafe fn points_at_avx(&self, ts: &[f64]) -> Vec<DVec3> {
+        self.points_at_lanes(ts)
+    }
+
+    #[inline(always)]
+    fn points_at_lanes(&self, ts: &[f64]) -> Vec<DVec3> {
         const LANES: usize = 8;
         let n = self.points.len();
         let mut out = Vec::with_capacity(ts.len());
@@ -109,8 +127,11 @@ impl RationalBezierCurve {
                     }
                 }
             }
+            // `DVec3 / f64`, lane by lane: the divisions side by side.
             let [x, y, z, w] = &level[0];
-            out.extend((0..chunk.len()).map(|l| DVec3::new(x[l], y[l], z[l]) / w[l]));
+            let [x, y, z] =
+                [x, y, z].map(|c| std::array::from_fn::<f64, LANES, _>(|l| c[l] / w[l]));
+            out.extend((0..chunk.len()).map(|l| DVec3::new(x[l], y[l], z[l])));
         }
         out
     }

@@ -8,13 +8,13 @@
 //! once (structure of arrays: every step is the same for all points, so it
 //! vectorises across points): 8 points for positions and for jets (value
 //! and exact x-, y-partials in forward mode). On x86-64 CPUs with AVX2 and
-//! FMA (detected at run time, no build flags) the term sums are written
-//! with intrinsics and the rest is compiled for those features, and where
-//! the CPU has AVX-512 too the jets' term sums take a chunk in one
-//! register ([`JetKernel`]: the same jets bit for bit); elsewhere a
-//! portable copy without fused multiply-adds runs. The jets of a whole
-//! patch sum its gradient instead of its terms ([`gradient`]); the term
-//! sums' jets serve the terms near a side (`RationalSPatch::sampled_side_jets_into`).
+//! FMA (detected at run time, no build flags) the sums are written with
+//! intrinsics and the rest is compiled for those features, and where the
+//! CPU has AVX-512 too the jets' sums take a chunk in one register
+//! ([`JetKernel`]: the same jets bit for bit); elsewhere a portable copy
+//! without fused multiply-adds runs. Jets sum a patch's gradient instead
+//! of its terms ([`gradient`]): the whole patch's, or near a side that of
+//! the terms near it (`RationalSPatch::sampled_side_jets_into`).
 //!
 //! The operation count is [`crate::spatch::position_flops`].
 
@@ -439,7 +439,7 @@ unsafe fn homogeneous_avx2(
     }
 }
 
-/// The term sums written with AVX2 + FMA intrinsics: the compiler's own
+/// The sums written with AVX2 + FMA intrinsics: the compiler's own
 /// vectorisation of the portable loops shuffles more than it computes.
 #[cfg(target_arch = "x86_64")]
 mod avx2;
@@ -543,8 +543,8 @@ pub(crate) fn points(
     points_impl::<false>(domain, layout, coeffs, ps, out)
 }
 
-/// How a chunk's power table becomes `H` and its partials: a patch's
-/// terms ([`TermSums`]) or its gradient ([`gradient::GradientSums`]).
+/// How a chunk's power table becomes `H` and its partials (the gradient
+/// form, [`gradient::GradientSums`]).
 pub(crate) trait JetSums {
     /// The sides and depth of the power tables it reads.
     fn shape(&self) -> (usize, usize);
@@ -559,40 +559,6 @@ pub(crate) trait JetSums {
         kernel: JetKernel,
         powers: &[DualLanes<JET_LANES>],
     ) -> [DualLanes<JET_LANES>; 4];
-}
-
-/// The terms of `layout` with their coefficients, summed term by term.
-pub(crate) struct TermSums<'a> {
-    pub layout: &'a TermLayout,
-    pub coeffs: &'a [[f64; 4]],
-}
-
-impl JetSums for TermSums<'_> {
-    fn shape(&self) -> (usize, usize) {
-        (self.layout.sides, self.layout.depth)
-    }
-
-    #[inline(always)]
-    unsafe fn sums(
-        &mut self,
-        kernel: JetKernel,
-        powers: &[DualLanes<JET_LANES>],
-    ) -> [DualLanes<JET_LANES>; 4] {
-        let (layout, coeffs) = (self.layout, self.coeffs);
-        match kernel {
-            #[cfg(target_arch = "x86_64")]
-            JetKernel::Avx512 => avx512::sum_terms_jet8(layout, coeffs, powers),
-            #[cfg(target_arch = "x86_64")]
-            JetKernel::Avx2 => {
-                let mut out = [DualLanes::ZERO; 4];
-                for half in 0..2 {
-                    avx2::sum_terms_jet4(layout, coeffs, powers, half, &mut out);
-                }
-                out
-            }
-            _ => sum_terms_jet::<JET_LANES, false>(layout, coeffs, powers),
-        }
-    }
 }
 
 /// Lanes of the batched jet kernel: one AVX-512 register, two AVX2 ones.
@@ -739,62 +705,6 @@ fn embed_powers_jet<const L: usize, const F: bool>(
             powers[base + e] = pe;
         }
     }
-}
-
-/// Portable term sums of the jet kernel: each term's product of powers
-/// times its coefficients, in `layout`'s order.
-#[inline(always)]
-fn sum_terms_jet<const L: usize, const F: bool>(
-    layout: &TermLayout,
-    coeffs: &[[f64; 4]],
-    powers: &[DualLanes<L>],
-) -> [DualLanes<L>; 4] {
-    sum_products_jet::<L, F>(coeffs, term_products::<L, F>(layout, powers))
-}
-
-/// Each term's product of powers in `layout`'s order: its factors
-/// multiplied in order (what `avx2::sum_terms_jet4` does with fused
-/// multiply-adds, `F`).
-#[inline(always)]
-fn term_products<'a, const L: usize, const F: bool>(
-    layout: &'a TermLayout,
-    powers: &'a [DualLanes<L>],
-) -> impl Iterator<Item = DualLanes<L>> + 'a {
-    let widths = layout
-        .group_sizes
-        .iter()
-        .enumerate()
-        .flat_map(|(ci, &count)| std::iter::repeat_n(ci + 1, count));
-    let mut f = 0;
-    widths.map(move |width| {
-        let fi = &layout.factors[f..f + width];
-        f += width;
-        let mut term = powers[fi[0] as usize];
-        for &g in &fi[1..] {
-            term = term.mul::<F>(&powers[g as usize]);
-        }
-        term
-    })
-}
-
-/// `sum_r products_r * coeffs_r` for the 4 homogeneous coordinates, the
-/// terms in order.
-#[inline(always)]
-fn sum_products_jet<const L: usize, const F: bool>(
-    coeffs: &[[f64; 4]],
-    products: impl Iterator<Item = DualLanes<L>>,
-) -> [DualLanes<L>; 4] {
-    let mut acc = [DualLanes::<L>::ZERO; 4];
-    for (term, cc) in products.zip(coeffs) {
-        for (a, &cq) in acc.iter_mut().zip(cc) {
-            for l in 0..L {
-                a.v[l] = madd::<F>(term.v[l], cq, a.v[l]);
-                a.x[l] = madd::<F>(term.x[l], cq, a.x[l]);
-                a.y[l] = madd::<F>(term.y[l], cq, a.y[l]);
-            }
-        }
-    }
-    acc
 }
 
 /// The lanes of chunk `pc` (at most `L` points): a short last chunk
@@ -1094,18 +1004,12 @@ mod tests {
             points_impl::<false>(&domain, &layout, &coeffs, &ps, &mut portable);
             let mut dispatched = vec![DVec3::ZERO; ps.len()];
             points(&domain, &layout, &coeffs, &ps, &mut dispatched);
-            let mut portable_jets = vec![SurfaceJet::default(); ps.len()];
-            let terms = &mut TermSums {
-                layout: &layout,
-                coeffs: &coeffs,
-            };
             let kernel = JetKernel::Portable;
-            jets_impl::<false, _>(kernel, &domain, terms, &ps, &mut portable_jets, None);
             let gradient_layout = gradient::GradientLayout::new(patch.indices());
             let mut gradient_jets = vec![SurfaceJet::default(); ps.len()];
             let sums = &mut gradient::GradientSums::new(gradient_layout.into(), patch.control());
             jets_impl::<false, _>(kernel, &domain, sums, &ps, &mut gradient_jets, None);
-            jet_kernels_agree_bit_for_bit(&patch, &layout, &coeffs, &ps, &format!("m {m} n {n}"));
+            jet_kernels_agree_bit_for_bit(&patch, &ps, &format!("m {m} n {n}"));
             for (j, &p) in ps.iter().enumerate() {
                 let g = patch.homogeneous(p.x, p.y);
                 let generic = DVec3::new(g[0], g[1], g[2]) / g[3];
@@ -1125,18 +1029,12 @@ mod tests {
                     (dispatched[j] - generic).length() < 1e-13 * size,
                     "m {m} n {n}: dispatched"
                 );
-                let jet = patch.jet(p);
-                for (form, jets) in [("terms", &portable_jets), ("gradient", &gradient_jets)] {
-                    let error = [
-                        jets[j].point - jet.point,
-                        jets[j].du - jet.du,
-                        jets[j].dv - jet.dv,
-                    ];
-                    assert!(
-                        error.iter().all(|e| e.length() < 1e-10 * size),
-                        "m {m} n {n}: portable jets by {form} {error:?}"
-                    );
-                }
+                let (jet, got) = (patch.jet(p), gradient_jets[j]);
+                let error = [got.point - jet.point, got.du - jet.du, got.dv - jet.dv];
+                assert!(
+                    error.iter().all(|e| e.length() < 1e-10 * size),
+                    "m {m} n {n}: portable jets {error:?}"
+                );
             }
         }
     }
@@ -1178,39 +1076,38 @@ mod tests {
     }
 
     /// Every kernel this CPU runs gives the same jets as the best, bit for
-    /// bit, from the points and from power tables, both by the term sums
-    /// (`layout`, `coeffs`) and in the gradient form of the whole patch;
-    /// the portable one (without fused multiply-adds) the same as itself
-    /// both ways.
-    fn jet_kernels_agree_bit_for_bit(
-        patch: &crate::RationalSPatch,
-        layout: &TermLayout,
-        coeffs: &[[f64; 4]],
-        ps: &[DVec2],
-        case: &str,
-    ) {
-        let domain = patch.domain();
-        let gl = std::sync::Arc::new(gradient::GradientLayout::new(patch.indices()));
+    /// bit, from the points and from power tables, both in the gradient
+    /// form of the whole patch and in that of the terms near side 0; the
+    /// portable one (without fused multiply-adds) the same as itself both
+    /// ways.
+    fn jet_kernels_agree_bit_for_bit(patch: &crate::RationalSPatch, ps: &[DVec2], case: &str) {
+        let (domain, depth) = (patch.domain(), patch.depth());
+        let layouts = [
+            gradient::GradientLayout::new(patch.indices()),
+            gradient::GradientLayout::near_side(patch.indices(), 0),
+        ]
+        .map(std::sync::Arc::new);
         let run = |kernel: JetKernel| {
             // The tables of the embedding the kernel computes itself.
             let table = if kernel == JetKernel::Portable {
-                jet_powers_impl::<false>(domain, layout.depth, ps)
+                jet_powers_impl::<false>(domain, depth, ps)
             } else {
-                jet_powers(domain, layout.depth, ps)
+                jet_powers(domain, depth, ps)
             };
-            // Terms from the points and the tables, then the gradient form's.
+            // Each layout's jets from the points, then from the tables.
             let mut jets = [(); 4].map(|_| vec![SurfaceJet::default(); ps.len()]);
             let mut dens = [(); 4].map(|_| vec![0.0; ps.len()]);
-            let [j0, j1, j2, j3] = &mut jets;
-            let [d0, d1, d2, d3] = &mut dens;
-            // SAFETY: `available` lists the kernels that run here.
-            unsafe {
-                let terms = &mut TermSums { layout, coeffs };
-                jets_with(kernel, domain, terms, ps, j0, Some(d0));
-                tabulated_jets_with(kernel, terms, &table, j1, Some(d1));
-                let sums = &mut gradient::GradientSums::new(gl.clone(), patch.control());
-                jets_with(kernel, domain, sums, ps, j2, Some(d2));
-                tabulated_jets_with(kernel, sums, &table, j3, Some(d3));
+            let pairs = jets.chunks_mut(2).zip(dens.chunks_mut(2));
+            for (layout, (j, d)) in layouts.iter().zip(pairs) {
+                let sums = &mut gradient::GradientSums::new(layout.clone(), patch.control());
+                let ([j0, j1], [d0, d1]) = (j, d) else {
+                    unreachable!("two of each")
+                };
+                // SAFETY: `available` lists the kernels that run here.
+                unsafe {
+                    jets_with(kernel, domain, sums, ps, j0, Some(d0));
+                    tabulated_jets_with(kernel, sums, &table, j1, Some(d1));
+                }
             }
             (jets, dens)
         };
@@ -1226,22 +1123,11 @@ mod tests {
         let mut fused = None;
         for kernel in JetKernel::available() {
             let (jets, dens) = run(kernel);
-            assert_eq!(bits(&jets[0]), bits(&jets[1]), "{case}: {kernel:?} tables");
-            assert_eq!(
-                bits(&jets[2]),
-                bits(&jets[3]),
-                "{case}: {kernel:?} gradient tables"
-            );
-            assert_eq!(
-                dens_bits(&dens[0]),
-                dens_bits(&dens[1]),
-                "{case}: {kernel:?}"
-            );
-            assert_eq!(
-                dens_bits(&dens[2]),
-                dens_bits(&dens[3]),
-                "{case}: {kernel:?}"
-            );
+            for (form, at) in [("whole", 0), ("near side 0", 2)] {
+                let tables = format!("{case}: {kernel:?} {form} from tables");
+                assert_eq!(bits(&jets[at]), bits(&jets[at + 1]), "{tables}");
+                assert_eq!(dens_bits(&dens[at]), dens_bits(&dens[at + 1]), "{tables}");
+            }
             if kernel == JetKernel::Portable {
                 continue;
             }

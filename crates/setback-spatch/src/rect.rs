@@ -334,6 +334,22 @@ impl LineJets<'_> {
         bernstein_jet(self.rows.len() - 1, u, &mut bu);
         jet_from_rows(self.rows.iter().copied().zip(bu))
     }
+
+    /// A normal of the patch at `(u, v)`, of some positive length:
+    /// `(w H_u - w_u H) x (w H_v - w_v H)` over the first three
+    /// homogeneous coordinates, which is `w^4` times `jet(u).cross()`
+    /// (`w^2 S_u = w H_u - w_u H`), without the projection's nine
+    /// divisions. Test: `line_normals_are_the_jets_normals`.
+    pub fn normal(&self, u: f64) -> DVec3 {
+        if self.rows.is_empty() {
+            return self.patch.jet(DVec2::new(u, self.v)).cross();
+        }
+        let mut bu = [(0.0, 0.0); STACK_DEGREE + 1];
+        bernstein_jet(self.rows.len() - 1, u, &mut bu);
+        let [h, h_u, h_v] = homogeneous_from_rows(self.rows.iter().copied().zip(bu));
+        let scaled = |d: DVec4| d.truncate() * h.w - h.truncate() * d.w;
+        scaled(h_u).cross(scaled(h_v))
+    }
 }
 
 /// A [`RationalTensorPatch`] along one line of constant `u`
@@ -373,15 +389,22 @@ fn row_sums(row: &[DVec4], bv: &[(f64, f64)]) -> (DVec4, DVec4) {
     (inner, inner_v)
 }
 
-/// The jet from the rows' sums (in row order), each with its row's
-/// Bernstein value and `u`-partial at `u`.
-fn jet_from_rows(rows: impl Iterator<Item = ((DVec4, DVec4), (f64, f64))>) -> SurfaceJet {
+/// `H` and its partials `H_u`, `H_v` from the rows' sums (in row order),
+/// each with its row's Bernstein value and `u`-partial at `u`.
+fn homogeneous_from_rows(rows: impl Iterator<Item = ((DVec4, DVec4), (f64, f64))>) -> [DVec4; 3] {
     let (mut h, mut h_u, mut h_v) = (DVec4::ZERO, DVec4::ZERO, DVec4::ZERO);
     for ((inner, inner_v), (a, a_u)) in rows {
         h += inner * a;
         h_u += inner * a_u;
         h_v += inner_v * a;
     }
+    [h, h_u, h_v]
+}
+
+/// The jet from the rows' sums (in row order), each with its row's
+/// Bernstein value and `u`-partial at `u`.
+fn jet_from_rows(rows: impl Iterator<Item = ((DVec4, DVec4), (f64, f64))>) -> SurfaceJet {
+    let [h, h_u, h_v] = homogeneous_from_rows(rows);
     let dual = |k: usize| Dual2 {
         v: h[k],
         x: h_u[k],
@@ -420,6 +443,23 @@ mod tests {
                         [j.point, j.du, j.dv].map(|x| x.to_array().map(f64::to_bits))
                     };
                     assert_eq!(bits(a), bits(b), "({p}, {q}) at ({u}, {v})");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn line_normals_are_the_jets_normals() {
+        let mut rng = crate::testing::TestRng::new(96);
+        let mut next = || rng.unit();
+        for (p, q) in [(1, 1), (2, 2), (2, 3), (3, 1), (7, 7), (8, 2), (2, 9)] {
+            let patch = random_patch(p, q, &mut next);
+            for v in [0.0, 1.0, next(), next()] {
+                let line = patch.line_at_v(v);
+                for u in [0.0, 1.0, next(), next(), next()] {
+                    let (n, cross) = (line.normal(u), line.jet(u).cross());
+                    let cosine = n.dot(cross) / (n.length() * cross.length());
+                    assert!(cosine > 1.0 - 1e-12, "({p}, {q}) at ({u}, {v}): {cosine}");
                 }
             }
         }

@@ -565,12 +565,13 @@ impl RationalSPatch {
     }
 
     /// Jets at the points of `sampling`, which lie on side `k` (0-based),
-    /// from the control points within distance 1 of it alone, as
-    /// [`Self::side_jets`] sums them (the other terms and their first
-    /// partials vanish there), by the batched kernel: the jets of
-    /// [`Self::sampled_jets_into`] to rounding, not bit for bit, at
-    /// `(n + 1) + (m - 2) n` terms instead of all (34 of 364 at m = 12,
-    /// n = 3), and, if asked for, the denominators there from the same
+    /// from the control points within distance 1 of it alone (the other
+    /// terms and their first partials vanish there), by the batched kernel
+    /// in the gradient form of those terms
+    /// (`fast::gradient::GradientLayout::near_side`): the jets of
+    /// [`Self::sampled_jets_into`] to rounding, not bit for bit, at `m n`
+    /// coefficients instead of `m C(m + n - 2, n - 1)` (36 of 936 at m =
+    /// 12, n = 3), and, if asked for, the denominators there from the same
     /// sums. Test: `sampled_side_jets_are_the_jets_on_the_side`.
     ///
     /// # Panics
@@ -583,13 +584,9 @@ impl RationalSPatch {
         denominators: Option<&mut [f64]>,
     ) {
         assert_eq!(out.len(), sampling.points.len(), "one jet per point");
-        let layouts = side_layouts(&self.indices);
-        let layout = &layouts[k % self.sides()];
-        let coeffs = layout.coefficients(&self.indices, &self.control);
-        let sums = &mut fast::TermSums {
-            layout,
-            coeffs: &coeffs,
-        };
+        let layouts = side_gradient_layouts(&self.indices);
+        let layout = layouts[k % self.sides()].clone();
+        let sums = &mut GradientSums::new(layout, &self.control);
         if sampling.serves(&self.domain, self.depth()) {
             fast::tabulated_jets(sums, &sampling.powers, out, denominators)
         } else {
@@ -687,24 +684,29 @@ fn gradient_layout(indices: &MultiIndexSet) -> Arc<GradientLayout> {
     })
 }
 
-/// The term layouts of the control points near each side, side by side.
-type SideLayouts = Arc<Vec<TermLayout>>;
+/// The gradient forms of the terms near each side, side by side.
+type SideGradientLayouts = Arc<Vec<Arc<GradientLayout>>>;
 
 thread_local! {
-    /// [`side_layouts`] by `(sides, depth)`.
-    static SIDE_LAYOUTS: RefCell<FxHashMap<(usize, usize), SideLayouts>> =
+    /// [`side_gradient_layouts`] by `(sides, depth)`.
+    static SIDE_GRADIENT_LAYOUTS: RefCell<FxHashMap<(usize, usize), SideGradientLayouts>> =
         RefCell::new(FxHashMap::default());
 }
 
-/// The term layouts of the control points near each side
-/// ([`MultiIndexSet::near_side`]), kept per thread like [`term_tables`].
-fn side_layouts(indices: &MultiIndexSet) -> SideLayouts {
-    kept_by_size(&SIDE_LAYOUTS, size_key(indices), kept(indices), || {
-        let layouts = (0..indices.sides())
-            .map(|k| TermLayout::for_rows(indices, indices.near_side(k).into_iter()))
-            .collect();
-        Arc::new(layouts)
-    })
+/// The gradient form of the terms near each side
+/// ([`GradientLayout::near_side`]), kept per thread like [`term_tables`].
+fn side_gradient_layouts(indices: &MultiIndexSet) -> SideGradientLayouts {
+    kept_by_size(
+        &SIDE_GRADIENT_LAYOUTS,
+        size_key(indices),
+        kept(indices),
+        || {
+            let layouts = (0..indices.sides())
+                .map(|k| Arc::new(GradientLayout::near_side(indices, k)))
+                .collect();
+            Arc::new(layouts)
+        },
+    )
 }
 
 /// The cache key of `indices`' tables.

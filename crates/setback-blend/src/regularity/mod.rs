@@ -19,7 +19,7 @@ pub mod rings;
 pub mod samplings;
 
 pub use fold_search::{search_folds, FoldSearch};
-pub use rings::{on_rings, on_rings_with, ring_samples, BoundaryJets};
+pub use rings::{on_rings, on_rings_with, ring_samples, BoundaryJets, InnerRings};
 
 use glam::{DVec2, DVec3};
 use setback_spatch::RationalSPatch;
@@ -188,34 +188,41 @@ impl RegularityCheck {
         ..RegularityCheck::DEFAULT
     };
 
-    /// The regularity of `patch` by this check. `across(s, t)` is the unit
-    /// normal of what side `s` meets at its parameter `t` (0 to 1 from
-    /// corner `s` to corner `s + 1`); a side whose normal points against it
-    /// at any sample adds one flip. `edges` is the number of edges at the
+    /// The regularity of `patch` by this check. `across(s, ts)` gives
+    /// normals (of any length) of what side `s` meets at its parameters
+    /// `ts` (0 to 1 from corner `s` to corner `s + 1`), one each; a side
+    /// whose normal points against it at any sample adds one flip. `edges` is the number of edges at the
     /// vertex, for [`Self::search_from`].
     ///
-    /// From [`PARALLEL_FROM_SIDES`] sides on, the rings, the band and the
-    /// sides run side by side (`rayon::join`), so that a solid's one large
-    /// vertex does not hold up the others.
+    /// From [`PARALLEL_FROM_SIDES`] sides on, the rings inside the boundary
+    /// run beside the boundary, the band and the sides (`rayon::join`), so
+    /// that a solid's one large vertex does not hold up the others.
     pub fn regularity(
         &self,
         patch: &RationalSPatch,
         edges: usize,
-        across: &(dyn Fn(usize, f64) -> DVec3 + Sync),
+        across: &(dyn Fn(usize, &[f64]) -> Vec<DVec3> + Sync),
     ) -> Regularity {
         // The boundary once, at the band's points: the rings' outer ring is
-        // among them, and the sides' orientation is checked there.
-        let boundary = BoundaryJets::new(patch, self.band_rings.max(1));
-        let rings = || on_rings_with(patch, self.rings, 0, Some(&boundary));
-        let band = || on_rings_with(patch, self.band_rings, self.band_from, Some(&boundary));
-        let (rings, band) = if patch.domain().sides() >= PARALLEL_FROM_SIDES {
-            rayon::join(rings, band)
-        } else {
-            (rings(), band())
+        // among them, and the sides' orientation is checked there. The
+        // rings inside it run beside the boundary, the band and the sides.
+        let sides = patch.domain().sides();
+        let band_and_sides = || {
+            let boundary = BoundaryJets::new(patch, self.band_rings.max(1));
+            let band = on_rings_with(patch, self.band_rings, self.band_from, Some(&boundary));
+            let ts: Vec<f64> = boundary.side(0).map(|(t, _)| t).collect();
+            let turned = (0..sides)
+                .filter(|&s| !side_agrees(&boundary, s, &across(s, &ts)))
+                .count();
+            (boundary, band, turned)
         };
-        let turned = (0..patch.domain().sides())
-            .filter(|&s| !side_agrees(&boundary, s, &|t| across(s, t)))
-            .count();
+        let inner = || InnerRings::new(patch, self.rings, 0);
+        let ((boundary, band, turned), inner) = if sides >= PARALLEL_FROM_SIDES {
+            rayon::join(band_and_sides, inner)
+        } else {
+            (band_and_sides(), inner())
+        };
+        let rings = inner.regularity(patch, Some(&boundary));
         let mut r = rings.worst_with(&band);
         let unflipped = Regularity { flips: 0, ..r };
         if unflipped.is_regular() && turned == 0 && (r.flips > 0 || edges >= self.search_from) {
@@ -238,11 +245,13 @@ impl Default for RegularityCheck {
 }
 
 /// Whether the patch's normal at `boundary`'s points of side `s` points
-/// the way `across(t)` does at every one.
-pub fn side_agrees(boundary: &BoundaryJets, s: usize, across: &dyn Fn(f64) -> DVec3) -> bool {
-    boundary
-        .side(s)
-        .all(|(t, jet)| jet.normal().dot(across(t)) > 0.0)
+/// the way `across` (a normal of any length at each of them) does at
+/// every one: the sign of the dot product of the two unnormalised
+/// normals, the sign of their cosine without two square roots a point. A
+/// vanishing normal does not agree.
+pub fn side_agrees(boundary: &BoundaryJets, s: usize, across: &[DVec3]) -> bool {
+    let mut side = boundary.side(s).zip(across);
+    side.all(|((_, jet), n)| jet.cross().dot(*n) > 0.0)
 }
 
 /// `samples + 1` points along side `s` of the patch's domain, evenly in `t`.

@@ -58,26 +58,61 @@ pub fn on_rings_with(
     from: usize,
     boundary: Option<&BoundaryJets>,
 ) -> Regularity {
-    let from = from.min(rings);
-    // Ring 0 is the centre: with no ring beyond it, it is not the boundary.
-    let inner_to = if rings == 0 { 1 } else { rings };
-    let sampling = ring_sampling(patch, rings, from, inner_to);
-    let count = sampling.points().len();
-    // Room for the outer ring too: it is appended.
-    let all = count + patch.domain().sides() * rings;
-    let mut jets = Vec::with_capacity(all);
-    jets.resize(count, SurfaceJet::default());
-    let mut dens = Vec::with_capacity(all);
-    dens.resize(count, 0.0);
-    patch.sampled_jets_into(&sampling, &mut jets, Some(&mut dens));
-    if rings > 0 {
-        match boundary.filter(|b| b.per_side % rings == 0) {
-            Some(b) => b.append_ring(rings, &mut jets, &mut dens),
-            None => BoundaryJets::new(patch, rings).append_ring(rings, &mut jets, &mut dens),
+    InnerRings::new(patch, rings, from).regularity(patch, boundary)
+}
+
+/// The jets and denominators of a ring sampling but its outer ring, the
+/// boundary's: the part of [`on_rings_with`] that does not need
+/// [`BoundaryJets`], so that it can run beside them.
+#[derive(Clone, Debug)]
+pub struct InnerRings {
+    rings: usize,
+    from: usize,
+    jets: Vec<SurfaceJet>,
+    dens: Vec<f64>,
+}
+
+impl InnerRings {
+    /// Rings `from..rings` of `rings` rings over `patch`'s domain.
+    pub fn new(patch: &RationalSPatch, rings: usize, from: usize) -> Self {
+        let from = from.min(rings);
+        // Ring 0 is the centre: with no ring beyond it, it is not the boundary.
+        let inner_to = if rings == 0 { 1 } else { rings };
+        let sampling = ring_sampling(patch, rings, from, inner_to);
+        let count = sampling.points().len();
+        // Room for the outer ring too: it is appended.
+        let all = count + patch.domain().sides() * rings;
+        let mut jets = Vec::with_capacity(all);
+        jets.resize(count, SurfaceJet::default());
+        let mut dens = Vec::with_capacity(all);
+        dens.resize(count, 0.0);
+        patch.sampled_jets_into(&sampling, &mut jets, Some(&mut dens));
+        InnerRings {
+            rings,
+            from,
+            jets,
+            dens,
         }
     }
-    let jac: Vec<DVec3> = jets.iter().map(|j| j.cross()).collect();
-    assess(&jac, patch.domain().sides(), from..=rings, &dens)
+
+    /// The sampling's regularity ([`on_rings_with`]), its outer ring taken
+    /// from `boundary` where its points include the ring's.
+    pub fn regularity(self, patch: &RationalSPatch, boundary: Option<&BoundaryJets>) -> Regularity {
+        let InnerRings {
+            rings,
+            from,
+            mut jets,
+            mut dens,
+        } = self;
+        if rings > 0 {
+            match boundary.filter(|b| b.per_side % rings == 0) {
+                Some(b) => b.append_ring(rings, &mut jets, &mut dens),
+                None => BoundaryJets::new(patch, rings).append_ring(rings, &mut jets, &mut dens),
+            }
+        }
+        let jac: Vec<DVec3> = jets.iter().map(|j| j.cross()).collect();
+        assess(&jac, patch.domain().sides(), from..=rings, &dens)
+    }
 }
 
 /// The jets and denominators of a patch at `per_side` points a side of its
@@ -99,16 +134,15 @@ impl BoundaryJets {
     /// The jets at `per_side >= 1` points a side.
     pub fn new(patch: &RationalSPatch, per_side: usize) -> Self {
         let m = patch.domain().sides();
-        let mut side = vec![SurfaceJet::default(); per_side + 1];
-        let mut side_dens = vec![0.0; per_side + 1];
-        let mut jets = Vec::with_capacity(m * per_side);
-        let mut dens = Vec::with_capacity(m * per_side);
-        for s in 0..m {
+        let mut jets = vec![SurfaceJet::default(); m * per_side];
+        let mut dens = vec![0.0; m * per_side];
+        let sides = jets
+            .chunks_exact_mut(per_side)
+            .zip(dens.chunks_exact_mut(per_side));
+        for (s, (side, side_dens)) in sides.enumerate() {
+            // From the corner on; the far corner is the next side's first.
             let sampling = side_sampling(patch, s, per_side);
-            patch.sampled_side_jets_into(s, &sampling, &mut side, Some(&mut side_dens));
-            // The last point is the next side's corner, its first.
-            jets.extend_from_slice(&side[..per_side]);
-            dens.extend_from_slice(&side_dens[..per_side]);
+            patch.sampled_side_jets_into(s, &sampling, side, Some(side_dens));
         }
         BoundaryJets {
             per_side,
@@ -153,25 +187,31 @@ pub(crate) fn assess(
 ) -> Regularity {
     let max_den = dens.iter().cloned().fold(f64::MIN, f64::max);
     let min_den = dens.iter().cloned().fold(f64::MAX, f64::min);
-    let lengths: Vec<f64> = jac.iter().map(|c| c.length()).collect();
+    // Each Jacobian with its length, side by side for the pairs.
+    let samples: Vec<(DVec3, f64)> = jac.iter().map(|&c| (c, c.length())).collect();
     // The smallest and the median in the order of `total_cmp`: the values
     // a sort would put first and in the middle, without the sort, from
     // integer keys in that order.
-    let mut keys: Vec<i64> = lengths.iter().map(|&l| total_order_key(l)).collect();
+    let mut keys: Vec<i64> = samples.iter().map(|&(_, l)| total_order_key(l)).collect();
     let smallest = from_total_order_key(*keys.iter().min().expect("a sample"));
     let mid = keys.len() / 2;
     let median = from_total_order_key(*keys.select_nth_unstable(mid).1);
     let mut pairs = PairCosines::default();
-    let mut pair = |a: usize, b: usize| pairs.add(jac[a].dot(jac[b]), lengths[a] * lengths[b]);
+    let mut pair = |(a, la): (DVec3, f64), (b, lb): (DVec3, f64)| pairs.add(a.dot(b), la * lb);
     let ring_len = |q: usize| (m * q).max(1);
     let mut inner_start = 0;
     for q in rings.start() + 1..=*rings.end() {
         let (inner, count) = (ring_len(q - 1), ring_len(q));
         let start = inner_start + inner;
-        for (i, nearest) in nearest_inner(count, inner).enumerate() {
-            let next = if i + 1 == count { 0 } else { i + 1 };
-            pair(start + i, start + next);
-            pair(start + i, inner_start + nearest);
+        let (inside, ring) = (&samples[inner_start..start], &samples[start..start + count]);
+        // Along the ring (the last with the first), then across to the
+        // ring inside: the figures do not depend on the pairs' order
+        // (`PairCosines::add`).
+        for (&a, &b) in ring.iter().zip(ring[1..].iter().chain(&ring[..1])) {
+            pair(a, b);
+        }
+        for (&a, nearest) in ring.iter().zip(nearest_inner(count, inner)) {
+            pair(a, inside[nearest]);
         }
         inner_start = start;
     }

@@ -35,7 +35,7 @@ enum Samples {
         from: usize,
         to: usize,
     },
-    /// [`super::side_points`] of one side.
+    /// [`side_sampling`] of one side.
     Side { side: usize, samples: usize },
 }
 
@@ -62,10 +62,13 @@ pub(crate) fn ring_sampling(
     })
 }
 
-/// `samples + 1` points along side `s` of `patch`'s domain.
+/// The first `samples` of [`super::side_points`] along side `s` of
+/// `patch`'s domain: its far corner, the next side's first point, left out.
 pub(crate) fn side_sampling(patch: &RationalSPatch, s: usize, samples: usize) -> Rc<JetSampling> {
     kept(patch, Samples::Side { side: s, samples }, || {
-        super::side_points(patch, s, samples)
+        let mut points = super::side_points(patch, s, samples);
+        points.pop();
+        points
     })
 }
 

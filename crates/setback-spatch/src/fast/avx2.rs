@@ -1,4 +1,4 @@
-//! The term sums written with AVX2 + FMA intrinsics: the compiler's own
+//! The sums written with AVX2 + FMA intrinsics: the compiler's own
 //! vectorisation of the portable loops shuffles more than it computes.
 
 use super::gradient::GradientLayout;
@@ -77,78 +77,6 @@ pub unsafe fn sum_terms8(
         _mm256_storeu_pd(o.as_mut_ptr().add(4), b);
     }
     out
-}
-
-/// `H`, `H_x`, `H_y` for lanes `4 * half .. 4 * half + 4` of the jet
-/// kernel's 8: per term the dual product of its powers and 12 fused
-/// multiply-adds, written into those lanes of `out` (12 accumulators fill
-/// the 16 registers, so the other half is a second pass).
-///
-/// # Safety
-/// AVX2 and FMA must be available; every factor must index `powers`;
-/// `half` is 0 or 1.
-#[target_feature(enable = "avx2,fma")]
-pub unsafe fn sum_terms_jet4(
-    layout: &TermLayout,
-    coeffs: &[[f64; 4]],
-    powers: &[DualLanes<JET_LANES>],
-    half: usize,
-    out: &mut [DualLanes<JET_LANES>; 4],
-) {
-    debug_assert!(layout.factors.iter().all(|&f| (f as usize) < powers.len()) && half < 2);
-    let pw = powers.as_ptr();
-    let off = 4 * half;
-    macro_rules! load {
-        ($f:expr) => {{
-            let e = &*pw.add($f as usize);
-            (
-                _mm256_loadu_pd(e.v.as_ptr().add(off)),
-                _mm256_loadu_pd(e.x.as_ptr().add(off)),
-                _mm256_loadu_pd(e.y.as_ptr().add(off)),
-            )
-        }};
-    }
-    macro_rules! dmul {
-        ($a:expr, $b:expr) => {{
-            let (av, ax, ay) = $a;
-            let (bv, bx, by) = $b;
-            (
-                _mm256_mul_pd(av, bv),
-                _mm256_fmadd_pd(ax, bv, _mm256_mul_pd(av, bx)),
-                _mm256_fmadd_pd(ay, bv, _mm256_mul_pd(av, by)),
-            )
-        }};
-    }
-    let z = _mm256_setzero_pd();
-    let mut hv = [z; 4];
-    let mut hx = [z; 4];
-    let mut hy = [z; 4];
-    let mut f = layout.factors.as_ptr();
-    let mut c = coeffs.as_ptr();
-    for (ci, &count) in layout.group_sizes.iter().enumerate() {
-        let width = ci + 1;
-        for _ in 0..count {
-            let mut t = load!(*f);
-            for g in 1..width {
-                t = dmul!(t, load!(*f.add(g)));
-            }
-            let (tv, tx, ty) = t;
-            let cc = &*c;
-            for q in 0..4 {
-                let cq = _mm256_set1_pd(cc[q]);
-                hv[q] = _mm256_fmadd_pd(tv, cq, hv[q]);
-                hx[q] = _mm256_fmadd_pd(tx, cq, hx[q]);
-                hy[q] = _mm256_fmadd_pd(ty, cq, hy[q]);
-            }
-            f = f.add(width);
-            c = c.add(1);
-        }
-    }
-    for q in 0..4 {
-        _mm256_storeu_pd(out[q].v.as_mut_ptr().add(off), hv[q]);
-        _mm256_storeu_pd(out[q].x.as_mut_ptr().add(off), hx[q]);
-        _mm256_storeu_pd(out[q].y.as_mut_ptr().add(off), hy[q]);
-    }
 }
 
 /// `H` for one point: scalar term products, one 4-wide fused

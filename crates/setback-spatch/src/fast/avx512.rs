@@ -1,12 +1,11 @@
-//! The jet kernel's term sums written with AVX-512 intrinsics: the 8
-//! points of a chunk in the lanes of one register, lane for lane the fused
-//! multiply-adds of the AVX2 sums in the same order, so the jets are the
-//! same bit for bit (`fast`'s `jet_kernels_agree_bit_for_bit`). With 32
-//! registers the 12 accumulators, a term's dual product and a factor fit
-//! without spilling.
+//! The jet kernel's gradient sums and the seam check's compensated sums
+//! written with AVX-512 intrinsics: the 8 points of a chunk in the lanes
+//! of one register, lane for lane the fused multiply-adds of the AVX2
+//! sums in the same order, so the jets are the same bit for bit (`fast`'s
+//! `jet_kernels_agree_bit_for_bit`).
 
 use super::gradient::GradientLayout;
-use super::{DualLanes, TermLayout, JET_LANES};
+use super::{DualLanes, JET_LANES};
 use std::arch::x86_64::*;
 
 /// A dual number's value and partials for the 8 lanes.
@@ -25,19 +24,6 @@ unsafe fn load(e: &DualLanes<JET_LANES>) -> Dual8 {
     )
 }
 
-/// `a * b` with its partials (`DualLanes::mul` with fused multiply-adds).
-///
-/// # Safety
-/// AVX-512F must be available.
-#[inline(always)]
-unsafe fn dmul((av, ax, ay): Dual8, (bv, bx, by): Dual8) -> Dual8 {
-    (
-        _mm512_mul_pd(av, bv),
-        _mm512_fmadd_pd(ax, bv, _mm512_mul_pd(av, bx)),
-        _mm512_fmadd_pd(ay, bv, _mm512_mul_pd(av, by)),
-    )
-}
-
 /// The sums `acc` of the 4 homogeneous coordinates, stored.
 ///
 /// # Safety
@@ -51,77 +37,6 @@ unsafe fn store(acc: &[Dual8; 4]) -> [DualLanes<JET_LANES>; 4] {
         _mm512_storeu_pd(o.y.as_mut_ptr(), *y);
     }
     out
-}
-
-/// `acc += term * c` for the 4 coordinates of `c`: 12 fused multiply-adds.
-///
-/// # Safety
-/// AVX-512F must be available.
-#[inline(always)]
-unsafe fn accumulate(acc: &mut [Dual8; 4], (tv, tx, ty): Dual8, c: &[f64; 4]) {
-    for (a, &cq) in acc.iter_mut().zip(c) {
-        let cq = _mm512_set1_pd(cq);
-        a.0 = _mm512_fmadd_pd(tv, cq, a.0);
-        a.1 = _mm512_fmadd_pd(tx, cq, a.1);
-        a.2 = _mm512_fmadd_pd(ty, cq, a.2);
-    }
-}
-
-/// `H`, `H_x`, `H_y` for the 8 points of a chunk: per term the dual
-/// product of its powers, its factors multiplied in order, and 12 fused
-/// multiply-adds. Terms in rank order come in runs that differ in their
-/// last factor alone (`l_a l_b l_c` for `c = b + 1, ..`), and a run's
-/// product of the other factors is computed once: the same operations on
-/// the same values as multiplying each term out.
-///
-/// # Safety
-/// AVX-512F must be available; every factor must index `powers`.
-#[target_feature(enable = "avx512f,avx2,fma")]
-pub unsafe fn sum_terms_jet8(
-    layout: &TermLayout,
-    coeffs: &[[f64; 4]],
-    powers: &[DualLanes<JET_LANES>],
-) -> [DualLanes<JET_LANES>; 4] {
-    debug_assert!(layout.factors.iter().all(|&f| (f as usize) < powers.len()));
-    let pw = powers.as_ptr();
-    // A macro, not a closure: a closure is compiled without the features.
-    macro_rules! factor {
-        ($f:expr) => {
-            load(&*pw.add($f as usize))
-        };
-    }
-    let z = _mm512_setzero_pd();
-    let mut acc = [(z, z, z); 4];
-    let mut terms = layout.factors.as_slice();
-    let mut c = coeffs.iter();
-    for (ci, &count) in layout.group_sizes.iter().enumerate() {
-        let width = ci + 1;
-        // The leading factors of the run so far, and their product.
-        let mut run: (&[u32], Dual8) = (&[], (z, z, z));
-        for _ in 0..count {
-            let (term, rest) = terms.split_at(width);
-            terms = rest;
-            let (lead, last) = term.split_at(width - 1);
-            let t = if lead.is_empty() {
-                factor!(last[0])
-            } else {
-                // Element by element: a slice comparison calls `bcmp`,
-                // across which the accumulators would be spilled.
-                let same =
-                    run.0.len() == lead.len() && (0..lead.len()).all(|g| run.0[g] == lead[g]);
-                if !same {
-                    let mut p = factor!(lead[0]);
-                    for &g in &lead[1..] {
-                        p = dmul(p, factor!(g));
-                    }
-                    run = (lead, p);
-                }
-                dmul(run.1, factor!(last[0]))
-            };
-            accumulate(&mut acc, t, c.next().expect("a coefficient a term"));
-        }
-    }
-    store(&acc)
 }
 
 /// [`super::compensated_sums_avx2`] of two points' terms at once: the first

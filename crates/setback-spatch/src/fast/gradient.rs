@@ -19,7 +19,7 @@
 //! agree bit for bit (`fast`'s `jet_kernels_agree_bit_for_bit`).
 
 use super::{madd, DualLanes, JetKernel, JetSums, JET_LANES};
-use crate::multi_index::MultiIndexSet;
+use crate::multi_index::{binomial, MultiIndexSet};
 use glam::DVec4;
 use std::sync::Arc;
 
@@ -56,6 +56,50 @@ impl GradientLayout {
             depth: n,
             factors,
             multinomials: lower.multinomials().to_vec(),
+            terms,
+        }
+    }
+
+    /// The layout of the terms near side `k` alone
+    /// ([`MultiIndexSet::near_side`]): the `n` monomials of degree `n - 1`
+    /// in `l_k` and `l_{k+1}`, whose gradient coefficients are exactly those
+    /// terms. Every other monomial has a factor that vanishes on side `k`,
+    /// so there these sums are the whole patch's to rounding, at `m n`
+    /// coefficients instead of `m C(m + n - 2, n - 1)` (test:
+    /// `sampled_side_jets_are_the_jets_on_the_side`).
+    pub fn near_side(indices: &MultiIndexSet, k: usize) -> Self {
+        let (m, n) = (indices.sides(), indices.depth());
+        let next = (k + 1) % m;
+        // `j = (n - 1 - a) e_k + a e_next`, by `a`.
+        let lower: Vec<Vec<u8>> = (0..n)
+            .map(|a| {
+                let mut j = vec![0u8; m];
+                j[k] += (n - 1 - a) as u8;
+                j[next] += a as u8;
+                j
+            })
+            .collect();
+        let mut factors = Vec::with_capacity(n * (n - 1));
+        for j in &lower {
+            for (p, &e) in j.iter().enumerate() {
+                factors.extend(std::iter::repeat_n((p * n) as u32, e as usize));
+            }
+        }
+        let multinomials = (0..n).map(|a| binomial(n - 1, a) as f64).collect();
+        let mut terms = Vec::with_capacity(m * n);
+        for raised_part in 0..m {
+            for j in &lower {
+                let mut raised = j.clone();
+                raised[raised_part] += 1;
+                let rank = indices.rank(&raised).expect("j + e_k has depth n");
+                terms.push(rank as u32);
+            }
+        }
+        GradientLayout {
+            sides: m,
+            depth: n,
+            factors,
+            multinomials,
             terms,
         }
     }
