@@ -107,7 +107,9 @@ impl RationalBezierCurve {
         const LANES: usize = 8;
         let n = self.points.len();
         let mut out = Vec::with_capacity(ts.len());
-        let mut level = vec![[[0.0; LANES]; 4]; n];
+        // The de Casteljau levels, on the stack up to degree 7.
+        let mut level: smallvec::SmallVec<[[[f64; LANES]; 4]; 8]> =
+            smallvec::smallvec![[[0.0; LANES]; 4]; n];
         for chunk in ts.chunks(LANES) {
             let mut t = [0.0; LANES];
             t[..chunk.len()].copy_from_slice(chunk);

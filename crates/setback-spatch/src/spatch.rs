@@ -583,14 +583,43 @@ impl RationalSPatch {
         out: &mut [SurfaceJet],
         denominators: Option<&mut [f64]>,
     ) {
-        assert_eq!(out.len(), sampling.points.len(), "one jet per point");
+        self.sampled_sides_jets_into(std::iter::once((k, sampling, out, denominators)));
+    }
+
+    /// [`Self::sampled_side_jets_into`] for each `(side, sampling, out,
+    /// denominators)` of `sides` in turn, the sums' memory reused from
+    /// one side to the next: the same jets.
+    ///
+    /// # Panics
+    /// As [`Self::sampled_side_jets_into`].
+    pub fn sampled_sides_jets_into<'a>(
+        &self,
+        sides: impl Iterator<
+            Item = (
+                usize,
+                &'a JetSampling,
+                &'a mut [SurfaceJet],
+                Option<&'a mut [f64]>,
+            ),
+        >,
+    ) {
         let layouts = side_gradient_layouts(&self.indices);
-        let layout = layouts[k % self.sides()].clone();
-        let sums = &mut GradientSums::new(layout, &self.control);
-        if sampling.serves(&self.domain, self.depth()) {
-            fast::tabulated_jets(sums, &sampling.powers, out, denominators)
-        } else {
-            fast::jets(&self.domain, sums, &sampling.points, out, denominators)
+        let mut sums: Option<GradientSums> = None;
+        for (k, sampling, out, denominators) in sides {
+            assert_eq!(out.len(), sampling.points.len(), "one jet per point");
+            let layout = layouts[k % self.sides()].clone();
+            let sums = match &mut sums {
+                Some(sums) => {
+                    sums.reset(layout, &self.control);
+                    sums
+                }
+                None => sums.insert(GradientSums::new(layout, &self.control)),
+            };
+            if sampling.serves(&self.domain, self.depth()) {
+                fast::tabulated_jets(sums, &sampling.powers, out, denominators)
+            } else {
+                fast::jets(&self.domain, sums, &sampling.points, out, denominators)
+            }
         }
     }
 

@@ -110,8 +110,8 @@ impl InnerRings {
                 None => BoundaryJets::new(patch, rings).append_ring(rings, &mut jets, &mut dens),
             }
         }
-        let jac: Vec<DVec3> = jets.iter().map(|j| j.cross()).collect();
-        assess(&jac, patch.domain().sides(), from..=rings, &dens)
+        let jac = jets.iter().map(|j| j.cross());
+        assess(jac, patch.domain().sides(), from..=rings, &dens)
     }
 }
 
@@ -136,14 +136,15 @@ impl BoundaryJets {
         let m = patch.domain().sides();
         let mut jets = vec![SurfaceJet::default(); m * per_side];
         let mut dens = vec![0.0; m * per_side];
+        // From each corner on; a side's far corner is the next side's first.
+        let samplings: Vec<_> = (0..m).map(|s| side_sampling(patch, s, per_side)).collect();
         let sides = jets
             .chunks_exact_mut(per_side)
             .zip(dens.chunks_exact_mut(per_side));
-        for (s, (side, side_dens)) in sides.enumerate() {
-            // From the corner on; the far corner is the next side's first.
-            let sampling = side_sampling(patch, s, per_side);
-            patch.sampled_side_jets_into(s, &sampling, side, Some(side_dens));
-        }
+        patch.sampled_sides_jets_into(
+            (samplings.iter().zip(sides).enumerate())
+                .map(|(s, (sampling, (side, side_dens)))| (s, &**sampling, side, Some(side_dens))),
+        );
         BoundaryJets {
             per_side,
             jets,
@@ -180,7 +181,7 @@ impl BoundaryJets {
 /// `q` has `m q` samples, ring 0 the centre alone, as [`ring_samples`]
 /// lists them), and the denominators at the same samples.
 pub(crate) fn assess(
-    jac: &[DVec3],
+    jac: impl Iterator<Item = DVec3>,
     m: usize,
     rings: std::ops::RangeInclusive<usize>,
     dens: &[f64],
@@ -188,7 +189,7 @@ pub(crate) fn assess(
     let max_den = dens.iter().cloned().fold(f64::MIN, f64::max);
     let min_den = dens.iter().cloned().fold(f64::MAX, f64::min);
     // Each Jacobian with its length, side by side for the pairs.
-    let samples: Vec<(DVec3, f64)> = jac.iter().map(|&c| (c, c.length())).collect();
+    let samples: Vec<(DVec3, f64)> = jac.map(|c| (c, c.length())).collect();
     // The smallest and the median in the order of `total_cmp`: the values
     // a sort would put first and in the middle, without the sort, from
     // integer keys in that order.

@@ -111,13 +111,18 @@ impl GradientLayout {
 
     /// `C(n - 1, j) h_{j + e_k}` at `k J + j`: the coefficients of the `G_k`.
     pub fn coefficients(&self, control: &[DVec4]) -> Vec<[f64; 4]> {
-        let per = self.monomials();
         let mut out = Vec::with_capacity(self.terms.len());
+        self.coefficients_into(control, &mut out);
+        out
+    }
+
+    /// [`Self::coefficients`] appended to `out`.
+    fn coefficients_into(&self, control: &[DVec4], out: &mut Vec<[f64; 4]>) {
+        let per = self.monomials();
         for terms in self.terms.chunks_exact(per) {
             let scaled = terms.iter().zip(&self.multinomials);
             out.extend(scaled.map(|(&r, &c)| (control[r as usize] * c).to_array()));
         }
-        out
     }
 
     /// The monomials' values at a chunk's points from its power table, each
@@ -232,6 +237,17 @@ impl GradientSums {
             g: vec![[[0.0; JET_LANES]; 4]; layout.sides],
             layout,
         }
+    }
+
+    /// These sums made those of `layout` over `control`, in the memory
+    /// they have: the same as [`Self::new`], for a caller that sums
+    /// several layouts in turn (a patch's sides).
+    pub fn reset(&mut self, layout: Arc<GradientLayout>, control: &[DVec4]) {
+        self.coeffs.clear();
+        layout.coefficients_into(control, &mut self.coeffs);
+        self.mono.resize(layout.monomials(), [0.0; JET_LANES]);
+        self.g.resize(layout.sides, [[0.0; JET_LANES]; 4]);
+        self.layout = layout;
     }
 }
 
