@@ -549,8 +549,12 @@ pub(crate) trait JetSums {
     /// The sides and depth of the power tables it reads.
     fn shape(&self) -> (usize, usize);
 
+    /// The monomials of a chunk ([`gradient::GradientLayout::monomials`]).
+    fn monomials(&self) -> usize;
+
     /// `H`, `H_x`, `H_y` at a chunk's points from its power table, by
-    /// `kernel`.
+    /// `kernel`, and from the chunk's monomials where the caller has them
+    /// tabulated (the same values bit for bit: they are the same products).
     ///
     /// # Safety
     /// `kernel` must run on this CPU.
@@ -558,6 +562,7 @@ pub(crate) trait JetSums {
         &mut self,
         kernel: JetKernel,
         powers: &[DualLanes<JET_LANES>],
+        monomials: Option<&[[f64; JET_LANES]]>,
     ) -> [DualLanes<JET_LANES>; 4];
 }
 
@@ -781,7 +786,7 @@ fn jets_impl<const F: bool, S: JetSums>(
         let origin = domain.origin();
         embed_powers_jet::<L, F>(origin, areas, depth, &x, &y, &mut sigma, &mut powers);
         // SAFETY: `kernel` runs here (see the callers).
-        let h = unsafe { sums.sums(kernel, &powers) };
+        let h = unsafe { sums.sums(kernel, &powers, None) };
         store_jets(&h, c, oc, &mut denominators);
     }
 }
@@ -806,23 +811,27 @@ fn jet_powers_impl<const F: bool>(
     table
 }
 
-/// [`jets_impl`] from the power tables of [`jet_powers_impl`].
+/// [`jets_impl`] from the power tables of [`jet_powers_impl`] and, unless
+/// `monomials` is empty, the monomials of [`jet_monomials`] for the sums'
+/// layout.
 #[inline(always)]
 fn tabulated_jets_impl<S: JetSums>(
     kernel: JetKernel,
     sums: &mut S,
     table: &[DualLanes<JET_LANES>],
+    monomials: &[[f64; JET_LANES]],
     out: &mut [SurfaceJet],
     mut denominators: Option<&mut [f64]>,
 ) {
-    let (m, depth) = sums.shape();
+    let ((m, depth), per) = (sums.shape(), sums.monomials());
     for (c, (powers, oc)) in table
         .chunks_exact(m * depth)
         .zip(out.chunks_mut(JET_LANES))
         .enumerate()
     {
+        let mono = (!monomials.is_empty()).then(|| &monomials[c * per..(c + 1) * per]);
         // SAFETY: as in `jets_impl`.
-        let h = unsafe { sums.sums(kernel, powers) };
+        let h = unsafe { sums.sums(kernel, powers, mono) };
         store_jets(&h, c, oc, &mut denominators);
     }
 }
@@ -866,10 +875,11 @@ unsafe fn jet_powers_avx2(
 unsafe fn tabulated_jets_avx2<S: JetSums>(
     sums: &mut S,
     table: &[DualLanes<JET_LANES>],
+    monomials: &[[f64; JET_LANES]],
     out: &mut [SurfaceJet],
     denominators: Option<&mut [f64]>,
 ) {
-    tabulated_jets_impl(JetKernel::Avx2, sums, table, out, denominators)
+    tabulated_jets_impl(JetKernel::Avx2, sums, table, monomials, out, denominators)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -877,10 +887,11 @@ unsafe fn tabulated_jets_avx2<S: JetSums>(
 unsafe fn tabulated_jets_avx512<S: JetSums>(
     sums: &mut S,
     table: &[DualLanes<JET_LANES>],
+    monomials: &[[f64; JET_LANES]],
     out: &mut [SurfaceJet],
     denominators: Option<&mut [f64]>,
 ) {
-    tabulated_jets_impl(JetKernel::Avx512, sums, table, out, denominators)
+    tabulated_jets_impl(JetKernel::Avx512, sums, table, monomials, out, denominators)
 }
 
 /// The power tables of the jet kernel at `ps` for patches of `depth` over
@@ -898,16 +909,35 @@ pub(crate) fn jet_powers(
     jet_powers_impl::<false>(domain, depth, ps)
 }
 
+/// The monomials of `layout` at every chunk of a power table of
+/// [`jet_powers`], chunk after chunk: what the sums compute from the table
+/// each time, the same products.
+pub(crate) fn jet_monomials(
+    layout: &gradient::GradientLayout,
+    table: &[DualLanes<JET_LANES>],
+) -> Vec<[f64; JET_LANES]> {
+    let (per, chunk) = (layout.monomials(), layout.sides * layout.depth);
+    let mut out = vec![[0.0; JET_LANES]; table.len() / chunk * per];
+    for (powers, mono) in table.chunks_exact(chunk).zip(out.chunks_exact_mut(per)) {
+        layout.monomials_into(powers, mono);
+    }
+    out
+}
+
 /// [`jets`] from the power tables of [`jet_powers`] (same domain, depth
-/// and points): the same values bit for bit, without the embedding.
+/// and points) and, unless it is empty, the sums' layout's
+/// [`jet_monomials`] of them: the same values bit for bit, without the
+/// embedding.
 pub(crate) fn tabulated_jets(
     sums: &mut impl JetSums,
     table: &[DualLanes<JET_LANES>],
+    monomials: &[[f64; JET_LANES]],
     out: &mut [SurfaceJet],
     denominators: Option<&mut [f64]>,
 ) {
+    let kernel = JetKernel::detected();
     // SAFETY: the detected kernel runs here.
-    unsafe { tabulated_jets_with(JetKernel::detected(), sums, table, out, denominators) }
+    unsafe { tabulated_jets_with(kernel, sums, table, monomials, out, denominators) }
 }
 
 /// [`tabulated_jets`] by `kernel`.
@@ -918,21 +948,24 @@ unsafe fn tabulated_jets_with<S: JetSums>(
     kernel: JetKernel,
     sums: &mut S,
     table: &[DualLanes<JET_LANES>],
+    monomials: &[[f64; JET_LANES]],
     out: &mut [SurfaceJet],
     denominators: Option<&mut [f64]>,
 ) {
     let (m, depth) = sums.shape();
     let chunks = table.len() / (m * depth);
     assert_eq!(chunks, out.len().div_ceil(JET_LANES), "one table a chunk");
+    let tabulated = monomials.len() == chunks * sums.monomials();
+    assert!(monomials.is_empty() || tabulated, "the sums' monomials");
     if let Some(d) = &denominators {
         assert_eq!(out.len(), d.len(), "one denominator per domain point");
     }
     match kernel {
         #[cfg(target_arch = "x86_64")]
-        JetKernel::Avx512 => tabulated_jets_avx512(sums, table, out, denominators),
+        JetKernel::Avx512 => tabulated_jets_avx512(sums, table, monomials, out, denominators),
         #[cfg(target_arch = "x86_64")]
-        JetKernel::Avx2 => tabulated_jets_avx2(sums, table, out, denominators),
-        _ => tabulated_jets_impl(kernel, sums, table, out, denominators),
+        JetKernel::Avx2 => tabulated_jets_avx2(sums, table, monomials, out, denominators),
+        _ => tabulated_jets_impl(kernel, sums, table, monomials, out, denominators),
     }
 }
 
@@ -1076,7 +1109,8 @@ mod tests {
     }
 
     /// Every kernel this CPU runs gives the same jets as the best, bit for
-    /// bit, from the points and from power tables, both in the gradient
+    /// bit, from the points and from power tables (with and without their
+    /// monomials tabulated), both in the gradient
     /// form of the whole patch and in that of the terms near side 0; the
     /// portable one (without fused multiply-adds) the same as itself both
     /// ways.
@@ -1094,19 +1128,22 @@ mod tests {
             } else {
                 jet_powers(domain, depth, ps)
             };
-            // Each layout's jets from the points, then from the tables.
-            let mut jets = [(); 4].map(|_| vec![SurfaceJet::default(); ps.len()]);
-            let mut dens = [(); 4].map(|_| vec![0.0; ps.len()]);
-            let pairs = jets.chunks_mut(2).zip(dens.chunks_mut(2));
-            for (layout, (j, d)) in layouts.iter().zip(pairs) {
+            // Each layout's jets from the points, from the tables, and from
+            // the tables with their monomials tabulated too.
+            let mut jets = [(); 6].map(|_| vec![SurfaceJet::default(); ps.len()]);
+            let mut dens = [(); 6].map(|_| vec![0.0; ps.len()]);
+            let triples = jets.chunks_mut(3).zip(dens.chunks_mut(3));
+            for (layout, (j, d)) in layouts.iter().zip(triples) {
                 let sums = &mut gradient::GradientSums::new(layout.clone(), patch.control());
-                let ([j0, j1], [d0, d1]) = (j, d) else {
-                    unreachable!("two of each")
+                let monomials = jet_monomials(layout, &table);
+                let ([j0, j1, j2], [d0, d1, d2]) = (j, d) else {
+                    unreachable!("three of each")
                 };
                 // SAFETY: `available` lists the kernels that run here.
                 unsafe {
                     jets_with(kernel, domain, sums, ps, j0, Some(d0));
-                    tabulated_jets_with(kernel, sums, &table, j1, Some(d1));
+                    tabulated_jets_with(kernel, sums, &table, &[], j1, Some(d1));
+                    tabulated_jets_with(kernel, sums, &table, &monomials, j2, Some(d2));
                 }
             }
             (jets, dens)
@@ -1123,15 +1160,17 @@ mod tests {
         let mut fused = None;
         for kernel in JetKernel::available() {
             let (jets, dens) = run(kernel);
-            for (form, at) in [("whole", 0), ("near side 0", 2)] {
-                let tables = format!("{case}: {kernel:?} {form} from tables");
-                assert_eq!(bits(&jets[at]), bits(&jets[at + 1]), "{tables}");
-                assert_eq!(dens_bits(&dens[at]), dens_bits(&dens[at + 1]), "{tables}");
+            for (form, at) in [("whole", 0), ("near side 0", 3)] {
+                for from in [at + 1, at + 2] {
+                    let tables = format!("{case}: {kernel:?} {form} from tables ({from})");
+                    assert_eq!(bits(&jets[at]), bits(&jets[from]), "{tables}");
+                    assert_eq!(dens_bits(&dens[at]), dens_bits(&dens[from]), "{tables}");
+                }
             }
             if kernel == JetKernel::Portable {
                 continue;
             }
-            let both = (bits(&jets[0]), bits(&jets[2]));
+            let both = (bits(&jets[0]), bits(&jets[3]));
             match &fused {
                 None => fused = Some((kernel, both)),
                 Some((best, b)) => assert_eq!(b, &both, "{case}: {kernel:?} vs {best:?}"),

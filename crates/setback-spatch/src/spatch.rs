@@ -89,6 +89,9 @@ pub struct JetSampling {
     /// The jet kernel's power tables, one per chunk of points; empty for
     /// [`Self::untabulated`].
     powers: Vec<fast::DualLanes<{ fast::JET_LANES }>>,
+    /// The whole patch's gradient monomials from those tables, a chunk's
+    /// after another (`fast::jet_monomials`); empty where `powers` is.
+    monomials: Vec<[f64; fast::JET_LANES]>,
 }
 
 impl JetSampling {
@@ -96,24 +99,33 @@ impl JetSampling {
     /// the power tables.
     pub fn new(domain: &DomainPolygon, depth: usize, points: Vec<DVec2>) -> Self {
         let powers = fast::jet_powers(domain, depth, &points);
+        let monomials = if depth == 0 {
+            Vec::new()
+        } else {
+            let layout = gradient_layout(&MultiIndexSet::new(domain.sides(), depth));
+            fast::jet_monomials(&layout, &powers)
+        };
         JetSampling {
             domain: domain.clone(),
             depth,
             points,
             powers,
+            monomials,
         }
     }
 
     /// The sampling of `points` without the power tables: the jets come
     /// from the points each time, the same bit for bit. For a sampling
     /// used a few times, where writing the tables (96 bytes per point and
-    /// side per unit of depth) costs more than it saves.
+    /// side per unit of depth, and 8 per point and monomial) costs more
+    /// than it saves.
     pub fn untabulated(domain: &DomainPolygon, depth: usize, points: Vec<DVec2>) -> Self {
         JetSampling {
             domain: domain.clone(),
             depth,
             points,
             powers: Vec::new(),
+            monomials: Vec::new(),
         }
     }
 
@@ -558,7 +570,8 @@ impl RationalSPatch {
         assert_eq!(out.len(), sampling.points.len(), "one jet per point");
         let sums = &mut self.gradient_sums();
         if sampling.serves(&self.domain, self.depth()) {
-            fast::tabulated_jets(sums, &sampling.powers, out, denominators)
+            let table = (&sampling.powers, &sampling.monomials);
+            fast::tabulated_jets(sums, table.0, table.1, out, denominators)
         } else {
             fast::jets(&self.domain, sums, &sampling.points, out, denominators)
         }
@@ -616,7 +629,7 @@ impl RationalSPatch {
                 None => sums.insert(GradientSums::new(layout, &self.control)),
             };
             if sampling.serves(&self.domain, self.depth()) {
-                fast::tabulated_jets(sums, &sampling.powers, out, denominators)
+                fast::tabulated_jets(sums, &sampling.powers, &[], out, denominators)
             } else {
                 fast::jets(&self.domain, sums, &sampling.points, out, denominators)
             }

@@ -128,7 +128,11 @@ impl GradientLayout {
     /// The monomials' values at a chunk's points from its power table, each
     /// the product of its factors in order (1 for depth 1).
     #[inline(always)]
-    fn monomials_into<const L: usize>(&self, powers: &[DualLanes<L>], mono: &mut [[f64; L]]) {
+    pub(crate) fn monomials_into<const L: usize>(
+        &self,
+        powers: &[DualLanes<L>],
+        mono: &mut [[f64; L]],
+    ) {
         let value = |f: u32| &powers[f as usize].v;
         match self.depth - 1 {
             0 => mono.fill([1.0; L]),
@@ -256,15 +260,25 @@ impl JetSums for GradientSums {
         (self.layout.sides, self.layout.depth)
     }
 
+    fn monomials(&self) -> usize {
+        self.layout.monomials()
+    }
+
     #[inline(always)]
     unsafe fn sums(
         &mut self,
         kernel: JetKernel,
         powers: &[DualLanes<JET_LANES>],
+        monomials: Option<&[[f64; JET_LANES]]>,
     ) -> [DualLanes<JET_LANES>; 4] {
         let (layout, coeffs) = (&*self.layout, &self.coeffs[..]);
-        layout.monomials_into(powers, &mut self.mono);
-        let mono = &self.mono;
+        let mono = match monomials {
+            Some(tabulated) => tabulated,
+            None => {
+                layout.monomials_into(powers, &mut self.mono);
+                &self.mono
+            }
+        };
         match kernel {
             #[cfg(target_arch = "x86_64")]
             JetKernel::Avx512 => super::avx512::gradient_sum8(layout, coeffs, mono, powers),
