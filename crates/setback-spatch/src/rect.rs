@@ -339,7 +339,7 @@ impl LineJets<'_> {
     /// `(w H_u - w_u H) x (w H_v - w_v H)` over the first three
     /// homogeneous coordinates, which is `w^4` times `jet(u).cross()`
     /// (`w^2 S_u = w H_u - w_u H`), without the projection's nine
-    /// divisions. Test: `line_normals_are_the_jets_normals`.
+    /// divisions. Test: `line_jets_are_the_jets`.
     pub fn normal(&self, u: f64) -> DVec3 {
         if self.rows.is_empty() {
             return self.patch.jet(DVec2::new(u, self.v)).cross();
@@ -443,21 +443,8 @@ mod tests {
                         [j.point, j.du, j.dv].map(|x| x.to_array().map(f64::to_bits))
                     };
                     assert_eq!(bits(a), bits(b), "({p}, {q}) at ({u}, {v})");
-                }
-            }
-        }
-    }
-
-    #[test]
-    fn line_normals_are_the_jets_normals() {
-        let mut rng = crate::testing::TestRng::new(96);
-        let mut next = || rng.unit();
-        for (p, q) in [(1, 1), (2, 2), (2, 3), (3, 1), (7, 7), (8, 2), (2, 9)] {
-            let patch = random_patch(p, q, &mut next);
-            for v in [0.0, 1.0, next(), next()] {
-                let line = patch.line_at_v(v);
-                for u in [0.0, 1.0, next(), next(), next()] {
-                    let (n, cross) = (line.normal(u), line.jet(u).cross());
+                    // `LineJets::normal` points along the jet's normal.
+                    let (n, cross) = (line.normal(u), a.cross());
                     let cosine = n.dot(cross) / (n.length() * cross.length());
                     assert!(cosine > 1.0 - 1e-12, "({p}, {q}) at ({u}, {v}): {cosine}");
                 }

@@ -570,8 +570,8 @@ impl RationalSPatch {
         assert_eq!(out.len(), sampling.points.len(), "one jet per point");
         let sums = &mut self.gradient_sums();
         if sampling.serves(&self.domain, self.depth()) {
-            let table = (&sampling.powers, &sampling.monomials);
-            fast::tabulated_jets(sums, table.0, table.1, out, denominators)
+            let (powers, monomials) = (&sampling.powers, &sampling.monomials);
+            fast::tabulated_jets(sums, powers, monomials, out, denominators)
         } else {
             fast::jets(&self.domain, sums, &sampling.points, out, denominators)
         }

@@ -191,8 +191,8 @@ impl RegularityCheck {
     /// The regularity of `patch` by this check. `across(s, ts)` gives
     /// normals (of any length) of what side `s` meets at its parameters
     /// `ts` (0 to 1 from corner `s` to corner `s + 1`), one each; a side
-    /// whose normal points against it at any sample adds one flip. `edges` is the number of edges at the
-    /// vertex, for [`Self::search_from`].
+    /// whose normal points against it at any sample adds one flip. `edges`
+    /// is the number of edges at the vertex, for [`Self::search_from`].
     ///
     /// From [`PARALLEL_FROM_SIDES`] sides on, the rings inside the boundary
     /// run beside the boundary, the band and the sides (`rayon::join`), so
