@@ -726,16 +726,11 @@ fn chunk_lanes<const L: usize>(pc: &[DVec2]) -> ([f64; L], [f64; L]) {
     (x, y)
 }
 
-/// Projects chunk `c`'s sums `h` into `oc` and its denominators into `d`:
-/// the jet of `H.xyz / H.w` from `H` and its partials, lane by lane, the
-/// lanes side by side (`tests::store_jets_projects_lane_by_lane`).
+/// The jet of `H.xyz / H.w` at a chunk's lanes from `H` and its
+/// partials: the point, `S_x` and `S_y`, each by coordinate, lane by
+/// lane, the lanes side by side (`tests::chunk_outputs_project_lane_by_lane`).
 #[inline(always)]
-fn store_jets<const L: usize>(
-    h: &[DualLanes<L>; 4],
-    c: usize,
-    oc: &mut [SurfaceJet],
-    denominators: &mut Option<&mut [f64]>,
-) {
+fn project<const L: usize>(h: &[DualLanes<L>; 4]) -> [[[f64; L]; 3]; 3] {
     let w = &h[3];
     // Plain loops: `array::from_fn` is not inlined here.
     let mut inv = [0.0; L];
@@ -750,44 +745,174 @@ fn store_jets<const L: usize>(
             dv[k][l] = (h[k].y[l] - point[k][l] * w.y[l]) * inv[l];
         }
     }
-    let lane = |a: &[[f64; L]; 3], l: usize| DVec3::new(a[0][l], a[1][l], a[2][l]);
-    for (l, o) in oc.iter_mut().enumerate() {
-        *o = SurfaceJet {
-            point: lane(&point, l),
-            du: lane(&du, l),
-            dv: lane(&dv, l),
-        };
+    [point, du, dv]
+}
+
+/// `a x b` lane by lane, as `DVec3::cross` computes it.
+#[inline(always)]
+fn cross_lanes<const L: usize>(a: &[[f64; L]; 3], b: &[[f64; L]; 3]) -> [[f64; L]; 3] {
+    let mut c = [[0.0; L]; 3];
+    for l in 0..L {
+        c[0][l] = a[1][l] * b[2][l] - b[1][l] * a[2][l];
+        c[1][l] = a[2][l] * b[0][l] - b[2][l] * a[0][l];
+        c[2][l] = a[0][l] * b[1][l] - b[0][l] * a[1][l];
     }
-    if let Some(d) = denominators.as_deref_mut() {
-        for (l, w) in d[c * L..].iter_mut().take(oc.len()).enumerate() {
-            *w = h[3].v[l];
+    c
+}
+
+/// [`project`] by `kernel`'s instructions: the same bits.
+#[inline(always)]
+fn project_by(kernel: JetKernel, h: &[DualLanes<JET_LANES>; 4]) -> [[[f64; JET_LANES]; 3]; 3] {
+    match kernel {
+        // SAFETY: `kernel` runs here (see the callers), and it has AVX2.
+        #[cfg(target_arch = "x86_64")]
+        JetKernel::Avx2 | JetKernel::Avx512 => unsafe { avx2::project8(h) },
+        _ => project(h),
+    }
+}
+
+/// [`cross_lanes`] by `kernel`'s instructions: the same bits.
+#[inline(always)]
+fn cross_by(
+    kernel: JetKernel,
+    a: &[[f64; JET_LANES]; 3],
+    b: &[[f64; JET_LANES]; 3],
+) -> [[f64; JET_LANES]; 3] {
+    match kernel {
+        // SAFETY: as in `project_by`.
+        #[cfg(target_arch = "x86_64")]
+        JetKernel::Avx2 | JetKernel::Avx512 => unsafe { avx2::cross8(a, b) },
+        _ => cross_lanes(a, b),
+    }
+}
+
+/// What the jet kernel makes of a chunk's sums, point by point, and where
+/// it puts them and, if asked for, the denominators.
+pub(crate) trait ChunkOut {
+    /// The points there is room for.
+    fn len(&self) -> usize;
+
+    /// Chunk `c`'s sums `h` (its points from `c L` on) made output by
+    /// `kernel`'s instructions (the same bits by every kernel).
+    fn store(&mut self, kernel: JetKernel, h: &[DualLanes<JET_LANES>; 4], c: usize);
+}
+
+/// Chunk `c`'s part of `len` outputs: `c L..` up to `L` of them.
+#[inline(always)]
+fn chunk_range(c: usize, len: usize) -> std::ops::Range<usize> {
+    c * JET_LANES..(c * JET_LANES + JET_LANES).min(len)
+}
+
+/// The denominators of chunk `c`'s points `at` into `d`, if asked for.
+#[inline(always)]
+fn store_denominators<const L: usize>(
+    h: &[DualLanes<L>; 4],
+    at: std::ops::Range<usize>,
+    d: &mut Option<&mut [f64]>,
+) {
+    if let Some(d) = d.as_deref_mut() {
+        for (w, v) in d[at].iter_mut().zip(&h[3].v) {
+            *w = *v;
         }
     }
 }
 
+/// Output of jets: [`SurfaceJet`]s, and denominators if asked for.
+pub(crate) struct JetsOut<'a> {
+    jets: &'a mut [SurfaceJet],
+    denominators: Option<&'a mut [f64]>,
+}
+
+impl<'a> JetsOut<'a> {
+    /// Into `jets` and, one per jet, `denominators`.
+    pub fn new(jets: &'a mut [SurfaceJet], denominators: Option<&'a mut [f64]>) -> Self {
+        if let Some(d) = &denominators {
+            assert_eq!(jets.len(), d.len(), "one denominator per domain point");
+        }
+        JetsOut { jets, denominators }
+    }
+}
+
+impl ChunkOut for JetsOut<'_> {
+    fn len(&self) -> usize {
+        self.jets.len()
+    }
+
+    #[inline(always)]
+    fn store(&mut self, kernel: JetKernel, h: &[DualLanes<JET_LANES>; 4], c: usize) {
+        let [point, du, dv] = project_by(kernel, h);
+        let at = chunk_range(c, self.jets.len());
+        let lane = |a: &[[f64; JET_LANES]; 3], l: usize| DVec3::new(a[0][l], a[1][l], a[2][l]);
+        for (l, o) in self.jets[at.clone()].iter_mut().enumerate() {
+            *o = SurfaceJet {
+                point: lane(&point, l),
+                du: lane(&du, l),
+                dv: lane(&dv, l),
+            };
+        }
+        store_denominators(h, at, &mut self.denominators);
+    }
+}
+
+/// Output of the Jacobians `S_x x S_y` alone ([`SurfaceJet::cross`] of
+/// the jets, bit for bit), and denominators if asked for.
+pub(crate) struct JacobiansOut<'a> {
+    jacobians: &'a mut [DVec3],
+    denominators: Option<&'a mut [f64]>,
+}
+
+impl<'a> JacobiansOut<'a> {
+    /// Into `jacobians` and, one per Jacobian, `denominators`.
+    pub fn new(jacobians: &'a mut [DVec3], denominators: Option<&'a mut [f64]>) -> Self {
+        if let Some(d) = &denominators {
+            assert_eq!(jacobians.len(), d.len(), "one denominator per domain point");
+        }
+        JacobiansOut {
+            jacobians,
+            denominators,
+        }
+    }
+}
+
+impl ChunkOut for JacobiansOut<'_> {
+    fn len(&self) -> usize {
+        self.jacobians.len()
+    }
+
+    #[inline(always)]
+    fn store(&mut self, kernel: JetKernel, h: &[DualLanes<JET_LANES>; 4], c: usize) {
+        let [_, du, dv] = project_by(kernel, h);
+        let n = cross_by(kernel, &du, &dv);
+        let at = chunk_range(c, self.jacobians.len());
+        for (l, o) in self.jacobians[at.clone()].iter_mut().enumerate() {
+            *o = DVec3::new(n[0][l], n[1][l], n[2][l]);
+        }
+        store_denominators(h, at, &mut self.denominators);
+    }
+}
+
 /// Jets (and denominators) at `ps` by `sums`, each chunk's power table
-/// from its points (fused multiply-adds with `F`).
+/// from its points (fused multiply-adds with `F`), into `out`.
 #[inline(always)]
-fn jets_impl<const F: bool, S: JetSums>(
+fn jets_impl<const F: bool, S: JetSums, O: ChunkOut>(
     kernel: JetKernel,
     domain: &DomainPolygon,
     sums: &mut S,
     ps: &[DVec2],
-    out: &mut [SurfaceJet],
-    mut denominators: Option<&mut [f64]>,
+    out: &mut O,
 ) {
     const L: usize = JET_LANES;
     let areas = domain.areas();
     let depth = sums.shape().1;
     let mut sigma = vec![DualLanes::<L>::ZERO; areas.len()];
     let mut powers = vec![DualLanes::<L>::ZERO; areas.len() * depth];
-    for (c, (pc, oc)) in ps.chunks(L).zip(out.chunks_mut(L)).enumerate() {
+    for (c, pc) in ps.chunks(L).enumerate() {
         let (x, y) = chunk_lanes::<L>(pc);
         let origin = domain.origin();
         embed_powers_jet::<L, F>(origin, areas, depth, &x, &y, &mut sigma, &mut powers);
         // SAFETY: `kernel` runs here (see the callers).
         let h = unsafe { sums.sums(kernel, &powers, None) };
-        store_jets(&h, c, oc, &mut denominators);
+        out.store(kernel, &h, c);
     }
 }
 
@@ -815,49 +940,42 @@ fn jet_powers_impl<const F: bool>(
 /// `monomials` is empty, the monomials of [`jet_monomials`] for the sums'
 /// layout.
 #[inline(always)]
-fn tabulated_jets_impl<S: JetSums>(
+fn tabulated_jets_impl<S: JetSums, O: ChunkOut>(
     kernel: JetKernel,
     sums: &mut S,
     table: &[DualLanes<JET_LANES>],
     monomials: &[[f64; JET_LANES]],
-    out: &mut [SurfaceJet],
-    mut denominators: Option<&mut [f64]>,
+    out: &mut O,
 ) {
     let ((m, depth), per) = (sums.shape(), sums.monomials());
-    for (c, (powers, oc)) in table
-        .chunks_exact(m * depth)
-        .zip(out.chunks_mut(JET_LANES))
-        .enumerate()
-    {
+    for (c, powers) in table.chunks_exact(m * depth).enumerate() {
         let mono = (!monomials.is_empty()).then(|| &monomials[c * per..(c + 1) * per]);
         // SAFETY: as in `jets_impl`.
         let h = unsafe { sums.sums(kernel, powers, mono) };
-        store_jets(&h, c, oc, &mut denominators);
+        out.store(kernel, &h, c);
     }
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn jets_avx2<S: JetSums>(
+unsafe fn jets_avx2<S: JetSums, O: ChunkOut>(
     domain: &DomainPolygon,
     sums: &mut S,
     ps: &[DVec2],
-    out: &mut [SurfaceJet],
-    denominators: Option<&mut [f64]>,
+    out: &mut O,
 ) {
-    jets_impl::<true, S>(JetKernel::Avx2, domain, sums, ps, out, denominators)
+    jets_impl::<true, S, O>(JetKernel::Avx2, domain, sums, ps, out)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx2,fma")]
-unsafe fn jets_avx512<S: JetSums>(
+unsafe fn jets_avx512<S: JetSums, O: ChunkOut>(
     domain: &DomainPolygon,
     sums: &mut S,
     ps: &[DVec2],
-    out: &mut [SurfaceJet],
-    denominators: Option<&mut [f64]>,
+    out: &mut O,
 ) {
-    jets_impl::<true, S>(JetKernel::Avx512, domain, sums, ps, out, denominators)
+    jets_impl::<true, S, O>(JetKernel::Avx512, domain, sums, ps, out)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -872,26 +990,24 @@ unsafe fn jet_powers_avx2(
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn tabulated_jets_avx2<S: JetSums>(
+unsafe fn tabulated_jets_avx2<S: JetSums, O: ChunkOut>(
     sums: &mut S,
     table: &[DualLanes<JET_LANES>],
     monomials: &[[f64; JET_LANES]],
-    out: &mut [SurfaceJet],
-    denominators: Option<&mut [f64]>,
+    out: &mut O,
 ) {
-    tabulated_jets_impl(JetKernel::Avx2, sums, table, monomials, out, denominators)
+    tabulated_jets_impl(JetKernel::Avx2, sums, table, monomials, out)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx2,fma")]
-unsafe fn tabulated_jets_avx512<S: JetSums>(
+unsafe fn tabulated_jets_avx512<S: JetSums, O: ChunkOut>(
     sums: &mut S,
     table: &[DualLanes<JET_LANES>],
     monomials: &[[f64; JET_LANES]],
-    out: &mut [SurfaceJet],
-    denominators: Option<&mut [f64]>,
+    out: &mut O,
 ) {
-    tabulated_jets_impl(JetKernel::Avx512, sums, table, monomials, out, denominators)
+    tabulated_jets_impl(JetKernel::Avx512, sums, table, monomials, out)
 }
 
 /// The power tables of the jet kernel at `ps` for patches of `depth` over
@@ -932,78 +1048,68 @@ pub(crate) fn tabulated_jets(
     sums: &mut impl JetSums,
     table: &[DualLanes<JET_LANES>],
     monomials: &[[f64; JET_LANES]],
-    out: &mut [SurfaceJet],
-    denominators: Option<&mut [f64]>,
+    out: &mut impl ChunkOut,
 ) {
     let kernel = JetKernel::detected();
     // SAFETY: the detected kernel runs here.
-    unsafe { tabulated_jets_with(kernel, sums, table, monomials, out, denominators) }
+    unsafe { tabulated_jets_with(kernel, sums, table, monomials, out) }
 }
 
 /// [`tabulated_jets`] by `kernel`.
 ///
 /// # Safety
 /// `kernel` must run on this CPU.
-unsafe fn tabulated_jets_with<S: JetSums>(
+unsafe fn tabulated_jets_with<S: JetSums, O: ChunkOut>(
     kernel: JetKernel,
     sums: &mut S,
     table: &[DualLanes<JET_LANES>],
     monomials: &[[f64; JET_LANES]],
-    out: &mut [SurfaceJet],
-    denominators: Option<&mut [f64]>,
+    out: &mut O,
 ) {
     let (m, depth) = sums.shape();
     let chunks = table.len() / (m * depth);
     assert_eq!(chunks, out.len().div_ceil(JET_LANES), "one table a chunk");
     let tabulated = monomials.len() == chunks * sums.monomials();
     assert!(monomials.is_empty() || tabulated, "the sums' monomials");
-    if let Some(d) = &denominators {
-        assert_eq!(out.len(), d.len(), "one denominator per domain point");
-    }
     match kernel {
         #[cfg(target_arch = "x86_64")]
-        JetKernel::Avx512 => tabulated_jets_avx512(sums, table, monomials, out, denominators),
+        JetKernel::Avx512 => tabulated_jets_avx512(sums, table, monomials, out),
         #[cfg(target_arch = "x86_64")]
-        JetKernel::Avx2 => tabulated_jets_avx2(sums, table, monomials, out, denominators),
-        _ => tabulated_jets_impl(kernel, sums, table, monomials, out, denominators),
+        JetKernel::Avx2 => tabulated_jets_avx2(sums, table, monomials, out),
+        _ => tabulated_jets_impl(kernel, sums, table, monomials, out),
     }
 }
 
-/// Points and exact first partials at many domain points by `sums`, and,
-/// if asked for, the denominators there (from the same sums).
+/// Points and exact first partials (or what `out` keeps of them) at many
+/// domain points by `sums`.
 pub(crate) fn jets(
     domain: &DomainPolygon,
     sums: &mut impl JetSums,
     ps: &[DVec2],
-    out: &mut [SurfaceJet],
-    denominators: Option<&mut [f64]>,
+    out: &mut impl ChunkOut,
 ) {
     // SAFETY: the detected kernel runs here.
-    unsafe { jets_with(JetKernel::detected(), domain, sums, ps, out, denominators) }
+    unsafe { jets_with(JetKernel::detected(), domain, sums, ps, out) }
 }
 
 /// [`jets`] by `kernel`.
 ///
 /// # Safety
 /// `kernel` must run on this CPU.
-unsafe fn jets_with<S: JetSums>(
+unsafe fn jets_with<S: JetSums, O: ChunkOut>(
     kernel: JetKernel,
     domain: &DomainPolygon,
     sums: &mut S,
     ps: &[DVec2],
-    out: &mut [SurfaceJet],
-    denominators: Option<&mut [f64]>,
+    out: &mut O,
 ) {
     assert_eq!(ps.len(), out.len(), "one output per domain point");
-    if let Some(d) = &denominators {
-        assert_eq!(ps.len(), d.len(), "one denominator per domain point");
-    }
     match kernel {
         #[cfg(target_arch = "x86_64")]
-        JetKernel::Avx512 => jets_avx512(domain, sums, ps, out, denominators),
+        JetKernel::Avx512 => jets_avx512(domain, sums, ps, out),
         #[cfg(target_arch = "x86_64")]
-        JetKernel::Avx2 => jets_avx2(domain, sums, ps, out, denominators),
-        _ => jets_impl::<false, S>(kernel, domain, sums, ps, out, denominators),
+        JetKernel::Avx2 => jets_avx2(domain, sums, ps, out),
+        _ => jets_impl::<false, S, O>(kernel, domain, sums, ps, out),
     }
 }
 
@@ -1041,7 +1147,8 @@ mod tests {
             let gradient_layout = gradient::GradientLayout::new(patch.indices());
             let mut gradient_jets = vec![SurfaceJet::default(); ps.len()];
             let sums = &mut gradient::GradientSums::new(gradient_layout.into(), patch.control());
-            jets_impl::<false, _>(kernel, &domain, sums, &ps, &mut gradient_jets, None);
+            let out = &mut JetsOut::new(&mut gradient_jets, None);
+            jets_impl::<false, _, _>(kernel, &domain, sums, &ps, out);
             jet_kernels_agree_bit_for_bit(&patch, &ps, &format!("m {m} n {n}"));
             for (j, &p) in ps.iter().enumerate() {
                 let g = patch.homogeneous(p.x, p.y);
@@ -1083,7 +1190,7 @@ mod tests {
     }
 
     #[test]
-    fn store_jets_projects_lane_by_lane() {
+    fn chunk_outputs_project_lane_by_lane() {
         let mut rng = TestRng::new(7);
         for _ in 0..200 {
             let mut h = [DualLanes::<JET_LANES>::ZERO; 4];
@@ -1095,15 +1202,26 @@ mod tests {
                     d.y[l] = rng.range(-scale, scale);
                 }
             }
-            let mut out = [SurfaceJet::default(); JET_LANES];
-            let mut dens = [0.0; JET_LANES];
-            store_jets(&h, 0, &mut out, &mut Some(&mut dens[..]));
-            for (l, o) in out.iter().enumerate() {
-                let one = project_jet(&h, l);
-                let bits =
-                    |j: &SurfaceJet| [j.point, j.du, j.dv].map(|v| v.to_array().map(f64::to_bits));
-                assert_eq!(bits(o), bits(&one), "lane {l}");
-                assert_eq!(dens[l].to_bits(), h[3].v[l].to_bits());
+            for kernel in JetKernel::available() {
+                let mut out = [SurfaceJet::default(); JET_LANES];
+                let mut dens = [0.0; JET_LANES];
+                JetsOut::new(&mut out, Some(&mut dens)).store(kernel, &h, 0);
+                let mut jacobians = [DVec3::ZERO; JET_LANES];
+                JacobiansOut::new(&mut jacobians, None).store(kernel, &h, 0);
+                for (l, o) in out.iter().enumerate() {
+                    let one = project_jet(&h, l);
+                    let bits = |j: &SurfaceJet| {
+                        [j.point, j.du, j.dv].map(|v| v.to_array().map(f64::to_bits))
+                    };
+                    assert_eq!(bits(o), bits(&one), "{kernel:?} lane {l}");
+                    assert_eq!(dens[l].to_bits(), h[3].v[l].to_bits());
+                    let cross = |v: DVec3| v.to_array().map(f64::to_bits);
+                    assert_eq!(
+                        cross(jacobians[l]),
+                        cross(one.cross()),
+                        "{kernel:?} lane {l}"
+                    );
+                }
             }
         }
     }
@@ -1141,9 +1259,11 @@ mod tests {
                 };
                 // SAFETY: `available` lists the kernels that run here.
                 unsafe {
-                    jets_with(kernel, domain, sums, ps, j0, Some(d0));
-                    tabulated_jets_with(kernel, sums, &table, &[], j1, Some(d1));
-                    tabulated_jets_with(kernel, sums, &table, &monomials, j2, Some(d2));
+                    jets_with(kernel, domain, sums, ps, &mut JetsOut::new(j0, Some(d0)));
+                    let out = &mut JetsOut::new(j1, Some(d1));
+                    tabulated_jets_with(kernel, sums, &table, &[], out);
+                    let out = &mut JetsOut::new(j2, Some(d2));
+                    tabulated_jets_with(kernel, sums, &table, &monomials, out);
                 }
             }
             (jets, dens)

@@ -15,7 +15,7 @@ use crate::basis::Monomials;
 use crate::curve::{affine, homogeneous, translate, RationalBezierCurve};
 use crate::domain::DomainPolygon;
 use crate::fast::gradient::{GradientLayout, GradientSums};
-use crate::fast::{self, TermLayout};
+use crate::fast::{self, ChunkOut, JacobiansOut, JetsOut, TermLayout};
 use crate::jet::{Dual2, Jet2, Scalar};
 use crate::multi_index::{kept_by_size, MultiIndexSet};
 use crate::surface::{
@@ -540,7 +540,8 @@ impl RationalSPatch {
     /// # Panics
     /// If `out.len() != ps.len()`.
     pub fn jets_into(&self, ps: &[DVec2], out: &mut [SurfaceJet]) {
-        fast::jets(&self.domain, &mut self.gradient_sums(), ps, out, None)
+        let out = &mut JetsOut::new(out, None);
+        fast::jets(&self.domain, &mut self.gradient_sums(), ps, out)
     }
 
     /// [`Self::jets`], and the denominators `sum_i w_i B_i(l(p))` at the
@@ -549,7 +550,8 @@ impl RationalSPatch {
         let mut out = vec![SurfaceJet::default(); ps.len()];
         let mut denominators = vec![0.0; ps.len()];
         let sums = &mut self.gradient_sums();
-        fast::jets(&self.domain, sums, ps, &mut out, Some(&mut denominators));
+        let jets = &mut JetsOut::new(&mut out, Some(&mut denominators));
+        fast::jets(&self.domain, sums, ps, jets);
         (out, denominators)
     }
 
@@ -568,12 +570,34 @@ impl RationalSPatch {
         denominators: Option<&mut [f64]>,
     ) {
         assert_eq!(out.len(), sampling.points.len(), "one jet per point");
+        self.sampled_into(sampling, &mut JetsOut::new(out, denominators))
+    }
+
+    /// The Jacobians `S_x x S_y` of [`Self::sampled_jets_into`]'s jets
+    /// ([`SurfaceJet::cross`]), bit for bit, without the jets, and the
+    /// denominators: what a regularity check reads. Test:
+    /// `sampled_jets_are_the_jets_bit_for_bit`.
+    ///
+    /// # Panics
+    /// If `out` or `denominators` is not one per point.
+    pub fn sampled_jacobians_into(
+        &self,
+        sampling: &JetSampling,
+        out: &mut [DVec3],
+        denominators: Option<&mut [f64]>,
+    ) {
+        assert_eq!(out.len(), sampling.points.len(), "one Jacobian per point");
+        self.sampled_into(sampling, &mut JacobiansOut::new(out, denominators))
+    }
+
+    /// The kernel's output at the points of `sampling` into `out`.
+    fn sampled_into(&self, sampling: &JetSampling, out: &mut impl ChunkOut) {
         let sums = &mut self.gradient_sums();
         if sampling.serves(&self.domain, self.depth()) {
             let (powers, monomials) = (&sampling.powers, &sampling.monomials);
-            fast::tabulated_jets(sums, powers, monomials, out, denominators)
+            fast::tabulated_jets(sums, powers, monomials, out)
         } else {
-            fast::jets(&self.domain, sums, &sampling.points, out, denominators)
+            fast::jets(&self.domain, sums, &sampling.points, out)
         }
     }
 
@@ -616,10 +640,45 @@ impl RationalSPatch {
             ),
         >,
     ) {
+        let sides = sides.map(|(k, sampling, out, denominators)| {
+            assert_eq!(out.len(), sampling.points.len(), "one jet per point");
+            (k, sampling, JetsOut::new(out, denominators))
+        });
+        self.sampled_sides_into(sides)
+    }
+
+    /// The Jacobians `S_x x S_y` of [`Self::sampled_sides_jets_into`]'s
+    /// jets ([`SurfaceJet::cross`]), bit for bit, without the jets, and the
+    /// denominators.
+    ///
+    /// # Panics
+    /// As [`Self::sampled_side_jets_into`].
+    pub fn sampled_sides_jacobians_into<'a>(
+        &self,
+        sides: impl Iterator<
+            Item = (
+                usize,
+                &'a JetSampling,
+                &'a mut [DVec3],
+                Option<&'a mut [f64]>,
+            ),
+        >,
+    ) {
+        let sides = sides.map(|(k, sampling, out, denominators)| {
+            assert_eq!(out.len(), sampling.points.len(), "one Jacobian per point");
+            (k, sampling, JacobiansOut::new(out, denominators))
+        });
+        self.sampled_sides_into(sides)
+    }
+
+    /// The side sums' output at each side's sampling, in turn.
+    fn sampled_sides_into<'a, O: ChunkOut>(
+        &self,
+        sides: impl Iterator<Item = (usize, &'a JetSampling, O)>,
+    ) {
         let layouts = side_gradient_layouts(&self.indices);
         let mut sums: Option<GradientSums> = None;
-        for (k, sampling, out, denominators) in sides {
-            assert_eq!(out.len(), sampling.points.len(), "one jet per point");
+        for (k, sampling, mut out) in sides {
             let layout = layouts[k % self.sides()].clone();
             let sums = match &mut sums {
                 Some(sums) => {
@@ -629,9 +688,9 @@ impl RationalSPatch {
                 None => sums.insert(GradientSums::new(layout, &self.control)),
             };
             if sampling.serves(&self.domain, self.depth()) {
-                fast::tabulated_jets(sums, &sampling.powers, &[], out, denominators)
+                fast::tabulated_jets(sums, &sampling.powers, &[], &mut out)
             } else {
-                fast::jets(&self.domain, sums, &sampling.points, out, denominators)
+                fast::jets(&self.domain, sums, &sampling.points, &mut out)
             }
         }
     }

@@ -303,10 +303,18 @@ mod tests {
                     let mut d = vec![0.0; ps.len()];
                     patch.sampled_jets_into(sampling, &mut out, Some(&mut d));
                     assert_eq!(out, jets, "m {m} n {depth}");
-                    assert_eq!(
-                        d.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
-                        dens.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
-                    );
+                    let bits = |d: &[f64]| d.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                    assert_eq!(bits(&d), bits(&dens));
+                    // The Jacobians alone: the jets' crosses, bit for bit.
+                    let mut jacobians = vec![DVec3::ZERO; ps.len()];
+                    patch.sampled_jacobians_into(sampling, &mut jacobians, Some(&mut d));
+                    let crosses = jets.iter().map(|j| j.cross());
+                    let vbits = |v: DVec3| v.to_array().map(f64::to_bits);
+                    assert!(jacobians
+                        .iter()
+                        .zip(crosses)
+                        .all(|(&a, b)| vbits(a) == vbits(b)));
+                    assert_eq!(bits(&d), bits(&dens));
                 }
             }
         }
@@ -332,6 +340,13 @@ mod tests {
                     let mut side = vec![crate::SurfaceJet::default(); ps.len()];
                     let mut dens = vec![0.0; ps.len()];
                     patch.sampled_side_jets_into(k, &sampling, &mut side, Some(&mut dens));
+                    // The side's Jacobians alone: its jets' crosses, bit for bit.
+                    let mut jacobians = vec![DVec3::ZERO; ps.len()];
+                    let one = std::iter::once((k, &sampling, &mut jacobians[..], None));
+                    patch.sampled_sides_jacobians_into(one);
+                    let vbits = |v: DVec3| v.to_array().map(f64::to_bits);
+                    let crosses = side.iter().map(|j| vbits(j.cross()));
+                    assert!(jacobians.iter().map(|&a| vbits(a)).eq(crosses), "side {k}");
                     for ((p, s), (d, full_d)) in
                         ps.iter().zip(&side).zip(dens.iter().zip(&full_dens))
                     {

@@ -19,7 +19,7 @@ pub mod rings;
 pub mod samplings;
 
 pub use fold_search::{search_folds, FoldSearch};
-pub use rings::{on_rings, on_rings_with, ring_samples, BoundaryJets, InnerRings};
+pub use rings::{on_rings, on_rings_with, ring_samples, BoundaryJacobians, InnerRings};
 
 use glam::{DVec2, DVec3};
 use setback_spatch::RationalSPatch;
@@ -208,7 +208,7 @@ impl RegularityCheck {
         // rings inside it run beside the boundary, the band and the sides.
         let sides = patch.domain().sides();
         let band_and_sides = || {
-            let boundary = BoundaryJets::new(patch, self.band_rings.max(1));
+            let boundary = BoundaryJacobians::new(patch, self.band_rings.max(1));
             let band = on_rings_with(patch, self.band_rings, self.band_from, Some(&boundary));
             let ts: Vec<f64> = boundary.side(0).map(|(t, _)| t).collect();
             let turned = (0..sides)
@@ -249,9 +249,9 @@ impl Default for RegularityCheck {
 /// every one: the sign of the dot product of the two unnormalised
 /// normals, the sign of their cosine without two square roots a point. A
 /// vanishing normal does not agree.
-pub fn side_agrees(boundary: &BoundaryJets, s: usize, across: &[DVec3]) -> bool {
+pub fn side_agrees(boundary: &BoundaryJacobians, s: usize, across: &[DVec3]) -> bool {
     let mut side = boundary.side(s).zip(across);
-    side.all(|((_, jet), n)| jet.cross().dot(*n) > 0.0)
+    side.all(|((_, jacobian), n)| jacobian.dot(*n) > 0.0)
 }
 
 /// `samples + 1` points along side `s` of the patch's domain, evenly in `t`.

@@ -3,7 +3,7 @@
 use super::samplings::{ring_sampling, side_sampling};
 use super::Regularity;
 use glam::{DVec2, DVec3};
-use setback_spatch::{RationalSPatch, SurfaceJet};
+use setback_spatch::RationalSPatch;
 
 /// Domain samples on concentric polygons: ring `q` of `rings` is the
 /// domain polygon scaled by `q / rings` about its centre, with `q` points
@@ -43,32 +43,32 @@ pub fn ring_samples_in(
 /// from batched first derivatives (cheap enough to run on every vertex of
 /// a large solid: the samples are kept once per domain and thread, see
 /// [`super::samplings`]). The outer ring lies on the boundary, where the
-/// jets come from the control points near each side alone
-/// ([`BoundaryJets`]).
+/// Jacobians come from the control points near each side alone
+/// ([`BoundaryJacobians`]).
 pub fn on_rings(patch: &RationalSPatch, rings: usize, from: usize) -> Regularity {
     on_rings_with(patch, rings, from, None)
 }
 
 /// [`on_rings`] with the outer ring taken from `boundary` where its points
 /// include the ring's (its points a side a multiple of `rings`): the same
-/// jets at the same points.
+/// Jacobians at the same points.
 pub fn on_rings_with(
     patch: &RationalSPatch,
     rings: usize,
     from: usize,
-    boundary: Option<&BoundaryJets>,
+    boundary: Option<&BoundaryJacobians>,
 ) -> Regularity {
     InnerRings::new(patch, rings, from).regularity(patch, boundary)
 }
 
-/// The jets and denominators of a ring sampling but its outer ring, the
-/// boundary's: the part of [`on_rings_with`] that does not need
-/// [`BoundaryJets`], so that it can run beside them.
+/// The Jacobians `S_x x S_y` and denominators of a ring sampling but its
+/// outer ring, the boundary's: the part of [`on_rings_with`] that does not
+/// need [`BoundaryJacobians`], so that it can run beside them.
 #[derive(Clone, Debug)]
 pub struct InnerRings {
     rings: usize,
     from: usize,
-    jets: Vec<SurfaceJet>,
+    jacobians: Vec<DVec3>,
     dens: Vec<f64>,
 }
 
@@ -82,95 +82,100 @@ impl InnerRings {
         let count = sampling.points().len();
         // Room for the outer ring too: it is appended.
         let all = count + patch.domain().sides() * rings;
-        let mut jets = Vec::with_capacity(all);
-        jets.resize(count, SurfaceJet::default());
+        let mut jacobians = Vec::with_capacity(all);
+        jacobians.resize(count, DVec3::ZERO);
         let mut dens = Vec::with_capacity(all);
         dens.resize(count, 0.0);
-        patch.sampled_jets_into(&sampling, &mut jets, Some(&mut dens));
+        patch.sampled_jacobians_into(&sampling, &mut jacobians, Some(&mut dens));
         InnerRings {
             rings,
             from,
-            jets,
+            jacobians,
             dens,
         }
     }
 
     /// The sampling's regularity ([`on_rings_with`]), its outer ring taken
     /// from `boundary` where its points include the ring's.
-    pub fn regularity(self, patch: &RationalSPatch, boundary: Option<&BoundaryJets>) -> Regularity {
+    pub fn regularity(
+        self,
+        patch: &RationalSPatch,
+        boundary: Option<&BoundaryJacobians>,
+    ) -> Regularity {
         let InnerRings {
             rings,
             from,
-            mut jets,
+            mut jacobians,
             mut dens,
         } = self;
         if rings > 0 {
+            let (j, d) = (&mut jacobians, &mut dens);
             match boundary.filter(|b| b.per_side % rings == 0) {
-                Some(b) => b.append_ring(rings, &mut jets, &mut dens),
-                None => BoundaryJets::new(patch, rings).append_ring(rings, &mut jets, &mut dens),
+                Some(b) => b.append_ring(rings, j, d),
+                None => BoundaryJacobians::new(patch, rings).append_ring(rings, j, d),
             }
         }
-        let jac = jets.iter().map(|j| j.cross());
-        assess(jac, patch.domain().sides(), from..=rings, &dens)
+        let m = patch.domain().sides();
+        assess(jacobians.into_iter(), m, from..=rings, &dens)
     }
 }
 
-/// The jets and denominators of a patch at `per_side` points a side of its
-/// domain's boundary, from each side's corner on (side `s`'s point `j` at
-/// parameter `j / per_side`), from the side jets
-/// ([`RationalSPatch::sampled_side_jets_into`]: the `(n + 1) + (m - 2) n`
-/// terms near the side instead of all; the same as the full sums to
+/// The Jacobians `S_x x S_y` and denominators of a patch at `per_side`
+/// points a side of its domain's boundary, from each side's corner on
+/// (side `s`'s point `j` at parameter `j / per_side`), from the side jets
+/// ([`RationalSPatch::sampled_sides_jacobians_into`]: the `(n + 1) + (m -
+/// 2) n` terms near the side instead of all; the same as the full sums to
 /// rounding, `setback-spatch`'s `sampled_side_jets_are_the_jets_on_the_side`).
 /// The outer ring of `r` rings is every `(per_side / r)`th of them:
 /// `j / r` and `j k / (r k)` are the same parameter.
 #[derive(Clone, Debug)]
-pub struct BoundaryJets {
+pub struct BoundaryJacobians {
     per_side: usize,
-    jets: Vec<SurfaceJet>,
+    jacobians: Vec<DVec3>,
     dens: Vec<f64>,
 }
 
-impl BoundaryJets {
-    /// The jets at `per_side >= 1` points a side.
+impl BoundaryJacobians {
+    /// The Jacobians at `per_side >= 1` points a side.
     pub fn new(patch: &RationalSPatch, per_side: usize) -> Self {
         let m = patch.domain().sides();
-        let mut jets = vec![SurfaceJet::default(); m * per_side];
+        let mut jacobians = vec![DVec3::ZERO; m * per_side];
         let mut dens = vec![0.0; m * per_side];
         // From each corner on; a side's far corner is the next side's first.
         let samplings: Vec<_> = (0..m).map(|s| side_sampling(patch, s, per_side)).collect();
-        let sides = jets
+        let sides = jacobians
             .chunks_exact_mut(per_side)
             .zip(dens.chunks_exact_mut(per_side));
-        patch.sampled_sides_jets_into(
+        patch.sampled_sides_jacobians_into(
             (samplings.iter().zip(sides).enumerate())
                 .map(|(s, (sampling, (side, side_dens)))| (s, &**sampling, side, Some(side_dens))),
         );
-        BoundaryJets {
+        BoundaryJacobians {
             per_side,
-            jets,
+            jacobians,
             dens,
         }
     }
 
-    /// Side `s`'s `per_side + 1` parameters `t` and the jets there, from
-    /// corner `s` (`t = 0`) to corner `s + 1` (`t = 1`, the next side's
-    /// first jet).
-    pub fn side(&self, s: usize) -> impl Iterator<Item = (f64, &SurfaceJet)> {
+    /// Side `s`'s `per_side + 1` parameters `t` and the Jacobians there,
+    /// from corner `s` (`t = 0`) to corner `s + 1` (`t = 1`, the next
+    /// side's first).
+    pub fn side(&self, s: usize) -> impl Iterator<Item = (f64, DVec3)> + '_ {
         let n = self.per_side;
-        let m = self.jets.len() / n;
+        let m = self.jacobians.len() / n;
         let next = (s + 1) % m * n;
         (0..=n).map(move |j| {
             let at = if j == n { next } else { s * n + j };
-            (j as f64 / n as f64, &self.jets[at])
+            (j as f64 / n as f64, self.jacobians[at])
         })
     }
 
     /// Appends the outer ring of `rings` rings (`rings` points a side;
     /// `rings` divides `per_side`).
-    fn append_ring(&self, rings: usize, jets: &mut Vec<SurfaceJet>, dens: &mut Vec<f64>) {
+    fn append_ring(&self, rings: usize, jacobians: &mut Vec<DVec3>, dens: &mut Vec<f64>) {
         debug_assert_eq!(self.per_side % rings, 0);
         let step = self.per_side / rings;
-        jets.extend(self.jets.iter().step_by(step));
+        jacobians.extend(self.jacobians.iter().step_by(step));
         dens.extend(self.dens.iter().step_by(step));
     }
 }
@@ -188,17 +193,19 @@ pub(crate) fn assess(
 ) -> Regularity {
     let max_den = dens.iter().cloned().fold(f64::MIN, f64::max);
     let min_den = dens.iter().cloned().fold(f64::MAX, f64::min);
-    // Each Jacobian with its length, side by side for the pairs.
-    let samples: Vec<(DVec3, f64)> = jac.map(|c| (c, c.length())).collect();
-    // The smallest and the median in the order of `total_cmp`: the values
-    // a sort would put first and in the middle, without the sort, from
-    // integer keys in that order.
-    let mut keys: Vec<i64> = samples.iter().map(|&(_, l)| total_order_key(l)).collect();
-    let smallest = from_total_order_key(*keys.iter().min().expect("a sample"));
+    // Each Jacobian with its squared length, side by side for the pairs.
+    let samples: Vec<(DVec3, f64)> = jac.map(|c| (c, c.length_squared())).collect();
+    // The smallest and the median length in the order of `total_cmp`: the
+    // values a sort would put first and in the middle, without the sort,
+    // from integer keys in that order. A square root keeps the order of
+    // its arguments, so these are the square roots of the smallest and
+    // the median squared length, bit for bit.
+    let mut keys: Vec<i64> = samples.iter().map(|&(_, l2)| total_order_key(l2)).collect();
+    let smallest = from_total_order_key(*keys.iter().min().expect("a sample")).sqrt();
     let mid = keys.len() / 2;
-    let median = from_total_order_key(*keys.select_nth_unstable(mid).1);
+    let median = from_total_order_key(*keys.select_nth_unstable(mid).1).sqrt();
     let mut pairs = PairCosines::default();
-    let mut pair = |(a, la): (DVec3, f64), (b, lb): (DVec3, f64)| pairs.add(a.dot(b), la * lb);
+    let mut pair = |(a, a2): (DVec3, f64), (b, b2): (DVec3, f64)| pairs.add(a.dot(b), a2, b2);
     let ring_len = |q: usize| (m * q).max(1);
     let mut inner_start = 0;
     for q in rings.start() + 1..=*rings.end() {
@@ -243,26 +250,30 @@ impl Default for PairCosines {
 }
 
 impl PairCosines {
-    /// Adds the pair of Jacobians whose dot product is `dot` and product of
-    /// lengths `lengths`: its cosine `dot / max(lengths, MIN_POSITIVE)`.
-    /// Most pairs are far from the smallest cosine so far and from a flip,
-    /// and a comparison shows it without the division: where `dot` is
-    /// above both `min_cosine * scale` by more than its rounding and
-    /// `2^-1000 * scale`, the quotient is at least `min_cosine` and
-    /// positive, and leaves both figures as they are
-    /// (`tests::pair_cosines_are_the_quotients`).
+    /// Adds the pair of Jacobians whose dot product is `dot` and squared
+    /// lengths `a2` and `b2`: its cosine `dot / max(|a| |b|, MIN_POSITIVE)`
+    /// with `|a| = sqrt(a2)`. Most pairs are far from the smallest cosine
+    /// so far and from a flip, and products show it without the square
+    /// roots and the division: where `dot` is positive, `a2 b2` in a range
+    /// where nothing overflows or underflows, and `dot^2` above `a2 b2`
+    /// times the smallest cosine's square (and `2^-100`) by more than their
+    /// rounding, the quotient is at least `min_cosine` and positive, and
+    /// leaves both figures as they are (`tests::pair_cosines_are_the_quotients`).
     #[inline]
-    fn add(&mut self, dot: f64, lengths: f64) {
-        const TINY: f64 = 9.332636185032189e-302; // 2^-1000
-        let scale = lengths.max(f64::MIN_POSITIVE);
-        let bound = self.min_cosine * scale;
-        if dot >= bound + bound.abs() * 1e-12 + TINY && dot >= scale * TINY {
+    fn add(&mut self, dot: f64, a2: f64, b2: f64) {
+        const LOW: f64 = 9.332636185032189e-302; // 2^-1000
+        const HIGH: f64 = 1.0715086071862673e301; // 2^1000
+        const SMALLEST: f64 = 7.888609052210118e-31; // 2^-100, a cosine's square
+        let p = a2 * b2;
+        let c2 = (self.min_cosine * self.min_cosine.abs()).max(SMALLEST);
+        if dot > 0.0 && (LOW..=HIGH).contains(&p) && dot * dot >= c2 * p * (1.0 + 1e-12) {
             return;
         }
-        self.add_exactly(dot, lengths);
+        self.add_exactly(dot, a2.sqrt() * b2.sqrt());
     }
 
-    /// [`Self::add`] by the quotient itself.
+    /// [`Self::add`] by the quotient itself, from the product of the
+    /// lengths.
     fn add_exactly(&mut self, dot: f64, lengths: f64) {
         let cosine = dot / lengths.max(f64::MIN_POSITIVE);
         self.min_cosine = self.min_cosine.min(cosine);
@@ -366,11 +377,20 @@ mod tests {
         for run in 0..400 {
             let (mut fast, mut exact) = (PairCosines::default(), PairCosines::default());
             for k in 0..200 {
-                let lengths = if k % 17 == 0 {
-                    special[(k / 17 + run) % special.len()]
-                } else {
-                    (next() * 2.0 + 1e-3) * 10f64.powi((run % 9) as i32 - 4)
+                // Squared lengths from 1e-150 to 1e150, so that their
+                // products reach past both ends of the range the shortcut
+                // takes, and some special ones.
+                let mut squared =
+                    || (next() * 2.0 + 1e-3) * 10f64.powi(((run % 13) as i32 - 6) * 25);
+                let a2 = match k % 17 {
+                    0 => special[(k / 17 + run) % special.len()].abs(),
+                    _ => squared(),
                 };
+                let b2 = match k % 19 {
+                    0 => special[(k / 19 + 2 * run) % special.len()].abs(),
+                    _ => squared(),
+                };
+                let lengths = a2.sqrt() * b2.sqrt();
                 // Cosines mostly near 1, some near the smallest so far or
                 // below zero, some exactly at it.
                 let cosine = match k % 5 {
@@ -385,7 +405,7 @@ mod tests {
                     cosine * lengths
                 };
                 let before = fast;
-                fast.add(dot, lengths);
+                fast.add(dot, a2, b2);
                 skipped += usize::from(fast == before);
                 exact.add_exactly(dot, lengths);
                 assert_eq!(fast.flips, exact.flips, "run {run} pair {k}");

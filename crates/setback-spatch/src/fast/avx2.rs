@@ -184,3 +184,62 @@ pub unsafe fn gradient_sum8(
     }
     h
 }
+
+/// [`super::project`] for a chunk's 8 lanes in two halves of 4: the same
+/// operations in the same order, none fused, so the same bits.
+///
+/// # Safety
+/// AVX2 must be available.
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+pub unsafe fn project8(h: &[DualLanes<JET_LANES>; 4]) -> [[[f64; JET_LANES]; 3]; 3] {
+    let mut out = [[[0.0; JET_LANES]; 3]; 3];
+    let one = _mm256_set1_pd(1.0);
+    for half in 0..2 {
+        let o = 4 * half;
+        macro_rules! ld {
+            ($a:expr) => {
+                _mm256_loadu_pd($a.as_ptr().add(o))
+            };
+        }
+        let inv = _mm256_div_pd(one, ld!(h[3].v));
+        let (wx, wy) = (ld!(h[3].x), ld!(h[3].y));
+        for k in 0..3 {
+            let point = _mm256_mul_pd(ld!(h[k].v), inv);
+            let du = _mm256_mul_pd(_mm256_sub_pd(ld!(h[k].x), _mm256_mul_pd(point, wx)), inv);
+            let dv = _mm256_mul_pd(_mm256_sub_pd(ld!(h[k].y), _mm256_mul_pd(point, wy)), inv);
+            _mm256_storeu_pd(out[0][k].as_mut_ptr().add(o), point);
+            _mm256_storeu_pd(out[1][k].as_mut_ptr().add(o), du);
+            _mm256_storeu_pd(out[2][k].as_mut_ptr().add(o), dv);
+        }
+    }
+    out
+}
+
+/// [`super::cross_lanes`] for 8 lanes in two halves of 4: the same
+/// operations, none fused, so the same bits.
+///
+/// # Safety
+/// AVX2 must be available.
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+pub unsafe fn cross8(
+    a: &[[f64; JET_LANES]; 3],
+    b: &[[f64; JET_LANES]; 3],
+) -> [[f64; JET_LANES]; 3] {
+    let mut c = [[0.0; JET_LANES]; 3];
+    for half in 0..2 {
+        let o = 4 * half;
+        macro_rules! ld {
+            ($a:expr) => {
+                _mm256_loadu_pd($a.as_ptr().add(o))
+            };
+        }
+        for (k, (i, j)) in [(1, 2), (2, 0), (0, 1)].into_iter().enumerate() {
+            let ab = _mm256_mul_pd(ld!(a[i]), ld!(b[j]));
+            let ba = _mm256_mul_pd(ld!(b[i]), ld!(a[j]));
+            _mm256_storeu_pd(c[k].as_mut_ptr().add(o), _mm256_sub_pd(ab, ba));
+        }
+    }
+    c
+}
