@@ -4,6 +4,7 @@ use super::samplings::{ring_sampling, side_sampling};
 use super::Regularity;
 use glam::{DVec2, DVec3};
 use setback_spatch::RationalSPatch;
+use smallvec::SmallVec;
 
 /// Domain samples on concentric polygons: ring `q` of `rings` is the
 /// domain polygon scaled by `q / rings` about its centre, with `q` points
@@ -201,9 +202,11 @@ pub(crate) fn assess(
     // its arguments, so these are the square roots of the smallest and
     // the median squared length, bit for bit.
     let mut keys: Vec<i64> = samples.iter().map(|&(_, l2)| total_order_key(l2)).collect();
-    let smallest = from_total_order_key(*keys.iter().min().expect("a sample")).sqrt();
+    let (least, most) = (keys.iter().min(), keys.iter().max());
+    let (least, most) = (*least.expect("a sample"), *most.expect("a sample"));
     let mid = keys.len() / 2;
-    let median = from_total_order_key(*keys.select_nth_unstable(mid).1).sqrt();
+    let smallest = from_total_order_key(least).sqrt();
+    let median = from_total_order_key(nth_key(&mut keys, mid, least, most)).sqrt();
     let mut pairs = PairCosines::default();
     let mut pair = |(a, a2): (DVec3, f64), (b, b2): (DVec3, f64)| pairs.add(a.dot(b), a2, b2);
     let ring_len = |q: usize| (m * q).max(1);
@@ -215,9 +218,10 @@ pub(crate) fn assess(
         // Along the ring (the last with the first), then across to the
         // ring inside: the figures do not depend on the pairs' order
         // (`PairCosines::add`).
-        for (&a, &b) in ring.iter().zip(ring[1..].iter().chain(&ring[..1])) {
-            pair(a, b);
+        for w in ring.windows(2) {
+            pair(w[0], w[1]);
         }
+        pair(ring[count - 1], ring[0]);
         for (&a, nearest) in ring.iter().zip(nearest_inner(count, inner)) {
             pair(a, inside[nearest]);
         }
@@ -238,6 +242,9 @@ pub(crate) fn assess(
 struct PairCosines {
     min_cosine: f64,
     flips: usize,
+    /// What `dot^2 / (a2 b2)` must reach to leave both as they are
+    /// ([`Self::add`]).
+    square_bound: f64,
 }
 
 impl Default for PairCosines {
@@ -245,6 +252,7 @@ impl Default for PairCosines {
         PairCosines {
             min_cosine: 1.0,
             flips: 0,
+            square_bound: Self::square_bound(1.0),
         }
     }
 }
@@ -263,13 +271,19 @@ impl PairCosines {
     fn add(&mut self, dot: f64, a2: f64, b2: f64) {
         const LOW: f64 = 9.332636185032189e-302; // 2^-1000
         const HIGH: f64 = 1.0715086071862673e301; // 2^1000
-        const SMALLEST: f64 = 7.888609052210118e-31; // 2^-100, a cosine's square
         let p = a2 * b2;
-        let c2 = (self.min_cosine * self.min_cosine.abs()).max(SMALLEST);
-        if dot > 0.0 && (LOW..=HIGH).contains(&p) && dot * dot >= c2 * p * (1.0 + 1e-12) {
+        if dot > 0.0 && (LOW..=HIGH).contains(&p) && dot * dot >= self.square_bound * p {
             return;
         }
         self.add_exactly(dot, a2.sqrt() * b2.sqrt());
+    }
+
+    /// The square of `min_cosine` (negative where it is), at least
+    /// `2^-100`, raised by more than the rounding of the products it is
+    /// compared in.
+    fn square_bound(min_cosine: f64) -> f64 {
+        const SMALLEST: f64 = 7.888609052210118e-31; // 2^-100, a cosine's square
+        (min_cosine * min_cosine.abs()).max(SMALLEST) * (1.0 + 1e-12)
     }
 
     /// [`Self::add`] by the quotient itself, from the product of the
@@ -278,6 +292,7 @@ impl PairCosines {
         let cosine = dot / lengths.max(f64::MIN_POSITIVE);
         self.min_cosine = self.min_cosine.min(cosine);
         self.flips += usize::from(cosine <= 0.0);
+        self.square_bound = Self::square_bound(self.min_cosine);
     }
 }
 
@@ -291,6 +306,35 @@ fn total_order_key(x: f64) -> i64 {
 /// The value of a [`total_order_key`] (the map is its own inverse).
 fn from_total_order_key(key: i64) -> f64 {
     f64::from_bits((key ^ (((key >> 63) as u64) >> 1) as i64) as u64)
+}
+
+/// The `n`th smallest of `keys`, whose smallest is `least` and largest
+/// `most`: what `select_nth_unstable(n)` puts at `n`, from a histogram of
+/// the keys in 256 bins of their range, bins in the keys' order, and a
+/// selection among the few keys of the bin it falls in
+/// (`tests::nth_key_is_the_selected_key`).
+fn nth_key(keys: &mut [i64], n: usize, least: i64, most: i64) -> i64 {
+    const BINS: usize = 256;
+    let span = most.wrapping_sub(least) as u64;
+    if span == 0 {
+        return least;
+    }
+    let shift = (64 - span.leading_zeros()).saturating_sub(BINS.trailing_zeros());
+    let bin = |k: i64| (k.wrapping_sub(least) as u64 >> shift) as usize;
+    let mut counts = [0u32; BINS];
+    for &k in keys.iter() {
+        counts[bin(k)] += 1;
+    }
+    let (mut below, mut at) = (0, 0);
+    for (b, &count) in counts.iter().enumerate() {
+        if below + count as usize > n {
+            at = b;
+            break;
+        }
+        below += count as usize;
+    }
+    let mut same: SmallVec<[i64; 32]> = keys.iter().copied().filter(|&k| bin(k) == at).collect();
+    *same.select_nth_unstable(n - below).1
 }
 
 /// For each point `i` of a ring of `count` points, the point of the ring of
@@ -313,7 +357,7 @@ fn nearest_inner(count: usize, inner: usize) -> impl Iterator<Item = usize> {
 
 #[cfg(test)]
 mod tests {
-    use super::{from_total_order_key, nearest_inner, total_order_key, PairCosines};
+    use super::{from_total_order_key, nearest_inner, nth_key, total_order_key, PairCosines};
 
     #[test]
     fn total_order_keys_order_as_total_cmp() {
@@ -417,6 +461,47 @@ mod tests {
             }
         }
         assert!(skipped > 20_000, "most pairs skip the division: {skipped}");
+    }
+
+    #[test]
+    fn nth_key_is_the_selected_key() {
+        // A small linear congruential generator: the test needs spread, not quality.
+        let mut state: u64 = 0x2545_f491_4f6c_dd1d;
+        let mut next = move || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            state
+        };
+        for run in 0..300 {
+            let len = 1 + (next() % 400) as usize;
+            // Squared lengths near one another, spread over decades,
+            // repeated, and the keys of special values (NaN of both signs).
+            let keys: Vec<i64> = (0..len)
+                .map(|_| {
+                    let u = (next() >> 11) as f64 / (1u64 << 53) as f64;
+                    let x = match run % 5 {
+                        0 => 1.0 + u * 1e-3,
+                        1 => 10f64.powf(u * 40.0 - 20.0),
+                        2 => (u * 4.0).floor(),
+                        3 => [0.0, f64::INFINITY, f64::NAN, -f64::NAN, u][(next() % 5) as usize],
+                        _ => f64::from_bits(next()),
+                    };
+                    total_order_key(x)
+                })
+                .collect();
+            let (least, most) = (*keys.iter().min().unwrap(), *keys.iter().max().unwrap());
+            for n in [0, len / 2, len - 1, (next() % len as u64) as usize] {
+                let mut selected = keys.clone();
+                let expected = *selected.select_nth_unstable(n).1;
+                let mut histogram = keys.clone();
+                assert_eq!(
+                    nth_key(&mut histogram, n, least, most),
+                    expected,
+                    "run {run} n {n}"
+                );
+            }
+        }
     }
 
     #[test]
