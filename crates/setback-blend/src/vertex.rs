@@ -27,7 +27,10 @@ use crate::regularity::{Regularity, RegularityCheck, Sampling};
 use crate::seams::{push_vertex_seams, VertexPatchIds};
 use crate::tangents;
 use glam::DVec3;
-use setback_spatch::{AxisRotation, DomainPolygon, RationalSPatch, SPatchError};
+use setback_spatch::{
+    affine, AxisRotation, DomainPolygon, RationalBezierCurve, RationalSPatch, SPatchError,
+};
+use smallvec::SmallVec;
 use std::f64::consts::PI;
 
 pub use crate::recipe::tangent_easing;
@@ -308,11 +311,11 @@ impl SetbackVertexBlend {
     }
 
     /// Whether the one-sided spring curve of face `k` stays in what is left
-    /// of the face beside the edge blends: inside the face's corner, out of
-    /// both edge blends' strips beyond the setbacks, and for a convex corner
-    /// beyond both contact lines (inside the triangle of the setback points
-    /// and the crossing), for a flat corner beyond the nearer of its two
-    /// parallel contact lines. `true` for two-sided faces.
+    /// of the face beside the edge blends ([`SpringRegion`]) at its samples
+    /// [`SPRING_CURVE_SAMPLES`]. `true` for two-sided faces. Where the
+    /// control points of the curve's piece over the samples' span lie in
+    /// the region by a margin (a convex corner's), every sample does, and
+    /// the samples are not computed: the same verdict.
     pub fn spring_curve_inside(&self, k: usize) -> bool {
         let Some(s) = self.plan.sides.iter().position(|&s| {
             s == Side::Face {
@@ -322,42 +325,112 @@ impl SetbackVertexBlend {
         }) else {
             return true;
         };
-        let me = self.edge_frames.len();
-        let next = (k + 1) % me;
-        let v = self.config.vertex;
-        let (a, b) = (&self.edge_frames[k], &self.edge_frames[next]);
-        let (da, db) = (
-            self.config.edges[k].setback,
-            self.config.edges[next].setback,
-        );
-        let normal = self.config.faces[k].normal.normalize();
-        let corner = self.face_frames[k].angle;
-        let flat = self.face_frames[k].is_flat();
-        let tol = 1e-9 * self.config.size();
-        self.patch
-            .boundary_curve(s)
-            .points_at(&SPRING_CURVE_SAMPLES)
-            .iter()
-            .all(|&p| {
-                let p = p - v;
-                let (ha, hb) = (p.dot(a.q_after) - a.contact, p.dot(b.q_before) - b.contact);
-                let in_strip_a = p.dot(a.t) > da + tol && ha < -tol;
-                let in_strip_b = p.dot(b.t) > db + tol && hb < -tol;
-                let beyond = if flat {
-                    ha.max(hb) >= -tol
-                } else {
-                    ha >= -tol && hb >= -tol
-                };
-                !in_strip_a
-                    && !in_strip_b
-                    && (corner > PI || beyond)
-                    && within_corner(p, a.t, b.t, normal, corner, flat)
-            })
+        let region = SpringRegion::of(self, k);
+        let curve = self.patch.boundary_curve(s);
+        let span = (SPRING_CURVE_SAMPLES[0], SPRING_CURVE_SAMPLES[62]);
+        region.holds_hull(&curve.segment(span.0, span.1))
+            || curve
+                .points_at(&SPRING_CURVE_SAMPLES)
+                .iter()
+                .all(|&p| region.contains(p))
     }
 
     /// Every one-sided spring curve stays on its face.
     fn spring_curves_inside(&self) -> bool {
         (0..self.config.edges.len()).all(|k| self.spring_curve_inside(k))
+    }
+}
+
+/// What is left of face `k` beside the edge blends, where its one-sided
+/// spring curve must stay: inside the face's corner, out of both edge
+/// blends' strips beyond the setbacks, and for a convex corner beyond both
+/// contact lines (inside the triangle of the setback points and the
+/// crossing), for a flat corner beyond the nearer of its two parallel
+/// contact lines.
+struct SpringRegion<'a> {
+    vertex: DVec3,
+    /// The edges before and after the face, and their setbacks.
+    a: &'a EdgeFrame,
+    b: &'a EdgeFrame,
+    setbacks: (f64, f64),
+    /// The face's unit normal, corner angle, and whether the corner is flat.
+    normal: DVec3,
+    corner: f64,
+    flat: bool,
+    /// How far a point may be past a line and count as on it.
+    tol: f64,
+}
+
+impl<'a> SpringRegion<'a> {
+    /// Face `k`'s region at `blend`'s vertex.
+    fn of(blend: &'a SetbackVertexBlend, k: usize) -> Self {
+        let next = (k + 1) % blend.edge_frames.len();
+        let config = &blend.config;
+        SpringRegion {
+            vertex: config.vertex,
+            a: &blend.edge_frames[k],
+            b: &blend.edge_frames[next],
+            setbacks: (config.edges[k].setback, config.edges[next].setback),
+            normal: config.faces[k].normal.normalize(),
+            corner: blend.face_frames[k].angle,
+            flat: blend.face_frames[k].is_flat(),
+            tol: 1e-9 * config.size(),
+        }
+    }
+
+    /// Whether point `p` is in the region.
+    fn contains(&self, p: DVec3) -> bool {
+        let (a, b, tol) = (self.a, self.b, self.tol);
+        let (da, db) = self.setbacks;
+        let p = p - self.vertex;
+        let (ha, hb) = (p.dot(a.q_after) - a.contact, p.dot(b.q_before) - b.contact);
+        let in_strip_a = p.dot(a.t) > da + tol && ha < -tol;
+        let in_strip_b = p.dot(b.t) > db + tol && hb < -tol;
+        let beyond = if self.flat {
+            ha.max(hb) >= -tol
+        } else {
+            ha >= -tol && hb >= -tol
+        };
+        !in_strip_a
+            && !in_strip_b
+            && (self.corner > PI || beyond)
+            && within_corner(p, a.t, b.t, self.normal, self.corner, self.flat)
+    }
+
+    /// Whether every point of `piece` is in the region, shown by its
+    /// control points: at a convex corner the region is four half-planes
+    /// (beyond both contact lines, which keeps it out of the strips, and
+    /// inside both rays of the corner), and where the weights are positive
+    /// every point of the piece is a convex combination of the control
+    /// points, so it is inside a half-plane they are all inside. The
+    /// control points must be inside by half the tolerance (beyond the
+    /// contact lines) and twice [`CORNER_MARGIN`] (off the rays, from as
+    /// far from the vertex as the farthest of them), far more than the
+    /// rounding of a sample, so that [`Self::contains`] holds at every
+    /// sample of the piece. `false` where it does not show it (test:
+    /// `tests::hulls_inside_have_their_samples_inside`).
+    fn holds_hull(&self, piece: &RationalBezierCurve) -> bool {
+        if self.flat || self.corner >= PI || piece.points.iter().any(|h| h.w <= 0.0) {
+            return false;
+        }
+        let points: SmallVec<[DVec3; 8]> = piece
+            .points
+            .iter()
+            .map(|&h| affine(h).0 - self.vertex)
+            .collect();
+        let far = points.iter().map(|p| p.length()).fold(0.0, f64::max);
+        let off_rays = 2.0 * CORNER_MARGIN * far;
+        let (a, b) = (self.a, self.b);
+        // `(n, c, least)`: inside where `p . n - c >= least`.
+        let half_planes = [
+            (a.q_after, a.contact, -0.5 * self.tol),
+            (b.q_before, b.contact, -0.5 * self.tol),
+            (self.normal.cross(a.t), 0.0, off_rays),
+            (b.t.cross(self.normal), 0.0, off_rays),
+        ];
+        half_planes
+            .iter()
+            .all(|&(n, c, least)| points.iter().all(|p| p.dot(n) - c > least))
     }
 }
 
@@ -684,6 +757,48 @@ mod tests {
             turn += 2.0 * PI;
         }
         turn <= corner
+    }
+
+    /// Where a spring curve's piece over the samples holds its hull in the
+    /// region, every sample is in it; on the catalog and on random apexes
+    /// (as `fold_detection` builds them) many hulls show it and some do not.
+    #[test]
+    fn hulls_inside_have_their_samples_inside() {
+        let mut configs: Vec<VertexConfig> = crate::catalog::examples()
+            .into_iter()
+            .map(|e| e.config)
+            .collect();
+        for n in 3..=8 {
+            configs.push(crate::catalog::regular_pyramid(n));
+        }
+        let (mut shown, mut sampled) = (0, 0);
+        for config in &configs {
+            let Ok(blend) = SetbackVertexBlend::new(config) else {
+                continue;
+            };
+            for (s, side) in blend.plan.sides.iter().enumerate() {
+                let &Side::Face { face, part } = side else {
+                    continue;
+                };
+                if part != FacePart::Whole {
+                    continue;
+                }
+                let region = SpringRegion::of(&blend, face);
+                let curve = blend.patch.boundary_curve(s);
+                let span = (SPRING_CURVE_SAMPLES[0], SPRING_CURVE_SAMPLES[62]);
+                if region.holds_hull(&curve.segment(span.0, span.1)) {
+                    let samples = curve.points_at(&SPRING_CURVE_SAMPLES);
+                    assert!(samples.iter().all(|&p| region.contains(p)), "face {face}");
+                    shown += 1;
+                } else {
+                    sampled += 1;
+                }
+            }
+        }
+        assert!(
+            shown > 20 && sampled > 0,
+            "{shown} shown, {sampled} sampled"
+        );
     }
 
     #[test]

@@ -158,6 +158,35 @@ impl RationalBezierCurve {
         Self::new(q)
     }
 
+    /// The curve split at `t`: the pieces over `[0, t]` and `[t, 1]`, each
+    /// with its parameter running over `[0, 1]`, their control points the
+    /// two outer edges of de Casteljau's triangle.
+    pub fn split(&self, t: f64) -> (Self, Self) {
+        let mut level = self.points.clone();
+        let n = level.len();
+        let (mut left, mut right) = (Vec::with_capacity(n), Vec::with_capacity(n));
+        left.push(level[0]);
+        right.push(level[n - 1]);
+        for r in 1..n {
+            for i in 0..n - r {
+                level[i] = level[i].lerp(level[i + 1], t);
+            }
+            left.push(level[0]);
+            right.push(level[n - 1 - r]);
+        }
+        right.reverse();
+        (Self::new(left), Self::new(right))
+    }
+
+    /// The piece over `[t0, t1]` (`0 <= t0 < t1 <= 1`), its parameter
+    /// running over `[0, 1]`: a rational Bezier curve of the same degree
+    /// whose control points, where the weights are positive, hold it in
+    /// their convex hull. Test: `segments_are_the_curve`.
+    pub fn segment(&self, t0: f64, t1: f64) -> Self {
+        let (head, _) = self.split(t1);
+        head.split(t0 / t1).1
+    }
+
     /// The curve with its parameter reversed, `t -> 1 - t`.
     pub fn reversed(&self) -> Self {
         Self::new(self.points.iter().rev().copied().collect())
@@ -217,6 +246,40 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn segments_are_the_curve() {
+        let c = RationalBezierCurve::from_points_weights(
+            &[
+                DVec3::ZERO,
+                DVec3::new(1.0, 2.0, 0.5),
+                DVec3::new(2.0, -1.0, 1.0),
+                DVec3::X * 3.0,
+            ],
+            &[1.0, 0.3, 2.0, 1.0],
+        );
+        for (t0, t1) in [
+            (0.0, 1.0),
+            (1.0 / 64.0, 63.0 / 64.0),
+            (0.25, 0.5),
+            (0.0, 0.1),
+        ] {
+            let piece = c.segment(t0, t1);
+            assert_eq!(piece.degree(), 3);
+            for j in 0..=10 {
+                let s = j as f64 / 10.0;
+                let t = t0 + s * (t1 - t0);
+                assert!(
+                    (piece.point(s) - c.point(t)).length() < 1e-14,
+                    "{t0} {t1} {s}"
+                );
+            }
+        }
+        let (left, right) = c.split(0.3);
+        assert!((left.point(1.0) - c.point(0.3)).length() < 1e-15);
+        assert!((right.point(0.0) - c.point(0.3)).length() < 1e-15);
+        assert!((right.point(0.5) - c.point(0.65)).length() < 1e-14);
     }
 
     #[test]
