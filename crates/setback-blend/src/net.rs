@@ -103,9 +103,21 @@ impl NetBuilder {
         self.set.sides()
     }
 
-    /// The rank of a depth-3 multi-index given as `(corner, units)` parts.
+    /// The rank of a depth-3 multi-index given as `(corner, units)` parts
+    /// (corners mod m, repeated corners adding up), [`cubic_rank`].
     pub fn rank(&self, parts: &[(usize, usize)]) -> usize {
-        self.set.rank_of(parts).expect("depth-3 index")
+        let m = self.set.sides();
+        let mut corners = [0; 3];
+        let mut len = 0;
+        for &(k, units) in parts {
+            for _ in 0..units {
+                assert!(len < 3, "depth-3 index");
+                corners[len] = k % m;
+                len += 1;
+            }
+        }
+        assert_eq!(len, 3, "depth-3 index");
+        cubic_rank(m, corners)
     }
 
     /// Sets point `r` by `rule`, unless a rule set it already: then the
@@ -353,4 +365,58 @@ fn barycentric(p: DVec2, a: DVec2, b: DVec2, c: DVec2) -> (f64, f64, f64) {
     let u = (b - p).perp_dot(c - p) / area;
     let v = (c - p).perp_dot(a - p) / area;
     (u, v, 1.0 - u - v)
+}
+
+/// The rank among the depth-3 multi-indices over `m` corners of
+/// `e_a + e_b + e_c`: [`MultiIndexSet`]'s order (larger at the first
+/// differing part first) is that of the sorted corners `a <= b <= c` as
+/// words, so the indices before it are those from a smaller first corner,
+/// `T3(m) - T3(m - a)`, from `a` and a smaller second, `T2(m - a) - T2(m -
+/// b)`, and from `a`, `b` and a smaller third, `c - b` (`T2`, `T3` the
+/// triangular and tetrahedral numbers). Test: `cubic_ranks_are_the_ranks`.
+fn cubic_rank(m: usize, corners: [usize; 3]) -> usize {
+    let [mut a, mut b, mut c] = corners;
+    if a > b {
+        std::mem::swap(&mut a, &mut b);
+    }
+    if b > c {
+        std::mem::swap(&mut b, &mut c);
+    }
+    if a > b {
+        std::mem::swap(&mut a, &mut b);
+    }
+    let t2 = |k: usize| k * (k + 1) / 2;
+    let t3 = |k: usize| k * (k + 1) * (k + 2) / 6;
+    t3(m) - t3(m - a) + t2(m - a) - t2(m - b) + (c - b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cubic_ranks_are_the_ranks() {
+        for m in [3, 4, 6, 7, 12, 25] {
+            let set = MultiIndexSet::new(m, 3);
+            let b = NetBuilder::new(m);
+            for (a, bb, c) in
+                (0..m).flat_map(|a| (0..m).flat_map(move |b| (0..m).map(move |c| (a, b, c))))
+            {
+                let expected = set.rank_of(&[(a, 1), (bb, 1), (c, 1)]);
+                assert_eq!(
+                    Some(cubic_rank(m, [a, bb, c])),
+                    expected,
+                    "m {m}: {a} {bb} {c}"
+                );
+            }
+            // Parts as the rules give them: units, and corners past m.
+            for k in 0..2 * m {
+                assert_eq!(Some(b.rank(&[(k, 3)])), set.rank_of(&[(k, 3)]));
+                let parts = [(k, 2), (k + 1, 1)];
+                assert_eq!(Some(b.rank(&parts)), set.rank_of(&parts));
+                let parts = [(k + m - 1, 1), (k, 1), (k + 1, 1)];
+                assert_eq!(Some(b.rank(&parts)), set.rank_of(&parts));
+            }
+        }
+    }
 }
