@@ -303,7 +303,10 @@ impl SetbackVertexBlend {
         let across = |s: usize, ts: &[f64]| -> Vec<DVec3> {
             match self.plan.sides[s] {
                 // The S-patch runs the section backwards: t <-> u = 1 - t.
-                Side::Edge(k) => ts.iter().map(|t| edge_sides[k].normal(1.0 - t)).collect(),
+                Side::Edge(k) => {
+                    let us: SmallVec<[f64; 32]> = ts.iter().map(|t| 1.0 - t).collect();
+                    edge_sides[k].normals_at(&us)
+                }
                 Side::Face { face, .. } => vec![self.config.faces[face].normal; ts.len()],
             }
         };

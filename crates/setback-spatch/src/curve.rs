@@ -4,6 +4,7 @@
 //! `C(t) = P(t).xyz / P(t).w` with `P(t) = sum_j B^n_j(t) P_j`.
 
 use glam::{DVec3, DVec4};
+use smallvec::SmallVec;
 
 /// Lifts an affine point and weight to homogeneous coordinates `[w p, w]`.
 pub fn homogeneous(point: DVec3, weight: f64) -> DVec4 {
@@ -158,33 +159,33 @@ impl RationalBezierCurve {
         Self::new(q)
     }
 
-    /// The curve split at `t`: the pieces over `[0, t]` and `[t, 1]`, each
-    /// with its parameter running over `[0, 1]`, their control points the
-    /// two outer edges of de Casteljau's triangle.
-    pub fn split(&self, t: f64) -> (Self, Self) {
-        let mut level = self.points.clone();
-        let n = level.len();
-        let (mut left, mut right) = (Vec::with_capacity(n), Vec::with_capacity(n));
-        left.push(level[0]);
-        right.push(level[n - 1]);
-        for r in 1..n {
-            for i in 0..n - r {
-                level[i] = level[i].lerp(level[i + 1], t);
-            }
-            left.push(level[0]);
-            right.push(level[n - 1 - r]);
-        }
-        right.reverse();
-        (Self::new(left), Self::new(right))
-    }
-
     /// The piece over `[t0, t1]` (`0 <= t0 < t1 <= 1`), its parameter
     /// running over `[0, 1]`: a rational Bezier curve of the same degree
     /// whose control points, where the weights are positive, hold it in
-    /// their convex hull. Test: `segments_are_the_curve`.
+    /// their convex hull: the outer edges of two de Casteljau triangles,
+    /// the piece over `[0, t1]` and of that the piece from `t0 / t1` on,
+    /// on the stack up to degree 7.
+    /// Test: `segments_are_the_curve`.
     pub fn segment(&self, t0: f64, t1: f64) -> Self {
-        let (head, _) = self.split(t1);
-        head.split(t0 / t1).1
+        let mut level: SmallVec<[DVec4; 8]> = self.points.iter().copied().collect();
+        let n = level.len();
+        let mut head: SmallVec<[DVec4; 8]> = SmallVec::with_capacity(n);
+        head.push(level[0]);
+        for r in 1..n {
+            for i in 0..n - r {
+                level[i] = level[i].lerp(level[i + 1], t1);
+            }
+            head.push(level[0]);
+        }
+        let (t, mut piece) = (t0 / t1, vec![DVec4::ZERO; n]);
+        piece[n - 1] = head[n - 1];
+        for r in 1..n {
+            for i in 0..n - r {
+                head[i] = head[i].lerp(head[i + 1], t);
+            }
+            piece[n - 1 - r] = head[n - 1 - r];
+        }
+        Self::new(piece)
     }
 
     /// The curve with its parameter reversed, `t -> 1 - t`.
@@ -276,10 +277,6 @@ mod tests {
                 );
             }
         }
-        let (left, right) = c.split(0.3);
-        assert!((left.point(1.0) - c.point(0.3)).length() < 1e-15);
-        assert!((right.point(0.0) - c.point(0.3)).length() < 1e-15);
-        assert!((right.point(0.5) - c.point(0.65)).length() < 1e-14);
     }
 
     #[test]

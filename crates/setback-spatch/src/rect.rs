@@ -352,6 +352,118 @@ impl LineJets<'_> {
     }
 }
 
+impl LineJets<'_> {
+    /// [`Self::normal`] at each of `us`, bit for bit: the same products and
+    /// sums (none fused) for four points side by side, with AVX where the
+    /// CPU has it. Test: `line_jets_are_the_jets`.
+    pub fn normals_at(&self, us: &[f64]) -> Vec<DVec3> {
+        if self.rows.is_empty() {
+            return us.iter().map(|&u| self.normal(u)).collect();
+        }
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: the CPU has AVX, checked just above.
+            return unsafe { self.normals_at_avx(us) };
+        }
+        self.normals_at_lanes(us)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    unsafe fn normals_at_avx(&self, us: &[f64]) -> Vec<DVec3> {
+        self.normals_at_lanes(us)
+    }
+
+    /// [`Self::normals_at`] with the loops' lengths known for the low
+    /// degrees (edge blends are quadratic), point by point above.
+    #[inline(always)]
+    fn normals_at_lanes(&self, us: &[f64]) -> Vec<DVec3> {
+        match self.rows.len() - 1 {
+            1 => self.normals_of_degree::<1>(us),
+            2 => self.normals_of_degree::<2>(us),
+            3 => self.normals_of_degree::<3>(us),
+            _ => us.iter().map(|&u| self.normal(u)).collect(),
+        }
+    }
+
+    #[inline(always)]
+    #[allow(clippy::needless_range_loop)] // lane loops read best indexed
+    fn normals_of_degree<const P: usize>(&self, us: &[f64]) -> Vec<DVec3> {
+        const L: usize = 4;
+        let mut out = Vec::with_capacity(us.len());
+        for chunk in us.chunks(L) {
+            let u: [f64; L] = std::array::from_fn(|l| chunk[l.min(chunk.len() - 1)]);
+            let (b, b_u) = bernstein_jet_lanes::<L>(P, &u);
+            // `homogeneous_from_rows` lane by lane: `[h, h_u, h_v]` by coordinate.
+            let mut h = [[[0.0; L]; 4]; 3];
+            for q in 0..4 {
+                let (mut v, mut v_u, mut v_v) = ([0.0; L], [0.0; L], [0.0; L]);
+                for (i, (inner, inner_v)) in self.rows[..=P].iter().enumerate() {
+                    let (c, c_v) = (inner.to_array()[q], inner_v.to_array()[q]);
+                    for l in 0..L {
+                        v[l] += c * b[i][l];
+                        v_u[l] += c * b_u[i][l];
+                        v_v[l] += c_v * b[i][l];
+                    }
+                }
+                (h[0][q], h[1][q], h[2][q]) = (v, v_u, v_v);
+            }
+            // `w H_u - w_u H` and `w H_v - w_v H`, then their cross product
+            // as `DVec3::cross` computes it, lane by lane.
+            let mut scaled = [[[0.0; L]; 3]; 2];
+            for (sd, hd) in scaled.iter_mut().zip(&h[1..]) {
+                for c in 0..3 {
+                    for l in 0..L {
+                        sd[c][l] = hd[c][l] * h[0][3][l] - h[0][c][l] * hd[3][l];
+                    }
+                }
+            }
+            let [a, b] = scaled;
+            let mut n = [[0.0; L]; 3];
+            for l in 0..L {
+                n[0][l] = a[1][l] * b[2][l] - b[1][l] * a[2][l];
+                n[1][l] = a[2][l] * b[0][l] - b[2][l] * a[0][l];
+                n[2][l] = a[0][l] * b[1][l] - b[0][l] * a[1][l];
+            }
+            out.extend((0..chunk.len()).map(|l| DVec3::new(n[0][l], n[1][l], n[2][l])));
+        }
+        out
+    }
+}
+
+/// [`bernstein_jet`] at `L` parameters side by side: the values and
+/// `t`-partials of the degree-`n` basis, by basis function and lane, the
+/// same operations.
+#[inline(always)]
+#[allow(clippy::needless_range_loop)] // lane loops read best indexed
+fn bernstein_jet_lanes<const L: usize>(
+    n: usize,
+    t: &[f64; L],
+) -> ([[f64; L]; STACK_DEGREE + 1], [[f64; L]; STACK_DEGREE + 1]) {
+    // `mul(a, b) = (a.0 b.0, a.1 b.0 + a.0 b.1)` with `t = (t, 1)` and
+    // `s = (1 - t, -1)`, as `bernstein_jet` has it.
+    let (mut b, mut b_t) = ([[0.0; L]; STACK_DEGREE + 1], [[0.0; L]; STACK_DEGREE + 1]);
+    let s: [f64; L] = std::array::from_fn(|l| 1.0 - t[l]);
+    let s_t = 0.0 - 1.0;
+    b[0] = [1.0; L];
+    for d in 1..=n {
+        for l in 0..L {
+            (b[d][l], b_t[d][l]) = (t[l] * b[d - 1][l], 1.0 * b[d - 1][l] + t[l] * b_t[d - 1][l]);
+        }
+        for i in (1..d).rev() {
+            for l in 0..L {
+                let x = (s[l] * b[i][l], s_t * b[i][l] + s[l] * b_t[i][l]);
+                let y = (t[l] * b[i - 1][l], 1.0 * b[i - 1][l] + t[l] * b_t[i - 1][l]);
+                (b[i][l], b_t[i][l]) = (x.0 + y.0, x.1 + y.1);
+            }
+        }
+        for l in 0..L {
+            (b[0][l], b_t[0][l]) = (s[l] * b[0][l], s_t * b[0][l] + s[l] * b_t[0][l]);
+        }
+    }
+    (b, b_t)
+}
+
 /// A [`RationalTensorPatch`] along one line of constant `u`
 /// ([`RationalTensorPatch::line_at_u`]).
 #[derive(Clone, Debug)]
@@ -437,7 +549,15 @@ mod tests {
             let patch = random_patch(p, q, &mut next);
             for v in [0.0, 1.0, next(), next()] {
                 let line = patch.line_at_v(v);
-                for u in [0.0, 1.0, next(), next(), next()] {
+                let us = [0.0, 1.0, next(), next(), next()];
+                // The batched normals are the normals, bit for bit.
+                let bits = |n: DVec3| n.to_array().map(f64::to_bits);
+                let batch = line.normals_at(&us).into_iter().map(bits);
+                assert!(
+                    batch.eq(us.iter().map(|&u| bits(line.normal(u)))),
+                    "({p}, {q})"
+                );
+                for u in us {
                     let (a, b) = (line.jet(u), patch.jet(DVec2::new(u, v)));
                     let bits = |j: SurfaceJet| {
                         [j.point, j.du, j.dv].map(|x| x.to_array().map(f64::to_bits))
