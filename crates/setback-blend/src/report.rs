@@ -204,7 +204,7 @@ impl SetbackVertexBlend {
             })
             .collect();
         let m = self.patch.domain().sides();
-        let mut r = regularity::rings::assess(jac.into_iter(), m, 0..=rings, &dens);
+        let mut r = regularity::rings::assess(&jac, m, 0..=rings, &dens);
         r.inward = inward;
         (r, (kmin, kmax), (hmin, hmax))
     }

@@ -117,7 +117,7 @@ impl InnerRings {
             }
         }
         let m = patch.domain().sides();
-        assess(jacobians.into_iter(), m, from..=rings, &dens)
+        assess(&jacobians, m, from..=rings, &dens)
     }
 }
 
@@ -187,7 +187,36 @@ impl BoundaryJacobians {
 /// `q` has `m q` samples, ring 0 the centre alone, as [`ring_samples`]
 /// lists them), and the denominators at the same samples.
 pub(crate) fn assess(
-    jac: impl Iterator<Item = DVec3>,
+    jac: &[DVec3],
+    m: usize,
+    rings: std::ops::RangeInclusive<usize>,
+    dens: &[f64],
+) -> Regularity {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2, checked just above.
+        return unsafe { assess_avx2(jac, m, rings, dens) };
+    }
+    assess_with(jac, m, rings, dens)
+}
+
+/// [`assess`] compiled for AVX2: the same operations (none fused), so
+/// the same figures.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn assess_avx2(
+    jac: &[DVec3],
+    m: usize,
+    rings: std::ops::RangeInclusive<usize>,
+    dens: &[f64],
+) -> Regularity {
+    assess_with(jac, m, rings, dens)
+}
+
+/// [`assess`]'s body.
+#[inline(always)]
+fn assess_with(
+    jac: &[DVec3],
     m: usize,
     rings: std::ops::RangeInclusive<usize>,
     dens: &[f64],
@@ -195,7 +224,7 @@ pub(crate) fn assess(
     let max_den = dens.iter().cloned().fold(f64::MIN, f64::max);
     let min_den = dens.iter().cloned().fold(f64::MAX, f64::min);
     // Each Jacobian with its squared length, side by side for the pairs.
-    let samples: Vec<(DVec3, f64)> = jac.map(|c| (c, c.length_squared())).collect();
+    let samples: Vec<(DVec3, f64)> = jac.iter().map(|&c| (c, c.length_squared())).collect();
     // The smallest and the median length in the order of `total_cmp`: the
     // values a sort would put first and in the middle, without the sort,
     // from integer keys in that order. A square root keeps the order of
@@ -313,6 +342,7 @@ fn from_total_order_key(key: i64) -> f64 {
 /// the keys in 256 bins of their range, bins in the keys' order, and a
 /// selection among the few keys of the bin it falls in
 /// (`tests::nth_key_is_the_selected_key`).
+#[inline(always)]
 fn nth_key(keys: &mut [i64], n: usize, least: i64, most: i64) -> i64 {
     const BINS: usize = 256;
     let span = most.wrapping_sub(least) as u64;
