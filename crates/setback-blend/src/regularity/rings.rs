@@ -4,7 +4,6 @@ use super::samplings::{ring_sampling, side_sampling};
 use super::Regularity;
 use glam::{DVec2, DVec3};
 use setback_spatch::RationalSPatch;
-use smallvec::SmallVec;
 
 /// Domain samples on concentric polygons: ring `q` of `rings` is the
 /// domain polygon scaled by `q / rings` about its centre, with `q` points
@@ -301,7 +300,8 @@ impl PairCosines {
         const LOW: f64 = 9.332636185032189e-302; // 2^-1000
         const HIGH: f64 = 1.0715086071862673e301; // 2^1000
         let p = a2 * b2;
-        if dot > 0.0 && (LOW..=HIGH).contains(&p) && dot * dot >= self.square_bound * p {
+        // Few branches for the tests (`&`, not `&&`): almost every pair passes.
+        if (dot > 0.0) & (LOW..=HIGH).contains(&p) & (dot * dot >= self.square_bound * p) {
             return;
         }
         self.add_exactly(dot, a2.sqrt() * b2.sqrt());
@@ -363,8 +363,15 @@ fn nth_key(keys: &mut [i64], n: usize, least: i64, most: i64) -> i64 {
         }
         below += count as usize;
     }
-    let mut same: SmallVec<[i64; 32]> = keys.iter().copied().filter(|&k| bin(k) == at).collect();
-    *same.select_nth_unstable(n - below).1
+    // The bin's keys to the front, in place.
+    let mut same = 0;
+    for i in 0..keys.len() {
+        if bin(keys[i]) == at {
+            keys.swap(same, i);
+            same += 1;
+        }
+    }
+    *keys[..same].select_nth_unstable(n - below).1
 }
 
 /// For each point `i` of a ring of `count` points, the point of the ring of
