@@ -129,8 +129,8 @@ pub unsafe fn sum_terms1(
 /// [`super::gradient::gradient_sum`] for a chunk's 8 points in two
 /// halves of 4: each `G_k` for both halves at once (8 accumulators, each
 /// coefficient broadcast into two multiply-adds, `j` in order), kept in
-/// `g`; then for each coordinate `H += l_k G_k`, `k` in order (6
-/// accumulators): 16 registers hold no more.
+/// `g`; then for each half `H += l_k G_k` of the four coordinates, `k` in
+/// order (12 accumulators): 16 registers hold no more.
 ///
 /// # Safety
 /// AVX2 and FMA must be available.
@@ -166,17 +166,24 @@ pub unsafe fn gradient_sum8(
     }
     let depth = _mm256_set1_pd(n as f64);
     let mut h = [DualLanes::<JET_LANES>::ZERO; 4];
-    for (q, hq) in h.iter_mut().enumerate() {
-        for half in 0..2 {
-            let off = 4 * half;
-            let (mut v, mut x, mut y) = (z, z, z);
-            for (k, gk) in g.iter().enumerate() {
-                let lk = &powers[k * n];
-                let gq = _mm256_loadu_pd(gk[q].as_ptr().add(off));
-                v = _mm256_fmadd_pd(_mm256_loadu_pd(lk.v.as_ptr().add(off)), gq, v);
-                x = _mm256_fmadd_pd(_mm256_loadu_pd(lk.x.as_ptr().add(off)), gq, x);
-                y = _mm256_fmadd_pd(_mm256_loadu_pd(lk.y.as_ptr().add(off)), gq, y);
+    for half in 0..2 {
+        let off = 4 * half;
+        // `H`, `H_x`, `H_y` of the four coordinates: 12 accumulators, each
+        // `l_k` loaded once for all four.
+        let mut acc = [[z; 3]; 4];
+        for (k, gk) in g.iter().enumerate() {
+            let lk = &powers[k * n];
+            let lv = _mm256_loadu_pd(lk.v.as_ptr().add(off));
+            let lx = _mm256_loadu_pd(lk.x.as_ptr().add(off));
+            let ly = _mm256_loadu_pd(lk.y.as_ptr().add(off));
+            for (aq, gq) in acc.iter_mut().zip(gk) {
+                let gq = _mm256_loadu_pd(gq.as_ptr().add(off));
+                aq[0] = _mm256_fmadd_pd(lv, gq, aq[0]);
+                aq[1] = _mm256_fmadd_pd(lx, gq, aq[1]);
+                aq[2] = _mm256_fmadd_pd(ly, gq, aq[2]);
             }
+        }
+        for (hq, [v, x, y]) in h.iter_mut().zip(acc) {
             _mm256_storeu_pd(hq.v.as_mut_ptr().add(off), v);
             _mm256_storeu_pd(hq.x.as_mut_ptr().add(off), _mm256_mul_pd(x, depth));
             _mm256_storeu_pd(hq.y.as_mut_ptr().add(off), _mm256_mul_pd(y, depth));
