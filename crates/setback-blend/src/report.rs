@@ -9,7 +9,7 @@ use crate::plan::Side;
 use crate::regularity::{self, FoldSearch, Regularity};
 use crate::vertex::SetbackVertexBlend;
 use glam::{DVec2, DVec3};
-use setback_spatch::SurfaceJet;
+use setback_spatch::{Jacobian, SurfaceJet};
 
 /// What the S-patch side meets.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -183,7 +183,7 @@ impl SetbackVertexBlend {
         let (mut kmin, mut kmax, mut hmin, mut hmax) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
         let mut inward = 0;
         let mut dens = Vec::new();
-        let jac: Vec<DVec3> = samples
+        let jac: Vec<Jacobian> = samples
             .iter()
             .flatten()
             .map(|&p| {
@@ -200,7 +200,7 @@ impl SetbackVertexBlend {
                     hmin = hmin.min(h * radius);
                     hmax = hmax.max(h * radius);
                 }
-                c
+                Jacobian::new(c)
             })
             .collect();
         let m = self.patch.domain().sides();

@@ -22,7 +22,7 @@
 
 use crate::domain::DomainPolygon;
 use crate::multi_index::MultiIndexSet;
-use crate::surface::SurfaceJet;
+use crate::surface::{Jacobian, SurfaceJet};
 use glam::{DVec2, DVec3, DVec4};
 use smallvec::SmallVec;
 
@@ -748,14 +748,16 @@ fn project<const L: usize>(h: &[DualLanes<L>; 4]) -> [[[f64; L]; 3]; 3] {
     [point, du, dv]
 }
 
-/// `a x b` lane by lane, as `DVec3::cross` computes it.
+/// `a x b` lane by lane, as `DVec3::cross` computes it, and its squared
+/// length as `DVec3::length_squared` does.
 #[inline(always)]
-fn cross_lanes<const L: usize>(a: &[[f64; L]; 3], b: &[[f64; L]; 3]) -> [[f64; L]; 3] {
-    let mut c = [[0.0; L]; 3];
+fn jacobian_lanes<const L: usize>(a: &[[f64; L]; 3], b: &[[f64; L]; 3]) -> [[f64; L]; 4] {
+    let mut c = [[0.0; L]; 4];
     for l in 0..L {
         c[0][l] = a[1][l] * b[2][l] - b[1][l] * a[2][l];
         c[1][l] = a[2][l] * b[0][l] - b[2][l] * a[0][l];
         c[2][l] = a[0][l] * b[1][l] - b[0][l] * a[1][l];
+        c[3][l] = c[0][l] * c[0][l] + c[1][l] * c[1][l] + c[2][l] * c[2][l];
     }
     c
 }
@@ -771,18 +773,18 @@ fn project_by(kernel: JetKernel, h: &[DualLanes<JET_LANES>; 4]) -> [[[f64; JET_L
     }
 }
 
-/// [`cross_lanes`] by `kernel`'s instructions: the same bits.
+/// [`jacobian_lanes`] by `kernel`'s instructions: the same bits.
 #[inline(always)]
-fn cross_by(
+fn jacobians_by(
     kernel: JetKernel,
     a: &[[f64; JET_LANES]; 3],
     b: &[[f64; JET_LANES]; 3],
-) -> [[f64; JET_LANES]; 3] {
+) -> [[f64; JET_LANES]; 4] {
     match kernel {
         // SAFETY: as in `project_by`.
         #[cfg(target_arch = "x86_64")]
-        JetKernel::Avx2 | JetKernel::Avx512 => unsafe { avx2::cross8(a, b) },
-        _ => cross_lanes(a, b),
+        JetKernel::Avx2 | JetKernel::Avx512 => unsafe { avx2::jacobians8(a, b) },
+        _ => jacobian_lanes(a, b),
     }
 }
 
@@ -855,15 +857,16 @@ impl ChunkOut for JetsOut<'_> {
 }
 
 /// Output of the Jacobians `S_x x S_y` alone ([`SurfaceJet::cross`] of
-/// the jets, bit for bit), and denominators if asked for.
+/// the jets, bit for bit) with their squared lengths, and denominators if
+/// asked for.
 pub(crate) struct JacobiansOut<'a> {
-    jacobians: &'a mut [DVec3],
+    jacobians: &'a mut [Jacobian],
     denominators: Option<&'a mut [f64]>,
 }
 
 impl<'a> JacobiansOut<'a> {
     /// Into `jacobians` and, one per Jacobian, `denominators`.
-    pub fn new(jacobians: &'a mut [DVec3], denominators: Option<&'a mut [f64]>) -> Self {
+    pub fn new(jacobians: &'a mut [Jacobian], denominators: Option<&'a mut [f64]>) -> Self {
         if let Some(d) = &denominators {
             assert_eq!(jacobians.len(), d.len(), "one denominator per domain point");
         }
@@ -882,10 +885,13 @@ impl ChunkOut for JacobiansOut<'_> {
     #[inline(always)]
     fn store(&mut self, kernel: JetKernel, h: &[DualLanes<JET_LANES>; 4], c: usize) {
         let [_, du, dv] = project_by(kernel, h);
-        let n = cross_by(kernel, &du, &dv);
+        let [x, y, z, squared] = jacobians_by(kernel, &du, &dv);
         let at = chunk_range(c, self.jacobians.len());
         for (l, o) in self.jacobians[at.clone()].iter_mut().enumerate() {
-            *o = DVec3::new(n[0][l], n[1][l], n[2][l]);
+            *o = Jacobian {
+                cross: DVec3::new(x[l], y[l], z[l]),
+                length_squared: squared[l],
+            };
         }
         store_denominators(h, at, &mut self.denominators);
     }
@@ -1206,7 +1212,7 @@ mod tests {
                 let mut out = [SurfaceJet::default(); JET_LANES];
                 let mut dens = [0.0; JET_LANES];
                 JetsOut::new(&mut out, Some(&mut dens)).store(kernel, &h, 0);
-                let mut jacobians = [DVec3::ZERO; JET_LANES];
+                let mut jacobians = [Jacobian::default(); JET_LANES];
                 JacobiansOut::new(&mut jacobians, None).store(kernel, &h, 0);
                 for (l, o) in out.iter().enumerate() {
                     let one = project_jet(&h, l);
@@ -1215,12 +1221,14 @@ mod tests {
                     };
                     assert_eq!(bits(o), bits(&one), "{kernel:?} lane {l}");
                     assert_eq!(dens[l].to_bits(), h[3].v[l].to_bits());
-                    let cross = |v: DVec3| v.to_array().map(f64::to_bits);
-                    assert_eq!(
-                        cross(jacobians[l]),
-                        cross(one.cross()),
-                        "{kernel:?} lane {l}"
-                    );
+                    let bits = |j: Jacobian| {
+                        (
+                            j.cross.to_array().map(f64::to_bits),
+                            j.length_squared.to_bits(),
+                        )
+                    };
+                    let expected = Jacobian::new(one.cross());
+                    assert_eq!(bits(jacobians[l]), bits(expected), "{kernel:?} lane {l}");
                 }
             }
         }

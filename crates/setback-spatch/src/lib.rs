@@ -65,7 +65,7 @@ pub use naive::NaiveSPatch;
 pub use rect::{ColumnJets, LineJets, RationalTensorPatch};
 pub use refine::{RefineOptions, Refinement};
 pub use spatch::{position_flops, ControlNet, JetSampling, RationalSPatch, SPatchError, SideTerms};
-pub use surface::{PatchError, Surface, SurfaceJet, SurfaceJet2};
+pub use surface::{Jacobian, PatchError, Surface, SurfaceJet, SurfaceJet2};
 pub use tensor_pieces::{piece_degree, TensorPiece};
 pub use tessellate::{tessellate, tessellate_with, BasisTable, DomainSampling, PatchTessellation};
 pub use triangle::RationalTriangularPatch;

@@ -19,7 +19,7 @@ use crate::fast::{self, ChunkOut, JacobiansOut, JetsOut, TermLayout};
 use crate::jet::{Dual2, Jet2, Scalar};
 use crate::multi_index::{kept_by_size, MultiIndexSet};
 use crate::surface::{
-    jet2_from_homogeneous, jet_from_homogeneous, Surface, SurfaceJet, SurfaceJet2,
+    jet2_from_homogeneous, jet_from_homogeneous, Jacobian, Surface, SurfaceJet, SurfaceJet2,
 };
 use accurate::dot::Dot2;
 use accurate::traits::DotAccumulator;
@@ -574,8 +574,9 @@ impl RationalSPatch {
     }
 
     /// The Jacobians `S_x x S_y` of [`Self::sampled_jets_into`]'s jets
-    /// ([`SurfaceJet::cross`]), bit for bit, without the jets, and the
-    /// denominators: what a regularity check reads. Test:
+    /// ([`SurfaceJet::cross`]) with their squared lengths, bit for bit,
+    /// without the jets, and the denominators: what a regularity check
+    /// reads. Test:
     /// `sampled_jets_are_the_jets_bit_for_bit`.
     ///
     /// # Panics
@@ -583,7 +584,7 @@ impl RationalSPatch {
     pub fn sampled_jacobians_into(
         &self,
         sampling: &JetSampling,
-        out: &mut [DVec3],
+        out: &mut [Jacobian],
         denominators: Option<&mut [f64]>,
     ) {
         assert_eq!(out.len(), sampling.points.len(), "one Jacobian per point");
@@ -659,7 +660,7 @@ impl RationalSPatch {
             Item = (
                 usize,
                 &'a JetSampling,
-                &'a mut [DVec3],
+                &'a mut [Jacobian],
                 Option<&'a mut [f64]>,
             ),
         >,

@@ -26,6 +26,27 @@ impl SurfaceJet {
     }
 }
 
+/// A Jacobian `S_x x S_y` ([`SurfaceJet::cross`]) with its squared
+/// length, as a regularity check reads it.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C)]
+pub struct Jacobian {
+    /// `S_x x S_y`.
+    pub cross: DVec3,
+    /// `cross.length_squared()`.
+    pub length_squared: f64,
+}
+
+impl Jacobian {
+    /// The Jacobian `cross` with its squared length.
+    pub fn new(cross: DVec3) -> Self {
+        Jacobian {
+            cross,
+            length_squared: cross.length_squared(),
+        }
+    }
+}
+
 /// Position with exact first and second partials.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SurfaceJet2 {

@@ -306,14 +306,16 @@ mod tests {
                     let bits = |d: &[f64]| d.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
                     assert_eq!(bits(&d), bits(&dens));
                     // The Jacobians alone: the jets' crosses, bit for bit.
-                    let mut jacobians = vec![DVec3::ZERO; ps.len()];
+                    let mut jacobians = vec![crate::Jacobian::default(); ps.len()];
                     patch.sampled_jacobians_into(sampling, &mut jacobians, Some(&mut d));
-                    let crosses = jets.iter().map(|j| j.cross());
-                    let vbits = |v: DVec3| v.to_array().map(f64::to_bits);
-                    assert!(jacobians
-                        .iter()
-                        .zip(crosses)
-                        .all(|(&a, b)| vbits(a) == vbits(b)));
+                    let jbits = |j: &crate::Jacobian| {
+                        (
+                            j.cross.to_array().map(f64::to_bits),
+                            j.length_squared.to_bits(),
+                        )
+                    };
+                    let crosses = jets.iter().map(|j| jbits(&crate::Jacobian::new(j.cross())));
+                    assert!(jacobians.iter().map(jbits).eq(crosses));
                     assert_eq!(bits(&d), bits(&dens));
                 }
             }
@@ -341,12 +343,17 @@ mod tests {
                     let mut dens = vec![0.0; ps.len()];
                     patch.sampled_side_jets_into(k, &sampling, &mut side, Some(&mut dens));
                     // The side's Jacobians alone: its jets' crosses, bit for bit.
-                    let mut jacobians = vec![DVec3::ZERO; ps.len()];
+                    let mut jacobians = vec![crate::Jacobian::default(); ps.len()];
                     let one = std::iter::once((k, &sampling, &mut jacobians[..], None));
                     patch.sampled_sides_jacobians_into(one);
-                    let vbits = |v: DVec3| v.to_array().map(f64::to_bits);
-                    let crosses = side.iter().map(|j| vbits(j.cross()));
-                    assert!(jacobians.iter().map(|&a| vbits(a)).eq(crosses), "side {k}");
+                    let jbits = |j: &crate::Jacobian| {
+                        (
+                            j.cross.to_array().map(f64::to_bits),
+                            j.length_squared.to_bits(),
+                        )
+                    };
+                    let crosses = side.iter().map(|j| jbits(&crate::Jacobian::new(j.cross())));
+                    assert!(jacobians.iter().map(jbits).eq(crosses), "side {k}");
                     for ((p, s), (d, full_d)) in
                         ps.iter().zip(&side).zip(dens.iter().zip(&full_dens))
                     {

@@ -3,7 +3,7 @@
 use super::samplings::{ring_sampling, side_sampling};
 use super::Regularity;
 use glam::{DVec2, DVec3};
-use setback_spatch::RationalSPatch;
+use setback_spatch::{Jacobian, RationalSPatch};
 
 /// Domain samples on concentric polygons: ring `q` of `rings` is the
 /// domain polygon scaled by `q / rings` about its centre, with `q` points
@@ -68,7 +68,7 @@ pub fn on_rings_with(
 pub struct InnerRings {
     rings: usize,
     from: usize,
-    jacobians: Vec<DVec3>,
+    jacobians: Vec<Jacobian>,
     dens: Vec<f64>,
 }
 
@@ -83,7 +83,7 @@ impl InnerRings {
         // Room for the outer ring too: it is appended.
         let all = count + patch.domain().sides() * rings;
         let mut jacobians = Vec::with_capacity(all);
-        jacobians.resize(count, DVec3::ZERO);
+        jacobians.resize(count, Jacobian::default());
         let mut dens = Vec::with_capacity(all);
         dens.resize(count, 0.0);
         patch.sampled_jacobians_into(&sampling, &mut jacobians, Some(&mut dens));
@@ -131,7 +131,7 @@ impl InnerRings {
 #[derive(Clone, Debug)]
 pub struct BoundaryJacobians {
     per_side: usize,
-    jacobians: Vec<DVec3>,
+    jacobians: Vec<Jacobian>,
     dens: Vec<f64>,
 }
 
@@ -139,7 +139,7 @@ impl BoundaryJacobians {
     /// The Jacobians at `per_side >= 1` points a side.
     pub fn new(patch: &RationalSPatch, per_side: usize) -> Self {
         let m = patch.domain().sides();
-        let mut jacobians = vec![DVec3::ZERO; m * per_side];
+        let mut jacobians = vec![Jacobian::default(); m * per_side];
         let mut dens = vec![0.0; m * per_side];
         // From each corner on; a side's far corner is the next side's first.
         let samplings: Vec<_> = (0..m).map(|s| side_sampling(patch, s, per_side)).collect();
@@ -166,13 +166,13 @@ impl BoundaryJacobians {
         let next = (s + 1) % m * n;
         (0..=n).map(move |j| {
             let at = if j == n { next } else { s * n + j };
-            (j as f64 / n as f64, self.jacobians[at])
+            (j as f64 / n as f64, self.jacobians[at].cross)
         })
     }
 
     /// Appends the outer ring of `rings` rings (`rings` points a side;
     /// `rings` divides `per_side`).
-    fn append_ring(&self, rings: usize, jacobians: &mut Vec<DVec3>, dens: &mut Vec<f64>) {
+    fn append_ring(&self, rings: usize, jacobians: &mut Vec<Jacobian>, dens: &mut Vec<f64>) {
         debug_assert_eq!(self.per_side % rings, 0);
         let step = self.per_side / rings;
         jacobians.extend(self.jacobians.iter().step_by(step));
@@ -186,7 +186,7 @@ impl BoundaryJacobians {
 /// `q` has `m q` samples, ring 0 the centre alone, as [`ring_samples`]
 /// lists them), and the denominators at the same samples.
 pub(crate) fn assess(
-    jac: &[DVec3],
+    jac: &[Jacobian],
     m: usize,
     rings: std::ops::RangeInclusive<usize>,
     dens: &[f64],
@@ -204,7 +204,7 @@ pub(crate) fn assess(
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 unsafe fn assess_avx2(
-    jac: &[DVec3],
+    jac: &[Jacobian],
     m: usize,
     rings: std::ops::RangeInclusive<usize>,
     dens: &[f64],
@@ -215,34 +215,37 @@ unsafe fn assess_avx2(
 /// [`assess`]'s body.
 #[inline(always)]
 fn assess_with(
-    jac: &[DVec3],
+    jac: &[Jacobian],
     m: usize,
     rings: std::ops::RangeInclusive<usize>,
     dens: &[f64],
 ) -> Regularity {
     let max_den = dens.iter().cloned().fold(f64::MIN, f64::max);
     let min_den = dens.iter().cloned().fold(f64::MAX, f64::min);
-    // Each Jacobian with its squared length, side by side for the pairs.
-    let samples: Vec<(DVec3, f64)> = jac.iter().map(|&c| (c, c.length_squared())).collect();
     // The smallest and the median length in the order of `total_cmp`: the
     // values a sort would put first and in the middle, without the sort,
     // from integer keys in that order. A square root keeps the order of
     // its arguments, so these are the square roots of the smallest and
     // the median squared length, bit for bit.
-    let mut keys: Vec<i64> = samples.iter().map(|&(_, l2)| total_order_key(l2)).collect();
+    let mut keys: Vec<i64> = jac
+        .iter()
+        .map(|j| total_order_key(j.length_squared))
+        .collect();
     let (least, most) = (keys.iter().min(), keys.iter().max());
     let (least, most) = (*least.expect("a sample"), *most.expect("a sample"));
     let mid = keys.len() / 2;
     let smallest = from_total_order_key(least).sqrt();
     let median = from_total_order_key(nth_key(&mut keys, mid, least, most)).sqrt();
     let mut pairs = PairCosines::default();
-    let mut pair = |(a, a2): (DVec3, f64), (b, b2): (DVec3, f64)| pairs.add(a.dot(b), a2, b2);
+    let mut pair = |a: Jacobian, b: Jacobian| {
+        pairs.add(a.cross.dot(b.cross), a.length_squared, b.length_squared)
+    };
     let ring_len = |q: usize| (m * q).max(1);
     let mut inner_start = 0;
     for q in rings.start() + 1..=*rings.end() {
         let (inner, count) = (ring_len(q - 1), ring_len(q));
         let start = inner_start + inner;
-        let (inside, ring) = (&samples[inner_start..start], &samples[start..start + count]);
+        let (inside, ring) = (&jac[inner_start..start], &jac[start..start + count]);
         // Along the ring (the last with the first), then across to the
         // ring inside: the figures do not depend on the pairs' order
         // (`PairCosines::add`).

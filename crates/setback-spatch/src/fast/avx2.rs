@@ -223,18 +223,18 @@ pub unsafe fn project8(h: &[DualLanes<JET_LANES>; 4]) -> [[[f64; JET_LANES]; 3];
     out
 }
 
-/// [`super::cross_lanes`] for 8 lanes in two halves of 4: the same
+/// [`super::jacobian_lanes`] for 8 lanes in two halves of 4: the same
 /// operations, none fused, so the same bits.
 ///
 /// # Safety
 /// AVX2 must be available.
 #[target_feature(enable = "avx2,fma")]
 #[inline]
-pub unsafe fn cross8(
+pub unsafe fn jacobians8(
     a: &[[f64; JET_LANES]; 3],
     b: &[[f64; JET_LANES]; 3],
-) -> [[f64; JET_LANES]; 3] {
-    let mut c = [[0.0; JET_LANES]; 3];
+) -> [[f64; JET_LANES]; 4] {
+    let mut c = [[0.0; JET_LANES]; 4];
     for half in 0..2 {
         let o = 4 * half;
         macro_rules! ld {
@@ -242,11 +242,17 @@ pub unsafe fn cross8(
                 _mm256_loadu_pd($a.as_ptr().add(o))
             };
         }
+        let mut cross = [_mm256_setzero_pd(); 3];
         for (k, (i, j)) in [(1, 2), (2, 0), (0, 1)].into_iter().enumerate() {
             let ab = _mm256_mul_pd(ld!(a[i]), ld!(b[j]));
             let ba = _mm256_mul_pd(ld!(b[i]), ld!(a[j]));
-            _mm256_storeu_pd(c[k].as_mut_ptr().add(o), _mm256_sub_pd(ab, ba));
+            cross[k] = _mm256_sub_pd(ab, ba);
+            _mm256_storeu_pd(c[k].as_mut_ptr().add(o), cross[k]);
         }
+        let [x, y, z] = cross;
+        let xy = _mm256_add_pd(_mm256_mul_pd(x, x), _mm256_mul_pd(y, y));
+        let squared = _mm256_add_pd(xy, _mm256_mul_pd(z, z));
+        _mm256_storeu_pd(c[3].as_mut_ptr().add(o), squared);
     }
     c
 }
