@@ -330,7 +330,10 @@ impl SetbackVertexBlend {
         };
         let region = SpringRegion::of(self, k);
         let curve = self.patch.boundary_curve(s);
-        let span = (SPRING_CURVE_SAMPLES[0], SPRING_CURVE_SAMPLES[62]);
+        let span = (
+            SPRING_CURVE_SAMPLES[0],
+            SPRING_CURVE_SAMPLES[SPRING_CURVE_SAMPLES.len() - 1],
+        );
         region.holds_hull(&curve.segment(span.0, span.1))
             || curve
                 .points_at(&SPRING_CURVE_SAMPLES)
@@ -788,7 +791,10 @@ mod tests {
                 }
                 let region = SpringRegion::of(&blend, face);
                 let curve = blend.patch.boundary_curve(s);
-                let span = (SPRING_CURVE_SAMPLES[0], SPRING_CURVE_SAMPLES[62]);
+                let span = (
+                    SPRING_CURVE_SAMPLES[0],
+                    SPRING_CURVE_SAMPLES[SPRING_CURVE_SAMPLES.len() - 1],
+                );
                 if region.holds_hull(&curve.segment(span.0, span.1)) {
                     let samples = curve.points_at(&SPRING_CURVE_SAMPLES);
                     assert!(samples.iter().all(|&p| region.contains(p)), "face {face}");

@@ -222,6 +222,19 @@ mod tests {
         )
     }
 
+    /// A rational cubic with unequal weights.
+    fn weighted_cubic() -> RationalBezierCurve {
+        RationalBezierCurve::from_points_weights(
+            &[
+                DVec3::ZERO,
+                DVec3::new(1.0, 2.0, 0.5),
+                DVec3::new(2.0, -1.0, 1.0),
+                DVec3::X * 3.0,
+            ],
+            &[1.0, 0.3, 2.0, 1.0],
+        )
+    }
+
     #[test]
     fn points_at_is_point_bit_for_bit() {
         let mut seed = 7u64;
@@ -251,15 +264,7 @@ mod tests {
 
     #[test]
     fn segments_are_the_curve() {
-        let c = RationalBezierCurve::from_points_weights(
-            &[
-                DVec3::ZERO,
-                DVec3::new(1.0, 2.0, 0.5),
-                DVec3::new(2.0, -1.0, 1.0),
-                DVec3::X * 3.0,
-            ],
-            &[1.0, 0.3, 2.0, 1.0],
-        );
+        let c = weighted_cubic();
         for (t0, t1) in [
             (0.0, 1.0),
             (1.0 / 64.0, 63.0 / 64.0),
@@ -296,15 +301,7 @@ mod tests {
 
     #[test]
     fn derivative_matches_a_central_difference() {
-        let c = RationalBezierCurve::from_points_weights(
-            &[
-                DVec3::ZERO,
-                DVec3::new(1.0, 2.0, 0.5),
-                DVec3::new(2.0, -1.0, 1.0),
-                DVec3::X * 3.0,
-            ],
-            &[1.0, 0.3, 2.0, 1.0],
-        );
+        let c = weighted_cubic();
         let h = 1e-6;
         for t in [0.0, 0.2, 0.5, 0.9, 1.0] {
             let fd = (c.point(t + h) - c.point(t - h)) / (2.0 * h);
