@@ -50,19 +50,15 @@ pub(crate) struct TermLayout {
 }
 
 impl TermLayout {
+    /// The layout of all the terms of `indices`, in rank order within a
+    /// group.
     pub fn new(indices: &MultiIndexSet) -> Self {
-        Self::for_rows(indices, 0..indices.len())
-    }
-
-    /// The layout of the terms of ranks `rows` alone (in rank order within
-    /// a group, as [`Self::new`] orders all of them).
-    pub fn for_rows(indices: &MultiIndexSet, rows: impl Iterator<Item = usize>) -> Self {
         let (m, n) = (indices.sides(), indices.depth());
         let cmax = m.min(n).max(1);
         let nonzero = |r: usize| indices.get(r).iter().filter(|&&e| e > 0).count();
         // The ranks of each group, then each term's slots in that order.
         let mut groups: Vec<Vec<u32>> = vec![Vec::new(); cmax];
-        for r in rows {
+        for r in 0..indices.len() {
             groups[nonzero(r) - 1].push(r as u32);
         }
         let order: Vec<u32> = groups.concat();
@@ -788,124 +784,92 @@ fn jacobians_by(
     }
 }
 
-/// What the jet kernel makes of a chunk's sums, point by point, and where
-/// it puts them and, if asked for, the denominators.
-pub(crate) trait ChunkOut {
-    /// The points there is room for.
-    fn len(&self) -> usize;
-
-    /// Chunk `c`'s sums `h` (its points from `c L` on) made output by
-    /// `kernel`'s instructions (the same bits by every kernel).
-    fn store(&mut self, kernel: JetKernel, h: &[DualLanes<JET_LANES>; 4], c: usize);
+/// What the jet kernel makes of a point from its chunk's sums: its jet, or
+/// its Jacobian alone.
+pub(crate) trait ChunkSample: Sized {
+    /// A chunk's sums `h` made samples into `out` (its first `out.len()`
+    /// lanes) by `kernel`'s instructions (the same bits by every kernel).
+    fn from_lanes(kernel: JetKernel, h: &[DualLanes<JET_LANES>; 4], out: &mut [Self]);
 }
 
-/// Chunk `c`'s part of `len` outputs: `c L..` up to `L` of them.
-#[inline(always)]
-fn chunk_range(c: usize, len: usize) -> std::ops::Range<usize> {
-    c * JET_LANES..(c * JET_LANES + JET_LANES).min(len)
-}
-
-/// The denominators of chunk `c`'s points `at` into `d`, if asked for.
-#[inline(always)]
-fn store_denominators<const L: usize>(
-    h: &[DualLanes<L>; 4],
-    at: std::ops::Range<usize>,
-    d: &mut Option<&mut [f64]>,
-) {
-    if let Some(d) = d.as_deref_mut() {
-        for (w, v) in d[at].iter_mut().zip(&h[3].v) {
-            *w = *v;
-        }
-    }
-}
-
-/// Output of jets: [`SurfaceJet`]s, and denominators if asked for.
-pub(crate) struct JetsOut<'a> {
-    jets: &'a mut [SurfaceJet],
-    denominators: Option<&'a mut [f64]>,
-}
-
-impl<'a> JetsOut<'a> {
-    /// Into `jets` and, one per jet, `denominators`.
-    pub fn new(jets: &'a mut [SurfaceJet], denominators: Option<&'a mut [f64]>) -> Self {
-        if let Some(d) = &denominators {
-            assert_eq!(jets.len(), d.len(), "one denominator per domain point");
-        }
-        JetsOut { jets, denominators }
-    }
-}
-
-impl ChunkOut for JetsOut<'_> {
-    fn len(&self) -> usize {
-        self.jets.len()
-    }
-
+impl ChunkSample for SurfaceJet {
     #[inline(always)]
-    fn store(&mut self, kernel: JetKernel, h: &[DualLanes<JET_LANES>; 4], c: usize) {
+    fn from_lanes(kernel: JetKernel, h: &[DualLanes<JET_LANES>; 4], out: &mut [Self]) {
         let [point, du, dv] = project_by(kernel, h);
-        let at = chunk_range(c, self.jets.len());
         let lane = |a: &[[f64; JET_LANES]; 3], l: usize| DVec3::new(a[0][l], a[1][l], a[2][l]);
-        for (l, o) in self.jets[at.clone()].iter_mut().enumerate() {
+        for (l, o) in out.iter_mut().enumerate() {
             *o = SurfaceJet {
                 point: lane(&point, l),
                 du: lane(&du, l),
                 dv: lane(&dv, l),
             };
         }
-        store_denominators(h, at, &mut self.denominators);
     }
 }
 
-/// Output of the Jacobians `S_x x S_y` alone ([`SurfaceJet::cross`] of
-/// the jets, bit for bit) with their squared lengths, and denominators if
-/// asked for.
-pub(crate) struct JacobiansOut<'a> {
-    jacobians: &'a mut [Jacobian],
-    denominators: Option<&'a mut [f64]>,
-}
-
-impl<'a> JacobiansOut<'a> {
-    /// Into `jacobians` and, one per Jacobian, `denominators`.
-    pub fn new(jacobians: &'a mut [Jacobian], denominators: Option<&'a mut [f64]>) -> Self {
-        if let Some(d) = &denominators {
-            assert_eq!(jacobians.len(), d.len(), "one denominator per domain point");
-        }
-        JacobiansOut {
-            jacobians,
-            denominators,
-        }
-    }
-}
-
-impl ChunkOut for JacobiansOut<'_> {
-    fn len(&self) -> usize {
-        self.jacobians.len()
-    }
-
+impl ChunkSample for Jacobian {
+    /// `S_x x S_y` ([`SurfaceJet::cross`] of the jet, bit for bit) with its
+    /// squared length.
     #[inline(always)]
-    fn store(&mut self, kernel: JetKernel, h: &[DualLanes<JET_LANES>; 4], c: usize) {
+    fn from_lanes(kernel: JetKernel, h: &[DualLanes<JET_LANES>; 4], out: &mut [Self]) {
         let [_, du, dv] = project_by(kernel, h);
         let [x, y, z, squared] = jacobians_by(kernel, &du, &dv);
-        let at = chunk_range(c, self.jacobians.len());
-        for (l, o) in self.jacobians[at.clone()].iter_mut().enumerate() {
+        for (l, o) in out.iter_mut().enumerate() {
             *o = Jacobian {
                 cross: DVec3::new(x[l], y[l], z[l]),
                 length_squared: squared[l],
             };
         }
-        store_denominators(h, at, &mut self.denominators);
+    }
+}
+
+/// Where the jet kernel puts its samples, one per point, and, if asked
+/// for, the denominators.
+pub(crate) struct ChunkOut<'a, T> {
+    samples: &'a mut [T],
+    denominators: Option<&'a mut [f64]>,
+}
+
+impl<'a, T: ChunkSample> ChunkOut<'a, T> {
+    /// Into `samples` and, one per sample, `denominators`.
+    pub fn new(samples: &'a mut [T], denominators: Option<&'a mut [f64]>) -> Self {
+        if let Some(d) = &denominators {
+            assert_eq!(samples.len(), d.len(), "one denominator per domain point");
+        }
+        ChunkOut {
+            samples,
+            denominators,
+        }
+    }
+
+    /// The points there is room for.
+    pub fn len(&self) -> usize {
+        self.samples.len()
+    }
+
+    /// Chunk `c`'s sums `h`, its points from `c L` on, made samples and
+    /// denominators.
+    #[inline(always)]
+    fn store(&mut self, kernel: JetKernel, h: &[DualLanes<JET_LANES>; 4], c: usize) {
+        let at = c * JET_LANES..(c * JET_LANES + JET_LANES).min(self.len());
+        T::from_lanes(kernel, h, &mut self.samples[at.clone()]);
+        if let Some(d) = self.denominators.as_deref_mut() {
+            for (w, v) in d[at].iter_mut().zip(&h[3].v) {
+                *w = *v;
+            }
+        }
     }
 }
 
 /// Jets (and denominators) at `ps` by `sums`, each chunk's power table
 /// from its points (fused multiply-adds with `F`), into `out`.
 #[inline(always)]
-fn jets_impl<const F: bool, S: JetSums, O: ChunkOut>(
+fn jets_impl<const F: bool, S: JetSums, T: ChunkSample>(
     kernel: JetKernel,
     domain: &DomainPolygon,
     sums: &mut S,
     ps: &[DVec2],
-    out: &mut O,
+    out: &mut ChunkOut<'_, T>,
 ) {
     const L: usize = JET_LANES;
     let areas = domain.areas();
@@ -946,12 +910,12 @@ fn jet_powers_impl<const F: bool>(
 /// `monomials` is empty, the monomials of [`jet_monomials`] for the sums'
 /// layout.
 #[inline(always)]
-fn tabulated_jets_impl<S: JetSums, O: ChunkOut>(
+fn tabulated_jets_impl<S: JetSums, T: ChunkSample>(
     kernel: JetKernel,
     sums: &mut S,
     table: &[DualLanes<JET_LANES>],
     monomials: &[[f64; JET_LANES]],
-    out: &mut O,
+    out: &mut ChunkOut<'_, T>,
 ) {
     let ((m, depth), per) = (sums.shape(), sums.monomials());
     for (c, powers) in table.chunks_exact(m * depth).enumerate() {
@@ -964,24 +928,24 @@ fn tabulated_jets_impl<S: JetSums, O: ChunkOut>(
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn jets_avx2<S: JetSums, O: ChunkOut>(
+unsafe fn jets_avx2<S: JetSums, T: ChunkSample>(
     domain: &DomainPolygon,
     sums: &mut S,
     ps: &[DVec2],
-    out: &mut O,
+    out: &mut ChunkOut<'_, T>,
 ) {
-    jets_impl::<true, S, O>(JetKernel::Avx2, domain, sums, ps, out)
+    jets_impl::<true, S, T>(JetKernel::Avx2, domain, sums, ps, out)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx2,fma")]
-unsafe fn jets_avx512<S: JetSums, O: ChunkOut>(
+unsafe fn jets_avx512<S: JetSums, T: ChunkSample>(
     domain: &DomainPolygon,
     sums: &mut S,
     ps: &[DVec2],
-    out: &mut O,
+    out: &mut ChunkOut<'_, T>,
 ) {
-    jets_impl::<true, S, O>(JetKernel::Avx512, domain, sums, ps, out)
+    jets_impl::<true, S, T>(JetKernel::Avx512, domain, sums, ps, out)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -996,22 +960,22 @@ unsafe fn jet_powers_avx2(
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn tabulated_jets_avx2<S: JetSums, O: ChunkOut>(
+unsafe fn tabulated_jets_avx2<S: JetSums, T: ChunkSample>(
     sums: &mut S,
     table: &[DualLanes<JET_LANES>],
     monomials: &[[f64; JET_LANES]],
-    out: &mut O,
+    out: &mut ChunkOut<'_, T>,
 ) {
     tabulated_jets_impl(JetKernel::Avx2, sums, table, monomials, out)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx2,fma")]
-unsafe fn tabulated_jets_avx512<S: JetSums, O: ChunkOut>(
+unsafe fn tabulated_jets_avx512<S: JetSums, T: ChunkSample>(
     sums: &mut S,
     table: &[DualLanes<JET_LANES>],
     monomials: &[[f64; JET_LANES]],
-    out: &mut O,
+    out: &mut ChunkOut<'_, T>,
 ) {
     tabulated_jets_impl(JetKernel::Avx512, sums, table, monomials, out)
 }
@@ -1054,7 +1018,7 @@ pub(crate) fn tabulated_jets(
     sums: &mut impl JetSums,
     table: &[DualLanes<JET_LANES>],
     monomials: &[[f64; JET_LANES]],
-    out: &mut impl ChunkOut,
+    out: &mut ChunkOut<'_, impl ChunkSample>,
 ) {
     let kernel = JetKernel::detected();
     // SAFETY: the detected kernel runs here.
@@ -1065,12 +1029,12 @@ pub(crate) fn tabulated_jets(
 ///
 /// # Safety
 /// `kernel` must run on this CPU.
-unsafe fn tabulated_jets_with<S: JetSums, O: ChunkOut>(
+unsafe fn tabulated_jets_with<S: JetSums, T: ChunkSample>(
     kernel: JetKernel,
     sums: &mut S,
     table: &[DualLanes<JET_LANES>],
     monomials: &[[f64; JET_LANES]],
-    out: &mut O,
+    out: &mut ChunkOut<'_, T>,
 ) {
     let (m, depth) = sums.shape();
     let chunks = table.len() / (m * depth);
@@ -1092,7 +1056,7 @@ pub(crate) fn jets(
     domain: &DomainPolygon,
     sums: &mut impl JetSums,
     ps: &[DVec2],
-    out: &mut impl ChunkOut,
+    out: &mut ChunkOut<'_, impl ChunkSample>,
 ) {
     // SAFETY: the detected kernel runs here.
     unsafe { jets_with(JetKernel::detected(), domain, sums, ps, out) }
@@ -1102,12 +1066,12 @@ pub(crate) fn jets(
 ///
 /// # Safety
 /// `kernel` must run on this CPU.
-unsafe fn jets_with<S: JetSums, O: ChunkOut>(
+unsafe fn jets_with<S: JetSums, T: ChunkSample>(
     kernel: JetKernel,
     domain: &DomainPolygon,
     sums: &mut S,
     ps: &[DVec2],
-    out: &mut O,
+    out: &mut ChunkOut<'_, T>,
 ) {
     assert_eq!(ps.len(), out.len(), "one output per domain point");
     match kernel {
@@ -1115,7 +1079,7 @@ unsafe fn jets_with<S: JetSums, O: ChunkOut>(
         JetKernel::Avx512 => jets_avx512(domain, sums, ps, out),
         #[cfg(target_arch = "x86_64")]
         JetKernel::Avx2 => jets_avx2(domain, sums, ps, out),
-        _ => jets_impl::<false, S, O>(kernel, domain, sums, ps, out),
+        _ => jets_impl::<false, S, T>(kernel, domain, sums, ps, out),
     }
 }
 
@@ -1153,7 +1117,7 @@ mod tests {
             let gradient_layout = gradient::GradientLayout::new(patch.indices());
             let mut gradient_jets = vec![SurfaceJet::default(); ps.len()];
             let sums = &mut gradient::GradientSums::new(gradient_layout.into(), patch.control());
-            let out = &mut JetsOut::new(&mut gradient_jets, None);
+            let out = &mut ChunkOut::new(&mut gradient_jets, None);
             jets_impl::<false, _, _>(kernel, &domain, sums, &ps, out);
             jet_kernels_agree_bit_for_bit(&patch, &ps, &format!("m {m} n {n}"));
             for (j, &p) in ps.iter().enumerate() {
@@ -1211,9 +1175,9 @@ mod tests {
             for kernel in JetKernel::available() {
                 let mut out = [SurfaceJet::default(); JET_LANES];
                 let mut dens = [0.0; JET_LANES];
-                JetsOut::new(&mut out, Some(&mut dens)).store(kernel, &h, 0);
+                ChunkOut::new(&mut out, Some(&mut dens)).store(kernel, &h, 0);
                 let mut jacobians = [Jacobian::default(); JET_LANES];
-                JacobiansOut::new(&mut jacobians, None).store(kernel, &h, 0);
+                ChunkOut::new(&mut jacobians, None).store(kernel, &h, 0);
                 for (l, o) in out.iter().enumerate() {
                     let one = project_jet(&h, l);
                     let bits = |j: &SurfaceJet| {
@@ -1267,10 +1231,10 @@ mod tests {
                 };
                 // SAFETY: `available` lists the kernels that run here.
                 unsafe {
-                    jets_with(kernel, domain, sums, ps, &mut JetsOut::new(j0, Some(d0)));
-                    let out = &mut JetsOut::new(j1, Some(d1));
+                    jets_with(kernel, domain, sums, ps, &mut ChunkOut::new(j0, Some(d0)));
+                    let out = &mut ChunkOut::new(j1, Some(d1));
                     tabulated_jets_with(kernel, sums, &table, &[], out);
-                    let out = &mut JetsOut::new(j2, Some(d2));
+                    let out = &mut ChunkOut::new(j2, Some(d2));
                     tabulated_jets_with(kernel, sums, &table, &monomials, out);
                 }
             }

@@ -15,7 +15,7 @@ use crate::basis::Monomials;
 use crate::curve::{affine, homogeneous, translate, RationalBezierCurve};
 use crate::domain::DomainPolygon;
 use crate::fast::gradient::{GradientLayout, GradientSums};
-use crate::fast::{self, ChunkOut, JacobiansOut, JetsOut, TermLayout};
+use crate::fast::{self, ChunkOut, ChunkSample, TermLayout};
 use crate::jet::{Dual2, Jet2, Scalar};
 use crate::multi_index::{kept_by_size, MultiIndexSet};
 use crate::surface::{
@@ -540,7 +540,7 @@ impl RationalSPatch {
     /// # Panics
     /// If `out.len() != ps.len()`.
     pub fn jets_into(&self, ps: &[DVec2], out: &mut [SurfaceJet]) {
-        let out = &mut JetsOut::new(out, None);
+        let out = &mut ChunkOut::new(out, None);
         fast::jets(&self.domain, &mut self.gradient_sums(), ps, out)
     }
 
@@ -550,7 +550,7 @@ impl RationalSPatch {
         let mut out = vec![SurfaceJet::default(); ps.len()];
         let mut denominators = vec![0.0; ps.len()];
         let sums = &mut self.gradient_sums();
-        let jets = &mut JetsOut::new(&mut out, Some(&mut denominators));
+        let jets = &mut ChunkOut::new(&mut out, Some(&mut denominators));
         fast::jets(&self.domain, sums, ps, jets);
         (out, denominators)
     }
@@ -569,8 +569,7 @@ impl RationalSPatch {
         out: &mut [SurfaceJet],
         denominators: Option<&mut [f64]>,
     ) {
-        assert_eq!(out.len(), sampling.points.len(), "one jet per point");
-        self.sampled_into(sampling, &mut JetsOut::new(out, denominators))
+        self.sampled_into(sampling, &mut ChunkOut::new(out, denominators))
     }
 
     /// The Jacobians `S_x x S_y` of [`Self::sampled_jets_into`]'s jets
@@ -587,12 +586,13 @@ impl RationalSPatch {
         out: &mut [Jacobian],
         denominators: Option<&mut [f64]>,
     ) {
-        assert_eq!(out.len(), sampling.points.len(), "one Jacobian per point");
-        self.sampled_into(sampling, &mut JacobiansOut::new(out, denominators))
+        self.sampled_into(sampling, &mut ChunkOut::new(out, denominators))
     }
 
-    /// The kernel's output at the points of `sampling` into `out`.
-    fn sampled_into(&self, sampling: &JetSampling, out: &mut impl ChunkOut) {
+    /// The kernel's samples at the points of `sampling` into `out`, one
+    /// per point.
+    fn sampled_into(&self, sampling: &JetSampling, out: &mut ChunkOut<'_, impl ChunkSample>) {
+        assert_eq!(out.len(), sampling.points.len(), "one sample per point");
         let sums = &mut self.gradient_sums();
         if sampling.serves(&self.domain, self.depth()) {
             let (powers, monomials) = (&sampling.powers, &sampling.monomials);
@@ -621,36 +621,15 @@ impl RationalSPatch {
         out: &mut [SurfaceJet],
         denominators: Option<&mut [f64]>,
     ) {
-        self.sampled_sides_jets_into(std::iter::once((k, sampling, out, denominators)));
+        let out = ChunkOut::new(out, denominators);
+        self.sampled_sides_into(std::iter::once((k, sampling, out)))
     }
 
-    /// [`Self::sampled_side_jets_into`] for each `(side, sampling, out,
-    /// denominators)` of `sides` in turn, the sums' memory reused from
-    /// one side to the next: the same jets.
-    ///
-    /// # Panics
-    /// As [`Self::sampled_side_jets_into`].
-    pub fn sampled_sides_jets_into<'a>(
-        &self,
-        sides: impl Iterator<
-            Item = (
-                usize,
-                &'a JetSampling,
-                &'a mut [SurfaceJet],
-                Option<&'a mut [f64]>,
-            ),
-        >,
-    ) {
-        let sides = sides.map(|(k, sampling, out, denominators)| {
-            assert_eq!(out.len(), sampling.points.len(), "one jet per point");
-            (k, sampling, JetsOut::new(out, denominators))
-        });
-        self.sampled_sides_into(sides)
-    }
-
-    /// The Jacobians `S_x x S_y` of [`Self::sampled_sides_jets_into`]'s
-    /// jets ([`SurfaceJet::cross`]), bit for bit, without the jets, and the
-    /// denominators.
+    /// The Jacobians `S_x x S_y` of [`Self::sampled_side_jets_into`]'s
+    /// jets ([`SurfaceJet::cross`]) with their squared lengths, bit for
+    /// bit, without the jets, and the denominators, for each `(side,
+    /// sampling, out, denominators)` of `sides` in turn, the sums' memory
+    /// reused from one side to the next.
     ///
     /// # Panics
     /// As [`Self::sampled_side_jets_into`].
@@ -665,21 +644,20 @@ impl RationalSPatch {
             ),
         >,
     ) {
-        let sides = sides.map(|(k, sampling, out, denominators)| {
-            assert_eq!(out.len(), sampling.points.len(), "one Jacobian per point");
-            (k, sampling, JacobiansOut::new(out, denominators))
-        });
+        let sides = sides.map(|(k, sampling, out, d)| (k, sampling, ChunkOut::new(out, d)));
         self.sampled_sides_into(sides)
     }
 
-    /// The side sums' output at each side's sampling, in turn.
-    fn sampled_sides_into<'a, O: ChunkOut>(
+    /// The side sums' samples at each side's sampling, in turn, one per
+    /// point.
+    fn sampled_sides_into<'a, 'b, T: ChunkSample + 'b>(
         &self,
-        sides: impl Iterator<Item = (usize, &'a JetSampling, O)>,
+        sides: impl Iterator<Item = (usize, &'a JetSampling, ChunkOut<'b, T>)>,
     ) {
         let layouts = side_gradient_layouts(&self.indices);
         let mut sums: Option<GradientSums> = None;
         for (k, sampling, mut out) in sides {
+            assert_eq!(out.len(), sampling.points.len(), "one sample per point");
             let layout = layouts[k % self.sides()].clone();
             let sums = match &mut sums {
                 Some(sums) => {
